@@ -1,0 +1,51 @@
+#pragma once
+// Transport metrics of the paper (Section V-D) with 95 % confidence intervals.
+//
+// COR (Completed Object Ratio): per episode, the fraction of the transportable objects that
+// are delivered at the episode's end; reported as the mean over episodes, with a Student-t
+// interval on that mean. TOCR (Total Object Completion Ratio): the fraction of episodes in
+// which every transportable object is delivered at the end; a binomial proportion, with a
+// Wilson score interval (well-behaved at 0 and 1, unlike the normal approximation).
+// "Transportable" is derived from physics (model::Model::class_transportable): a class whose
+// stiction the whole team can overcome; heavy objects are not, as in the paper.
+
+#include <span>
+#include <vector>
+
+namespace analysis {
+
+struct Interval {
+  double value = 0;  ///< Point estimate.
+  double lo = 0;     ///< Lower end of the 95 % interval.
+  double hi = 0;     ///< Upper end.
+};
+
+/// Mean of `samples` with a two-sided 95 % Student-t interval (n - 1 degrees of freedom).
+/// One sample gives a degenerate interval at the value. @throws std::invalid_argument if empty.
+Interval MeanWithCI95(std::span<const double> samples);
+
+/// Proportion successes / n with the 95 % Wilson score interval. @pre 0 <= successes <= n, n > 0.
+Interval WilsonCI95(int successes, int n);
+
+/// Two-sided 97.5 % quantile of Student's t with `df` >= 1 degrees of freedom.
+double StudentT975(int df);
+
+struct EpisodeOutcome {
+  int delivered_transportable = 0;  ///< Transportable objects delivered at the end.
+  int transportable = 0;            ///< Transportable objects in the episode.
+  int delivered_any = 0;            ///< All delivered objects (a heavy one too, if ever).
+  double team_return = 0;           ///< Sum over steps of sum_l r_l (the higher layer's reward).
+};
+
+struct TransportMetrics {
+  int episodes = 0;
+  Interval cor;
+  Interval tocr;
+  double mean_return = 0;
+};
+
+/// @throws std::invalid_argument if `outcomes` is empty or an episode has no transportable
+///         object (COR would be undefined; such a scenario is rejected rather than scored 0/0).
+TransportMetrics ComputeMetrics(std::span<const EpisodeOutcome> outcomes);
+
+}  // namespace analysis

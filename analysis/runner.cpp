@@ -1,0 +1,86 @@
+#include "analysis/runner.h"
+
+#include <chrono>
+#include <numeric>
+#include <stdexcept>
+
+#include "sim/record.h"
+#include "sim/step.h"
+
+namespace analysis {
+
+RunResult RunEpisodes(const model::Model& m, const std::string& team_name,
+                      const RunOptions& o) {
+  if (o.episodes < 1) throw std::invalid_argument("episodes must be >= 1");
+  if (o.max_batch < 1) throw std::invalid_argument("max_batch must be >= 1");
+  if (o.num_threads < 1) throw std::invalid_argument("threads must be >= 1");
+  const auto start = std::chrono::steady_clock::now();
+  sim::ThreadPool pool(o.num_threads);
+  RunResult result;
+  const int batch_size = std::min(o.episodes, o.max_batch);
+  const int batches = (o.episodes + batch_size - 1) / batch_size;
+  const double total_steps = static_cast<double>(batches) * m.episode_steps;
+  for (int b = 0; b < batches; ++b) {
+    const int envs = std::min(batch_size, o.episodes - b * batch_size);
+    const std::uint64_t seed = sim::DeriveSeed(o.seed, static_cast<std::uint64_t>(b));
+    sim::BatchState state(m, {.num_envs = envs, .seed = seed});
+    sim::ResetAll(m, state);
+    auto team = policy::MakeTeam(team_name, m, envs, {.seed = seed});
+    std::vector<int> all(envs);
+    std::iota(all.begin(), all.end(), 0);
+    team->OnEpisodeStart(m, state, all);
+    sim::Actions actions(state);
+    std::vector<double> returns(envs, 0.0);
+    const int first = b * batch_size;
+    // Record t holds state t, the commands applied during step t (zero at t = 0), and the
+    // policy internals after it observed state t (the decision for step t + 1). The terminal
+    // state gets one more Act so that its internals are recorded too.
+    auto record = [&](int e) {
+      sim::StepRecord rec = sim::CaptureStep(state, e);
+      rec.internals.resize(m.num_robots);
+      for (int i = 0; i < m.num_robots; ++i) team->GetInternals(e, i, rec.internals[i]);
+      o.writer->WriteStep(e, first + e, rec);
+    };
+    if (o.writer) {
+      for (int e = 0; e < envs; ++e) {
+        o.writer->BeginEpisode(sim::CaptureEpisodeInfo(m, state, e, first + e));
+      }
+    }
+    for (int t = 0; t < m.episode_steps; ++t) {
+      team->Act(m, state, actions);
+      if (o.writer) {
+        for (int e = 0; e < envs; ++e) record(e);
+      }
+      sim::Step(m, state, actions, &pool, {.auto_reset = false});
+      for (int e = 0; e < envs; ++e) {
+        for (int l = 0; l < m.num_objects; ++l) returns[e] += state.reward(e, l);
+      }
+      if (o.progress) o.progress((static_cast<double>(b) * m.episode_steps + t + 1) / total_steps);
+    }
+    if (o.writer) {
+      team->Act(m, state, actions);
+      for (int e = 0; e < envs; ++e) record(e);
+    }
+    for (int e = 0; e < envs; ++e) {
+      EpisodeOutcome out;
+      for (int l = 0; l < m.num_objects; ++l) {
+        const bool transportable =
+            m.class_transportable[static_cast<int>(state.true_class(e, l))];
+        const bool delivered = state.delivered(e, l);
+        out.transportable += transportable;
+        out.delivered_transportable += transportable && delivered;
+        out.delivered_any += delivered;
+      }
+      out.team_return = returns[e];
+      result.outcomes.push_back(out);
+      result.episode_seeds.push_back(state.episode_seed(e));
+      if (o.writer) o.writer->EndEpisode(e, first + e, m.episode_steps + 1);
+    }
+    result.env_steps += static_cast<long long>(envs) * m.episode_steps;
+  }
+  result.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace analysis

@@ -1,0 +1,23 @@
+#pragma once
+// Subcommands of the `tihdp` program. Each Add* registers one subcommand on `app`; when it
+// runs, it stores its exit code in `*exit_code` (0 ok, 1 a finding/failure, 2 bad input).
+
+#include <CLI/CLI.hpp>
+
+namespace apps {
+
+/// `command_line` is the whole invocation, recorded in reports; it must outlive `app`.
+void AddEvalCommand(CLI::App& app, const std::string& command_line, int* exit_code);
+void AddRolloutCommand(CLI::App& app, const std::string& command_line, int* exit_code);
+void AddScenarioCommand(CLI::App& app, int* exit_code);
+
+/// Default simulator threads: the machine's cores, at least 1.
+int DefaultThreads();
+
+/// The command line as one string, for reports.
+std::string JoinArgs(int argc, char** argv);
+
+/// Current UTC time, ISO 8601.
+std::string NowUtc();
+
+}  // namespace apps

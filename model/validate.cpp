@@ -1,0 +1,250 @@
+// Semantic checks of a ScenarioSpec (the "thrown exception for bad user input" kind of check).
+//
+// Besides the documented ranges, two families of checks protect the code downstream:
+//  * Magnitudes. Compile() converts to float and inverts masses and inertias, so every positive
+//    real is kept within [1e-6, 1e6] and every non-negative real within [0, 1e6]: all derived
+//    quantities then stay far inside float range (no overflow, no division by ~0).
+//  * Layout feasibility. The simulator places entities on rings with random phases and, if
+//    random offsets fail, falls back to zero offsets; that fallback must never overlap, for any
+//    pair of ring phases, and everything must stay inside the arena at maximal offset.
+
+#include <cmath>
+#include <cstdint>
+#include <charconv>
+#include <numbers>
+#include <string>
+
+#include "model/error.h"
+#include "model/model.h"
+
+namespace model {
+namespace {
+
+constexpr double kMinPositive = 1e-6;
+constexpr double kMaxMagnitude = 1e6;
+constexpr int kMaxRobots = 64;
+constexpr int kMaxObjects = 64;
+constexpr int kMaxEpisodeSteps = 1'000'000;
+constexpr int kMaxSolverCount = 100;
+/// Compile() stores ceil(mu m g / F) in an int; a larger team is meaningless anyway.
+constexpr double kMaxRobotsNeeded = 1e6;
+/// Slack for sums of decimal inputs ("3.85 + 0.15 <= 4" must hold despite rounding).
+constexpr double kFitTolerance = 1e-9;
+
+/// An input value, exactly (shortest round-trip form, as SaveSpecToString writes it).
+std::string Exact(double v) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
+}
+
+/// A derived quantity, to three significant digits.
+std::string Approx(double v) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 3);
+  return std::string(buf, res.ptr);
+}
+
+class Checker {
+ public:
+  explicit Checker(const ScenarioSpec& spec) : spec_(spec) {}
+
+  [[noreturn]] void Fail(const std::string& field, const std::string& reason) const {
+    const auto it = spec_.source.line_of.find(field);
+    const int line = it == spec_.source.line_of.end() ? 0 : it->second;
+    throw SpecError(spec_.source.name, line, field, reason);
+  }
+
+  void IntIn(const std::string& field, std::int64_t v, std::int64_t lo, std::int64_t hi) const {
+    if (v < lo || v > hi) {
+      Fail(field, "must be between " + std::to_string(lo) + " and " + std::to_string(hi) +
+                      ", got " + std::to_string(v));
+    }
+  }
+
+  /// Finite and in [kMinPositive, kMaxMagnitude].
+  void Positive(const std::string& field, double v) const {
+    Finite(field, v);
+    if (!(v > 0)) Fail(field, "must be positive, got " + Exact(v));
+    InRange(field, v, kMinPositive, kMaxMagnitude);
+  }
+
+  /// Finite and in [0, kMaxMagnitude].
+  void NonNegative(const std::string& field, double v) const {
+    Finite(field, v);
+    if (v < 0) Fail(field, "must not be negative, got " + Exact(v));
+    InRange(field, v, 0.0, kMaxMagnitude);
+  }
+
+  /// Finite and in [0, 1].
+  void Fraction(const std::string& field, double v) const {
+    Finite(field, v);
+    if (v < 0 || v > 1) Fail(field, "must be between 0 and 1, got " + Exact(v));
+  }
+
+ private:
+  void Finite(const std::string& field, double v) const {
+    if (!std::isfinite(v)) Fail(field, "must be a finite number, got " + Exact(v));
+  }
+
+  void InRange(const std::string& field, double v, double lo, double hi) const {
+    if (v < lo || v > hi) {
+      Fail(field, "is outside the supported range [" + Exact(lo) + ", " + Exact(hi) + "], got " +
+                      Exact(v));
+    }
+  }
+
+  const ScenarioSpec& spec_;
+};
+
+void CheckRobots(const Checker& c, const RobotSpec& r) {
+  c.IntIn("robots.count", r.count, 1, kMaxRobots);
+  c.Positive("robots.max_speed_mps", r.max_speed_mps);
+  c.Positive("robots.max_yaw_rate_radps", r.max_yaw_rate_radps);
+  c.Positive("robots.mass_kg", r.mass_kg);
+  c.Positive("robots.footprint_length_m", r.footprint_length_m);
+  c.Positive("robots.footprint_width_m", r.footprint_width_m);
+  c.Positive("robots.collision_radius_m", r.collision_radius_m);
+  c.Positive("robots.wheel_track_m", r.wheel_track_m);
+  c.Positive("robots.max_push_force_n", r.max_push_force_n);
+}
+
+void CheckObjects(const Checker& c, const ObjectSpec& o) {
+  c.IntIn("objects.light", o.light, 0, kMaxObjects);
+  c.IntIn("objects.medium", o.medium, 0, kMaxObjects);
+  c.IntIn("objects.heavy", o.heavy, 0, kMaxObjects);
+  const std::int64_t total = std::int64_t{o.light} + o.medium + o.heavy;
+  const std::string counts = "light " + std::to_string(o.light) + " + medium " +
+                             std::to_string(o.medium) + " + heavy " + std::to_string(o.heavy);
+  if (total < 1) c.Fail("objects", "a scenario needs at least one object, got " + counts);
+  if (total > kMaxObjects) {
+    c.Fail("objects", "at most " + std::to_string(kMaxObjects) + " objects are supported, got " +
+                           std::to_string(total) + " (" + counts + ")");
+  }
+  c.Positive("objects.radius_m", o.radius_m);
+  c.Positive("objects.light_mass_kg", o.light_mass_kg);
+  c.Positive("objects.medium_mass_kg", o.medium_mass_kg);
+  c.Positive("objects.heavy_mass_kg", o.heavy_mass_kg);
+  c.NonNegative("objects.ground_friction", o.ground_friction);
+}
+
+void CheckTask(const Checker& c, const TaskSpec& t) {
+  c.Positive("task.goal_radius_m", t.goal_radius_m);
+  c.IntIn("task.episode_steps", t.episode_steps, 1, kMaxEpisodeSteps);
+  c.Positive("task.control_period_s", t.control_period_s);
+}
+
+void CheckPhysics(const Checker& c, const PhysicsSpec& p) {
+  c.IntIn("physics.substeps", p.substeps, 1, kMaxSolverCount);
+  c.IntIn("physics.solver_iterations", p.solver_iterations, 1, kMaxSolverCount);
+  c.IntIn("physics.relax_iterations", p.relax_iterations, 0, kMaxSolverCount);
+  c.Positive("physics.gravity_mps2", p.gravity_mps2);
+  c.NonNegative("physics.contact_friction", p.contact_friction);
+  c.NonNegative("physics.contact_slop_m", p.contact_slop_m);
+  c.Fraction("physics.position_correction", p.position_correction);
+  c.NonNegative("physics.max_correction_speed_mps", p.max_correction_speed_mps);
+  c.NonNegative("physics.speculative_margin_m", p.speculative_margin_m);
+}
+
+/// The team size Compile() derives per weight class must be a sane integer.
+void CheckRobotsNeeded(const Checker& c, const ScenarioSpec& s) {
+  const ObjectSpec& o = s.objects;
+  const struct {
+    const char* name;
+    double mass;
+  } classes[] = {{"light", o.light_mass_kg}, {"medium", o.medium_mass_kg}, {"heavy", o.heavy_mass_kg}};
+  for (const auto& cls : classes) {
+    const double friction = o.ground_friction * cls.mass * s.physics.gravity_mps2;
+    const double needed = friction / s.robots.max_push_force_n;
+    if (needed > kMaxRobotsNeeded) {
+      c.Fail(std::string("objects.") + cls.name + "_mass_kg",
+             std::string("moving one ") + cls.name + " object would take " + Approx(needed) +
+                 " robots (ground friction " + Approx(friction) + " N / push force " +
+                 Exact(s.robots.max_push_force_n) + " N); at most " + Approx(kMaxRobotsNeeded) +
+                 " are supported");
+    }
+  }
+}
+
+/// `count` discs of `radius` at equal angles on a ring never overlap, whatever the ring phase.
+void CheckRing(const Checker& c, const std::string& field, const char* what, int count,
+               double radius, double ring) {
+  if (count < 2) return;
+  const double spacing = 2.0 * ring * std::sin(std::numbers::pi / count);
+  const double needed = 2.0 * radius;
+  if (!(spacing > needed)) {
+    c.Fail(field, std::to_string(count) + " " + what + " of radius " + Exact(radius) +
+                      " m do not fit on a ring of radius " + Exact(ring) +
+                      " m (neighbour spacing " + Approx(spacing) + " m" +
+                      (spacing < needed ? " < " : " <= ") + Exact(needed) + " m)");
+  }
+}
+
+/// Something at `ring` (+ `offset`, if any) with `radius` stays inside the walls at
+/// +-`half_extent`: the square arena contains the disc of radius ring + offset + radius.
+void CheckInArena(const Checker& c, const char* what, const char* ring_name, double ring,
+                  const double* offset, double radius, double half_extent) {
+  const double reach = ring + (offset ? *offset : 0.0) + radius;
+  if (reach > half_extent + kFitTolerance) {
+    std::string sum = std::string(ring_name) + " " + Exact(ring) + " m";
+    if (offset) sum += " + offset " + Exact(*offset) + " m";
+    sum += " + radius " + Exact(radius) + " m = " + Approx(reach) + " m";
+    c.Fail("layout.arena_half_extent_m", std::string(what) + " can leave the arena: " + sum +
+                                             " > arena half extent " + Exact(half_extent) + " m");
+  }
+}
+
+void CheckLayout(const Checker& c, const ScenarioSpec& s) {
+  const LayoutSpec& l = s.layout;
+  c.NonNegative("layout.robot_ring_radius_m", l.robot_ring_radius_m);
+  c.NonNegative("layout.robot_offset_max_m", l.robot_offset_max_m);
+  c.NonNegative("layout.object_ring_radius_m", l.object_ring_radius_m);
+  c.NonNegative("layout.object_offset_max_m", l.object_offset_max_m);
+  c.NonNegative("layout.goal_ring_radius_m", l.goal_ring_radius_m);
+  c.Positive("layout.arena_half_extent_m", l.arena_half_extent_m);
+
+  const double robot_radius = s.robots.collision_radius_m;
+  const double object_radius = s.objects.radius_m;
+  const int num_objects = s.objects.light + s.objects.medium + s.objects.heavy;
+  CheckRing(c, "layout.robot_ring_radius_m", "robots", s.robots.count, robot_radius,
+            l.robot_ring_radius_m);
+  CheckRing(c, "layout.object_ring_radius_m", "objects", num_objects, object_radius,
+            l.object_ring_radius_m);
+  // With independent ring phases a robot and an object can sit at the same angle, so the
+  // rings themselves must be further apart than the two radii.
+  const double gap = std::abs(l.object_ring_radius_m - l.robot_ring_radius_m);
+  const double contact = robot_radius + object_radius;
+  if (!(gap > contact)) {
+    c.Fail("layout.object_ring_radius_m",
+           "the object ring (radius " + Exact(l.object_ring_radius_m) +
+               " m) is too close to the robot ring (radius " + Exact(l.robot_ring_radius_m) +
+               " m): robots and objects can overlap (ring gap " + Approx(gap) +
+               " m <= robot radius + object radius " + Approx(contact) + " m)");
+  }
+  const double half = l.arena_half_extent_m;
+  CheckInArena(c, "robots", "robot ring", l.robot_ring_radius_m, &l.robot_offset_max_m,
+               robot_radius, half);
+  CheckInArena(c, "objects", "object ring", l.object_ring_radius_m, &l.object_offset_max_m,
+               object_radius, half);
+  // Goals are not bodies, but an object delivered onto a goal must fit inside the walls.
+  CheckInArena(c, "goals", "goal ring", l.goal_ring_radius_m, nullptr, object_radius, half);
+}
+
+}  // namespace
+
+void Validate(const ScenarioSpec& spec) {
+  const Checker c(spec);
+  if (spec.version != 1) {
+    c.Fail("version", "unsupported format version " + std::to_string(spec.version) +
+                          "; only version 1 exists");
+  }
+  if (spec.name.empty()) c.Fail("name", "must be a non-empty string, got ''");
+  CheckRobots(c, spec.robots);
+  CheckObjects(c, spec.objects);
+  CheckTask(c, spec.task);
+  CheckPhysics(c, spec.physics);
+  CheckRobotsNeeded(c, spec);
+  CheckLayout(c, spec);
+}
+
+}  // namespace model

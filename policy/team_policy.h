@@ -1,0 +1,62 @@
+#pragma once
+// The interface every team of robots implements: scripted teams now, learned TIHDP policies
+// and the weight-aware oracle later. It deliberately includes no libtorch headers, so callers
+// (rollouts, evaluation, audits, falsifiers) see scripted and learned teams alike.
+
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "model/model.h"
+#include "sim/actions.h"
+#include "sim/batch_state.h"
+#include "sim/rollout.h"
+
+namespace policy {
+
+class TeamPolicy {
+ public:
+  virtual ~TeamPolicy() = default;
+
+  /// Short name recorded in rollouts and tables ("greedy", "random", ...).
+  virtual std::string name() const = 0;
+
+  /// Called once the environments in `envs` have started new episodes (all environments
+  /// after ResetAll; the ended ones after an auto-reset). Policies with per-robot memory
+  /// (recurrent state, priorities, controller modes) reset it here, per environment.
+  virtual void OnEpisodeStart(const model::Model& model, const sim::BatchState& state,
+                              std::span<const int> envs) = 0;
+
+  /// Writes a command for every robot of environments [0, state.num_envs()) into `actions`.
+  /// Reads only what the paper's robots observe: poses, velocities and goals, not weights.
+  virtual void Act(const model::Model& model, const sim::BatchState& state,
+                   sim::Actions& actions) = 0;
+
+  /// The object robot `robot` of `env` works on after the last Act (TIHDP's l*_i, a
+  /// scripted team's choice), or -1 for none.
+  virtual int Target(int env, int robot) const = 0;
+
+  /// Whether GetInternals reports more than the target (priorities, signals).
+  virtual bool HasInternals() const { return false; }
+
+  /// Policy internals of one robot after the last Act, for rollouts and monitors.
+  virtual void GetInternals(int env, int robot, sim::RobotInternals& out) const {
+    out = sim::RobotInternals{};
+    out.target = Target(env, robot);
+  }
+};
+
+struct TeamOptions {
+  std::uint64_t seed = 0;  ///< For stochastic teams; each env derives its own stream.
+};
+
+/// Names accepted by MakeTeam.
+std::vector<std::string> TeamNames();
+
+/// Builds a team by name for `model` and batches of `num_envs` environments.
+/// @throws std::invalid_argument for an unknown name (listing the known ones).
+std::unique_ptr<TeamPolicy> MakeTeam(const std::string& name, const model::Model& model,
+                                     int num_envs, const TeamOptions& options = {});
+
+}  // namespace policy

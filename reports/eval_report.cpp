@@ -1,0 +1,199 @@
+#include "reports/eval_report.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+
+namespace reports {
+namespace {
+
+// Scenarios in first-appearance order, teams likewise, and the row of each pair.
+struct Grid {
+  std::vector<std::string> scenarios, teams;
+  std::map<std::pair<std::string, std::string>, const EvalRow*> cell;
+  std::map<std::string, const EvalRow*> first_of_scenario;
+};
+
+Grid MakeGrid(const std::vector<EvalRow>& rows) {
+  Grid g;
+  for (const EvalRow& r : rows) {
+    if (!g.first_of_scenario.count(r.scenario)) {
+      g.scenarios.push_back(r.scenario);
+      g.first_of_scenario[r.scenario] = &r;
+    }
+    if (std::find(g.teams.begin(), g.teams.end(), r.team) == g.teams.end()) g.teams.push_back(r.team);
+    g.cell[{r.scenario, r.team}] = &r;
+  }
+  return g;
+}
+
+std::string Fmt(const char* f, double a, double b = 0, double c = 0) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, f, a, b, c);
+  return buf;
+}
+
+std::string Cell(const EvalRow* r, bool cor) {
+  if (!r) return "-";
+  const analysis::Interval& i = cor ? r->metrics.cor : r->metrics.tocr;
+  return Fmt("%.3f [%.3f, %.3f]", i.value, i.lo, i.hi);
+}
+
+std::string Pad(const std::string& s, std::size_t w) {
+  return s.size() >= w ? s : s + std::string(w - s.size(), ' ');
+}
+
+void WriteAtomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error(tmp + ": cannot write");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw std::runtime_error(path + ": cannot rename from " + tmp + ": " + ec.message());
+}
+
+std::string HtmlEscape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '&': o += "&amp;"; break;
+      case '"': o += "&quot;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
+}  // namespace
+
+std::string FormatTable3Text(const std::vector<EvalRow>& rows) {
+  const Grid g = MakeGrid(rows);
+  const std::size_t w = 24;
+  std::string out = Pad("#L #M #H  #Robots  Metric", 26);
+  for (const std::string& t : g.teams) out += Pad(t, w);
+  out += "\n" + std::string(26 + w * g.teams.size(), '-') + "\n";
+  for (const std::string& s : g.scenarios) {
+    const EvalRow* f = g.first_of_scenario.at(s);
+    for (int k = 0; k < 2; ++k) {
+      std::string line = k == 0 ? Fmt("%2.0f %3.0f %3.0f", f->light, f->medium, f->heavy) +
+                                      Fmt("  %7.0f  ", f->robots)
+                                : std::string(20, ' ');
+      line = Pad(line, 19) + (k == 0 ? "COR    " : "TOCR   ");
+      line = Pad(line, 26);
+      for (const std::string& t : g.teams) {
+        auto it = g.cell.find({s, t});
+        line += Pad(Cell(it == g.cell.end() ? nullptr : it->second, k == 0), w);
+      }
+      out += line + "\n";
+    }
+  }
+  return out;
+}
+
+std::string FormatTable3Markdown(const std::vector<EvalRow>& rows, const EvalMeta& meta) {
+  const Grid g = MakeGrid(rows);
+  std::string out = "# Transport performance (paper Table III shape)\n\n";
+  out += "- command: `" + meta.command + "`\n";
+  out += "- episodes per cell: " + std::to_string(meta.episodes) + ", seed " +
+         std::to_string(meta.seed) + ", date " + meta.date_utc + "\n";
+  out += "- cells: value [95 % interval]; COR: Student-t on the mean, TOCR: Wilson\n\n";
+  out += "| #L | #M | #H | #Robots | Metric |";
+  for (const std::string& t : g.teams) out += " " + t + " |";
+  out += "\n|---|---|---|---|---|";
+  for (std::size_t i = 0; i < g.teams.size(); ++i) out += "---|";
+  out += "\n";
+  for (const std::string& s : g.scenarios) {
+    const EvalRow* f = g.first_of_scenario.at(s);
+    for (int k = 0; k < 2; ++k) {
+      out += k == 0 ? "| " + std::to_string(f->light) + " | " + std::to_string(f->medium) +
+                          " | " + std::to_string(f->heavy) + " | " + std::to_string(f->robots) +
+                          " | COR |"
+                    : "| | | | | TOCR |";
+      for (const std::string& t : g.teams) {
+        auto it = g.cell.find({s, t});
+        out += " " + Cell(it == g.cell.end() ? nullptr : it->second, k == 0) + " |";
+      }
+      out += "\n";
+    }
+  }
+  return out;
+}
+
+std::string FormatTable3Html(const std::vector<EvalRow>& rows, const EvalMeta& meta) {
+  const Grid g = MakeGrid(rows);
+  std::string out =
+      "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+      "<title>TIHDP evaluation</title><style>body{font-family:sans-serif;margin:2em}"
+      "table{border-collapse:collapse}td,th{border:1px solid #999;padding:4px 8px;"
+      "text-align:center}th{background:#eee}</style></head><body>\n"
+      "<h1>Transport performance</h1>\n<p>Command: <code>" + HtmlEscape(meta.command) +
+      "</code><br>Episodes per cell: " + std::to_string(meta.episodes) + ", seed " +
+      std::to_string(meta.seed) + ", " + HtmlEscape(meta.date_utc) +
+      "<br>Cells: value [95 % interval]; COR Student-t, TOCR Wilson.</p>\n<table>\n<tr>"
+      "<th>#L</th><th>#M</th><th>#H</th><th>#Robots</th><th>Metric</th>";
+  for (const std::string& t : g.teams) out += "<th>" + HtmlEscape(t) + "</th>";
+  out += "</tr>\n";
+  for (const std::string& s : g.scenarios) {
+    const EvalRow* f = g.first_of_scenario.at(s);
+    for (int k = 0; k < 2; ++k) {
+      out += "<tr>";
+      if (k == 0) {
+        for (int v : {f->light, f->medium, f->heavy, f->robots}) {
+          out += "<td rowspan=\"2\">" + std::to_string(v) + "</td>";
+        }
+      }
+      out += k == 0 ? "<td>COR</td>" : "<td>TOCR</td>";
+      for (const std::string& t : g.teams) {
+        auto it = g.cell.find({s, t});
+        out += "<td>" + Cell(it == g.cell.end() ? nullptr : it->second, k == 0) + "</td>";
+      }
+      out += "</tr>\n";
+    }
+  }
+  out += "</table>\n</body></html>\n";
+  return out;
+}
+
+std::string FormatTable3Json(const std::vector<EvalRow>& rows, const EvalMeta& meta) {
+  nlohmann::json j;
+  j["meta"] = {{"command", meta.command}, {"seed", meta.seed}, {"episodes", meta.episodes},
+               {"date_utc", meta.date_utc}};
+  j["rows"] = nlohmann::json::array();
+  auto iv = [](const analysis::Interval& i) {
+    return nlohmann::json{{"value", i.value}, {"lo", i.lo}, {"hi", i.hi}};
+  };
+  for (const EvalRow& r : rows) {
+    j["rows"].push_back({{"scenario", r.scenario}, {"light", r.light}, {"medium", r.medium},
+                         {"heavy", r.heavy}, {"robots", r.robots}, {"team", r.team},
+                         {"episodes", r.metrics.episodes}, {"cor", iv(r.metrics.cor)},
+                         {"tocr", iv(r.metrics.tocr)}, {"mean_return", r.metrics.mean_return},
+                         {"wall_seconds", r.wall_seconds}});
+  }
+  return j.dump(2) + "\n";
+}
+
+std::vector<std::string> WriteEvalReport(const std::string& dir, const std::vector<EvalRow>& rows,
+                                         const EvalMeta& meta) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(dir + ": cannot create directory: " + ec.message());
+  const std::string md = dir + "/report.md", html = dir + "/report.html",
+                    json = dir + "/results.json";
+  WriteAtomic(md, FormatTable3Markdown(rows, meta));
+  WriteAtomic(html, FormatTable3Html(rows, meta));
+  WriteAtomic(json, FormatTable3Json(rows, meta));
+  return {html, md, json};
+}
+
+}  // namespace reports

@@ -1,0 +1,47 @@
+#pragma once
+// Evaluation results in the shape of the paper's Table III, as text, Markdown, HTML and JSON.
+
+#include <string>
+#include <vector>
+
+#include "analysis/metrics.h"
+
+namespace reports {
+
+/// One (scenario, team) cell pair of Table III.
+struct EvalRow {
+  std::string scenario;
+  int light = 0, medium = 0, heavy = 0, robots = 0;
+  std::string team;
+  analysis::TransportMetrics metrics;
+  double wall_seconds = 0;
+};
+
+struct EvalMeta {
+  std::string command;      ///< The command line that produced the results.
+  std::uint64_t seed = 0;
+  int episodes = 0;
+  std::string date_utc;     ///< ISO 8601.
+};
+
+/// Fixed-width table for a terminal: one block of two rows (COR, TOCR) per scenario, one
+/// column per team, each cell "value [lo, hi]".
+std::string FormatTable3Text(const std::vector<EvalRow>& rows);
+
+/// The same table in GitHub Markdown, with a header describing the run.
+std::string FormatTable3Markdown(const std::vector<EvalRow>& rows, const EvalMeta& meta);
+
+/// A self-contained HTML page with the table (no scripts, no external resources).
+std::string FormatTable3Html(const std::vector<EvalRow>& rows, const EvalMeta& meta);
+
+/// Machine-readable results: {"meta": {...}, "rows": [{scenario, counts, team, cor: {value,
+/// lo, hi}, tocr: {...}, episodes, mean_return}]}.
+std::string FormatTable3Json(const std::vector<EvalRow>& rows, const EvalMeta& meta);
+
+/// Writes report.md, report.html and results.json into `dir` (created if needed), each via a
+/// temporary file and a rename. Returns the paths written.
+/// @throws std::runtime_error naming the path on I/O failure.
+std::vector<std::string> WriteEvalReport(const std::string& dir, const std::vector<EvalRow>& rows,
+                                         const EvalMeta& meta);
+
+}  // namespace reports

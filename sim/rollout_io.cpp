@@ -1,0 +1,157 @@
+// Pieces of sim/rollout_io.h shared by the reader and the writer: the error type and the
+// NaN-aware comparison used by round-trip tests and the fuzzer.
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sim/rollout_io.h"
+
+namespace sim {
+
+RolloutError::RolloutError(std::string source, std::int64_t line, std::string reason)
+    : std::runtime_error(source + ":" + std::to_string(line) + ": " + reason),
+      source_(std::move(source)),
+      line_(line),
+      reason_(std::move(reason)) {}
+
+namespace {
+
+// Compares field by field and remembers the path of the first difference. Doubles compare by
+// bits (so 0.0 != -0.0, as the format keeps the sign of zero), except that NaNs are all equal:
+// the text encoding "nan" keeps neither sign nor payload.
+class Comparer {
+ public:
+  bool Fail(const std::string& what) {
+    if (why_.empty()) why_ = what;
+    return false;
+  }
+  const std::string& why() const { return why_; }
+
+  bool Same(double a, double b, const std::string& what) {
+    if (std::isnan(a) && std::isnan(b)) return true;
+    if (std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b)) return true;
+    return Fail(what + ": " + Show(a) + " != " + Show(b));
+  }
+  template <typename T>
+  bool Same(const T& a, const T& b, const std::string& what) {
+    if (a == b) return true;
+    return Fail(what + " differs");
+  }
+  template <typename T>
+  bool SameVec(const std::vector<T>& a, const std::vector<T>& b, const std::string& what) {
+    if (a.size() != b.size()) {
+      return Fail(what + ": size " + std::to_string(a.size()) + " != " + std::to_string(b.size()));
+    }
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (!Same(a[i], b[i], what + "[" + std::to_string(i) + "]")) return false;
+    }
+    return true;
+  }
+
+ private:
+  static std::string Show(double v) {
+    if (std::isnan(v)) return "nan";
+    return std::to_string(v) + (std::signbit(v) ? " (neg)" : "");
+  }
+  std::string why_;
+};
+
+bool SameHeader(Comparer& c, const RolloutHeader& a, const RolloutHeader& b) {
+  return c.Same(a.version, b.version, "header.version") &&
+         c.Same(a.scenario_name, b.scenario_name, "header.scenario_name") &&
+         c.Same(a.scenario_yaml, b.scenario_yaml, "header.scenario_yaml") &&
+         c.Same(a.team, b.team, "header.team") &&
+         c.Same(a.priority_variant, b.priority_variant, "header.priority_variant") &&
+         c.Same(a.seed, b.seed, "header.seed") &&
+         c.Same(a.num_robots, b.num_robots, "header.num_robots") &&
+         c.Same(a.num_objects, b.num_objects, "header.num_objects") &&
+         c.Same(a.control_period_s, b.control_period_s, "header.control_period_s") &&
+         c.Same(a.goal_radius_m, b.goal_radius_m, "header.goal_radius_m") &&
+         c.Same(a.robot_radius_m, b.robot_radius_m, "header.robot_radius_m") &&
+         c.Same(a.object_radius_m, b.object_radius_m, "header.object_radius_m") &&
+         c.Same(a.arena_half_extent_m, b.arena_half_extent_m, "header.arena_half_extent_m");
+}
+
+bool SameInfo(Comparer& c, const EpisodeInfo& a, const EpisodeInfo& b, const std::string& p) {
+  return c.Same(a.env, b.env, p + ".env") && c.Same(a.episode, b.episode, p + ".episode") &&
+         c.Same(a.seed, b.seed, p + ".seed") && c.SameVec(a.classes, b.classes, p + ".classes") &&
+         c.SameVec(a.masses_kg, b.masses_kg, p + ".masses_kg") &&
+         c.SameVec(a.goal_x, b.goal_x, p + ".goal_x") &&
+         c.SameVec(a.goal_y, b.goal_y, p + ".goal_y");
+}
+
+bool SameStep(Comparer& c, const StepRecord& a, const StepRecord& b, const std::string& p) {
+  if (!c.Same(a.t, b.t, p + ".t")) return false;
+  if (a.robots.size() != b.robots.size()) return c.Fail(p + ".robots: size differs");
+  for (std::size_t i = 0; i < a.robots.size(); ++i) {
+    const RobotFrame& x = a.robots[i];
+    const RobotFrame& y = b.robots[i];
+    const std::string q = p + ".robots[" + std::to_string(i) + "]";
+    if (!(c.Same(x.x, y.x, q + ".x") && c.Same(x.y, y.y, q + ".y") &&
+          c.Same(x.theta, y.theta, q + ".theta") && c.Same(x.vx, y.vx, q + ".vx") &&
+          c.Same(x.vy, y.vy, q + ".vy") && c.Same(x.omega, y.omega, q + ".omega") &&
+          c.Same(x.cmd_v, y.cmd_v, q + ".cmd_v") &&
+          c.Same(x.cmd_omega, y.cmd_omega, q + ".cmd_omega") &&
+          c.Same(x.cmd_discrete, y.cmd_discrete, q + ".cmd_discrete"))) {
+      return false;
+    }
+  }
+  if (a.objects.size() != b.objects.size()) return c.Fail(p + ".objects: size differs");
+  for (std::size_t i = 0; i < a.objects.size(); ++i) {
+    const ObjectFrame& x = a.objects[i];
+    const ObjectFrame& y = b.objects[i];
+    const std::string q = p + ".objects[" + std::to_string(i) + "]";
+    if (!(c.Same(x.x, y.x, q + ".x") && c.Same(x.y, y.y, q + ".y") &&
+          c.Same(x.theta, y.theta, q + ".theta") && c.Same(x.vx, y.vx, q + ".vx") &&
+          c.Same(x.vy, y.vy, q + ".vy") && c.Same(x.omega, y.omega, q + ".omega") &&
+          c.Same(x.delivered, y.delivered, q + ".delivered") &&
+          c.Same(x.reward, y.reward, q + ".reward"))) {
+      return false;
+    }
+  }
+  if (a.internals.size() != b.internals.size()) return c.Fail(p + ".internals: size differs");
+  for (std::size_t i = 0; i < a.internals.size(); ++i) {
+    const RobotInternals& x = a.internals[i];
+    const RobotInternals& y = b.internals[i];
+    const std::string q = p + ".internals[" + std::to_string(i) + "]";
+    if (!(c.SameVec(x.priority, y.priority, q + ".priority") &&
+          c.Same(x.target, y.target, q + ".target") && c.Same(x.alpha, y.alpha, q + ".alpha") &&
+          c.Same(x.beta, y.beta, q + ".beta") && c.SameVec(x.c, y.c, q + ".c"))) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+bool SameRolloutData(const Rollout& a, const Rollout& b, std::string* why) {
+  Comparer c;
+  bool same = SameHeader(c, a.header, b.header);
+  if (same && a.episodes.size() != b.episodes.size()) {
+    same = c.Fail("episode count " + std::to_string(a.episodes.size()) + " != " +
+                  std::to_string(b.episodes.size()));
+  }
+  for (std::size_t e = 0; same && e < a.episodes.size(); ++e) {
+    const Episode& x = a.episodes[e];
+    const Episode& y = b.episodes[e];
+    const std::string p = "episodes[" + std::to_string(e) + "]";
+    same = SameInfo(c, x.info, y.info, p + ".info") &&
+           c.Same(x.complete, y.complete, p + ".complete");
+    if (same && x.steps.size() != y.steps.size()) {
+      same = c.Fail(p + ".steps: size " + std::to_string(x.steps.size()) + " != " +
+                    std::to_string(y.steps.size()));
+    }
+    for (std::size_t s = 0; same && s < x.steps.size(); ++s) {
+      same = SameStep(c, x.steps[s], y.steps[s], p + ".steps[" + std::to_string(s) + "]");
+    }
+  }
+  if (!same && why != nullptr) *why = c.why();
+  return same;
+}
+
+}  // namespace sim

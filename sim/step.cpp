@@ -1,0 +1,266 @@
+#include "sim/step.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "sim/detail/solver.h"
+#include "sim/layout.h"
+
+namespace sim {
+namespace {
+
+// Commands -> limited (v, omega) per robot, written to the state (recorded as "applied").
+void ApplyCommands(const model::Model& m, BatchState& s, const Actions& a) {
+  if (a.num_robots != s.num_robots() || a.padded_envs != s.padded_envs()) {
+    throw std::logic_error("Step: actions were made for a different batch");
+  }
+  for (int i = 0; i < s.num_robots(); ++i) {
+    for (int e = 0; e < s.padded_envs(); ++e) {
+      const std::size_t k = s.R(e, i);
+      const int d = a.discrete[k];
+      Command c;
+      if (d >= 0) {
+        if (d >= kNumDiscreteActions) {
+          throw std::invalid_argument("Step: env " + std::to_string(e) + " robot " +
+                                      std::to_string(i) + ": discrete action " +
+                                      std::to_string(d) + " out of range [0, 9)");
+        }
+        c = DiscreteCommand(m, d);
+      } else {
+        c = {a.v_mps[k], a.omega_radps[k]};
+        if (!std::isfinite(c.v_mps) || !std::isfinite(c.omega_radps)) {
+          throw std::invalid_argument("Step: env " + std::to_string(e) + " robot " +
+                                      std::to_string(i) + ": command (v, omega) = (" +
+                                      std::to_string(c.v_mps) + ", " +
+                                      std::to_string(c.omega_radps) + ") is not finite");
+        }
+      }
+      c = ApplyLimits(m, c);
+      s.cmd_v[k] = c.v_mps;
+      s.cmd_w[k] = c.omega_radps;
+      s.cmd_d[k] = static_cast<std::int8_t>(d);
+    }
+  }
+}
+
+void ClearEnvDynamics(BatchState& s, int env) {
+  const int N = s.num_robots(), M = s.num_objects();
+  for (int i = 0; i < N; ++i) {
+    const std::size_t k = s.R(env, i);
+    s.rvx[k] = s.rvy[k] = s.rw[k] = 0.0f;
+    s.cmd_v[k] = s.cmd_w[k] = 0.0f;
+    s.cmd_d[k] = -1;
+    s.imp_wheel_l[k] = s.imp_wheel_r[k] = s.imp_lateral[k] = 0.0f;
+  }
+  for (int l = 0; l < M; ++l) {
+    const std::size_t k = s.R(env, l);
+    s.ovx[k] = s.ovy[k] = s.ow[k] = s.oth[k] = 0.0f;
+    s.imp_fric_x[k] = s.imp_fric_y[k] = s.imp_fric_w[k] = 0.0f;
+    s.reward_[k] = 0.0f;
+  }
+  const std::size_t P = s.padded_envs();
+  for (std::size_t q = 0; q < s.imp_pair_n.size() / P; ++q) {
+    s.imp_pair_n[q * P + env] = s.imp_pair_t[q * P + env] = 0.0f;
+  }
+  for (std::size_t q = 0; q < s.imp_wall_n.size() / P; ++q) {
+    s.imp_wall_n[q * P + env] = s.imp_wall_t[q * P + env] = 0.0f;
+  }
+}
+
+void RequireFinite(const std::vector<double>& v, const char* field) {
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (!std::isfinite(v[i])) {
+      throw std::invalid_argument(std::string("SetConfiguration: ") + field + "[" +
+                                  std::to_string(i) + "] is not finite");
+    }
+  }
+}
+
+void RequireSize(std::size_t got, int want, const char* field) {
+  if (got != static_cast<std::size_t>(want)) {
+    throw std::invalid_argument(std::string("SetConfiguration: ") + field + " has " +
+                                std::to_string(got) + " entries, the model has " +
+                                std::to_string(want));
+  }
+}
+
+// Writes a configuration into env and starts its episode (t = 0).
+void StartEpisode(const model::Model& m, BatchState& s, int env, const Configuration& c) {
+  ClearEnvDynamics(s, env);
+  for (int i = 0; i < m.num_robots; ++i) {
+    const std::size_t k = s.R(env, i);
+    s.rx[k] = static_cast<float>(c.robot_x[i]);
+    s.ry[k] = static_cast<float>(c.robot_y[i]);
+    s.rc[k] = static_cast<float>(std::cos(c.robot_theta[i]));
+    s.rs[k] = static_cast<float>(std::sin(c.robot_theta[i]));
+  }
+  for (int l = 0; l < m.num_objects; ++l) {
+    const std::size_t k = s.R(env, l);
+    const int cls = static_cast<int>(c.classes[l]);
+    s.ox[k] = static_cast<float>(c.object_x[l]);
+    s.oy[k] = static_cast<float>(c.object_y[l]);
+    s.gx[k] = static_cast<float>(c.goal_x[l]);
+    s.gy[k] = static_cast<float>(c.goal_y[l]);
+    s.oclass[k] = static_cast<std::uint8_t>(cls);
+    s.o_inv_mass[k] = m.class_inv_mass[cls];
+    s.o_inv_inertia[k] = m.class_inv_inertia[cls];
+    s.o_fric_force[k] = m.class_friction_force_n[cls];
+    s.o_fric_torque[k] = m.class_friction_torque_nm[cls];
+    const double dx = c.goal_x[l] - s.ox[k], dy = c.goal_y[l] - s.oy[k];
+    s.delivered_[k] = std::sqrt(dx * dx + dy * dy) <= m.goal_radius_m ? 1 : 0;
+  }
+  s.t[env] = 0;
+  s.episode[env] += 1;
+  s.max_pen[env] = 0.0f;
+}
+
+void CheckEnv(const BatchState& s, int env) {
+  if (env < 0 || env >= s.padded_envs()) {
+    throw std::out_of_range("env " + std::to_string(env) + " out of range [0, " +
+                            std::to_string(s.num_envs()) + ")");
+  }
+}
+
+}  // namespace
+
+void ResetEnvWithSeed(const model::Model& m, BatchState& s, int env, std::uint64_t seed) {
+  s.CheckModel(m);
+  CheckEnv(s, env);
+  Pcg32 rng(seed);
+  bool fallback = false;
+  const Configuration c = SampleLayout(m, rng, &fallback);
+  StartEpisode(m, s, env, c);
+  s.ep_seed[env] = seed;
+  if (fallback) s.fallbacks[env] += 1;
+}
+
+void ResetEnv(const model::Model& m, BatchState& s, int env) {
+  CheckEnv(s, env);
+  ResetEnvWithSeed(m, s, env, s.rng[env].Next64());
+}
+
+void ResetAll(const model::Model& m, BatchState& s) {
+  for (int e = 0; e < s.padded_envs(); ++e) {
+    ResetEnv(m, s, e);
+    s.done_[e] = 0;
+  }
+}
+
+void ResetDone(const model::Model& m, BatchState& s) {
+  for (int e = 0; e < s.padded_envs(); ++e) {
+    if (s.done_[e] || s.t[e] >= m.episode_steps) ResetEnv(m, s, e);
+  }
+}
+
+void SetConfiguration(const model::Model& m, BatchState& s, int env, const Configuration& c) {
+  s.CheckModel(m);
+  CheckEnv(s, env);
+  RequireSize(c.robot_x.size(), m.num_robots, "robot_x");
+  RequireSize(c.robot_y.size(), m.num_robots, "robot_y");
+  RequireSize(c.robot_theta.size(), m.num_robots, "robot_theta");
+  RequireSize(c.object_x.size(), m.num_objects, "object_x");
+  RequireSize(c.object_y.size(), m.num_objects, "object_y");
+  RequireSize(c.goal_x.size(), m.num_objects, "goal_x");
+  RequireSize(c.goal_y.size(), m.num_objects, "goal_y");
+  RequireSize(c.classes.size(), m.num_objects, "classes");
+  RequireFinite(c.robot_x, "robot_x");
+  RequireFinite(c.robot_y, "robot_y");
+  RequireFinite(c.robot_theta, "robot_theta");
+  RequireFinite(c.object_x, "object_x");
+  RequireFinite(c.object_y, "object_y");
+  RequireFinite(c.goal_x, "goal_x");
+  RequireFinite(c.goal_y, "goal_y");
+  for (std::size_t l = 0; l < c.classes.size(); ++l) {
+    if (static_cast<int>(c.classes[l]) >= model::kNumWeightClasses) {
+      throw std::invalid_argument("SetConfiguration: classes[" + std::to_string(l) +
+                                  "] is not a weight class");
+    }
+  }
+  StartEpisode(m, s, env, c);
+  s.ep_seed[env] = 0;
+  s.done_[env] = 0;
+}
+
+Configuration GetConfiguration(const BatchState& s, int env) {
+  CheckEnv(s, env);
+  Configuration c;
+  for (int i = 0; i < s.num_robots(); ++i) {
+    c.robot_x.push_back(s.robot_x(env, i));
+    c.robot_y.push_back(s.robot_y(env, i));
+    c.robot_theta.push_back(s.robot_theta(env, i));
+  }
+  for (int l = 0; l < s.num_objects(); ++l) {
+    c.object_x.push_back(s.object_x(env, l));
+    c.object_y.push_back(s.object_y(env, l));
+    c.goal_x.push_back(s.goal_x(env, l));
+    c.goal_y.push_back(s.goal_y(env, l));
+    c.classes.push_back(s.true_class(env, l));
+  }
+  return c;
+}
+
+void Step(const model::Model& m, BatchState& s, const Actions& a, ThreadPool* pool,
+          const StepOptions& options) {
+  s.CheckModel(m);
+  // Padding environments are internal: keep them running without bothering the caller.
+  for (int e = s.num_envs(); e < s.padded_envs(); ++e) {
+    if (s.episode[e] < 0 || s.t[e] >= m.episode_steps) ResetEnv(m, s, e);
+  }
+  for (int e = 0; e < s.num_envs(); ++e) {
+    if (s.episode[e] < 0) {
+      throw std::logic_error("Step: env " + std::to_string(e) +
+                             " was never reset (call ResetAll first)");
+    }
+    if (s.t[e] >= m.episode_steps) {
+      throw std::logic_error("Step: env " + std::to_string(e) +
+                             " has ended its episode; reset it (ResetDone) or use auto_reset");
+    }
+  }
+  ApplyCommands(m, s, a);
+  const int threads = pool ? pool->num_threads() : 1;
+  while (static_cast<int>(s.scratch.size()) < threads) {
+    s.scratch.push_back(std::make_unique<detail::Scratch>(m));
+  }
+  std::vector<int> bad_block(s.num_blocks(), 0);
+  auto run = [&](int begin, int end, int worker) {
+    detail::Scratch& sc = *s.scratch[worker];
+    for (int b = begin; b < end; ++b) {
+      if (!detail::StepBlock(m, s, b, sc)) bad_block[b] = 1;
+    }
+  };
+  if (pool && threads > 1) {
+    // Chunk c of ParallelFor runs on one thread; map it to its own scratch.
+    const int n = s.num_blocks();
+    pool->ParallelFor(threads, [&](int begin, int end) {
+      for (int c = begin; c < end; ++c) {
+        const int lo = static_cast<int>(static_cast<long>(n) * c / threads);
+        const int hi = static_cast<int>(static_cast<long>(n) * (c + 1) / threads);
+        run(lo, hi, c);
+      }
+    });
+  } else {
+    run(0, s.num_blocks(), 0);
+  }
+  for (int b = 0; b < s.num_blocks(); ++b) {
+    if (bad_block[b]) {
+      throw std::runtime_error("Step: the physics produced a non-finite value in envs [" +
+                               std::to_string(b * kLanes) + ", " +
+                               std::to_string(b * kLanes + kLanes) + ") of scenario '" +
+                               m.spec.name + "' (a simulator bug; state kept for inspection)");
+    }
+  }
+  for (int e = 0; e < s.padded_envs(); ++e) {
+    s.t[e] += 1;
+    s.done_[e] = s.t[e] >= m.episode_steps ? 1 : 0;
+  }
+  if (options.auto_reset) {
+    for (int e = 0; e < s.padded_envs(); ++e) {
+      if (!s.done_[e]) continue;
+      for (int l = 0; l < m.num_objects; ++l) s.final_delivered_[s.R(e, l)] = s.delivered_[s.R(e, l)];
+      ResetEnv(m, s, e);
+    }
+  }
+}
+
+}  // namespace sim

@@ -1,0 +1,6 @@
+name: &n t
+description: *n
+robots: {count: 3}
+objects: {light: 1}
+---
+name: u

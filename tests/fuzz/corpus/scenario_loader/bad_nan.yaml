@@ -1,0 +1,3 @@
+name: t
+robots: {count: 3}
+objects: {light: 1, radius_m: .nan}

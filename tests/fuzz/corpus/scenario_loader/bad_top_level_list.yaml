@@ -1,0 +1,2 @@
+- name: t
+- robots: {count: 3}

@@ -1,0 +1,90 @@
+// libFuzzer target for the rollout reader (sim/rollout_io.h).
+//
+// Properties checked on every input:
+//  1. ReadRollout either returns or throws RolloutError (anything else escapes and is reported
+//     as a crash by libFuzzer; ASan/UBSan catch memory errors and undefined behaviour).
+//  2. Whatever the reader accepts, the writer accepts (WriteRollout must not throw).
+//  3. Reading that output again gives the same data (NaN-aware), and writing it again gives the
+//     same bytes: the format is a fixed point after one round trip.
+//  4. Reading the same bytes through RolloutReader in two pieces, as a follower of a growing
+//     file does, yields the same records as reading them at once.
+// Seed corpus: tests/fuzz/corpus/rollout_reader/.
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+
+#include "sim/rollout_io.h"
+
+namespace {
+
+[[noreturn]] void Die(const char* what, const std::string& detail) {
+  std::fprintf(stderr, "fuzz_rollout_reader: %s: %s\n", what, detail.c_str());
+  std::abort();
+}
+
+// Streams `text` into a reader in two pieces (split at `cut`) and counts records; returns -1 if
+// the reader throws.
+long CountRecordsInTwoPieces(const std::string& text, std::size_t cut) {
+  // The header line must be complete before a reader can be constructed.
+  const std::size_t pos = std::max(cut, text.find('\n') + 1);
+  std::stringstream io;
+  io << text.substr(0, pos);
+  try {
+    sim::RolloutReader reader(io, "fuzz");
+    sim::RolloutRecord rec;
+    long n = 0;
+    while (reader.Next(&rec)) ++n;
+    io << text.substr(pos);
+    while (reader.Next(&rec)) ++n;
+    return n;
+  } catch (const sim::RolloutError&) {
+    return -1;
+  }
+}
+
+long CountRecords(const sim::Rollout& r) {
+  long n = 0;
+  for (const sim::Episode& ep : r.episodes) {
+    n += 1 + static_cast<long>(ep.steps.size()) + (ep.complete ? 1 : 0);
+  }
+  return n;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  sim::Rollout first;
+  try {
+    std::istringstream in(text);
+    first = sim::ReadRollout(in, "fuzz");
+  } catch (const sim::RolloutError&) {
+    return 0;  // Corrupt input, reported as such: the expected outcome for most inputs.
+  }
+
+  std::ostringstream out;
+  sim::WriteRollout(out, first);  // Must not throw (property 2).
+  sim::Rollout second;
+  try {
+    std::istringstream in(out.str());
+    second = sim::ReadRollout(in, "rewritten");
+  } catch (const sim::RolloutError& e) {
+    Die("re-reading the written rollout failed", e.what());
+  }
+  std::string why;
+  if (!sim::SameRolloutData(first, second, &why)) Die("round trip changed the data", why);
+  std::ostringstream again;
+  sim::WriteRollout(again, second);
+  if (again.str() != out.str()) Die("second write differs from the first", "");
+
+  const long streamed = CountRecordsInTwoPieces(text, size / 2);
+  if (streamed != CountRecords(first)) {
+    Die("reading in two pieces gave a different record count",
+        std::to_string(streamed) + " vs " + std::to_string(CountRecords(first)));
+  }
+  return 0;
+}

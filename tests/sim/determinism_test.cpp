@@ -1,0 +1,94 @@
+// Same seed -> bitwise-identical trajectories, whatever the thread count or batch padding.
+
+#include <gtest/gtest.h>
+
+#include "sim/step.h"
+#include "tests/sim/sim_fixtures.h"
+
+namespace sim {
+namespace {
+
+std::uint64_t RunAndHash(const model::Model& m, int envs, int threads, int steps,
+                         std::uint64_t seed) {
+  BatchState s(m, {.num_envs = envs, .seed = seed});
+  ResetAll(m, s);
+  testing::RandomActions team(envs, seed);
+  Actions a(s);
+  ThreadPool pool(threads);
+  for (int k = 0; k < steps; ++k) {
+    team.Fill(s, a);
+    Step(m, s, a, &pool);
+  }
+  return StateHash(s);
+}
+
+TEST(DeterminismTest, SameSeedSameBitsAtOneAndTwoThreads) {
+  const model::Model m = testing::MakeModel(3, 2, 1, 1, /*episode_steps=*/150);
+  // 1000 steps: several episodes with auto-reset, contacts, walls.
+  const std::uint64_t h1 = RunAndHash(m, 37, 1, 1000, 7);
+  const std::uint64_t h2 = RunAndHash(m, 37, 2, 1000, 7);
+  EXPECT_EQ(h1, h2);
+  EXPECT_EQ(h1, RunAndHash(m, 37, 1, 1000, 7));
+  EXPECT_NE(h1, RunAndHash(m, 37, 1, 1000, 8)) << "the seed must matter";
+}
+
+TEST(DeterminismTest, EnvTrajectoryDoesNotDependOnBatchSize) {
+  // Env e of a batch of 5 and env e of a batch of 21 see the same seed stream and actions.
+  const model::Model m = testing::MakeModel(3, 2, 1, 1, 100);
+  auto run = [&](int envs) {
+    BatchState s(m, {.num_envs = envs, .seed = 11});
+    ResetAll(m, s);
+    testing::RandomActions team(envs, 11);
+    Actions a(s);
+    for (int k = 0; k < 250; ++k) {
+      team.Fill(s, a);
+      Step(m, s, a);
+    }
+    return GetConfiguration(s, 3);
+  };
+  const Configuration small = run(5), big = run(21);
+  EXPECT_EQ(small.robot_x, big.robot_x);
+  EXPECT_EQ(small.robot_y, big.robot_y);
+  EXPECT_EQ(small.object_x, big.object_x);
+  EXPECT_EQ(small.object_y, big.object_y);
+}
+
+TEST(DeterminismTest, EpisodeReplaysFromItsSeed) {
+  const model::Model m = testing::MakeModel(3, 2, 1, 1);
+  BatchState a(m, {.num_envs = 4, .seed = 5});
+  ResetAll(m, a);
+  BatchState b(m, {.num_envs = 1, .seed = 999});
+  ResetEnvWithSeed(m, b, 0, a.episode_seed(2));
+  const Configuration ca = GetConfiguration(a, 2), cb = GetConfiguration(b, 0);
+  EXPECT_EQ(ca.robot_x, cb.robot_x);
+  EXPECT_EQ(ca.object_y, cb.object_y);
+  EXPECT_EQ(ca.classes, cb.classes);
+}
+
+TEST(DeterminismTest, NoNonFiniteValueInLongRandomRuns) {
+  for (const auto& [robots, light, medium, heavy] :
+       std::vector<std::array<int, 4>>{{3, 2, 1, 1}, {4, 3, 2, 1}, {8, 0, 0, 1}}) {
+    const model::Model m = testing::MakeModel(robots, light, medium, heavy, 200);
+    BatchState s(m, {.num_envs = 16, .seed = 3});
+    ResetAll(m, s);
+    testing::RandomActions team(16, 3);
+    Actions a(s);
+    for (int k = 0; k < 1000; ++k) {
+      team.Fill(s, a);
+      ASSERT_NO_THROW(Step(m, s, a));  // Step throws on any non-finite physics value
+      for (int e = 0; e < 16; ++e) {
+        for (int i = 0; i < robots; ++i) {
+          ASSERT_TRUE(std::isfinite(s.robot_x(e, i)) && std::isfinite(s.robot_vx(e, i)));
+          ASSERT_LE(std::hypot(s.robot_vx(e, i), s.robot_vy(e, i)), 1.0f);
+        }
+        for (int l = 0; l < m.num_objects; ++l) {
+          ASSERT_TRUE(std::isfinite(s.object_x(e, l)) && std::isfinite(s.reward(e, l)));
+          ASSERT_LE(std::abs(s.object_x(e, l)), m.arena_half_extent_m);
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace sim
