@@ -111,8 +111,9 @@ sim::Command GreedyTeam::Control(const model::Model& m, const sim::BatchState& s
     if (along > -0.8f * contact) {
       const float side = lateral >= 0 ? 1.0f : -1.0f;
       const float clear = contact + 0.15f;
-      wx = zx - uy * side * clear - ux * 0.5f * contact;
-      wy = zy + ux * side * clear - uy * 0.5f * contact;
+      // Beside and slightly behind the object, so that from there it is "behind".
+      wx = zx - uy * side * clear - ux * contact;
+      wy = zy + ux * side * clear - uy * contact;
     }
     const float dwx = wx - x, dwy = wy - y;
     const float dw = std::hypot(dwx, dwy);

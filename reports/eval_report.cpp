@@ -80,17 +80,18 @@ std::string HtmlEscape(const std::string& s) {
 std::string FormatTable3Text(const std::vector<EvalRow>& rows) {
   const Grid g = MakeGrid(rows);
   const std::size_t w = 24;
-  std::string out = Pad("#L #M #H  #Robots  Metric", 26);
+  std::string out = Pad("#L  #M  #H", 12) + Pad("#Robots", 9) + Pad("Metric", 8);
   for (const std::string& t : g.teams) out += Pad(t, w);
-  out += "\n" + std::string(26 + w * g.teams.size(), '-') + "\n";
+  out += "\n" + std::string(29 + w * g.teams.size(), '-') + "\n";
   for (const std::string& s : g.scenarios) {
     const EvalRow* f = g.first_of_scenario.at(s);
     for (int k = 0; k < 2; ++k) {
-      std::string line = k == 0 ? Fmt("%2.0f %3.0f %3.0f", f->light, f->medium, f->heavy) +
-                                      Fmt("  %7.0f  ", f->robots)
-                                : std::string(20, ' ');
-      line = Pad(line, 19) + (k == 0 ? "COR    " : "TOCR   ");
-      line = Pad(line, 26);
+      std::string line =
+          k == 0 ? Pad(std::to_string(f->light) + "   " + std::to_string(f->medium) + "   " +
+                           std::to_string(f->heavy), 12) +
+                       Pad(std::to_string(f->robots), 9)
+                 : std::string(21, ' ');
+      line += Pad(k == 0 ? "COR" : "TOCR", 8);
       for (const std::string& t : g.teams) {
         auto it = g.cell.find({s, t});
         line += Pad(Cell(it == g.cell.end() ? nullptr : it->second, k == 0), w);

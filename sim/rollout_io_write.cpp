@@ -102,9 +102,12 @@ void AppendArray(std::string& s, const std::vector<T>& v, F&& each) {
   s += ']';
 }
 
-void CheckCount(std::size_t got, int want, const std::string& what) {
+// `what` is a callable returning the name: messages are built only on failure, since WriteStep
+// runs once per environment and control step.
+template <typename Name>
+void CheckCount(std::size_t got, int want, const Name& what) {
   if (got != static_cast<std::size_t>(want)) {
-    Invalid(what + " has " + std::to_string(got) + " entries, expected " + std::to_string(want));
+    Invalid(what() + " has " + std::to_string(got) + " entries, expected " + std::to_string(want));
   }
 }
 
@@ -211,10 +214,10 @@ void RolloutWriter::BeginEpisode(const EpisodeInfo& info) {
     Invalid("episode " + KeyName(info.env, info.episode) + ": indices must be >= 0");
   }
   const std::string what = "episode " + KeyName(info.env, info.episode);
-  CheckCount(info.classes.size(), m.num_objects, what + " classes");
-  CheckCount(info.masses_kg.size(), m.num_objects, what + " masses_kg");
-  CheckCount(info.goal_x.size(), m.num_objects, what + " goal_x");
-  CheckCount(info.goal_y.size(), m.num_objects, what + " goal_y");
+  CheckCount(info.classes.size(), m.num_objects, [&] { return what + " classes"; });
+  CheckCount(info.masses_kg.size(), m.num_objects, [&] { return what + " masses_kg"; });
+  CheckCount(info.goal_x.size(), m.num_objects, [&] { return what + " goal_x"; });
+  CheckCount(info.goal_y.size(), m.num_objects, [&] { return what + " goal_y"; });
   if (m.episodes.count({info.env, info.episode}) != 0) Invalid(what + " was already begun");
 
   std::string& s = m.line;
@@ -247,21 +250,27 @@ void RolloutWriter::BeginEpisode(const EpisodeInfo& info) {
 void RolloutWriter::WriteStep(int env, int episode, const StepRecord& step) {
   Impl& m = *impl_;
   Impl::Open& open = m.Find(env, episode, "step");
-  const std::string what = "step t=" + std::to_string(step.t) + " of " + KeyName(env, episode);
-  if (step.t < 0) Invalid(what + ": t must be >= 0");
+  const auto what = [&] {
+    return "step t=" + std::to_string(step.t) + " of " + KeyName(env, episode);
+  };
+  if (step.t < 0) Invalid(what() + ": t must be >= 0");
   if (open.count > 0 && step.t <= open.last_t) {
-    Invalid(what + ": t does not increase (previous t=" + std::to_string(open.last_t) + ")");
+    Invalid(what() + ": t does not increase (previous t=" + std::to_string(open.last_t) + ")");
   }
-  if (open.count == std::numeric_limits<int>::max()) Invalid(what + ": too many steps");
-  CheckCount(step.robots.size(), m.num_robots, what + " robots");
-  CheckCount(step.objects.size(), m.num_objects, what + " objects");
-  if (!step.internals.empty()) CheckCount(step.internals.size(), m.num_robots, what + " internals");
+  if (open.count == std::numeric_limits<int>::max()) Invalid(what() + ": too many steps");
+  CheckCount(step.robots.size(), m.num_robots, [&] { return what() + " robots"; });
+  CheckCount(step.objects.size(), m.num_objects, [&] { return what() + " objects"; });
+  if (!step.internals.empty()) {
+    CheckCount(step.internals.size(), m.num_robots, [&] { return what() + " internals"; });
+  }
   for (std::size_t i = 0; i < step.internals.size(); ++i) {
     const RobotInternals& in = step.internals[i];
-    const std::string w = what + " internals[" + std::to_string(i) + "]";
-    if (!in.priority.empty()) CheckCount(in.priority.size(), m.num_objects, w + ".priority");
+    const auto w = [&] { return what() + " internals[" + std::to_string(i) + "]"; };
+    if (!in.priority.empty()) {
+      CheckCount(in.priority.size(), m.num_objects, [&] { return w() + ".priority"; });
+    }
     if (in.c.size() > static_cast<std::size_t>(kMaxRolloutPriorityCommands)) {
-      Invalid(w + ".c has " + std::to_string(in.c.size()) + " entries, more than " +
+      Invalid(w() + ".c has " + std::to_string(in.c.size()) + " entries, more than " +
               std::to_string(kMaxRolloutPriorityCommands));
     }
   }

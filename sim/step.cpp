@@ -1,5 +1,6 @@
 #include "sim/step.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -218,7 +219,8 @@ void Step(const model::Model& m, BatchState& s, const Actions& a, ThreadPool* po
     }
   }
   ApplyCommands(m, s, a);
-  const int threads = pool ? pool->num_threads() : 1;
+  // Never more chunks than blocks: waking a thread for no work costs more than a block.
+  const int threads = pool ? std::min(pool->num_threads(), s.num_blocks()) : 1;
   while (static_cast<int>(s.scratch.size()) < threads) {
     s.scratch.push_back(std::make_unique<detail::Scratch>(m));
   }
@@ -229,7 +231,7 @@ void Step(const model::Model& m, BatchState& s, const Actions& a, ThreadPool* po
       if (!detail::StepBlock(m, s, b, sc)) bad_block[b] = 1;
     }
   };
-  if (pool && threads > 1) {
+  if (threads > 1) {
     // Chunk c of ParallelFor runs on one thread; map it to its own scratch.
     const int n = s.num_blocks();
     pool->ParallelFor(threads, [&](int begin, int end) {

@@ -437,7 +437,13 @@ TEST(LoadSpecErrors, SyntaxErrorReportsTheLine) {
 std::string Nested(int depth, bool flow) {
   std::string yaml = "name: t\nrobots: {count: 3}\nobjects: {light: 1}\ndeep:";
   for (int i = 0; i < depth; ++i) {
-    yaml += flow ? std::string(i == 0 ? " [" : "[") : "\n" + std::string(2 * i + 2, ' ') + "k:";
+    if (flow) {
+      yaml += i == 0 ? " [" : "[";
+    } else {
+      yaml += '\n';
+      yaml.append(static_cast<std::size_t>(2 * i + 2), ' ');
+      yaml += "k:";
+    }
   }
   yaml += flow ? std::string(static_cast<std::size_t>(depth), ']') + "\n" : " 1\n";
   return yaml;

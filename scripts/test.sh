@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Everything that must pass: set up, build, run the test suite, the sanitizer build of the
+# test suite (ASan + UBSan), and a bounded run of every fuzz target.
+#   FUZZ_SECONDS=60  seconds per fuzz target (default 60)
+#   SKIP_SANITIZE=1  / SKIP_FUZZ=1 to leave a stage out locally (CI runs everything)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+JOBS=${JOBS:-$(nproc)}
+FUZZ_SECONDS=${FUZZ_SECONDS:-60}
+
+stage() { echo; echo "=== $* ==="; }
+
+stage "setup"
+scripts/setup.sh
+
+stage "release build + tests"
+BUILD_DIR=build scripts/build.sh
+ctest --test-dir build -j "$JOBS" --output-on-failure --timeout 300
+
+if [ "${SKIP_SANITIZE:-0}" != 1 ]; then
+  stage "sanitizer build (ASan + UBSan) + tests"
+  BUILD_DIR=build-asan scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTIHDP_SANITIZE=ON \
+    -DTIHDP_BENCHMARKS=OFF
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    ctest --test-dir build-asan -j "$JOBS" --output-on-failure --timeout 600
+fi
+
+if [ "${SKIP_FUZZ:-0}" != 1 ]; then
+  stage "fuzz targets (${FUZZ_SECONDS}s each)"
+  fuzz_targets=$(for f in tests/fuzz/fuzz_*.cpp; do basename "$f" .cpp; done | tr '\n' ' ')
+  BUILD_DIR=build-fuzz TARGETS="$fuzz_targets" scripts/build.sh -DCMAKE_CXX_COMPILER=clang++ -DTIHDP_FUZZ=ON \
+    -DTIHDP_BENCHMARKS=OFF -DTIHDP_TESTS=ON
+  scripts/fuzz.sh "$FUZZ_SECONDS"
+fi
+
+stage "all stages passed"

@@ -1,0 +1,106 @@
+// End-to-end tests of the `tihdp` program: exit codes and messages a user or script sees.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "sim/rollout_io.h"
+
+namespace {
+
+using ::testing::HasSubstr;
+
+struct Result {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+Result RunTihdp(const std::string& args) {
+  const std::string cmd = std::string(TIHDP_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return {-1, "popen failed"};
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string TempDir(const std::string& name) {
+  const std::string d = ::testing::TempDir() + "/tihdp_cli_" + name;
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+TEST(CliTest, HelpEverywhere) {
+  for (const char* sub : {"", "eval", "rollout", "scenario", "scenario show"}) {
+    const Result r = RunTihdp(std::string(sub) + " --help");
+    EXPECT_EQ(r.exit_code, 0) << sub;
+    EXPECT_THAT(r.output, HasSubstr("Usage")) << sub;
+  }
+  const Result none = RunTihdp("");
+  EXPECT_EQ(none.exit_code, 2);
+}
+
+TEST(CliTest, EvalPrintsTableAndWritesReport) {
+  const std::string dir = TempDir("eval");
+  const Result r = RunTihdp("eval -n 4 -s train -t greedy -t random -q -o " + dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("#Robots  Metric  greedy"));
+  EXPECT_THAT(r.output, HasSubstr("TOCR"));
+  EXPECT_THAT(r.output, HasSubstr("report: " + dir + "/report.html"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/results.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/report.md"));
+}
+
+TEST(CliTest, BadInputGetsExitCodeTwoAndAClearMessage) {
+  const std::string dir = TempDir("bad");
+  const std::string bad = dir + "/bad.yaml";
+  std::ofstream(bad) << "version: 1\nname: bad\nrobots:\n  count: 0\nobjects: {light: 1}\n";
+  Result r = RunTihdp("eval -n 2 -q -s " + bad + " -o " + dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr(bad + ":4: robots.count"));
+  r = RunTihdp("eval -n 2 -q -s train -t nobody -o " + dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("unknown team 'nobody'"));
+  r = RunTihdp("eval -n 0");
+  EXPECT_EQ(r.exit_code, 2);
+  r = RunTihdp("eval -s no_such_scenario -q");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("not a shipped scenario"));
+  r = RunTihdp("scenario check " + bad);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("robots.count"));
+}
+
+TEST(CliTest, RolloutWritesAReadableFile) {
+  const std::string dir = TempDir("rollout");
+  const std::string path = dir + "/r.jsonl";
+  const Result r = RunTihdp("rollout -s eval_3L2M1H_4R -n 2 -q -o " + path);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("rollout: " + path));
+  const sim::Rollout ro = sim::ReadRolloutFile(path);
+  EXPECT_EQ(ro.header.scenario_name, "eval_3L2M1H_4R");
+  EXPECT_EQ(ro.header.num_robots, 4);
+  EXPECT_EQ(ro.header.team, "greedy");
+  ASSERT_EQ(ro.episodes.size(), 2u);
+  EXPECT_EQ(ro.episodes[0].steps.size(), 401u);
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+}
+
+TEST(CliTest, ScenarioListAndShow) {
+  Result r = RunTihdp("scenario list");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("eval_3L2M1H_4R"));
+  r = RunTihdp("scenario show train");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("substeps:"));
+  EXPECT_THAT(r.output, HasSubstr("robots needed per class (light/medium/heavy): 1/2/8"));
+}
+
+}  // namespace

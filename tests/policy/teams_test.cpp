@@ -1,0 +1,125 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "policy/greedy_team.h"
+#include "policy/random_team.h"
+#include "policy/team_policy.h"
+#include "sim/step.h"
+
+namespace policy {
+namespace {
+
+using model::WeightClass;
+
+model::Model MakeModel(int robots, int light, int medium, int heavy) {
+  model::ScenarioSpec spec;
+  spec.name = "policy-test";
+  spec.robots.count = robots;
+  spec.objects.light = light;
+  spec.objects.medium = medium;
+  spec.objects.heavy = heavy;
+  return model::Compile(spec);
+}
+
+// Runs until every transportable object is delivered or the episode ends; returns steps used.
+int RunToDelivery(const model::Model& m, sim::BatchState& s, TeamPolicy& team) {
+  sim::Actions a(s);
+  std::vector<int> envs = {0};
+  team.OnEpisodeStart(m, s, envs);
+  for (int t = 0; t < m.episode_steps; ++t) {
+    team.Act(m, s, a);
+    sim::Step(m, s, a, nullptr, {.auto_reset = false});
+    bool all = true;
+    for (int l = 0; l < m.num_objects; ++l) {
+      if (m.class_transportable[static_cast<int>(s.true_class(0, l))] && !s.delivered(0, l)) {
+        all = false;
+      }
+    }
+    if (all) return t + 1;
+  }
+  return -1;
+}
+
+TEST(GreedyTeamTest, OneRobotDeliversALightObjectStartingOnTheWrongSide) {
+  const model::Model m = MakeModel(1, 1, 0, 0);
+  sim::BatchState s(m, {.num_envs = 1, .seed = 1});
+  // Robot in front of the object (between it and its goal), facing away: it must go around.
+  sim::Configuration c;
+  c.robot_x = {0.6};
+  c.robot_y = {0.1};
+  c.robot_theta = {std::numbers::pi / 2};
+  c.object_x = {0.0};
+  c.object_y = {0.0};
+  c.goal_x = {1.5};
+  c.goal_y = {0.5};
+  c.classes = {WeightClass::kLight};
+  sim::SetConfiguration(m, s, 0, c);
+  GreedyTeam team(m, 1);
+  const int steps = RunToDelivery(m, s, team);
+  EXPECT_GT(steps, 0) << "not delivered; object at (" << s.object_x(0, 0) << ", "
+                      << s.object_y(0, 0) << ")";
+  EXPECT_LT(steps, 250);
+  EXPECT_EQ(team.Target(0, 0), 0);
+}
+
+TEST(GreedyTeamTest, DeliversBothLightObjectsOfTheTrainingLayoutOften) {
+  // Over 32 random layouts of 2 light objects, two robots deliver both in most episodes.
+  const model::Model m = MakeModel(2, 2, 0, 0);
+  int both = 0;
+  for (int k = 0; k < 32; ++k) {
+    sim::BatchState s(m, {.num_envs = 1, .seed = static_cast<std::uint64_t>(k)});
+    sim::ResetAll(m, s);
+    GreedyTeam team(m, 1);
+    both += RunToDelivery(m, s, team) > 0;
+  }
+  EXPECT_GE(both, 24) << both << " of 32";
+}
+
+TEST(GreedyTeamTest, TargetsOnlyUndeliveredObjects) {
+  const model::Model m = MakeModel(2, 2, 0, 0);
+  sim::BatchState s(m, {.num_envs = 1, .seed = 1});
+  sim::Configuration c;
+  c.robot_x = {-1, 1};
+  c.robot_y = {0, 0};
+  c.robot_theta = {0, 0};
+  c.object_x = {-0.5, 2};   // object 0 sits on its goal: delivered
+  c.object_y = {0, 0};
+  c.goal_x = {-0.5, 3};
+  c.goal_y = {0, 0};
+  c.classes = {WeightClass::kLight, WeightClass::kLight};
+  sim::SetConfiguration(m, s, 0, c);
+  GreedyTeam team(m, 1);
+  sim::Actions a(s);
+  team.Act(m, s, a);
+  EXPECT_EQ(team.Target(0, 0), 1);
+  EXPECT_EQ(team.Target(0, 1), 1);
+}
+
+TEST(RandomTeamTest, DrawsAllNineActionsDeterministically) {
+  const model::Model m = MakeModel(3, 1, 0, 0);
+  sim::BatchState s(m, {.num_envs = 4, .seed = 1});
+  sim::ResetAll(m, s);
+  RandomTeam a(m, 4, 7), b(m, 4, 7);
+  sim::Actions xa(s), xb(s);
+  std::vector<int> seen(9, 0);
+  for (int k = 0; k < 100; ++k) {
+    a.Act(m, s, xa);
+    b.Act(m, s, xb);
+    EXPECT_EQ(xa.discrete, xb.discrete);
+    for (int i = 0; i < 3; ++i) seen[xa.discrete[s.R(0, i)]]++;
+  }
+  for (int n : seen) EXPECT_GT(n, 10);
+}
+
+TEST(TeamFactoryTest, KnownAndUnknownNames) {
+  const model::Model m = MakeModel(1, 1, 0, 0);
+  for (const std::string& n : TeamNames()) EXPECT_EQ(MakeTeam(n, m, 2)->name(), n);
+  EXPECT_THAT([&] { MakeTeam("oracle", m, 1); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  ::testing::HasSubstr("unknown team 'oracle' (known: greedy, random)")));
+}
+
+}  // namespace
+}  // namespace policy

@@ -1,0 +1,67 @@
+#include "reports/eval_report.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+namespace reports {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::vector<EvalRow> Rows() {
+  EvalRow a;
+  a.scenario = "s1";
+  a.light = 2;
+  a.medium = 1;
+  a.heavy = 1;
+  a.robots = 3;
+  a.team = "greedy";
+  a.metrics.episodes = 128;
+  a.metrics.cor = {0.815, 0.78, 0.85};
+  a.metrics.tocr = {0.5, 0.41, 0.59};
+  EvalRow b = a;
+  b.team = "random";
+  b.metrics.cor = {0.1, 0.05, 0.15};
+  EvalRow c = a;
+  c.scenario = "s2";
+  c.robots = 4;
+  return {a, b, c};
+}
+
+TEST(EvalReportTest, TextTableHasThePaperShape) {
+  const std::string t = FormatTable3Text(Rows());
+  EXPECT_THAT(t, HasSubstr("#L  #M  #H  #Robots  Metric  greedy"));
+  EXPECT_THAT(t, HasSubstr("COR     0.815 [0.780, 0.850]    0.100 [0.050, 0.150]"));
+  EXPECT_THAT(t, HasSubstr("TOCR    0.500 [0.410, 0.590]"));
+  EXPECT_THAT(t, HasSubstr("4        COR     0.815 [0.780, 0.850]    -"));  // missing cell
+}
+
+TEST(EvalReportTest, WritesHtmlMarkdownAndJson) {
+  const std::string dir = ::testing::TempDir() + "/tihdp_report_test";
+  std::filesystem::remove_all(dir);
+  const auto paths = WriteEvalReport(dir, Rows(), {"tihdp eval", 1, 128, "2026-12-13T00:00:00Z"});
+  ASSERT_EQ(paths.size(), 3u);
+  std::ifstream html(paths[0]);
+  const std::string h((std::istreambuf_iterator<char>(html)), {});
+  EXPECT_THAT(h, HasSubstr("<table>"));
+  EXPECT_THAT(h, HasSubstr("0.815 [0.780, 0.850]"));
+  std::ifstream json(paths[2]);
+  const nlohmann::json j = nlohmann::json::parse(json);
+  EXPECT_EQ(j["rows"].size(), 3u);
+  EXPECT_EQ(j["rows"][1]["team"], "random");
+  EXPECT_DOUBLE_EQ(j["rows"][0]["cor"]["value"].get<double>(), 0.815);
+  EXPECT_EQ(j["meta"]["episodes"], 128);
+  for (const auto& p : paths) EXPECT_FALSE(std::filesystem::exists(p + ".tmp"));
+}
+
+TEST(EvalReportTest, HtmlEscapesTheCommand) {
+  const std::string h = FormatTable3Html(Rows(), {"tihdp eval -s <x>&", 1, 1, ""});
+  EXPECT_THAT(h, HasSubstr("tihdp eval -s &lt;x&gt;&amp;"));
+}
+
+}  // namespace
+}  // namespace reports
