@@ -5,7 +5,10 @@ namespace {
 std::string Format(const std::string& source, int line, const std::string& field,
                    const std::string& reason) {
   std::string out = source.empty() ? std::string("<spec>") : source;
-  if (line > 0) out += ":" + std::to_string(line);
+  if (line > 0) {
+    out += ':';
+    out += std::to_string(line);
+  }
   out += ": ";
   if (!field.empty()) out += field + ": ";
   out += reason;

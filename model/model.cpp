@@ -1,5 +1,6 @@
 #include "model/model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -65,8 +66,9 @@ Model Compile(const ScenarioSpec& spec) {
     m.class_friction_torque_nm[c] = static_cast<float>(2.0 / 3.0 * friction * o.radius_m);
     // A team of k robots pushing straight delivers at most k * F_push.
     const double ratio = friction / r.max_push_force_n;
-    int needed = static_cast<int>(std::ceil(ratio - 1e-9));
-    if (needed < 1) needed = 1;
+    // Validate bounds the ratio (<= 1e6); the clamp keeps the int conversion defined anyway.
+    const double ceiled = std::ceil(std::min(ratio, 1e9) - 1e-9);
+    const int needed = ceiled < 1 ? 1 : static_cast<int>(ceiled);
     m.class_robots_needed[c] = needed;
     m.class_transportable[c] = needed <= r.count;
   }

@@ -488,7 +488,7 @@ class SpecReader {
         }
       } else if (key == "name") {
         spec_.name = ReadString(key, value);
-        if (spec_.name.empty()) Fail(value.line, key, "must be a non-empty string, got ''");
+        if (spec_.name.empty()) Fail(value.line, key, "must be a non-empty string (got '')");
       } else if (key == "description") {
         spec_.description = value.kind == YamlNode::Kind::kNull ? "" : ReadString(key, value);
       } else {

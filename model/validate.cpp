@@ -8,9 +8,9 @@
 //    random offsets fail, falls back to zero offsets; that fallback must never overlap, for any
 //    pair of ring phases, and everything must stay inside the arena at maximal offset.
 
+#include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <charconv>
 #include <numbers>
 #include <string>
 
@@ -45,6 +45,10 @@ std::string Approx(double v) {
   return std::string(buf, res.ptr);
 }
 
+/// " (got V)": every message shows the offending value.
+std::string Got(std::int64_t v) { return " (got " + std::to_string(v) + ")"; }
+std::string Got(double v) { return " (got " + Exact(v) + ")"; }
+
 class Checker {
  public:
   explicit Checker(const ScenarioSpec& spec) : spec_(spec) {}
@@ -56,41 +60,38 @@ class Checker {
   }
 
   void IntIn(const std::string& field, std::int64_t v, std::int64_t lo, std::int64_t hi) const {
-    if (v < lo || v > hi) {
-      Fail(field, "must be between " + std::to_string(lo) + " and " + std::to_string(hi) +
-                      ", got " + std::to_string(v));
-    }
+    if (v < lo) Fail(field, "must be at least " + std::to_string(lo) + Got(v));
+    if (v > hi) Fail(field, "must be at most " + std::to_string(hi) + Got(v));
   }
 
   /// Finite and in [kMinPositive, kMaxMagnitude].
   void Positive(const std::string& field, double v) const {
     Finite(field, v);
-    if (!(v > 0)) Fail(field, "must be positive, got " + Exact(v));
+    if (!(v > 0)) Fail(field, "must be positive" + Got(v));
     InRange(field, v, kMinPositive, kMaxMagnitude);
   }
 
   /// Finite and in [0, kMaxMagnitude].
   void NonNegative(const std::string& field, double v) const {
     Finite(field, v);
-    if (v < 0) Fail(field, "must not be negative, got " + Exact(v));
+    if (v < 0) Fail(field, "must not be negative" + Got(v));
     InRange(field, v, 0.0, kMaxMagnitude);
   }
 
   /// Finite and in [0, 1].
   void Fraction(const std::string& field, double v) const {
     Finite(field, v);
-    if (v < 0 || v > 1) Fail(field, "must be between 0 and 1, got " + Exact(v));
+    if (v < 0 || v > 1) Fail(field, "must be between 0 and 1" + Got(v));
   }
 
  private:
   void Finite(const std::string& field, double v) const {
-    if (!std::isfinite(v)) Fail(field, "must be a finite number, got " + Exact(v));
+    if (!std::isfinite(v)) Fail(field, "must be a finite number" + Got(v));
   }
 
   void InRange(const std::string& field, double v, double lo, double hi) const {
     if (v < lo || v > hi) {
-      Fail(field, "is outside the supported range [" + Exact(lo) + ", " + Exact(hi) + "], got " +
-                      Exact(v));
+      Fail(field, "is outside the supported range [" + Exact(lo) + ", " + Exact(hi) + "]" + Got(v));
     }
   }
 
@@ -116,10 +117,10 @@ void CheckObjects(const Checker& c, const ObjectSpec& o) {
   const std::int64_t total = std::int64_t{o.light} + o.medium + o.heavy;
   const std::string counts = "light " + std::to_string(o.light) + " + medium " +
                              std::to_string(o.medium) + " + heavy " + std::to_string(o.heavy);
-  if (total < 1) c.Fail("objects", "a scenario needs at least one object, got " + counts);
+  if (total < 1) c.Fail("objects", "a scenario needs at least one object (got " + counts + ")");
   if (total > kMaxObjects) {
-    c.Fail("objects", "at most " + std::to_string(kMaxObjects) + " objects are supported, got " +
-                           std::to_string(total) + " (" + counts + ")");
+    c.Fail("objects", "at most " + std::to_string(kMaxObjects) + " objects are supported (got " +
+                          std::to_string(total) + ": " + counts + ")");
   }
   c.Positive("objects.radius_m", o.radius_m);
   c.Positive("objects.light_mass_kg", o.light_mass_kg);
@@ -152,7 +153,8 @@ void CheckRobotsNeeded(const Checker& c, const ScenarioSpec& s) {
   const struct {
     const char* name;
     double mass;
-  } classes[] = {{"light", o.light_mass_kg}, {"medium", o.medium_mass_kg}, {"heavy", o.heavy_mass_kg}};
+  } classes[] = {
+      {"light", o.light_mass_kg}, {"medium", o.medium_mass_kg}, {"heavy", o.heavy_mass_kg}};
   for (const auto& cls : classes) {
     const double friction = o.ground_friction * cls.mass * s.physics.gravity_mps2;
     const double needed = friction / s.robots.max_push_force_n;
@@ -238,7 +240,7 @@ void Validate(const ScenarioSpec& spec) {
     c.Fail("version", "unsupported format version " + std::to_string(spec.version) +
                           "; only version 1 exists");
   }
-  if (spec.name.empty()) c.Fail("name", "must be a non-empty string, got ''");
+  if (spec.name.empty()) c.Fail("name", "must be a non-empty string (got '')");
   CheckRobots(c, spec.robots);
   CheckObjects(c, spec.objects);
   CheckTask(c, spec.task);

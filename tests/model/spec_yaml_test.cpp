@@ -283,7 +283,8 @@ TEST(LoadSpecErrors, DuplicateKey) {
   EXPECT_THAT(ErrorText("name: t\nrobots: {count: 3}\nobjects: {light: 1}\nname: u\n"),
               HasSubstr("test.yaml:4: name: duplicate key 'name' (first given on line 1)"));
   EXPECT_THAT(ErrorText("name: t\nrobots:\n  count: 3\n  count: 4\nobjects: {light: 1}\n"),
-              HasSubstr("test.yaml:4: robots.count: duplicate key 'count' (first given on line 3)"));
+              HasSubstr("test.yaml:4: robots.count: duplicate key 'count' (first given on "
+                        "line 3)"));
 }
 
 TEST(LoadSpecErrors, NonScalarKey) {
@@ -383,7 +384,7 @@ TEST(LoadSpecErrors, MissingName) {
   EXPECT_STREQ(LoadError("robots: {count: 3}\nobjects: {light: 1}\n").what(),
                "test.yaml: name: required field is missing");
   EXPECT_THAT(ErrorText("name: ''\nrobots: {count: 3}\nobjects: {light: 1}\n"),
-              HasSubstr("test.yaml:1: name: must be a non-empty string, got ''"));
+              HasSubstr("test.yaml:1: name: must be a non-empty string (got '')"));
   EXPECT_THAT(ErrorText("name:\nrobots: {count: 3}\nobjects: {light: 1}\n"),
               HasSubstr("name: expected a string, got nothing (null)"));
 }
@@ -431,7 +432,8 @@ TEST(LoadSpecErrors, SyntaxErrorReportsTheLine) {
   EXPECT_THAT(bad_indent.what(), StartsWith("test.yaml:4: YAML syntax error: "));
   EXPECT_STREQ(LoadError("name: t\nrobots: {count: 3}}\n").what(),
                "test.yaml:2: YAML syntax error: illegal flow end");
-  EXPECT_STREQ(LoadError("name: t: u\n").what(), "test.yaml:1: YAML syntax error: illegal map value");
+  EXPECT_STREQ(LoadError("name: t: u\n").what(),
+               "test.yaml:1: YAML syntax error: illegal map value");
 }
 
 std::string Nested(int depth, bool flow) {
@@ -545,8 +547,8 @@ TEST(LoadScenario, UnknownNameListsTheShippedScenarios) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Regression inputs from fuzzing (tests/fuzz/fuzz_scenario_loader.cpp): each must produce a
-// clean SpecError, nothing else.
+// Hostile inputs: each must produce a clean SpecError, nothing else. Inputs that crash
+// tests/fuzz/fuzz_scenario_loader.cpp belong in this list once fixed.
 
 TEST(LoadSpecFuzzRegressions, GarbageGivesSpecErrorOnly) {
   const std::vector<std::string> inputs = {
@@ -567,6 +569,15 @@ TEST(LoadSpecFuzzRegressions, GarbageGivesSpecErrorOnly) {
       "- - - - - - - - - - - - - - - - - - - - - - - - - - - - - - - - - - - -",
       "{a: {b: {c: {d: {e: {f: {g: {h: {i: {j: {k: {l: {m: {n: {o: {p: {q: {r: {s: {t: {u: {v: "
       "{w: {x: {y: {z: {A: {B: {C: {D: {E: {F: {G: {H: 1}}}}}}}}}}}}}}}}}}}}}}}}}}}}}}}}}",
+      // Inputs reported upstream as yaml-cpp crashes, hangs or memory blow-ups (issues #519,
+      // #364, #793, #1475): fixed or unreachable in 0.7, kept here so a regression shows.
+      "!2\n",
+      "{\"access\"",
+      "{\"access\":",
+      "{\"access\":\"abc\"",
+      "[[:",
+      "{!\xdb:",
+      "!\n: |\nb\n>\n|\n  !\n>",
   };
   for (const std::string& input : inputs) {
     SCOPED_TRACE(input);

@@ -109,53 +109,54 @@ TEST(Validate, AcceptsEveryShippedScenario) {
 
 TEST(Validate, NegativeMassWithLineFromTheFile) {
   EXPECT_EQ(CompileError("name: t\nrobots:\n  count: 3\n  mass_kg: -1.5\nobjects: {light: 1}\n"),
-            "test.yaml:4: robots.mass_kg: must be positive, got -1.5");
+            "test.yaml:4: robots.mass_kg: must be positive (got -1.5)");
   EXPECT_THAT(CompileError("name: t\nrobots: {count: 3}\nobjects: {light: 1, heavy_mass_kg: 0}\n"),
-              HasSubstr("test.yaml:3: objects.heavy_mass_kg: must be positive, got 0"));
+              HasSubstr("test.yaml:3: objects.heavy_mass_kg: must be positive (got 0)"));
 }
 
 TEST(Validate, RobotCount) {
   EXPECT_EQ(CompileError("name: t\nrobots: {count: 0}\nobjects: {light: 1}\n"),
-            "test.yaml:2: robots.count: must be between 1 and 64, got 0");
+            "test.yaml:2: robots.count: must be at least 1 (got 0)");
   ScenarioSpec s = Train();
   s.robots.count = 65;
-  EXPECT_EQ(ValidateError(s), "<spec>: robots.count: must be between 1 and 64, got 65");
+  EXPECT_EQ(ValidateError(s), "<spec>: robots.count: must be at most 64 (got 65)");
 }
 
 TEST(Validate, ObjectCounts) {
   EXPECT_EQ(CompileError("name: t\nrobots: {count: 3}\nobjects:\n  light: 0\n"),
-            "test.yaml:3: objects: a scenario needs at least one object, got light 0 + medium 0 "
-            "+ heavy 0");
+            "test.yaml:3: objects: a scenario needs at least one object (got light 0 + medium 0 "
+            "+ heavy 0)");
   EXPECT_THAT(CompileError("name: t\nrobots: {count: 3}\nobjects: {}\n"),
               HasSubstr("objects: a scenario needs at least one object"));
   ScenarioSpec s = Train();
   s.objects.medium = -1;
-  EXPECT_THAT(ValidateError(s), HasSubstr("objects.medium: must be between 0 and 64, got -1"));
+  EXPECT_THAT(ValidateError(s), HasSubstr("objects.medium: must be at least 0 (got -1)"));
   s = Train();
   s.objects.light = 40;
   s.objects.heavy = 40;
   EXPECT_THAT(ValidateError(s),
-              HasSubstr("objects: at most 64 objects are supported, got 81 (light 40 + medium 1 "
+              HasSubstr("objects: at most 64 objects are supported (got 81: light 40 + medium 1 "
                         "+ heavy 40)"));
 }
 
 TEST(Validate, GoalRadiusMustBePositive) {
   EXPECT_EQ(CompileError("name: t\nrobots: {count: 3}\nobjects: {light: 1}\n"
                          "task: {goal_radius_m: 0}\n"),
-            "test.yaml:4: task.goal_radius_m: must be positive, got 0");
+            "test.yaml:4: task.goal_radius_m: must be positive (got 0)");
   ScenarioSpec s = Train();
   s.task.goal_radius_m = -0.1;
-  EXPECT_THAT(ValidateError(s), HasSubstr("task.goal_radius_m: must be positive, got -0.1"));
+  EXPECT_THAT(ValidateError(s), HasSubstr("task.goal_radius_m: must be positive (got -0.1)"));
 }
 
 TEST(Validate, NonFiniteValuesFromCode) {
   ScenarioSpec s = Train();
   s.robots.max_speed_mps = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THAT(ValidateError(s), HasSubstr("robots.max_speed_mps: must be a finite number, got nan"));
+  EXPECT_THAT(ValidateError(s),
+              HasSubstr("robots.max_speed_mps: must be a finite number (got nan)"));
   s = Train();
   s.physics.contact_friction = std::numeric_limits<double>::infinity();
   EXPECT_THAT(ValidateError(s),
-              HasSubstr("physics.contact_friction: must be a finite number, got inf"));
+              HasSubstr("physics.contact_friction: must be a finite number (got inf)"));
   s = Train();
   s.physics.position_correction = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THAT(ValidateError(s), HasSubstr("physics.position_correction: must be a finite number"));
@@ -165,8 +166,8 @@ TEST(Validate, MagnitudesStayInTheSupportedRange) {
   ScenarioSpec s = Train();
   s.objects.light_mass_kg = 1e300;
   EXPECT_THAT(ValidateError(s),
-              HasSubstr("objects.light_mass_kg: is outside the supported range [1e-06, 1e+06], "
-                        "got 1e+300"));
+              HasSubstr("objects.light_mass_kg: is outside the supported range [1e-06, 1e+06] "
+                        "(got 1e+300)"));
   s = Train();
   s.robots.mass_kg = 1e-9;
   EXPECT_THAT(ValidateError(s), HasSubstr("robots.mass_kg: is outside the supported range"));
@@ -187,42 +188,44 @@ TEST(Validate, TaskAndPhysicsRanges) {
   };
   const Case cases[] = {
       {[](ScenarioSpec& s) { s.task.episode_steps = 0; },
-       "task.episode_steps: must be between 1 and 1000000, got 0"},
+       "task.episode_steps: must be at least 1 (got 0)"},
+      {[](ScenarioSpec& s) { s.task.episode_steps = 2'000'000; },
+       "task.episode_steps: must be at most 1000000 (got 2000000)"},
       {[](ScenarioSpec& s) { s.task.control_period_s = 0; },
-       "task.control_period_s: must be positive, got 0"},
+       "task.control_period_s: must be positive (got 0)"},
       {[](ScenarioSpec& s) { s.physics.substeps = 0; },
-       "physics.substeps: must be between 1 and 100, got 0"},
+       "physics.substeps: must be at least 1 (got 0)"},
       {[](ScenarioSpec& s) { s.physics.substeps = 101; },
-       "physics.substeps: must be between 1 and 100, got 101"},
+       "physics.substeps: must be at most 100 (got 101)"},
       {[](ScenarioSpec& s) { s.physics.solver_iterations = 0; },
-       "physics.solver_iterations: must be between 1 and 100, got 0"},
+       "physics.solver_iterations: must be at least 1 (got 0)"},
       {[](ScenarioSpec& s) { s.physics.relax_iterations = -1; },
-       "physics.relax_iterations: must be between 0 and 100, got -1"},
+       "physics.relax_iterations: must be at least 0 (got -1)"},
       {[](ScenarioSpec& s) { s.physics.position_correction = 1.5; },
-       "physics.position_correction: must be between 0 and 1, got 1.5"},
+       "physics.position_correction: must be between 0 and 1 (got 1.5)"},
       {[](ScenarioSpec& s) { s.physics.contact_slop_m = -0.001; },
-       "physics.contact_slop_m: must not be negative, got -0.001"},
+       "physics.contact_slop_m: must not be negative (got -0.001)"},
       {[](ScenarioSpec& s) { s.physics.speculative_margin_m = -1; },
-       "physics.speculative_margin_m: must not be negative, got -1"},
+       "physics.speculative_margin_m: must not be negative (got -1)"},
       {[](ScenarioSpec& s) { s.physics.max_correction_speed_mps = -1; },
-       "physics.max_correction_speed_mps: must not be negative, got -1"},
+       "physics.max_correction_speed_mps: must not be negative (got -1)"},
       {[](ScenarioSpec& s) { s.physics.gravity_mps2 = 0; },
-       "physics.gravity_mps2: must be positive, got 0"},
+       "physics.gravity_mps2: must be positive (got 0)"},
       {[](ScenarioSpec& s) { s.objects.ground_friction = -0.1; },
-       "objects.ground_friction: must not be negative, got -0.1"},
+       "objects.ground_friction: must not be negative (got -0.1)"},
       {[](ScenarioSpec& s) { s.robots.wheel_track_m = 0; },
-       "robots.wheel_track_m: must be positive, got 0"},
+       "robots.wheel_track_m: must be positive (got 0)"},
       {[](ScenarioSpec& s) { s.robots.footprint_width_m = -0.3; },
-       "robots.footprint_width_m: must be positive, got -0.3"},
+       "robots.footprint_width_m: must be positive (got -0.3)"},
       {[](ScenarioSpec& s) { s.layout.robot_offset_max_m = -0.5; },
-       "layout.robot_offset_max_m: must not be negative, got -0.5"},
+       "layout.robot_offset_max_m: must not be negative (got -0.5)"},
       {[](ScenarioSpec& s) { s.layout.goal_ring_radius_m = -3; },
-       "layout.goal_ring_radius_m: must not be negative, got -3"},
+       "layout.goal_ring_radius_m: must not be negative (got -3)"},
       {[](ScenarioSpec& s) { s.layout.arena_half_extent_m = 0; },
-       "layout.arena_half_extent_m: must be positive, got 0"},
+       "layout.arena_half_extent_m: must be positive (got 0)"},
       {[](ScenarioSpec& s) { s.version = 2; },
        "version: unsupported format version 2; only version 1 exists"},
-      {[](ScenarioSpec& s) { s.name.clear(); }, "name: must be a non-empty string, got ''"},
+      {[](ScenarioSpec& s) { s.name.clear(); }, "name: must be a non-empty string (got '')"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.message);

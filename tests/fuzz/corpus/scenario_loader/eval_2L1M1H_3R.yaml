@@ -2,7 +2,7 @@
 # Everything else as in train.yaml (the defaults of model/spec.h).
 version: 1
 name: eval_2L1M1H_3R
-description: Paper Table III evaluation scenario with 2 light, 1 medium and 1 heavy objects and 3 robots.
+description: "Paper Table III, row 1: 2 light + 1 medium + 1 heavy objects, 3 robots."
 robots:
   count: 3
 objects:

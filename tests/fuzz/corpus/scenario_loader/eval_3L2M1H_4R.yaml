@@ -2,7 +2,7 @@
 # Everything else as in train.yaml (the defaults of model/spec.h).
 version: 1
 name: eval_3L2M1H_4R
-description: Paper Table III evaluation scenario with 3 light, 2 medium and 1 heavy objects and 4 robots.
+description: "Paper Table III, row 4: 3 light + 2 medium + 1 heavy objects, 4 robots."
 robots:
   count: 4
 objects:
