@@ -43,7 +43,7 @@ struct ObjectFrame {
 /// control step t that led to it (zero for t = 0), and the policy internals after the policy
 /// observed state t (the decision for step t + 1).
 struct StepRecord {
-  int t = 0;
+  int t = 0;  ///< Strictly increases within an episode.
   std::vector<RobotFrame> robots;       ///< Size N.
   std::vector<ObjectFrame> objects;     ///< Size M.
   std::vector<RobotInternals> internals;  ///< Size N, or empty if the policy has none.
@@ -83,7 +83,9 @@ struct RolloutHeader {
 struct Rollout {
   RolloutHeader header;
   std::vector<Episode> episodes;
-  std::vector<std::string> warnings;    ///< E.g. "truncated at line 812: ...".
+  /// E.g. "<source>:<line>: truncated: last line incomplete, ignored", or
+  /// "<source>:<line>: episode env=E episode=K incomplete: no episode_end record ...".
+  std::vector<std::string> warnings;
 };
 
 }  // namespace sim

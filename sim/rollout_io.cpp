@@ -1,14 +1,14 @@
 // Pieces of sim/rollout_io.h shared by the reader and the writer: the error type and the
 // NaN-aware comparison used by round-trip tests and the fuzzer.
 
+#include "sim/rollout_io.h"
+
 #include <bit>
 #include <cmath>
 #include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include "sim/rollout_io.h"
 
 namespace sim {
 
@@ -133,18 +133,18 @@ bool SameRolloutData(const Rollout& a, const Rollout& b, std::string* why) {
   Comparer c;
   bool same = SameHeader(c, a.header, b.header);
   if (same && a.episodes.size() != b.episodes.size()) {
-    same = c.Fail("episode count " + std::to_string(a.episodes.size()) + " != " +
-                  std::to_string(b.episodes.size()));
+    same = c.Fail("episode count " + std::to_string(a.episodes.size()) +
+                  " != " + std::to_string(b.episodes.size()));
   }
   for (std::size_t e = 0; same && e < a.episodes.size(); ++e) {
     const Episode& x = a.episodes[e];
     const Episode& y = b.episodes[e];
     const std::string p = "episodes[" + std::to_string(e) + "]";
-    same = SameInfo(c, x.info, y.info, p + ".info") &&
-           c.Same(x.complete, y.complete, p + ".complete");
+    same =
+        SameInfo(c, x.info, y.info, p + ".info") && c.Same(x.complete, y.complete, p + ".complete");
     if (same && x.steps.size() != y.steps.size()) {
-      same = c.Fail(p + ".steps: size " + std::to_string(x.steps.size()) + " != " +
-                    std::to_string(y.steps.size()));
+      same = c.Fail(p + ".steps: size " + std::to_string(x.steps.size()) +
+                    " != " + std::to_string(y.steps.size()));
     }
     for (std::size_t s = 0; same && s < x.steps.size(); ++s) {
       same = SameStep(c, x.steps[s], y.steps[s], p + ".steps[" + std::to_string(s) + "]");

@@ -62,15 +62,15 @@ struct RolloutReaderOptions {
 struct RolloutRecord {
   enum class Kind { kEpisodeBegin, kStep, kEpisodeEnd };
   Kind kind = Kind::kStep;
-  std::int64_t line = 0;     ///< 1-based line of the record in its source.
-  int env = 0;               ///< Environment index (all kinds).
-  int episode = 0;           ///< Episode index (all kinds).
+  std::int64_t line = 0;  ///< 1-based line of the record in its source.
+  int env = 0;            ///< Environment index (all kinds).
+  int episode = 0;        ///< Episode index (all kinds).
   /// Index of this (env, episode) in order of first appearance in the stream, 0-based. It is the
   /// index ReadRollout gives the episode in Rollout::episodes.
   int episode_ordinal = 0;
-  EpisodeInfo info;          ///< kEpisodeBegin only.
-  StepRecord step;           ///< kStep only.
-  int steps = 0;             ///< kEpisodeEnd only: number of step records the episode holds.
+  EpisodeInfo info;  ///< kEpisodeBegin only.
+  StepRecord step;   ///< kStep only.
+  int steps = 0;     ///< kEpisodeEnd only: number of step records the episode holds.
 };
 
 /// Streaming reader. The constructor reads and validates the header; Next() then yields one

@@ -12,12 +12,11 @@
 #include <istream>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <system_error>
 #include <utility>
-
-#include <nlohmann/json.hpp>
 
 #include "sim/rollout_io.h"
 
@@ -145,7 +144,8 @@ class Fields {
     std::int64_t x = 0;
     if (v.is_number_unsigned()) {
       const auto u = v.get<std::uint64_t>();
-      if (u > static_cast<std::uint64_t>(hi)) FailField(field, OutOfRange(std::to_string(u), lo, hi));
+      if (u > static_cast<std::uint64_t>(hi))
+        FailField(field, OutOfRange(std::to_string(u), lo, hi));
       x = static_cast<std::int64_t>(u);
     } else if (v.is_number_integer()) {
       x = v.get<std::int64_t>();
@@ -275,9 +275,9 @@ struct RolloutReader::Impl {
 
   void CheckLength(std::size_t n) const {
     if (n > options.max_line_bytes) {
-      throw RolloutError(source, line + 1,
-                         "line longer than the limit of " + std::to_string(options.max_line_bytes) +
-                             " bytes");
+      throw RolloutError(
+          source, line + 1,
+          "line longer than the limit of " + std::to_string(options.max_line_bytes) + " bytes");
     }
   }
 
@@ -286,9 +286,9 @@ struct RolloutReader::Impl {
       throw RolloutError(source, line, "blank line (every line must hold one JSON record)");
     }
     if (!DepthWithin(text, options.max_nesting_depth)) {
-      throw RolloutError(source, line,
-                         "nesting deeper than " + std::to_string(options.max_nesting_depth) +
-                             " levels");
+      throw RolloutError(
+          source, line,
+          "nesting deeper than " + std::to_string(options.max_nesting_depth) + " levels");
     }
     json j;
     try {
@@ -321,8 +321,8 @@ struct RolloutReader::Impl {
     Fields f(source, line, "header");
     const std::string type = Type(j, f);
     if (type != "header") {
-      throw RolloutError(source, line,
-                         "header missing: the first record has type \"" + type.substr(0, 64) + "\"");
+      throw RolloutError(
+          source, line, "header missing: the first record has type \"" + type.substr(0, 64) + "\"");
     }
     const std::string format = f.String(j, "format");
     if (format != kRolloutFormatName) {
@@ -391,22 +391,22 @@ struct RolloutReader::Impl {
   }
 
   // The open episode a step or an end refers to.
-  EpisodeState& OpenEpisode(const RolloutRecord& r, const Fields& f, const char* what) {
+  EpisodeState& OpenEpisode(const RolloutRecord& r, const Fields& f) {
     const auto it = ordinal.find({r.env, r.episode});
     if (it == ordinal.end()) {
-      f.Fail(std::string(what) + " for episode " + KeyName(r.env, r.episode) +
-             " that was never started (no \"episode\" record before it)");
+      f.Fail("episode " + KeyName(r.env, r.episode) +
+             " was never started (no \"episode\" record before this one)");
     }
     EpisodeState& st = episodes[it->second];
     if (st.ended) {
-      f.Fail(std::string(what) + " for episode " + KeyName(r.env, r.episode) +
-             " after its episode_end (line " + std::to_string(st.end_line) + ")");
+      f.Fail("episode " + KeyName(r.env, r.episode) + " already ended (episode_end at line " +
+             std::to_string(st.end_line) + ")");
     }
     return st;
   }
 
   void ReadStep(const json& j, const Fields& f, RolloutRecord* out) {
-    EpisodeState& st = OpenEpisode(*out, f, "step");
+    EpisodeState& st = OpenEpisode(*out, f);
     StepRecord& step = out->step;
     step.t = f.Int(j, "t", 0, kIntMax);
     if (st.count > 0 && step.t <= st.last_t) {
@@ -484,9 +484,9 @@ struct RolloutReader::Impl {
       };
       const json::array_t& prio = f.AnyArray(get("priority"), {"internals", i, ".priority"});
       if (!prio.empty() && prio.size() != m) {
-        f.FailField({"internals", i, ".priority"},
-                    "has " + std::to_string(prio.size()) + " entries, expected 0 or " +
-                        std::to_string(m) + " (num_objects)");
+        f.FailField({"internals", i, ".priority"}, "has " + std::to_string(prio.size()) +
+                                                       " entries, expected 0 or " +
+                                                       std::to_string(m) + " (num_objects)");
       }
       in.priority.resize(prio.size());
       for (std::size_t l = 0; l < prio.size(); ++l) {
@@ -494,8 +494,8 @@ struct RolloutReader::Impl {
       }
       // Only the integer range is checked, not {0,1} or [-1, M): a policy bug that emits
       // alpha = 2 must reach the monitors, not be rejected as a corrupt file.
-      in.target = static_cast<int>(
-          f.AsInt(get("target"), {"internals", i, ".target"}, kIntMin, kIntMax));
+      in.target =
+          static_cast<int>(f.AsInt(get("target"), {"internals", i, ".target"}, kIntMin, kIntMax));
       in.alpha =
           static_cast<int>(f.AsInt(get("alpha"), {"internals", i, ".alpha"}, kIntMin, kIntMax));
       in.beta = static_cast<int>(f.AsInt(get("beta"), {"internals", i, ".beta"}, kIntMin, kIntMax));
@@ -513,7 +513,7 @@ struct RolloutReader::Impl {
   }
 
   void ReadEnd(const json& j, const Fields& f, RolloutRecord* out) {
-    EpisodeState& st = OpenEpisode(*out, f, "episode_end");
+    EpisodeState& st = OpenEpisode(*out, f);
     out->steps = f.Int(j, "steps", 0, kIntMax);
     if (out->steps != st.count) {
       f.FailField("steps", std::to_string(out->steps) + " but episode " +
@@ -581,19 +581,20 @@ auto Guard(const std::string& source, L&& line, F&& body) -> decltype(body()) {
   }
 }
 
-
 }  // namespace
 
 RolloutReader::RolloutReader(std::istream& in, std::string source_name,
                              RolloutReaderOptions options) {
-  Guard(source_name, [] { return std::int64_t{1}; }, [&] {
-    impl_ = std::make_unique<Impl>();
-    impl_->in = in.rdbuf();
-    impl_->source = source_name;
-    impl_->options = options;
-    if (impl_->in == nullptr) throw RolloutError(source_name, 0, "stream has no buffer");
-    impl_->ReadHeader();
-  });
+  Guard(
+      source_name, [] { return std::int64_t{1}; },
+      [&] {
+        impl_ = std::make_unique<Impl>();
+        impl_->in = in.rdbuf();
+        impl_->source = source_name;
+        impl_->options = options;
+        if (impl_->in == nullptr) throw RolloutError(source_name, 0, "stream has no buffer");
+        impl_->ReadHeader();
+      });
 }
 
 RolloutReader::~RolloutReader() = default;
@@ -606,7 +607,8 @@ std::int64_t RolloutReader::lines_read() const { return impl_->line; }
 bool RolloutReader::has_partial_line() const { return impl_->data.size() > impl_->pos; }
 
 bool RolloutReader::Next(RolloutRecord* out) {
-  return Guard(impl_->source, [&] { return impl_->line + 1; }, [&] { return impl_->Next(out); });
+  return Guard(
+      impl_->source, [&] { return impl_->line + 1; }, [&] { return impl_->Next(out); });
 }
 
 std::vector<std::string> RolloutReader::EndOfInputWarnings() const {
@@ -628,38 +630,43 @@ std::vector<std::string> RolloutReader::EndOfInputWarnings() const {
 Rollout ReadRollout(std::istream& in, const std::string& source_name,
                     const RolloutReaderOptions& options) {
   RolloutReader reader(in, source_name, options);
-  return Guard(source_name, [&] { return reader.lines_read(); }, [&] {
-    Rollout rollout;
-    rollout.header = reader.header();
-    RolloutRecord rec;
-    while (reader.Next(&rec)) {
-      switch (rec.kind) {
-        case RolloutRecord::Kind::kEpisodeBegin:
-          rollout.episodes.push_back(Episode{std::move(rec.info), {}, false});
-          break;
-        case RolloutRecord::Kind::kStep:
-          rollout.episodes[rec.episode_ordinal].steps.push_back(std::move(rec.step));
-          break;
-        case RolloutRecord::Kind::kEpisodeEnd:
-          rollout.episodes[rec.episode_ordinal].complete = true;
-          break;
-      }
-    }
-    rollout.warnings = reader.EndOfInputWarnings();
-    return rollout;
-  });
+  return Guard(
+      source_name, [&] { return reader.lines_read(); },
+      [&] {
+        Rollout rollout;
+        rollout.header = reader.header();
+        RolloutRecord rec;
+        while (reader.Next(&rec)) {
+          switch (rec.kind) {
+            case RolloutRecord::Kind::kEpisodeBegin:
+              rollout.episodes.push_back(Episode{std::move(rec.info), {}, false});
+              break;
+            case RolloutRecord::Kind::kStep:
+              rollout.episodes[rec.episode_ordinal].steps.push_back(std::move(rec.step));
+              break;
+            case RolloutRecord::Kind::kEpisodeEnd:
+              rollout.episodes[rec.episode_ordinal].complete = true;
+              break;
+          }
+        }
+        rollout.warnings = reader.EndOfInputWarnings();
+        return rollout;
+      });
 }
 
 Rollout ReadRolloutFile(const std::string& path, const RolloutReaderOptions& options) {
-  return Guard(path, [] { return std::int64_t{0}; }, [&] {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) {
-      throw RolloutError(path, 0, "cannot open file: is a directory");
-    }
-    std::ifstream f(path, std::ios::binary);
-    if (!f) throw RolloutError(path, 0, std::string("cannot open file: ") + std::strerror(errno));
-    return ReadRollout(f, path, options);
-  });
+  return Guard(
+      path, [] { return std::int64_t{0}; },
+      [&] {
+        std::error_code ec;
+        if (std::filesystem::is_directory(path, ec)) {
+          throw RolloutError(path, 0, "cannot open file: is a directory");
+        }
+        std::ifstream f(path, std::ios::binary);
+        if (!f)
+          throw RolloutError(path, 0, std::string("cannot open file: ") + std::strerror(errno));
+        return ReadRollout(f, path, options);
+      });
 }
 
 }  // namespace sim

@@ -17,12 +17,11 @@
 #include <initializer_list>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <stdexcept>
 #include <string>
 #include <utility>
-
-#include <nlohmann/json.hpp>
 
 #include "sim/rollout_io.h"
 
@@ -129,7 +128,8 @@ struct RolloutWriter::Impl {
   Open& Find(int env, int episode, const char* what) {
     auto it = episodes.find({env, episode});
     if (it == episodes.end()) {
-      Invalid(std::string(what) + " for episode " + KeyName(env, episode) + " that was never begun");
+      Invalid(std::string(what) + " for episode " + KeyName(env, episode) +
+              " that was never begun");
     }
     if (it->second.ended) {
       Invalid(std::string(what) + " for episode " + KeyName(env, episode) + " after its end");
@@ -369,15 +369,15 @@ void SyncPath(const std::string& path, bool directory) {
   const int fd = ::open(path.c_str(), O_RDONLY | (directory ? O_DIRECTORY : 0));
   if (fd < 0) {
     if (directory) return;  // Best effort: some file systems refuse to open directories.
-    throw std::runtime_error("WriteRolloutFile: cannot reopen " + path + " to sync it: " +
-                             std::strerror(errno));
+    throw std::runtime_error("WriteRolloutFile: cannot reopen " + path +
+                             " to sync it: " + std::strerror(errno));
   }
   const int rc = ::fsync(fd);
   const int err = errno;
   ::close(fd);
   if (rc != 0 && !directory) {
-    throw std::runtime_error("WriteRolloutFile: fsync of " + path + " failed: " +
-                             std::strerror(err));
+    throw std::runtime_error("WriteRolloutFile: fsync of " + path +
+                             " failed: " + std::strerror(err));
   }
 }
 

@@ -8,7 +8,9 @@
 //     same bytes: the format is a fixed point after one round trip.
 //  4. Reading the same bytes through RolloutReader in two pieces, as a follower of a growing
 //     file does, yields the same records as reading them at once.
-// Seed corpus: tests/fuzz/corpus/rollout_reader/.
+// An input starting with 'H' is read as a canned header line (N = 2, M = 2) followed by the
+// rest of the input, so that mutations spend their time on records instead of on breaking the
+// header. Seed corpus: tests/fuzz/corpus/rollout_reader/ (files named records_* use it).
 
 #include <algorithm>
 #include <cstdint>
@@ -20,6 +22,13 @@
 #include "sim/rollout_io.h"
 
 namespace {
+
+constexpr char kCannedHeader[] =
+    R"({"type":"header","format":"tihdp-rollout","version":1,"scenario_name":"fuzz",)"
+    R"("scenario_yaml":"","team":"","priority_variant":"","seed":1,"num_robots":2,)"
+    R"("num_objects":2,"control_period_s":0.1,"goal_radius_m":0.2,"robot_radius_m":0.1,)"
+    R"("object_radius_m":0.2,"arena_half_extent_m":5})"
+    "\n";
 
 [[noreturn]] void Die(const char* what, const std::string& detail) {
   std::fprintf(stderr, "fuzz_rollout_reader: %s: %s\n", what, detail.c_str());
@@ -57,7 +66,8 @@ long CountRecords(const sim::Rollout& r) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string text(reinterpret_cast<const char*>(data), size);
+  std::string text(reinterpret_cast<const char*>(data), size);
+  if (!text.empty() && text[0] == 'H') text = kCannedHeader + text.substr(1);
   sim::Rollout first;
   try {
     std::istringstream in(text);
@@ -81,7 +91,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   sim::WriteRollout(again, second);
   if (again.str() != out.str()) Die("second write differs from the first", "");
 
-  const long streamed = CountRecordsInTwoPieces(text, size / 2);
+  const long streamed = CountRecordsInTwoPieces(text, text.size() / 2);
   if (streamed != CountRecords(first)) {
     Die("reading in two pieces gave a different record count",
         std::to_string(streamed) + " vs " + std::to_string(CountRecords(first)));

@@ -1,9 +1,12 @@
 // Tests of the rollout file format (sim/rollout_io.h, specified in sim/rollout_format.md):
 // round trips, streaming, truncation, and the exact error for each kind of corruption.
 
+#include "sim/rollout_io.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
+#include <unistd.h>
 
 #include <bit>
 #include <cmath>
@@ -15,8 +18,6 @@
 #include <streambuf>
 #include <string>
 #include <vector>
-
-#include "sim/rollout_io.h"
 
 namespace sim {
 namespace {
@@ -108,6 +109,13 @@ std::string WriteInterleaved(bool internals, Rollout* expected) {
   return out.str();
 }
 
+// A path of its own per process, so that concurrent test runs (ctest -j, two build trees) do
+// not share files.
+std::filesystem::path ScratchPath(const std::string& name) {
+  return std::filesystem::temp_directory_path() /
+         ("rollout_io_test_" + std::to_string(::getpid()) + "_" + name);
+}
+
 Rollout ReadString(const std::string& text, const RolloutReaderOptions& options = {}) {
   std::istringstream in(text);
   return ReadRollout(in, "mem", options);
@@ -162,9 +170,9 @@ const std::string kEpisode00 =
     R"("goals":[[0,0]]})";
 std::string Step(int t, const std::string& robots = "[[0,0,0,0,0,0,0,0,-1],[0,0,0,0,0,0,0,0,-1]]",
                  const std::string& objects = "[[0,0,0,0,0,0,0,0]]", int env = 0, int ep = 0) {
-  return R"({"type":"step","env":)" + std::to_string(env) + R"(,"episode":)" +
-         std::to_string(ep) + R"(,"t":)" + std::to_string(t) + R"(,"robots":)" + robots +
-         R"(,"objects":)" + objects + "}";
+  return R"({"type":"step","env":)" + std::to_string(env) + R"(,"episode":)" + std::to_string(ep) +
+         R"(,"t":)" + std::to_string(t) + R"(,"robots":)" + robots + R"(,"objects":)" + objects +
+         "}";
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -342,9 +350,9 @@ TEST(RolloutIoTest, StreamingReaderYieldsRecordsInFileOrder) {
     s += "#" + std::to_string(rec.episode_ordinal) + ":" + std::to_string(rec.line);
     seen.push_back(s);
   }
-  const std::vector<std::string> want = {
-      "B0/7#0:2",   "B1/3#1:3",   "S0/7@0#0:4", "S1/3@0#1:5", "S0/7@1#0:6",  "S1/3@1#1:7",
-      "S0/7@2#0:8", "S1/3@2#1:9", "S0/7@3#0:10", "S1/3@3#1:11", "E1/3#1:12", "E0/7#0:13"};
+  const std::vector<std::string> want = {"B0/7#0:2",    "B1/3#1:3",    "S0/7@0#0:4", "S1/3@0#1:5",
+                                         "S0/7@1#0:6",  "S1/3@1#1:7",  "S0/7@2#0:8", "S1/3@2#1:9",
+                                         "S0/7@3#0:10", "S1/3@3#1:11", "E1/3#1:12",  "E0/7#0:13"};
   EXPECT_EQ(seen, want);
   EXPECT_FALSE(reader.has_partial_line());
   EXPECT_TRUE(reader.EndOfInputWarnings().empty());
@@ -373,8 +381,7 @@ TEST(RolloutIoTest, StreamingReaderFollowsAGrowingStream) {
 }
 
 TEST(RolloutIoTest, StreamingReaderFollowsAFileBeingWritten) {
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "rollout_io_test_follow.jsonl").string();
+  const std::string path = ScratchPath("follow.jsonl").string();
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   RolloutWriter writer(out, MakeHeader(2, 1));  // Flushes the header.
   std::ifstream in(path, std::ios::binary);
@@ -507,37 +514,42 @@ INSTANTIATE_TEST_SUITE_P(
                     R"m(field "objects[0][6] (delivered)": expected 0 or 1, got 2)m"},
         CorruptCase{"RobotsNotArray", 2, Step(0, R"({"a":1})"),
                     R"(field "robots": expected an array, got object)"},
-        CorruptCase{"InternalsWrongCount", 2,
-                    Step(0).substr(0, Step(0).size() - 1) +
-                        R"(,"internals":[{"priority":[],"target":0,"alpha":0,"beta":0,"c":[]}]})",
-                    R"(field "internals": has 1 entries, expected 2 (num_robots, or omit the field))"},
+        CorruptCase{
+            "InternalsWrongCount", 2,
+            Step(0).substr(0, Step(0).size() - 1) +
+                R"(,"internals":[{"priority":[],"target":0,"alpha":0,"beta":0,"c":[]}]})",
+            R"(field "internals": has 1 entries, expected 2 (num_robots, or omit the field))"},
         CorruptCase{"InternalsMissingField", 2,
                     Step(0).substr(0, Step(0).size() - 1) +
                         R"(,"internals":[{"priority":[],"target":0,"alpha":0,"beta":0,"c":[]},)"
                         R"({"priority":[],"target":0,"alpha":0,"c":[]}]})",
                     R"(step: missing field "internals[1].beta")"},
-        CorruptCase{"PriorityWrongSize", 2,
-                    Step(0).substr(0, Step(0).size() - 1) +
-                        R"(,"internals":[{"priority":[1,2],"target":0,"alpha":0,"beta":0,"c":[]},)"
-                        R"({"priority":[],"target":0,"alpha":0,"beta":0,"c":[]}]})",
-                    R"(field "internals[0].priority": has 2 entries, expected 0 or 1 (num_objects))"},
+        CorruptCase{
+            "PriorityWrongSize", 2,
+            Step(0).substr(0, Step(0).size() - 1) +
+                R"(,"internals":[{"priority":[1,2],"target":0,"alpha":0,"beta":0,"c":[]},)"
+                R"({"priority":[],"target":0,"alpha":0,"beta":0,"c":[]}]})",
+            R"(field "internals[0].priority": has 2 entries, expected 0 or 1 (num_objects))"},
         CorruptCase{"CommandNotInt", 2,
                     Step(0).substr(0, Step(0).size() - 1) +
                         R"(,"internals":[{"priority":[],"target":0,"alpha":0,"beta":0,"c":[1]},)"
                         R"({"priority":[],"target":0,"alpha":0,"beta":0,"c":[1,true]}]})",
                     R"(field "internals[1].c[1]": expected an integer, got boolean)"},
         CorruptCase{"StepForUnstartedEpisode", 2, Step(0, kRobots2, "[[0,0,0,0,0,0,0,0]]", 1, 0),
-                    "step for episode env=1 episode=0 that was never started"},
+                    "step: episode env=1 episode=0 was never started (no \"episode\" record before "
+                    "this one)"},
         CorruptCase{"TimeGoesBackwards", 3, Step(0),
                     R"(step: field "t": 0 does not increase (the previous step of env=0 )"
                     R"(episode=0 has t = 0, line 3))"},
-        CorruptCase{"DuplicateEpisodeStart", 2, kEpisode00,
-                    "episode: duplicate start of episode env=0 episode=0 (first started at line 2)"},
-        CorruptCase{"EndStepCountMismatch", 4, R"({"type":"episode_end","env":0,"episode":0,"steps":3})",
-                    R"(episode_end: field "steps": 3 but episode env=0 episode=0 has 2 step records)"},
+        CorruptCase{
+            "DuplicateEpisodeStart", 2, kEpisode00,
+            "episode: duplicate start of episode env=0 episode=0 (first started at line 2)"},
+        CorruptCase{
+            "EndStepCountMismatch", 4, R"({"type":"episode_end","env":0,"episode":0,"steps":3})",
+            R"(episode_end: field "steps": 3 but episode env=0 episode=0 has 2 step records)"},
         CorruptCase{"EndForUnstartedEpisode", 4,
                     R"({"type":"episode_end","env":0,"episode":5,"steps":0})",
-                    "episode_end for episode env=0 episode=5 that was never started"},
+                    "episode_end: episode env=0 episode=5 was never started"},
         CorruptCase{"WrongClassCount", 1,
                     R"({"type":"episode","env":0,"episode":0,"seed":1,"classes":[],)"
                     R"("masses_kg":[1],"goals":[[0,0]]})",
@@ -556,8 +568,7 @@ INSTANTIATE_TEST_SUITE_P(
                     R"(field "seed": expected an unsigned 64-bit integer, got float)"},
         CorruptCase{"HeaderMissing", 0, kEpisode00,
                     R"(header missing: the first record has type "episode")"},
-        CorruptCase{"WrongFormat", 0,
-                    R"({"type":"header","format":"tihdp-rollouts","version":1})",
+        CorruptCase{"WrongFormat", 0, R"({"type":"header","format":"tihdp-rollouts","version":1})",
                     R"(header: field "format": expected "tihdp-rollout", got "tihdp-rollouts")"},
         CorruptCase{"UnsupportedVersion", 0,
                     R"({"type":"header","format":"tihdp-rollout","version":2,"whatever":1})",
@@ -597,7 +608,8 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(RolloutIoTest, StepAfterEpisodeEndIsCorruption) {
   std::vector<std::string> lines = BaseLines();
   lines.push_back(Step(5));
-  ExpectError(Join(lines), 6, "step for episode env=0 episode=0 after its episode_end (line 5)");
+  ExpectError(Join(lines), 6,
+              "step: episode env=0 episode=0 already ended (episode_end at line 5)");
 }
 
 TEST(RolloutIoTest, TimeGoingBackwardsIsCorruption) {
@@ -616,6 +628,33 @@ TEST(RolloutIoTest, OverlongLinesAreRejectedWithoutReadingThemWhole) {
   ExpectError(std::string(1000, ' '), 1, "line longer than the limit of 500 bytes", small);
   // The default limit (64 MiB) is far above real lines but well below memory exhaustion.
   EXPECT_EQ(RolloutReaderOptions{}.max_line_bytes, std::size_t{64} << 20);
+}
+
+// An endless line (a hostile or broken producer) fails at the default 64 MiB cap instead of
+// exhausting memory; if the cap did not hold, this test would never end.
+class EndlessBuf : public std::streambuf {
+ public:
+  EndlessBuf() : chunk_(1 << 16, 'x') {}
+
+ protected:
+  int_type underflow() override {
+    setg(chunk_.data(), chunk_.data(), chunk_.data() + chunk_.size());
+    return traits_type::to_int_type(chunk_[0]);
+  }
+
+ private:
+  std::string chunk_;
+};
+
+TEST(RolloutIoTest, DefaultLineCapStopsAnEndlessLine) {
+  EndlessBuf buf;
+  std::istream in(&buf);
+  try {
+    ReadRollout(in, "endless");
+    ADD_FAILURE() << "no error";
+  } catch (const RolloutError& e) {
+    EXPECT_EQ(std::string(e.what()), "endless:1: line longer than the limit of 67108864 bytes");
+  }
 }
 
 TEST(RolloutIoTest, DeepNestingInATruncatedLineIsJustTruncation) {
@@ -668,8 +707,7 @@ TEST(RolloutIoTest, MissingFileIsARolloutErrorAtLineZero) {
 // Files and the writer's own checks.
 
 TEST(RolloutIoTest, WriteRolloutFileIsAtomic) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / "rollout_io_test_atomic";
+  const std::filesystem::path dir = ScratchPath("atomic");
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "r.jsonl").string();
@@ -688,8 +726,7 @@ TEST(RolloutIoTest, WriteRolloutFileIsAtomic) {
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
   EXPECT_TRUE(SameRolloutData(r, ReadRolloutFile(path), &why)) << why;
 
-  EXPECT_THROW(WriteRolloutFile((dir / "no_such_dir" / "r.jsonl").string(), r),
-               std::runtime_error);
+  EXPECT_THROW(WriteRolloutFile((dir / "no_such_dir" / "r.jsonl").string(), r), std::runtime_error);
   std::filesystem::remove_all(dir);
 }
 
