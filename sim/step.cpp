@@ -11,8 +11,8 @@
 namespace sim {
 namespace {
 
-// Commands -> limited (v, omega) per robot, written to the state (recorded as "applied").
-void ApplyCommands(const model::Model& m, BatchState& s, const Actions& a) {
+// Rejects bad commands before anything is stepped, so a throwing Step changes nothing.
+void ValidateCommands(const BatchState& s, const Actions& a) {
   if (a.num_robots != s.num_robots() || a.padded_envs != s.padded_envs()) {
     throw std::logic_error("Step: actions were made for a different batch");
   }
@@ -20,24 +20,29 @@ void ApplyCommands(const model::Model& m, BatchState& s, const Actions& a) {
     for (int e = 0; e < s.padded_envs(); ++e) {
       const std::size_t k = s.R(e, i);
       const int d = a.discrete[k];
-      Command c;
-      if (d >= 0) {
-        if (d >= kNumDiscreteActions) {
-          throw std::invalid_argument("Step: env " + std::to_string(e) + " robot " +
-                                      std::to_string(i) + ": discrete action " +
-                                      std::to_string(d) + " out of range [0, 9)");
-        }
-        c = DiscreteCommand(m, d);
-      } else {
-        c = {a.v_mps[k], a.omega_radps[k]};
-        if (!std::isfinite(c.v_mps) || !std::isfinite(c.omega_radps)) {
-          throw std::invalid_argument("Step: env " + std::to_string(e) + " robot " +
-                                      std::to_string(i) + ": command (v, omega) = (" +
-                                      std::to_string(c.v_mps) + ", " +
-                                      std::to_string(c.omega_radps) + ") is not finite");
-        }
+      if (d >= kNumDiscreteActions) {
+        throw std::invalid_argument("Step: env " + std::to_string(e) + " robot " +
+                                    std::to_string(i) + ": discrete action " +
+                                    std::to_string(d) + " out of range [0, 9)");
       }
-      c = ApplyLimits(m, c);
+      if (d < 0 && (!std::isfinite(a.v_mps[k]) || !std::isfinite(a.omega_radps[k]))) {
+        throw std::invalid_argument("Step: env " + std::to_string(e) + " robot " +
+                                    std::to_string(i) + ": command (v, omega) = (" +
+                                    std::to_string(a.v_mps[k]) + ", " +
+                                    std::to_string(a.omega_radps[k]) + ") is not finite");
+      }
+    }
+  }
+}
+
+// Commands of envs [begin, end) -> limited (v, omega), written to the state ("applied").
+void ApplyCommands(const model::Model& m, BatchState& s, const Actions& a, int begin, int end) {
+  for (int i = 0; i < s.num_robots(); ++i) {
+    for (int e = begin; e < end; ++e) {
+      const std::size_t k = s.R(e, i);
+      const int d = a.discrete[k];
+      const Command c = ApplyLimits(m, d >= 0 ? DiscreteCommand(m, d)
+                                              : Command{a.v_mps[k], a.omega_radps[k]});
       s.cmd_v[k] = c.v_mps;
       s.cmd_w[k] = c.omega_radps;
       s.cmd_d[k] = static_cast<std::int8_t>(d);
@@ -218,15 +223,19 @@ void Step(const model::Model& m, BatchState& s, const Actions& a, ThreadPool* po
                              " has ended its episode; reset it (ResetDone) or use auto_reset");
     }
   }
-  ApplyCommands(m, s, a);
-  // Never more chunks than blocks: waking a thread for no work costs more than a block.
-  const int threads = pool ? std::min(pool->num_threads(), s.num_blocks()) : 1;
+  ValidateCommands(s, a);
+  // Waking a worker costs tens of microseconds, about what 16 blocks (128 envs) take to
+  // step: smaller batches run on fewer threads (results are the same bits either way).
+  constexpr int kMinBlocksPerThread = 16;
+  const int threads =
+      pool ? std::clamp(s.num_blocks() / kMinBlocksPerThread, 1, pool->num_threads()) : 1;
   while (static_cast<int>(s.scratch.size()) < threads) {
     s.scratch.push_back(std::make_unique<detail::Scratch>(m));
   }
   std::vector<int> bad_block(s.num_blocks(), 0);
   auto run = [&](int begin, int end, int worker) {
     detail::Scratch& sc = *s.scratch[worker];
+    ApplyCommands(m, s, a, begin * kLanes, end * kLanes);
     for (int b = begin; b < end; ++b) {
       if (!detail::StepBlock(m, s, b, sc)) bad_block[b] = 1;
     }
