@@ -10,6 +10,8 @@ namespace apps {
 void AddEvalCommand(CLI::App& app, const std::string& command_line, int* exit_code);
 void AddRolloutCommand(CLI::App& app, const std::string& command_line, int* exit_code);
 void AddScenarioCommand(CLI::App& app, int* exit_code);
+void AddCheckCommand(CLI::App& app, const std::string& command_line, int* exit_code);
+void AddProveCommand(CLI::App& app, const std::string& command_line, int* exit_code);
 
 /// Default simulator threads: the machine's cores, at least 1.
 int DefaultThreads();

@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   apps::AddEvalCommand(app, command_line, &exit_code);
   apps::AddRolloutCommand(app, command_line, &exit_code);
   apps::AddScenarioCommand(app, &exit_code);
+  apps::AddCheckCommand(app, command_line, &exit_code);
+  apps::AddProveCommand(app, command_line, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "model/model.h"
+#include "policy/priority_layer.h"
 #include "sim/actions.h"
 #include "sim/batch_state.h"
 #include "sim/rollout.h"
@@ -49,6 +50,8 @@ class TeamPolicy {
 
 struct TeamOptions {
   std::uint64_t seed = 0;  ///< For stochastic teams; each env derives its own stream.
+  /// For teams with TIHDP's priority layer ("prioritized"): variant, k_phi, communication.
+  PriorityConfig priority;
 };
 
 /// Names accepted by MakeTeam.

@@ -8,6 +8,7 @@ PACKAGES=(
   clang libclang-rt-14-dev          # libFuzzer + sanitizers for the fuzz targets
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev googletest librapidcheck-dev libbenchmark-dev
+  libz3-dev catch2                  # SMT proofs of the priority layer; user-facing property suite
 )
 
 SUDO=""
