@@ -25,7 +25,7 @@ RunResult RunEpisodes(const model::Model& m, const std::string& team_name,
     const std::uint64_t seed = sim::DeriveSeed(o.seed, static_cast<std::uint64_t>(b));
     sim::BatchState state(m, {.num_envs = envs, .seed = seed});
     sim::ResetAll(m, state);
-    auto team = policy::MakeTeam(team_name, m, envs, {.seed = seed});
+    auto team = policy::MakeTeam(team_name, m, envs, {.seed = seed, .priority = o.priority});
     std::vector<int> all(envs);
     std::iota(all.begin(), all.end(), 0);
     team->OnEpisodeStart(m, state, all);

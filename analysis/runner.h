@@ -20,6 +20,8 @@ struct RunOptions {
   std::uint64_t seed = 1;      ///< Same seed, same episodes, any thread count.
   int num_threads = 1;         ///< Threads for the simulator.
   int max_batch = 256;         ///< Environments stepped together.
+  /// Priority layer settings for teams that have one (variant, k_phi, communication).
+  policy::PriorityConfig priority;
   /// If set, every step of every episode is written here (episode, step, episode_end).
   sim::RolloutWriter* writer = nullptr;
   /// Called with the fraction done, at most once per control step.
