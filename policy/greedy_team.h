@@ -7,17 +7,14 @@
 
 #include <vector>
 
+#include "policy/push_controller.h"
 #include "policy/team_policy.h"
 
 namespace policy {
 
 struct GreedyParams {
   float switch_margin_m = 0.1f;  ///< Change target only if another is this much nearer.
-  float standoff_m = 0.08f;      ///< Gap between robot and object at the approach point.
-  float heading_gain = 6.0f;     ///< omega = gain * heading error.
-  float push_overcorrect = 3.0f; ///< Push-mode steering: extra turn per rad of line error.
-  // Gains tuned on eval_2L1M1H_3R (128 episodes): light objects delivered 0.72 with
-  // (gain 3, overcorrect 1), 0.88 with (6, 3); higher overcorrection oscillates.
+  PushParams push;               ///< The lower layer.
 };
 
 class GreedyTeam final : public TeamPolicy {
@@ -38,7 +35,7 @@ class GreedyTeam final : public TeamPolicy {
   GreedyParams params_;
   int num_robots_;
   std::vector<int> target_;
-  std::vector<unsigned char> pushing_;
+  std::vector<PushState> push_;
 };
 
 }  // namespace policy

@@ -118,7 +118,7 @@ TEST(TeamFactoryTest, KnownAndUnknownNames) {
   for (const std::string& n : TeamNames()) EXPECT_EQ(MakeTeam(n, m, 2)->name(), n);
   EXPECT_THAT([&] { MakeTeam("oracle", m, 1); },
               ::testing::ThrowsMessage<std::invalid_argument>(
-                  ::testing::HasSubstr("unknown team 'oracle' (known: greedy, random)")));
+                  ::testing::HasSubstr("unknown team 'oracle' (known: greedy, prioritized, random)")));
 }
 
 }  // namespace
