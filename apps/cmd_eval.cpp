@@ -18,7 +18,7 @@ namespace {
 struct EvalArgs {
   std::vector<std::string> scenarios = {"eval_2L1M1H_3R", "eval_3L1M1H_3R", "eval_3L2M1H_3R",
                                         "eval_3L2M1H_4R"};
-  std::vector<std::string> teams = {"greedy", "random"};
+  std::vector<std::string> teams = {"greedy", "prioritized", "random"};
   int episodes = 128;
   std::uint64_t seed = 1;
   int threads = DefaultThreads();
