@@ -9,20 +9,31 @@ JOBS=${JOBS:-$(nproc)}
 FUZZ_SECONDS=${FUZZ_SECONDS:-60}
 
 stage() { echo; echo "=== $* ==="; }
+LOGDIR=$(mktemp -d)
+trap 'rm -rf "$LOGDIR"' EXIT
+# Runs ctest, keeps its summary line for the closing count.
+run_ctest() {
+  local name=$1; shift
+  set +e
+  "$@" 2>&1 | tee "$LOGDIR/$name.log"
+  local rc=${PIPESTATUS[0]}
+  set -e
+  return "$rc"
+}
 
 stage "setup"
 scripts/setup.sh
 
 stage "release build + tests"
 BUILD_DIR=build scripts/build.sh
-ctest --test-dir build -j "$JOBS" --output-on-failure --timeout 300
+run_ctest release ctest --test-dir build -j "$JOBS" --output-on-failure --timeout 300
 
 if [ "${SKIP_SANITIZE:-0}" != 1 ]; then
   stage "sanitizer build (ASan + UBSan) + tests"
   BUILD_DIR=build-asan scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTIHDP_SANITIZE=ON \
     -DTIHDP_BENCHMARKS=OFF
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    ctest --test-dir build-asan -j "$JOBS" --output-on-failure --timeout 600
+    run_ctest asan ctest --test-dir build-asan -j "$JOBS" --output-on-failure --timeout 600
 fi
 
 if [ "${SKIP_FUZZ:-0}" != 1 ]; then
@@ -34,3 +45,12 @@ if [ "${SKIP_FUZZ:-0}" != 1 ]; then
 fi
 
 stage "all stages passed"
+# One closing count over both test-suite runs (ctest prints "... N tests failed out of T").
+passed=0; failed=0
+for f in "$LOGDIR"/*.log; do
+  line=$(grep -E "tests failed out of [0-9]+" "$f" | tail -1) || continue
+  t=$(echo "$line" | sed -E 's/.*out of ([0-9]+).*/\1/')
+  x=$(echo "$line" | sed -E 's/.* ([0-9]+) tests failed.*/\1/')
+  passed=$((passed + t - x)); failed=$((failed + x))
+done
+echo "tests: $passed passed, $failed failed"
