@@ -25,8 +25,7 @@ struct EvalArgs {
   int batch = 256;
   std::string out = "out/eval";
   bool quiet = false;
-  std::string variant = "projected";
-  bool no_com = false;
+  PriorityArgs priority;
   std::string command;
 };
 
@@ -57,8 +56,7 @@ int RunEval(const EvalArgs& a) {
       o.seed = a.seed;
       o.num_threads = a.threads;
       o.max_batch = a.batch;
-      o.priority.variant = policy::ParsePriorityVariant(a.variant);
-      o.priority.communication = !a.no_com;
+      o.priority = a.priority.Config();
       o.progress = [&bar](double f) { bar.Update(f); };
       const analysis::RunResult r = analysis::RunEpisodes(m, team, o);
       bar.Finish();
@@ -106,11 +104,7 @@ void AddEvalCommand(CLI::App& app, const std::string& command_line, int* exit_co
       ->capture_default_str();
   cmd->add_option("-o,--out", args->out, "Directory for report.html, report.md, results.json")
       ->capture_default_str();
-  cmd->add_option("--variant", args->variant,
-                  "Priority layer variant of teams that have one (prioritized)")
-      ->check(CLI::IsMember({"paper", "projected"}))
-      ->capture_default_str();
-  cmd->add_flag("--no-com", args->no_com, "Switch the priority layer's communication off");
+  AddPriorityOptions(cmd, args->priority);
   cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
   cmd->callback([args, exit_code, &command_line]() {
     args->command = command_line;

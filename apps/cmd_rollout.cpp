@@ -25,8 +25,7 @@ struct RolloutArgs {
   int threads = 1;
   std::string out;
   bool quiet = false;
-  std::string variant = "projected";
-  bool no_com = false;
+  PriorityArgs priority;
 };
 
 int RunRollout(const RolloutArgs& a) {
@@ -66,7 +65,7 @@ int RunRollout(const RolloutArgs& a) {
     sim::RolloutHeader header = sim::MakeRolloutHeader(m);
     header.team = a.team;
     header.seed = a.seed;
-    if (a.team == "prioritized") header.priority_variant = a.variant;
+    if (a.team == "prioritized") header.priority_variant = a.priority.variant;
     sim::RolloutWriter writer(file, header);
     Progress bar("rollout " + m.spec.name + " / " + a.team, !a.quiet);
     analysis::RunOptions o;
@@ -74,8 +73,7 @@ int RunRollout(const RolloutArgs& a) {
     o.seed = a.seed;
     o.num_threads = a.threads;
     o.writer = &writer;
-    o.priority.variant = policy::ParsePriorityVariant(a.variant);
-    o.priority.communication = !a.no_com;
+    o.priority = a.priority.Config();
     o.progress = [&bar](double f) { bar.Update(f); };
     const analysis::RunResult r = analysis::RunEpisodes(m, a.team, o);
     bar.Finish();
@@ -112,11 +110,7 @@ void AddRolloutCommand(CLI::App& app, const std::string&, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("-o,--out", args->out,
                   "Output file (default out/rollouts/<scenario>-<team>-seed<seed>.jsonl)");
-  cmd->add_option("--variant", args->variant,
-                  "Priority layer variant of teams that have one (prioritized)")
-      ->check(CLI::IsMember({"paper", "projected"}))
-      ->capture_default_str();
-  cmd->add_flag("--no-com", args->no_com, "Switch the priority layer's communication off");
+  AddPriorityOptions(cmd, args->priority);
   cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
   cmd->callback([args, exit_code]() { *exit_code = RunRollout(*args); });
 }

@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "policy/priority_layer.h"
+
 namespace apps {
 
 /// `command_line` is the whole invocation, recorded in reports; it must outlive `app`.
@@ -12,6 +14,14 @@ void AddRolloutCommand(CLI::App& app, const std::string& command_line, int* exit
 void AddScenarioCommand(CLI::App& app, int* exit_code);
 void AddCheckCommand(CLI::App& app, const std::string& command_line, int* exit_code);
 void AddProveCommand(CLI::App& app, const std::string& command_line, int* exit_code);
+
+/// --variant and --no-com, for commands that run teams with a priority layer.
+struct PriorityArgs {
+  std::string variant = "projected";
+  bool no_com = false;
+  policy::PriorityConfig Config() const;
+};
+void AddPriorityOptions(CLI::App* cmd, PriorityArgs& args);
 
 /// Default simulator threads: the machine's cores, at least 1.
 int DefaultThreads();

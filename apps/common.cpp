@@ -5,6 +5,21 @@
 
 namespace apps {
 
+policy::PriorityConfig PriorityArgs::Config() const {
+  policy::PriorityConfig c;
+  c.variant = policy::ParsePriorityVariant(variant);
+  c.communication = !no_com;
+  return c;
+}
+
+void AddPriorityOptions(CLI::App* cmd, PriorityArgs& args) {
+  cmd->add_option("--variant", args.variant,
+                  "Priority layer variant of teams that have one (prioritized)")
+      ->check(CLI::IsMember({"paper", "projected"}))
+      ->capture_default_str();
+  cmd->add_flag("--no-com", args.no_com, "Switch the priority layer's communication off");
+}
+
 int DefaultThreads() {
   const unsigned n = std::thread::hardware_concurrency();
   return n == 0 ? 1 : static_cast<int>(n);

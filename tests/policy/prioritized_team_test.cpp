@@ -6,19 +6,12 @@
 #include <numeric>
 
 #include "sim/step.h"
+#include "tests/common/model_fixtures.h"
 
 namespace policy {
 namespace {
 
-model::Model MakeModel(int robots, int light, int medium, int heavy) {
-  model::ScenarioSpec spec;
-  spec.name = "prioritized-test";
-  spec.robots.count = robots;
-  spec.objects.light = light;
-  spec.objects.medium = medium;
-  spec.objects.heavy = heavy;
-  return model::Compile(spec);
-}
+using tihdp_testing::MakeModel;
 
 TEST(PrioritizedTeamTest, ProjectedInternalsStayOnTheSimplexAndTargetIsArgmax) {
   const model::Model m = MakeModel(3, 2, 1, 1);

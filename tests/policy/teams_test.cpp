@@ -7,21 +7,14 @@
 #include "policy/random_team.h"
 #include "policy/team_policy.h"
 #include "sim/step.h"
+#include "tests/common/model_fixtures.h"
 
 namespace policy {
 namespace {
 
 using model::WeightClass;
 
-model::Model MakeModel(int robots, int light, int medium, int heavy) {
-  model::ScenarioSpec spec;
-  spec.name = "policy-test";
-  spec.robots.count = robots;
-  spec.objects.light = light;
-  spec.objects.medium = medium;
-  spec.objects.heavy = heavy;
-  return model::Compile(spec);
-}
+using tihdp_testing::MakeModel;
 
 // Runs until every transportable object is delivered or the episode ends; returns steps used.
 int RunToDelivery(const model::Model& m, sim::BatchState& s, TeamPolicy& team) {

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "model/model.h"
+#include "tests/common/model_fixtures.h"
 #include "sim/actions.h"
 #include "sim/batch_state.h"
 #include "sim/rng.h"
@@ -12,18 +13,7 @@
 
 namespace sim::testing {
 
-/// Default physics, `robots` robots and the given object counts.
-inline model::Model MakeModel(int robots, int light, int medium, int heavy,
-                              int episode_steps = 400) {
-  model::ScenarioSpec spec;
-  spec.name = "test";
-  spec.robots.count = robots;
-  spec.objects.light = light;
-  spec.objects.medium = medium;
-  spec.objects.heavy = heavy;
-  spec.task.episode_steps = episode_steps;
-  return model::Compile(spec);
-}
+using tihdp_testing::MakeModel;
 
 /// Configuration with robots and objects at the given poses; goals far along +x.
 inline Configuration MakeConfig(const model::Model& m, std::vector<std::vector<double>> robots,
