@@ -1,5 +1,6 @@
 #include "policy/priority_layer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -111,8 +112,18 @@ PriorityOutput UpdatePriorities(const PriorityConfig& cfg, const PriorityInput& 
         if (raw[l] < 0) raw[l] = 0;
         sum += raw[l];
       }
+      // A huge but finite phi can overflow the sum to +inf (then every phi would be 0): in
+      // that case normalize by the row maximum first. The ordinary path is untouched.
+      // (Dividing by the maximum, not multiplying by its inverse, which could be denormal.)
+      double max = 1.0;
+      if (!std::isfinite(sum)) {
+        max = 0;
+        for (int l = 0; l < M; ++l) max = std::max(max, raw[l]);
+        sum = 0;
+        for (int l = 0; l < M; ++l) sum += raw[l] / max;
+      }
       for (int l = 0; l < M; ++l) {
-        phi[l] = in.delivered[l] ? 0.0 : (sum > 0 ? raw[l] / sum : 1.0 / undelivered);
+        phi[l] = in.delivered[l] ? 0.0 : (sum > 0 ? raw[l] / max / sum : 1.0 / undelivered);
       }
       out.target[i] = ArgmaxTarget({phi, static_cast<std::size_t>(M)}, in.delivered);
     }
