@@ -72,7 +72,7 @@ struct PhysicsSpec {
   double gravity_mps2 = 9.81;
   double contact_friction = 0.3;        ///< Coulomb coefficient at disc-disc and wall contacts.
   double contact_slop_m = 0.002;        ///< Penetration tolerated before correction.
-  double position_correction = 0.2;     ///< Baumgarte factor (fraction corrected per sub-step).
+  double position_correction = 0.3;     ///< Baumgarte factor (fraction corrected per sub-step).
   double max_correction_speed_mps = 0.5;///< Cap on the push-out speed.
   double speculative_margin_m = 0.05;   ///< Contacts are considered from this separation on.
 };

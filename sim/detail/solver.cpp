@@ -234,10 +234,13 @@ inline void SolveContact(Scratch& sc, Contact& k, const Params& p, bool use_bias
   }
 }
 
+// Robots last: Gauss-Seidel leaves the constraints solved last most exactly satisfied, and
+// "no lateral slip" must hold at the end of the step even for a robot pressed by contacts
+// (solved first, contacts left robots sliding sideways at up to 0.1 m/s in pile-ups).
 void Iterate(Scratch& sc, const model::Model& m, const Params& p, bool use_bias) {
-  for (int i = 0; i < m.num_robots; ++i) SolveRobot(sc, i, p);
   for (int l = 0; l < m.num_objects; ++l) SolveGroundFriction(sc, m, l, p.h);
   for (Contact& k : sc.contacts) SolveContact(sc, k, p, use_bias);
+  for (int i = 0; i < m.num_robots; ++i) SolveRobot(sc, i, p);
 }
 
 // --- Stage 4: integrate positions; headings rotate by w h (Taylor series to 7th order,

@@ -169,7 +169,7 @@ TEST(PhysicsTest, StressEveryRobotDrivesIntoTheOthers) {
   BatchState s(m, {.num_envs = 16, .seed = 3});
   ResetAll(m, s);
   Actions a(s);
-  float worst = 0;
+  float worst = 0, worst_slip = 0;
   for (int k = 0; k < 300; ++k) {
     for (int e = 0; e < s.num_envs(); ++e) {
       for (int i = 0; i < m.num_robots; ++i) {
@@ -181,9 +181,19 @@ TEST(PhysicsTest, StressEveryRobotDrivesIntoTheOthers) {
       }
     }
     Step(m, s, a, nullptr, {.auto_reset = false});
-    for (int e = 0; e < s.num_envs(); ++e) worst = std::max(worst, s.max_penetration(e));
+    for (int e = 0; e < s.num_envs(); ++e) {
+      worst = std::max(worst, s.max_penetration(e));
+      for (int i = 0; i < m.num_robots; ++i) {
+        const float lateral = -s.robot_sin(e, i) * s.robot_vx(e, i) +
+                              s.robot_cos(e, i) * s.robot_vy(e, i);
+        worst_slip = std::max(worst_slip, std::abs(lateral));
+      }
+    }
   }
   EXPECT_LT(worst, 0.01f) << "deepest penetration " << worst << " m";
+  // No lateral slip even for robots pressed from all sides (this was 0.1 m/s when the wheel
+  // and no-slip constraints were solved before the contacts in each iteration).
+  EXPECT_LT(worst_slip, 1e-4f) << "largest lateral speed " << worst_slip << " m/s";
   RecordProperty("max_penetration_m", std::to_string(worst));
 }
 
