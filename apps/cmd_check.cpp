@@ -1,12 +1,212 @@
-// `tihdp check`: scaffolding, replaced by the real command (issue 3).
+// `tihdp check`: runs the runtime monitors (analysis/monitors.h) over rollout files or fresh
+// rollouts of a team, prints a summary table, writes JSON (and JUnit XML on request), and exits
+// 0 if every invariant held, 1 on a violation, 2 on bad input (an unreadable or corrupt file,
+// an unknown team, scenario or monitor).
 
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "analysis/check_report.h"
+#include "analysis/monitors.h"
 #include "apps/commands.h"
+#include "apps/progress.h"
+#include "model/builtin_scenarios.h"
+#include "model/error.h"
 
 namespace apps {
+namespace {
 
-void AddCheckCommand(CLI::App& app, const std::string&, int* exit_code) {
-  CLI::App* cmd = app.add_subcommand("check", "(not built yet)");
-  cmd->callback([exit_code]() { *exit_code = 1; });
+struct CheckArgs {
+  std::vector<std::string> files;
+  std::string team;
+  std::string scenario;
+  int episodes = 8;
+  std::uint64_t seed = 1;
+  PriorityArgs priority;
+  int threads = 1;
+  int batch = 256;
+  std::vector<std::string> monitors;
+  bool list = false;
+  std::string json = "out/check/check.json";
+  std::string junit;
+  int keep = 20;
+  double simplex_tol = analysis::MonitorConfig{}.simplex_tol;
+  double penetration_tol = analysis::MonitorConfig{}.penetration_tol_m;
+  bool quiet = false;
+  std::string command;
+};
+
+constexpr const char* kPrefix = "tihdp check: ";
+
+void ListMonitors(const analysis::MonitorConfig& config) {
+  for (const auto& m : analysis::MakeAllMonitors(config)) {
+    std::string tags;
+    for (const std::string& t : m->tags()) tags += (tags.empty() ? "" : ", ") + t;
+    std::printf("%s %s [%s]\n    %s\n    tolerance: %s\n", std::string(m->id()).c_str(),
+                std::string(m->name()).c_str(), tags.c_str(), std::string(m->description()).c_str(),
+                m->tolerance().c_str());
+  }
+}
+
+// Writes `text` to `path`, creating its directory. @return false (with a message) on failure.
+bool WriteText(const std::string& path, const std::string& text, const char* what) {
+  std::error_code ec;
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.close();
+  if (ec || !out) {
+    std::fprintf(stderr, "%s%s: cannot write %s%s%s\n", kPrefix, path.c_str(), what, ec ? ": " : "",
+                 ec ? ec.message().c_str() : "");
+    return false;
+  }
+  return true;
+}
+
+int RunCheck(const CheckArgs& a) {
+  analysis::MonitorConfig config;
+  config.max_kept_violations = a.keep;
+  config.simplex_tol = a.simplex_tol;
+  config.penetration_tol_m = a.penetration_tol;
+  if (a.list) {
+    ListMonitors(config);
+    return 0;
+  }
+  const bool fresh = !a.team.empty() || !a.scenario.empty();
+  if (a.files.empty() && !fresh) {
+    std::fprintf(stderr,
+                 "%snothing to check: give rollout files, or --team/--scenario for fresh "
+                 "rollouts (see --help)\n",
+                 kPrefix);
+    return 2;
+  }
+  std::unique_ptr<analysis::MonitorSuite> suite;
+  try {
+    suite = std::make_unique<analysis::MonitorSuite>(a.monitors, config);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "%s--monitor: %s\n", kPrefix, e.what());
+    return 2;
+  }
+  // Validate the fresh run's inputs before reading any file, so a typo fails fast.
+  model::Model model;
+  const std::string team = a.team.empty() ? "greedy" : a.team;
+  if (fresh) {
+    try {
+      model = model::Compile(model::LoadScenario(a.scenario.empty() ? "train" : a.scenario));
+    } catch (const model::SpecError& e) {
+      std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
+      return 2;
+    }
+    const auto names = policy::TeamNames();
+    if (std::find(names.begin(), names.end(), team) == names.end()) {
+      std::string known;
+      for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+      std::fprintf(stderr, "%s--team: unknown team '%s' (known: %s)\n", kPrefix, team.c_str(),
+                   known.c_str());
+      return 2;
+    }
+  }
+
+  std::vector<analysis::RolloutCheck> checks;
+  for (const std::string& path : a.files) {
+    Progress bar("check " + std::filesystem::path(path).filename().string(), !a.quiet);
+    checks.push_back(analysis::CheckRolloutFile(path, *suite, [&bar](double f) { bar.Update(f); }));
+    bar.Finish();
+    if (!checks.back().error.empty())
+      std::fprintf(stderr, "%s%s\n", kPrefix, checks.back().error.c_str());
+  }
+  if (fresh) {
+    analysis::RunOptions o;
+    o.episodes = a.episodes;
+    o.seed = a.seed;
+    o.num_threads = a.threads;
+    o.max_batch = a.batch;
+    o.priority = a.priority.Config();
+    Progress bar("check " + team + " on " + model.spec.name, !a.quiet);
+    o.progress = [&bar](double f) { bar.Update(f); };
+    checks.push_back(analysis::CheckFreshRollouts(model, team, o, *suite));
+    bar.Finish();
+    if (!checks.back().error.empty())
+      std::fprintf(stderr, "%s%s\n", kPrefix, checks.back().error.c_str());
+  }
+
+  std::cout << analysis::FormatCheckSummary(checks);
+  const analysis::CheckMeta meta{a.command, NowUtc()};
+  bool written = true;
+  if (!a.json.empty()) {
+    written = WriteText(a.json, analysis::CheckResultsToJson(checks, meta), "JSON") && written;
+    if (written) std::cout << "json: " << a.json << "\n";
+  }
+  if (!a.junit.empty()) {
+    const bool ok = WriteText(a.junit, analysis::CheckResultsToJUnit(checks, meta), "JUnit XML");
+    if (ok) std::cout << "junit: " << a.junit << "\n";
+    written = written && ok;
+  }
+  switch (analysis::Verdict(checks)) {
+    case analysis::CheckVerdict::kBadInput: return 2;
+    case analysis::CheckVerdict::kViolated: return 1;
+    case analysis::CheckVerdict::kPassed: return written ? 0 : 2;
+  }
+  return 2;
+}
+
+}  // namespace
+
+void AddCheckCommand(CLI::App& app, const std::string& command_line, int* exit_code) {
+  auto args = std::make_shared<CheckArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "check",
+      "Run the runtime monitors (priority-layer invariants I1-I5, physics P1-P4, task T1-T2) "
+      "on rollout files or on fresh rollouts of a team.\n"
+      "Examples:\n"
+      "  tihdp check out/rollouts/train-greedy-seed1.jsonl\n"
+      "  tihdp check --team prioritized --scenario train -n 16 --variant paper --junit "
+      "out/check/junit.xml\n"
+      "  tihdp check run.jsonl --monitor I1 --monitor physics\n"
+      "Exit codes: 0 every invariant held, 1 a violation, 2 bad input.");
+  cmd->add_option("files", args->files, "Rollout files (JSON Lines, sim/rollout_format.md)");
+  cmd->add_option("-t,--team", args->team,
+                  "Check fresh rollouts of this team (default greedy when --scenario is given)");
+  cmd->add_option("-s,--scenario", args->scenario,
+                  "Scenario name or YAML file of the fresh rollouts (default train)");
+  cmd->add_option("-n,--episodes", args->episodes, "Fresh episodes to run")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Random seed of the fresh rollouts")->capture_default_str();
+  AddPriorityOptions(cmd, args->priority);
+  cmd->add_option("-j,--threads", args->threads, "Simulator threads")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  cmd->add_option("--batch", args->batch, "Environments stepped together")
+      ->check(CLI::Range(1, 65536))
+      ->capture_default_str();
+  cmd->add_option("-m,--monitor", args->monitors,
+                  "Monitors to run: an id (I1), a name (simplex) or a tag (priority, physics, "
+                  "task); repeatable; default all. --list-monitors shows them");
+  cmd->add_flag("--list-monitors", args->list, "List the monitors and their tolerances, then exit");
+  cmd->add_option("--json", args->json, "Write the results as JSON here ('' to skip)")
+      ->capture_default_str();
+  cmd->add_option("--junit", args->junit,
+                  "Write JUnit XML here: one testcase per monitor per input");
+  cmd->add_option("--keep", args->keep, "Violations kept (and reported) per monitor and input")
+      ->check(CLI::Range(0, 1000000))
+      ->capture_default_str();
+  cmd->add_option("--simplex-tol", args->simplex_tol, "I1: allowed |sum phi - 1|")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--penetration-tol", args->penetration_tol, "P4: allowed overlap (m)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
+  cmd->callback([args, exit_code, &command_line]() {
+    args->command = command_line;
+    *exit_code = RunCheck(*args);
+  });
 }
 
 }  // namespace apps

@@ -67,6 +67,11 @@ void Validate(const PriorityConfig& cfg, const PriorityInput& in) {
 }  // namespace
 
 int ArgmaxTarget(std::span<const double> row, std::span<const unsigned char> delivered) {
+  if (!delivered.empty() && delivered.size() != row.size()) {
+    throw std::invalid_argument("ArgmaxTarget: " + std::to_string(row.size()) +
+                                " priorities but " + std::to_string(delivered.size()) +
+                                " delivery flags");
+  }
   int best = -1;
   for (std::size_t l = 0; l < row.size(); ++l) {
     if (!delivered.empty() && delivered[l]) continue;
@@ -132,6 +137,13 @@ PriorityOutput UpdatePriorities(const PriorityConfig& cfg, const PriorityInput& 
 }
 
 PriorityOutput InitialPriorities(int num_robots, std::span<const unsigned char> delivered) {
+  if (num_robots < 0) throw std::invalid_argument("InitialPriorities: negative robot count");
+  for (std::size_t l = 0; l < delivered.size(); ++l) {
+    if (delivered[l] > 1) {
+      throw std::invalid_argument("InitialPriorities: delivered[" + std::to_string(l) +
+                                  "] must be 0 or 1");
+    }
+  }
   const int M = static_cast<int>(delivered.size());
   int undelivered = 0;
   for (unsigned char d : delivered) undelivered += d == 0;
@@ -151,6 +163,7 @@ PriorityOutput InitialPriorities(int num_robots, std::span<const unsigned char> 
 }
 
 std::vector<int> MapCommands(int M, std::span<const int> ids, std::span<const int> c) {
+  if (M < 0) throw std::invalid_argument("MapCommands: negative object count");
   if (ids.size() != c.size()) {
     throw std::invalid_argument("MapCommands: " + std::to_string(ids.size()) + " ids but " +
                                 std::to_string(c.size()) + " commands");

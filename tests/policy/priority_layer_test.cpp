@@ -9,7 +9,9 @@
 
 #include <cfloat>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <utility>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -40,8 +42,9 @@ void ExpectRow(const std::vector<double>& v, std::size_t first, std::vector<doub
 }
 
 // N = 2, M = 3, k = 0.1, nothing delivered.
-//   robot 0: phi = (0.5, 0.3, 0.2), target 0, alpha 1 (requests its target 0), beta 0, cbar (+1, -1, 0)
-//   robot 1: phi = (0.2, 0.2, 0.6), target 2, alpha 0, beta 1 (responds),         cbar (0, 0, -1)
+//   robot 0: phi = (0.5, 0.3, 0.2), target 0, cbar (+1, -1, 0),
+//            alpha 1 (requests its target 0), beta 0
+//   robot 1: phi = (0.2, 0.2, 0.6), target 2, cbar (0, 0, -1), alpha 0, beta 1 (responds)
 PriorityInput TwoRobotsThreeObjects() {
   return Input(2, 3, {0.5, 0.3, 0.2, 0.2, 0.2, 0.6}, {0, 2}, {1, -1, 0, 0, 0, -1}, {1, 0}, {0, 1},
                {0, 0, 0});
@@ -51,8 +54,9 @@ TEST(PriorityLayerTest, HandComputedStepMatchesTheEquations) {
   // requests: d_0 = e_0, d_1 = 0, so sum_j d_j = (1, 0, 0).
   // robot 0 (sigma 0): phi' = 0.9 (0.5, 0.3, 0.2) + 0.1 (1, -1, 0) = (0.55, 0.17, 0.18), sum 0.9,
   //   phi = (0.55, 0.17, 0.18) / 0.9 = (11/18, 17/90, 0.2) = (0.6111.., 0.1888.., 0.2), target 0.
-  // robot 1 (sigma 1): phi' = 0.9 (0.2, 0.2, 0.6) + 0.1 ((0, 0, -1) + (1, 0, 0)) = (0.28, 0.18, 0.44),
-  //   sum 0.9, phi = (14/45, 0.2, 22/45) = (0.3111.., 0.2, 0.4888..), target 2.
+  // robot 1 (sigma 1): phi' = 0.9 (0.2, 0.2, 0.6) + 0.1 ((0, 0, -1) + (1, 0, 0))
+  //   = (0.28, 0.18, 0.44), sum 0.9, phi = (14/45, 0.2, 22/45) = (0.3111.., 0.2, 0.4888..),
+  //   target 2.
   // Nothing goes negative, so both variants agree.
   for (PriorityVariant v : {PriorityVariant::kPaper, PriorityVariant::kProjected}) {
     SCOPED_TRACE(std::string(ToString(v)));
@@ -310,31 +314,33 @@ TEST(PriorityLayerTest, EveryValidationErrorNamesTheField) {
   EXPECT_THAT(UpdateError([](PriorityConfig&, PriorityInput& in) { in.num_objects = -3; }),
               HasSubstr("UpdatePriorities: negative robot or object count"));
 
-  auto expect_error = [](auto field, const char* want) {
-    EXPECT_THAT(UpdateError([field](PriorityConfig&, PriorityInput& in) { field(in); }),
-                HasSubstr(want));
+  // One edit of the valid input per row, and the message it must produce.
+  using Edit = std::function<void(PriorityInput&)>;
+  const std::vector<std::pair<Edit, std::string>> cases = {
+      {[](PriorityInput& in) { in.phi.pop_back(); }, "phi has 5 entries, expected 6"},
+      {[](PriorityInput& in) { in.cbar.push_back(0); }, "cbar has 7 entries, expected 6"},
+      {[](PriorityInput& in) { in.target.pop_back(); }, "target has 1 entries, expected 2"},
+      {[](PriorityInput& in) { in.alpha.clear(); }, "alpha has 0 entries, expected 2"},
+      {[](PriorityInput& in) { in.beta.push_back(0); }, "beta has 3 entries, expected 2"},
+      {[](PriorityInput& in) { in.delivered.pop_back(); }, "delivered has 2 entries, expected 3"},
+      {[](PriorityInput& in) { in.phi[4] = kNaN; }, "phi[4] is not finite (nan)"},
+      {[](PriorityInput& in) { in.phi[0] = kInf; }, "phi[0] is not finite (inf)"},
+      {[](PriorityInput& in) { in.phi[5] = -kInf; }, "phi[5] is not finite (-inf)"},
+      {[](PriorityInput& in) { in.cbar[2] = 2; }, "cbar[2] must be -1, 0 or 1"},
+      {[](PriorityInput& in) { in.cbar[5] = -2; }, "cbar[5] must be -1, 0 or 1"},
+      {[](PriorityInput& in) { in.alpha[1] = 2; }, "alpha[1] must be 0 or 1"},
+      {[](PriorityInput& in) { in.beta[0] = -1; }, "beta[0] must be 0 or 1"},
+      {[](PriorityInput& in) { in.target[0] = 3; },
+       "target[0] must be -1 or an object index below 3"},
+      {[](PriorityInput& in) { in.target[1] = -2; },
+       "target[1] must be -1 or an object index below 3"},
+      {[](PriorityInput& in) { in.delivered[1] = 2; }, "delivered[1] must be 0 or 1"},
   };
-  expect_error([](PriorityInput& in) { in.phi.pop_back(); }, "UpdatePriorities: phi has 5 entries, expected 6");
-  expect_error([](PriorityInput& in) { in.cbar.push_back(0); }, "UpdatePriorities: cbar has 7 entries, expected 6");
-  expect_error([](PriorityInput& in) { in.target.pop_back(); }, "UpdatePriorities: target has 1 entries, expected 2");
-  expect_error([](PriorityInput& in) { in.alpha.clear(); }, "UpdatePriorities: alpha has 0 entries, expected 2");
-  expect_error([](PriorityInput& in) { in.beta.push_back(0); }, "UpdatePriorities: beta has 3 entries, expected 2");
-  expect_error([](PriorityInput& in) { in.delivered.pop_back(); },
-       "UpdatePriorities: delivered has 2 entries, expected 3");
-
-  expect_error([](PriorityInput& in) { in.phi[4] = kNaN; }, "UpdatePriorities: phi[4] is not finite (nan)");
-  expect_error([](PriorityInput& in) { in.phi[0] = kInf; }, "UpdatePriorities: phi[0] is not finite (inf)");
-  expect_error([](PriorityInput& in) { in.phi[5] = -kInf; }, "UpdatePriorities: phi[5] is not finite (-inf)");
-  expect_error([](PriorityInput& in) { in.cbar[2] = 2; }, "UpdatePriorities: cbar[2] must be -1, 0 or 1");
-  expect_error([](PriorityInput& in) { in.cbar[5] = -2; }, "UpdatePriorities: cbar[5] must be -1, 0 or 1");
-  expect_error([](PriorityInput& in) { in.alpha[1] = 2; }, "UpdatePriorities: alpha[1] must be 0 or 1");
-  expect_error([](PriorityInput& in) { in.beta[0] = -1; }, "UpdatePriorities: beta[0] must be 0 or 1");
-  expect_error([](PriorityInput& in) { in.target[0] = 3; },
-       "UpdatePriorities: target[0] must be -1 or an object index below 3");
-  expect_error([](PriorityInput& in) { in.target[1] = -2; },
-       "UpdatePriorities: target[1] must be -1 or an object index below 3");
-  expect_error([](PriorityInput& in) { in.delivered[1] = 2; },
-       "UpdatePriorities: delivered[1] must be 0 or 1");
+  for (const auto& c : cases) {
+    const Edit& edit = c.first;  // not a structured binding: clang 14 cannot capture those
+    EXPECT_THAT(UpdateError([&edit](PriorityConfig&, PriorityInput& in) { edit(in); }),
+                HasSubstr("UpdatePriorities: " + c.second));
+  }
 }
 
 TEST(PriorityLayerTest, ExtremeButFiniteKIsAccepted) {
@@ -348,13 +354,13 @@ TEST(PriorityLayerTest, ExtremeButFiniteKIsAccepted) {
   }
 }
 
-// ---- Known defect ---------------------------------------------------------------------------
-// kProjected exists to keep phi on the simplex, and UpdatePriorities promises that non-finite
-// values are rejected at the boundary rather than propagated. A finite but huge phi passes the
-// validation, and the normalizer overflows: sum_l phi' = 0.9 DBL_MAX + 0.9 DBL_MAX = +inf, so
-// phi = phi' / inf = (0, 0): no longer on the simplex, silently. Either outcome below would be
-// correct: reject the input with std::invalid_argument, or return the simplex point (0.5, 0.5)
-// (e.g. by dividing by the row maximum before summing). THIS TEST FAILS until the layer is fixed.
+// ---- Regression: normalizer overflow ------------------------------------------------------
+// Found by the property suite (analysis/properties/): kProjected exists to keep phi on the
+// simplex, and UpdatePriorities promises that non-finite values are rejected at the boundary
+// rather than propagated. A finite but huge phi passes the validation, and the normalizer
+// overflowed: sum_l phi' = 0.9 DBL_MAX + 0.9 DBL_MAX = +inf, so phi = phi' / inf = (0, 0), off
+// the simplex, silently. Fixed in f50f0c4 (normalize by the row maximum when the sum
+// overflows); either fix would pass: reject the input, or return the simplex point (0.5, 0.5).
 TEST(PriorityLayerBugTest, ProjectedNormalizerOverflowLeavesTheSimplex) {
   const PriorityInput in = Input(1, 2, {DBL_MAX, DBL_MAX}, {0}, {0, 0}, {0}, {0}, {0, 0});
   try {
@@ -362,9 +368,28 @@ TEST(PriorityLayerBugTest, ProjectedNormalizerOverflowLeavesTheSimplex) {
     EXPECT_NEAR(out.phi[0] + out.phi[1], 1.0, 1e-12)
         << "phi = (" << out.phi[0] << ", " << out.phi[1] << "), phi' = (" << out.phi_raw[0]
         << ", " << out.phi_raw[1] << ")";
+    EXPECT_EQ(out.phi[0], out.phi[1]);
+    EXPECT_THAT(out.target, ElementsAre(0));
   } catch (const std::invalid_argument& e) {
     SUCCEED() << e.what();
   }
+}
+
+}  // namespace
+}  // namespace policy
+
+namespace policy {
+namespace {
+
+TEST(PriorityLayerEdgeTest, HelperFunctionsRejectBadSizesAndFlags) {
+  // These read out of bounds / threw std::length_error before (found in review).
+  const std::vector<double> row = {0.5, 0.5};
+  const std::vector<unsigned char> short_mask = {0};
+  EXPECT_THROW(ArgmaxTarget(row, short_mask), std::invalid_argument);
+  const std::vector<unsigned char> bad = {0, 2};
+  EXPECT_THROW(InitialPriorities(1, bad), std::invalid_argument);
+  EXPECT_THROW(InitialPriorities(-1, short_mask), std::invalid_argument);
+  EXPECT_THROW(MapCommands(-1, {}, {}), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,0 +1,534 @@
+// MonitorSuite, monitor selection, and the three ways to feed a suite: a stream, a file, and a
+// fresh run checked live. The monitors themselves are in monitors_priority.cpp (I1..I5) and
+// monitors_physics.cpp (P1..P4, T1, T2).
+
+#include "analysis/monitors.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <istream>
+#include <ostream>
+#include <stdexcept>
+#include <streambuf>
+
+#include "model/spec_yaml.h"
+#include "sim/record.h"
+
+namespace analysis {
+
+// --- Violations and contexts. ---
+
+std::string Describe(const Violation& v) {
+  std::string s;
+  if (!v.source.empty()) {
+    s += v.source;
+    if (v.line > 0) s += ":" + std::to_string(v.line);
+    s += ": ";
+  }
+  std::string where;
+  auto add = [&where](const std::string& part) { where += (where.empty() ? "" : " ") + part; };
+  if (v.t >= 0) {
+    add("t=" + std::to_string(v.t));
+  } else if (v.env >= 0) {
+    add("episode info");
+  }
+  if (v.env >= 0) add("env=" + std::to_string(v.env));
+  if (v.episode >= 0) add("episode=" + std::to_string(v.episode));
+  if (v.robot >= 0) add("robot=" + std::to_string(v.robot));
+  if (v.object >= 0) add("object=" + std::to_string(v.object));
+  if (!where.empty()) s += where + ": ";
+  return s + v.message;
+}
+
+std::string FormatValue(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", x);
+  return buf;
+}
+
+Violation StepContext::At(std::string monitor, int robot, int object, std::string message,
+                          std::vector<std::pair<std::string, double>> values) const {
+  Violation v;
+  v.monitor = std::move(monitor);
+  v.source = rollout ? rollout->source : std::string();
+  v.line = line;
+  v.env = episode ? episode->env : -1;
+  v.episode = episode ? episode->episode : -1;
+  v.t = step ? step->t : -1;
+  v.robot = robot;
+  v.object = object;
+  v.values = std::move(values);
+  v.message = std::move(message);
+  return v;
+}
+
+void Monitor::ObserveEpisode(const RolloutContext&, const sim::EpisodeInfo&,
+                             std::vector<Violation>&) {}
+
+std::string_view ToString(Applicability a) {
+  switch (a) {
+    case Applicability::kApplicable: return "yes";
+    case Applicability::kPartial: return "partial";
+    case Applicability::kNotApplicable: return "n/a";
+  }
+  return "?";
+}
+
+long long RolloutCheck::TotalViolations() const {
+  long long n = 0;
+  for (const MonitorResult& m : monitors) n += m.violations;
+  return n;
+}
+
+// --- Selection. ---
+
+std::vector<std::unique_ptr<Monitor>> MakeAllMonitors(const MonitorConfig& config) {
+  std::vector<std::unique_ptr<Monitor>> all = MakePriorityMonitors(config);
+  for (auto& m : MakePhysicsMonitors(config)) all.push_back(std::move(m));
+  return all;
+}
+
+namespace {
+
+std::string Lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+bool Matches(const Monitor& m, const std::string& selector) {
+  const std::string s = Lower(selector);
+  if (s == "all" || s == Lower(m.id()) || s == Lower(m.name())) return true;
+  for (const std::string& tag : m.tags()) {
+    if (s == Lower(tag)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::vector<std::unique_ptr<Monitor>> SelectMonitors(const std::vector<std::string>& selectors,
+                                                     const MonitorConfig& config) {
+  std::vector<std::unique_ptr<Monitor>> all = MakeAllMonitors(config);
+  if (selectors.empty()) return all;
+  for (const std::string& s : selectors) {
+    const bool any =
+        std::any_of(all.begin(), all.end(), [&s](const auto& m) { return Matches(*m, s); });
+    if (any) continue;
+    std::string ids, tags;
+    std::vector<std::string> seen;
+    for (const auto& m : all) {
+      ids += (ids.empty() ? "" : ", ") + std::string(m->id()) + " (" + std::string(m->name()) + ")";
+      for (const std::string& t : m->tags()) {
+        if (std::find(seen.begin(), seen.end(), t) != seen.end()) continue;
+        seen.push_back(t);
+        tags += (tags.empty() ? "" : ", ") + t;
+      }
+    }
+    throw std::invalid_argument("unknown monitor or tag '" + s + "' (monitors: " + ids +
+                                "; tags: " + tags + ", all)");
+  }
+  std::vector<std::unique_ptr<Monitor>> chosen;
+  for (auto& m : all) {
+    const bool want = std::any_of(selectors.begin(), selectors.end(),
+                                  [&m](const std::string& s) { return Matches(*m, s); });
+    if (want) chosen.push_back(std::move(m));
+  }
+  return chosen;
+}
+
+// --- MonitorSuite. ---
+
+MonitorSuite::MonitorSuite(std::vector<std::unique_ptr<Monitor>> monitors,
+                           const MonitorConfig& config)
+    : monitors_(std::move(monitors)), config_(config) {
+  if (monitors_.empty()) throw std::invalid_argument("MonitorSuite: no monitors");
+  for (const auto& m : monitors_) {
+    if (!m) throw std::invalid_argument("MonitorSuite: null monitor");
+  }
+  if (config_.max_kept_violations < 0) {
+    throw std::invalid_argument("MonitorSuite: max_kept_violations must be >= 0");
+  }
+}
+
+MonitorSuite::MonitorSuite(const std::vector<std::string>& selectors, const MonitorConfig& config)
+    : MonitorSuite(SelectMonitors(selectors, config), config) {}
+
+MonitorSuite::~MonitorSuite() = default;
+MonitorSuite::MonitorSuite(MonitorSuite&&) noexcept = default;
+MonitorSuite& MonitorSuite::operator=(MonitorSuite&&) noexcept = default;
+
+namespace {
+
+// Header geometry that disagrees with the scenario it embeds: the physics monitors use the
+// header's radii (what the file claims) and the model's limits, so say so when they differ.
+void CompareHeader(const sim::RolloutHeader& h, const model::Model& m, const std::string& source,
+                   std::vector<std::string>& warnings) {
+  auto check = [&](const char* field, double header, double model) {
+    if (std::abs(header - model) > 1e-9 * std::max(1.0, std::abs(model))) {
+      warnings.push_back(source + ": header " + field + " = " + std::to_string(header) +
+                         " differs from its scenario's " + std::to_string(model) +
+                         " (monitors use the header's value)");
+    }
+  };
+  check("robot_radius_m", h.robot_radius_m, m.robot_radius_m);
+  check("object_radius_m", h.object_radius_m, m.object_radius_m);
+  check("goal_radius_m", h.goal_radius_m, m.goal_radius_m);
+  check("arena_half_extent_m", h.arena_half_extent_m, m.arena_half_extent_m);
+  if (h.num_robots != m.num_robots || h.num_objects != m.num_objects) {
+    warnings.push_back(source + ": header has " + std::to_string(h.num_robots) + " robots and " +
+                       std::to_string(h.num_objects) + " objects, its scenario " +
+                       std::to_string(m.num_robots) + " and " + std::to_string(m.num_objects) +
+                       "; the scenario is not used");
+  }
+}
+
+}  // namespace
+
+void MonitorSuite::BeginRollout(const sim::RolloutHeader& header, std::string source) {
+  header_ = std::make_unique<sim::RolloutHeader>(header);
+  model_.reset();
+  warnings_.clear();
+  open_.clear();
+  episodes_ = steps_ = 0;
+  context_ = RolloutContext{};
+  context_.header = header_.get();
+  context_.source = std::move(source);
+  if (header_->scenario_yaml.empty()) {
+    context_.model_error = "the header holds no scenario_yaml";
+  } else {
+    try {
+      model_ = std::make_unique<model::Model>(model::Compile(model::LoadSpecFromString(
+          header_->scenario_yaml, context_.source + " (header scenario_yaml)")));
+      CompareHeader(*header_, *model_, context_.source, warnings_);
+      if (model_->num_robots != header_->num_robots ||
+          model_->num_objects != header_->num_objects) {
+        model_.reset();
+        context_.model_error = "the header's scenario has other robot/object counts";
+      }
+    } catch (const std::exception& e) {
+      context_.model_error =
+          std::string("the header's scenario_yaml does not compile: ") + e.what();
+    }
+  }
+  context_.model = model_.get();
+  tally_.assign(monitors_.size(), Tally{});
+  for (std::size_t k = 0; k < monitors_.size(); ++k) {
+    tally_[k].begin_reason = monitors_[k]->Begin(context_);
+  }
+  active_ = true;
+}
+
+void MonitorSuite::Record(std::size_t k, std::vector<Violation>& found) {
+  Tally& t = tally_[k];
+  t.violations += static_cast<long long>(found.size());
+  for (Violation& v : found) {
+    if (static_cast<int>(t.first.size()) >= config_.max_kept_violations) break;
+    t.first.push_back(std::move(v));
+  }
+  found.clear();
+}
+
+void MonitorSuite::BeginEpisode(const sim::EpisodeInfo& info) {
+  if (!active_) throw std::logic_error("MonitorSuite::BeginEpisode outside a rollout");
+  const auto M = static_cast<std::size_t>(header_->num_objects);
+  if (info.goal_x.size() != M || info.goal_y.size() != M || info.classes.size() != M ||
+      info.masses_kg.size() != M) {
+    throw std::invalid_argument("MonitorSuite: episode env=" + std::to_string(info.env) +
+                                " episode=" + std::to_string(info.episode) +
+                                ": goals, classes and masses need " + std::to_string(M) +
+                                " entries");
+  }
+  const auto key = std::make_pair(info.env, info.episode);
+  if (open_.count(key)) {
+    throw std::invalid_argument("MonitorSuite: episode env=" + std::to_string(info.env) +
+                                " episode=" + std::to_string(info.episode) + " already open");
+  }
+  OpenEpisode& ep = open_[key];
+  ep.info = info;
+  ++episodes_;
+  for (std::size_t k = 0; k < monitors_.size(); ++k) {
+    if (!tally_[k].begin_reason.empty()) continue;
+    monitors_[k]->ObserveEpisode(context_, ep.info, scratch_);
+    Record(k, scratch_);
+  }
+}
+
+namespace {
+
+void CheckShape(const sim::RolloutHeader& h, int env, int episode, const sim::StepRecord& s) {
+  auto fail = [&](const std::string& what) {
+    throw std::invalid_argument("MonitorSuite: step env=" + std::to_string(env) +
+                                " episode=" + std::to_string(episode) +
+                                " t=" + std::to_string(s.t) + ": " + what);
+  };
+  const auto N = static_cast<std::size_t>(h.num_robots),
+             M = static_cast<std::size_t>(h.num_objects);
+  if (s.robots.size() != N)
+    fail("robots has " + std::to_string(s.robots.size()) + " entries, N = " + std::to_string(N));
+  if (s.objects.size() != M)
+    fail("objects has " + std::to_string(s.objects.size()) + " entries, M = " + std::to_string(M));
+  if (!s.internals.empty() && s.internals.size() != N)
+    fail("internals must be empty or have N entries");
+  for (const sim::RobotInternals& in : s.internals) {
+    if (!in.priority.empty() && in.priority.size() != M)
+      fail("a priority vector must be empty or have M entries");
+  }
+}
+
+}  // namespace
+
+void MonitorSuite::ObserveStep(int env, int episode, const sim::StepRecord& step,
+                               std::int64_t line) {
+  if (!active_) throw std::logic_error("MonitorSuite::ObserveStep outside a rollout");
+  const auto it = open_.find({env, episode});
+  if (it == open_.end()) {
+    throw std::invalid_argument("MonitorSuite: step for episode env=" + std::to_string(env) +
+                                " episode=" + std::to_string(episode) + " that is not open");
+  }
+  OpenEpisode& ep = it->second;
+  if (ep.has_previous && step.t <= ep.previous.t) {
+    throw std::invalid_argument(
+        "MonitorSuite: t = " + std::to_string(step.t) +
+        " does not exceed the previous t = " + std::to_string(ep.previous.t));
+  }
+  CheckShape(*header_, env, episode, step);
+  StepContext ctx;
+  ctx.rollout = &context_;
+  ctx.episode = &ep.info;
+  ctx.step = &step;
+  ctx.previous = ep.has_previous ? &ep.previous : nullptr;
+  ctx.line = line;
+  for (std::size_t k = 0; k < monitors_.size(); ++k) {
+    Tally& t = tally_[k];
+    if (!t.begin_reason.empty()) continue;
+    const Coverage c = monitors_[k]->Observe(ctx, scratch_);
+    if (c != Coverage::kNone) ++t.checked;
+    if (c == Coverage::kPartial) ++t.partial;
+    Record(k, scratch_);
+  }
+  ++steps_;
+  ep.previous = step;
+  ep.has_previous = true;
+}
+
+void MonitorSuite::EndEpisode(int env, int episode) {
+  if (!active_) throw std::logic_error("MonitorSuite::EndEpisode outside a rollout");
+  if (open_.erase({env, episode}) == 0) {
+    throw std::invalid_argument("MonitorSuite: end of episode env=" + std::to_string(env) +
+                                " episode=" + std::to_string(episode) + " that is not open");
+  }
+}
+
+void MonitorSuite::Observe(const sim::RolloutRecord& r) {
+  switch (r.kind) {
+    case sim::RolloutRecord::Kind::kEpisodeBegin: BeginEpisode(r.info); break;
+    case sim::RolloutRecord::Kind::kStep: ObserveStep(r.env, r.episode, r.step, r.line); break;
+    case sim::RolloutRecord::Kind::kEpisodeEnd: EndEpisode(r.env, r.episode); break;
+  }
+}
+
+RolloutCheck MonitorSuite::EndRollout(std::vector<std::string> warnings) {
+  if (!active_) throw std::logic_error("MonitorSuite::EndRollout outside a rollout");
+  RolloutCheck out;
+  out.source = context_.source;
+  out.scenario = header_->scenario_name;
+  out.team = header_->team;
+  out.priority_variant = header_->priority_variant;
+  out.episodes = episodes_;
+  out.steps = steps_;
+  out.warnings = std::move(warnings);
+  out.warnings.insert(out.warnings.end(), warnings_.begin(), warnings_.end());
+  for (std::size_t k = 0; k < monitors_.size(); ++k) {
+    const Monitor& m = *monitors_[k];
+    Tally& t = tally_[k];
+    MonitorResult r;
+    r.id = m.id();
+    r.name = m.name();
+    r.description = m.description();
+    r.tolerance = m.tolerance();
+    r.tags = m.tags();
+    r.steps_checked = t.checked;
+    r.violations = t.violations;
+    r.first = std::move(t.first);
+    if (!t.begin_reason.empty()) {
+      r.applicability = Applicability::kNotApplicable;
+      r.note = t.begin_reason;
+    } else if (t.checked == 0) {
+      r.applicability = Applicability::kNotApplicable;
+      r.note = steps_ == 0 ? "no step records" : m.NotApplicableReason();
+    } else {
+      r.applicability = t.partial > 0 ? Applicability::kPartial : Applicability::kApplicable;
+      r.note = m.Note();
+    }
+    out.monitors.push_back(std::move(r));
+  }
+  active_ = false;
+  open_.clear();
+  return out;
+}
+
+// --- Feeding a suite. ---
+
+RolloutCheck CheckRolloutStream(std::istream& in, const std::string& source, MonitorSuite& suite,
+                                const CheckProgress& progress, std::uintmax_t total_bytes) {
+  std::unique_ptr<sim::RolloutReader> reader;
+  try {
+    reader = std::make_unique<sim::RolloutReader>(in, source);
+  } catch (const sim::RolloutError& e) {
+    RolloutCheck failed;
+    failed.source = source;
+    failed.error = e.what();
+    return failed;
+  }
+  suite.BeginRollout(reader->header(), source);
+  sim::RolloutRecord record;
+  std::string error;
+  long long count = 0;
+  try {
+    while (reader->Next(&record)) {
+      suite.Observe(record);
+      // Every 1024 records (two or three train episodes): often enough for a bar, and the
+      // seek that reads the position is cheap at that rate.
+      if (progress && total_bytes > 0 && (++count & 1023) == 0) {
+        const std::streamoff pos = in.rdbuf()->pubseekoff(0, std::ios::cur, std::ios::in);
+        if (pos > 0) progress(std::min(1.0, static_cast<double>(pos) / total_bytes));
+      }
+    }
+  } catch (const sim::RolloutError& e) {
+    error = e.what();
+  }
+  std::vector<std::string> warnings;
+  if (error.empty()) warnings = reader->EndOfInputWarnings();
+  RolloutCheck out = suite.EndRollout(std::move(warnings));
+  out.error = std::move(error);
+  if (progress) progress(1.0);
+  return out;
+}
+
+RolloutCheck CheckRolloutFile(const std::string& path, MonitorSuite& suite,
+                              const CheckProgress& progress) {
+  std::ifstream file(path, std::ios::binary);
+  std::error_code ec;
+  const bool is_dir = std::filesystem::is_directory(path, ec);
+  if (!file || is_dir) {
+    RolloutCheck failed;
+    failed.source = path;
+    failed.error =
+        sim::RolloutError(path, 0,
+                          is_dir ? "is a directory, not a rollout file" : "cannot open for reading")
+            .what();
+    return failed;
+  }
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  return CheckRolloutStream(file, path, suite, progress, ec ? 0 : size);
+}
+
+namespace {
+
+// A one-way in-memory pipe: the run's RolloutWriter writes lines into it, a RolloutReader
+// reads them back out (sgetn), and consumed bytes are dropped, so memory stays at about one
+// control step of records however long the run is. The reader treats "no bytes now" as the
+// end of input for now and resumes on its next call, as it does when following a file.
+class PipeBuffer final : public std::streambuf {
+ protected:
+  std::streamsize xsputn(const char* s, std::streamsize n) override {
+    data_.append(s, static_cast<std::size_t>(n));
+    return n;
+  }
+  int_type overflow(int_type c) override {
+    if (!traits_type::eq_int_type(c, traits_type::eof()))
+      data_.push_back(traits_type::to_char_type(c));
+    return traits_type::not_eof(c);
+  }
+  std::streamsize xsgetn(char* s, std::streamsize n) override {
+    const std::size_t k = std::min(static_cast<std::size_t>(n), data_.size() - read_);
+    data_.copy(s, k, read_);
+    read_ += k;
+    if (read_ == data_.size()) {
+      data_.clear();
+      read_ = 0;
+    } else if (read_ > (std::size_t{1} << 20)) {
+      data_.erase(0, read_);
+      read_ = 0;
+    }
+    return static_cast<std::streamsize>(k);
+  }
+  int_type underflow() override {
+    return read_ < data_.size() ? traits_type::to_int_type(data_[read_]) : traits_type::eof();
+  }
+
+ private:
+  std::string data_;
+  std::size_t read_ = 0;
+};
+
+}  // namespace
+
+RolloutCheck CheckFreshRollouts(const model::Model& m, const std::string& team,
+                                const RunOptions& options, MonitorSuite& suite, RunResult* run) {
+  if (options.writer != nullptr) {
+    throw std::invalid_argument("CheckFreshRollouts: options.writer must be null");
+  }
+  // RunEpisodes' own option checks, made here so that a throw from inside the run can only
+  // mean the run itself failed.
+  if (options.episodes < 1) throw std::invalid_argument("episodes must be >= 1");
+  if (options.max_batch < 1) throw std::invalid_argument("max_batch must be >= 1");
+  if (options.num_threads < 1) throw std::invalid_argument("threads must be >= 1");
+  // Probe the team first so that an unknown name fails before anything is written, and to
+  // learn whether it runs a priority layer (the header then names the variant).
+  const bool has_internals =
+      policy::MakeTeam(team, m, 1, {.seed = options.seed, .priority = options.priority})
+          ->HasInternals();
+  sim::RolloutHeader header = sim::MakeRolloutHeader(m);
+  header.team = team;
+  header.seed = options.seed;
+  if (has_internals)
+    header.priority_variant = std::string(policy::ToString(options.priority.variant));
+  const std::string source =
+      "fresh:" + team + "@" + m.spec.name + "/seed" + std::to_string(options.seed);
+
+  PipeBuffer pipe;
+  std::ostream out(&pipe);
+  std::istream in(&pipe);
+  sim::RolloutWriter writer(out, header);
+  sim::RolloutReader reader(in, source);
+  suite.BeginRollout(reader.header(), source);
+  sim::RolloutRecord record;
+  auto drain = [&]() {
+    while (reader.Next(&record)) suite.Observe(record);
+  };
+  RunOptions o = options;
+  o.writer = &writer;
+  o.progress = [&](double f) {
+    drain();
+    if (options.progress) options.progress(f);
+  };
+  // A run that stops half-way (the simulator's non-finite guard, a policy emitting a NaN
+  // command) is a finding, not a crash of the check: keep what was checked and say why.
+  std::string error;
+  RunResult result;
+  try {
+    result = RunEpisodes(m, team, o);
+    writer.Flush();
+  } catch (const std::exception& e) {
+    error = source + ": the run stopped: " + e.what();
+  }
+  try {
+    drain();
+  } catch (const sim::RolloutError& e) {
+    if (error.empty()) error = e.what();
+  }
+  RolloutCheck check = suite.EndRollout(reader.EndOfInputWarnings());
+  check.error = std::move(error);
+  if (run) *run = std::move(result);
+  return check;
+}
+
+}  // namespace analysis

@@ -1,0 +1,249 @@
+// Runtime monitors on the real simulator: fresh rollouts checked live, the same rollouts read
+// from a stream, truncated and corrupt streams. No false positive is allowed here: whatever a
+// team does, the physics and task invariants must hold.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <sstream>
+
+#include "analysis/monitors.h"
+#include "model/builtin_scenarios.h"
+#include "sim/record.h"
+
+namespace analysis {
+namespace {
+
+using ::testing::HasSubstr;
+
+model::Model Scenario(const std::string& name, int steps) {
+  model::ScenarioSpec spec = model::LoadScenario(name);
+  spec.task.episode_steps = steps;
+  return model::Compile(spec);
+}
+
+const MonitorResult& Result(const RolloutCheck& c, const std::string& id) {
+  for (const MonitorResult& m : c.monitors) {
+    if (m.id == id) return m;
+  }
+  ADD_FAILURE() << "no monitor " << id;
+  static const MonitorResult kNone;
+  return kNone;
+}
+
+bool IsPhysicsOrTask(const MonitorResult& m) { return m.id[0] == 'P' || m.id[0] == 'T'; }
+
+void ExpectNoViolations(const RolloutCheck& c, bool physics_and_task_only) {
+  EXPECT_TRUE(c.error.empty()) << c.error;
+  for (const MonitorResult& m : c.monitors) {
+    if (physics_and_task_only && !IsPhysicsOrTask(m) && m.id != "I4" && m.id != "I5") continue;
+    EXPECT_EQ(m.violations, 0) << c.source << " " << m.id << ": "
+                               << (m.first.empty() ? "" : Describe(m.first.front()));
+  }
+}
+
+bool HasTeam(const std::string& name) {
+  const auto names = policy::TeamNames();
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+// A recorded rollout of `team` as a JSON Lines string.
+std::string Record(const model::Model& m, const std::string& team, RunOptions o) {
+  std::stringstream file;
+  sim::RolloutHeader header = sim::MakeRolloutHeader(m);
+  header.team = team;
+  sim::RolloutWriter writer(file, header);
+  o.writer = &writer;
+  RunEpisodes(m, team, o);
+  writer.Flush();
+  return file.str();
+}
+
+TEST(MonitorsLiveTest, FreshGreedyRolloutsHaveNoPhysicsOrTaskViolation) {
+  const model::Model m = Scenario("train", 150);
+  RunOptions o;
+  o.episodes = 6;
+  o.max_batch = 4;  // two batches: records of a batch interleave across environments
+  o.seed = 3;
+  double last = 0;
+  o.progress = [&last](double f) { last = f; };
+  MonitorSuite suite;
+  RunResult run;
+  const RolloutCheck c = CheckFreshRollouts(m, "greedy", o, suite, &run);
+  EXPECT_DOUBLE_EQ(last, 1.0);
+  EXPECT_EQ(run.outcomes.size(), 6u);
+  EXPECT_EQ(c.episodes, 6);
+  EXPECT_EQ(c.steps, 6 * 151);
+  EXPECT_EQ(c.team, "greedy");
+  EXPECT_EQ(c.priority_variant, "");
+  EXPECT_THAT(c.source, HasSubstr("fresh:greedy@train"));
+  EXPECT_TRUE(c.warnings.empty());
+  ExpectNoViolations(c, /*physics_and_task_only=*/false);
+  for (const MonitorResult& r : c.monitors) {
+    if (IsPhysicsOrTask(r)) {
+      EXPECT_EQ(r.applicability, Applicability::kApplicable) << r.id << ": " << r.note;
+      EXPECT_GT(r.steps_checked, 0) << r.id;
+    }
+  }
+  // Greedy records targets only.
+  EXPECT_EQ(Result(c, "I1").applicability, Applicability::kNotApplicable);
+  EXPECT_THAT(Result(c, "I1").note, HasSubstr("team 'greedy'"));
+  EXPECT_EQ(Result(c, "I3").applicability, Applicability::kPartial);
+}
+
+TEST(MonitorsLiveTest, GreedyRolloutRecordedByRunEpisodesReadsBackClean) {
+  const model::Model m = Scenario("eval_3L2M1H_4R", 400);  // full-length episodes
+  RunOptions o;
+  o.episodes = 4;
+  o.seed = 21;
+  std::istringstream in(Record(m, "greedy", o));
+  MonitorSuite suite;
+  const RolloutCheck c = CheckRolloutStream(in, "greedy.jsonl", suite);
+  EXPECT_EQ(c.steps, 4 * 401);
+  EXPECT_TRUE(c.warnings.empty());
+  ExpectNoViolations(c, /*physics_and_task_only=*/false);
+  for (const char* id : {"P2", "P3", "P4", "T1", "T2"}) {
+    EXPECT_EQ(Result(c, id).applicability, Applicability::kApplicable) << id;
+  }
+}
+
+TEST(MonitorsLiveTest, EveryTeamOnEveryKindOfScenarioKeepsThePhysicsInvariants) {
+  for (const char* scenario : {"train", "eval_3L2M1H_4R", "vmas_transport_like"}) {
+    const model::Model m = Scenario(scenario, 100);
+    for (const std::string& team : policy::TeamNames()) {
+      RunOptions o;
+      o.episodes = 3;
+      o.seed = 11;
+      MonitorSuite suite;
+      ExpectNoViolations(CheckFreshRollouts(m, team, o, suite), /*physics_and_task_only=*/true);
+    }
+  }
+}
+
+TEST(MonitorsLiveTest, LiveAndFileChecksOfTheSameRunAgree) {
+  const model::Model m = Scenario("eval_3L2M1H_4R", 80);
+  RunOptions o;
+  o.episodes = 5;
+  o.max_batch = 2;
+  o.seed = 9;
+  const std::string team = HasTeam("prioritized") ? "prioritized" : "greedy";
+  o.priority.variant = policy::PriorityVariant::kPaper;  // violations to compare, if any
+  MonitorSuite live_suite, file_suite;
+  const RolloutCheck live = CheckFreshRollouts(m, team, o, live_suite);
+  std::istringstream in(Record(m, team, o));
+  const RolloutCheck file = CheckRolloutStream(in, "run.jsonl", file_suite);
+  ASSERT_EQ(live.monitors.size(), file.monitors.size());
+  EXPECT_EQ(live.steps, file.steps);
+  for (std::size_t k = 0; k < live.monitors.size(); ++k) {
+    const MonitorResult &a = live.monitors[k], &b = file.monitors[k];
+    EXPECT_EQ(a.violations, b.violations) << a.id;
+    EXPECT_EQ(a.steps_checked, b.steps_checked) << a.id;
+    EXPECT_EQ(a.note, b.note) << a.id;
+    ASSERT_EQ(a.first.size(), b.first.size()) << a.id;
+    for (std::size_t j = 0; j < a.first.size(); ++j) {
+      EXPECT_EQ(a.first[j].message, b.first[j].message);
+      EXPECT_EQ(a.first[j].t, b.first[j].t);
+      EXPECT_EQ(b.first[j].source, "run.jsonl");
+      EXPECT_GT(b.first[j].line, 1);
+    }
+  }
+}
+
+TEST(MonitorsLiveTest, PrioritizedTeamKeepsTheInvariantsProjectedAndBreaksThemAsPaper) {
+  if (!HasTeam("prioritized")) GTEST_SKIP() << "no 'prioritized' team in this build";
+  const model::Model m = Scenario("train", 120);
+  RunOptions o;
+  o.episodes = 4;
+  o.seed = 5;
+  MonitorSuite suite;
+  const RolloutCheck projected = CheckFreshRollouts(m, "prioritized", o, suite);
+  EXPECT_EQ(projected.priority_variant, "projected");
+  ExpectNoViolations(projected, /*physics_and_task_only=*/false);
+  for (const char* id : {"I1", "I2", "I3"}) {
+    EXPECT_EQ(Result(projected, id).applicability, Applicability::kApplicable) << id;
+  }
+  // The paper's equations as written drive priorities negative (cbar = -1): the monitors must
+  // see it, at a concrete step and robot.
+  o.priority.variant = policy::PriorityVariant::kPaper;
+  const RolloutCheck paper = CheckFreshRollouts(m, "prioritized", o, suite);
+  EXPECT_EQ(paper.priority_variant, "paper");
+  const MonitorResult& i1 = Result(paper, "I1");
+  ASSERT_GT(i1.violations, 0);
+  EXPECT_GE(i1.first.front().robot, 0);
+  EXPECT_THAT(i1.first.front().message, HasSubstr("< 0"));
+  ExpectNoViolations(paper, /*physics_and_task_only=*/true);
+}
+
+TEST(MonitorsLiveTest, TruncatedStreamIsCheckedUpToItsLastCompleteStep) {
+  const model::Model m = Scenario("train", 30);
+  RunOptions o;
+  o.episodes = 1;
+  std::string text = Record(m, "greedy", o);
+  // Lines: header, episode, steps t = 0..30, episode_end. Keep the header, the episode and 10
+  // steps, then half of the 11th step line.
+  std::size_t cut = 0;
+  for (int k = 0; k < 12; ++k) cut = text.find('\n', cut) + 1;
+  const std::size_t next = text.find('\n', cut);
+  text = text.substr(0, cut + (next - cut) / 2);
+  std::istringstream in(text);
+  double last = 0;
+  MonitorSuite suite;
+  const RolloutCheck c = CheckRolloutStream(
+      in, "cut.jsonl", suite, [&last](double f) { last = f; }, text.size());
+  EXPECT_TRUE(c.error.empty());
+  EXPECT_EQ(c.steps, 10);
+  EXPECT_DOUBLE_EQ(last, 1.0);
+  ASSERT_EQ(c.warnings.size(), 2u);
+  EXPECT_EQ(c.warnings[0], "cut.jsonl:13: truncated: last line incomplete, ignored");
+  EXPECT_THAT(c.warnings[1], HasSubstr("incomplete: no episode_end record (10 steps read)"));
+  EXPECT_EQ(Result(c, "P4").steps_checked, 10);
+  EXPECT_TRUE(c.Passed());
+}
+
+TEST(MonitorsLiveTest, CorruptStreamReportsFileAndLineAndKeepsWhatCameBefore) {
+  const model::Model m = Scenario("train", 30);
+  RunOptions o;
+  o.episodes = 1;
+  std::string text = Record(m, "greedy", o);
+  // Line 6 is the step t = 3: break its first number.
+  std::size_t start = 0;
+  for (int k = 0; k < 5; ++k) start = text.find('\n', start) + 1;
+  const std::size_t robots = text.find("\"robots\":[[", start) + 11;
+  text.replace(robots, 1, "\"NaN\",");
+  std::istringstream in(text);
+  MonitorSuite suite;
+  const RolloutCheck c = CheckRolloutStream(in, "bad.jsonl", suite);
+  EXPECT_THAT(c.error, HasSubstr("bad.jsonl:6: step: field \"robots[0]"));
+  EXPECT_EQ(c.steps, 3);
+  EXPECT_FALSE(c.Passed());
+  EXPECT_EQ(c.TotalViolations(), 0);
+
+  std::istringstream empty("");
+  const RolloutCheck e = CheckRolloutStream(empty, "empty.jsonl", suite);
+  EXPECT_THAT(e.error, HasSubstr("empty.jsonl:1: empty file"));
+  EXPECT_TRUE(e.monitors.empty());
+  const RolloutCheck missing = CheckRolloutFile("/nonexistent/x.jsonl", suite);
+  EXPECT_EQ(missing.error, "/nonexistent/x.jsonl:0: cannot open for reading");
+}
+
+TEST(MonitorsLiveTest, FreshCheckRejectsBadArguments) {
+  const model::Model m = Scenario("train", 10);
+  MonitorSuite suite;
+  RunOptions o;
+  o.episodes = 1;
+  EXPECT_THROW(CheckFreshRollouts(m, "nobody", o, suite), std::invalid_argument);
+  std::stringstream sink;
+  sim::RolloutWriter writer(sink, sim::MakeRolloutHeader(m));
+  o.writer = &writer;
+  EXPECT_THROW(CheckFreshRollouts(m, "greedy", o, suite), std::invalid_argument);
+  o.writer = nullptr;
+  o.episodes = 0;
+  EXPECT_THROW(CheckFreshRollouts(m, "greedy", o, suite), std::invalid_argument);
+  // The suite is still usable after the failures.
+  o.episodes = 1;
+  EXPECT_TRUE(CheckFreshRollouts(m, "greedy", o, suite).Passed());
+}
+
+}  // namespace
+}  // namespace analysis
