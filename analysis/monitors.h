@@ -18,7 +18,7 @@
 //   I5 domains         discrete action, alpha, beta and c take values in their sets
 //   P1 finite-state    robot and object poses and velocities are finite
 //   P2 speed-limits    commands within the robot limits; free robots move within them
-//   P3 no-slip         free robots have no lateral velocity at the axle
+//   P3 no-slip         robots have no lateral velocity at the axle
 //   P4 penetration     disc-disc and disc-wall overlap within tolerance
 //   T1 delivery        delivered flag == (||z_l - z*_l|| <= D)
 //   T2 reward          reward == eq. (1) from the recorded object velocity and position
@@ -64,15 +64,16 @@ struct MonitorConfig {
   /// limits up to float error (measured 2e-8 m/s).
   double speed_tol_mps = 1e-4;
   double yaw_rate_tol_radps = 1e-4;
-  /// P3: |-sin(theta) vx + cos(theta) vy| allowed for free robots. The no-slip constraint is
-  /// solved exactly in float (measured 3.5e-8 m/s on free robots).
+  /// P3: |-sin(theta) vx + cos(theta) vy| allowed for every robot. The solver applies the
+  /// no-slip constraint last in each iteration, so it holds to float error (measured 3.5e-8
+  /// m/s), in contact too.
   double lateral_tol_mps = 1e-5;
-  /// P2, P3: a robot is "free" during step t when its clearance to every other disc and to the
+  /// P2: a robot is "free" during step t when its clearance to every other disc and to the
   /// walls exceeds the scenario's speculative contact margin plus this, at record t and at
   /// record t - 1. Negative (default): max_speed_mps * control_period_s, the farthest a robot
   /// moves in one step, so no contact can have acted on it during step t. Robots in contact
   /// are exempt: contacts legitimately shove a robot faster than its motors (measured 0.14 m/s
-  /// over the limit) and the solver leaves them a lateral velocity (measured 0.1 m/s).
+  /// over the limit).
   double free_clearance_m = -1.0;
   /// P4: deepest overlap allowed between two discs or a disc and a wall, from the recorded
   /// poses. The solver tolerates contact_slop (2 mm) and its stress test stays below 1 cm.

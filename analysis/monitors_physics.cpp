@@ -239,48 +239,40 @@ class NoSlipMonitor final : public Monitor {
   std::string_view id() const override { return "P3"; }
   std::string_view name() const override { return "no-slip"; }
   std::string_view description() const override {
-    return "Robots free of contacts have no lateral velocity at the axle: "
-           "-sin(theta) vx + cos(theta) vy = 0 (robots in contact are exempt).";
+    return "Robots have no lateral velocity at the axle: -sin(theta) vx + cos(theta) vy = 0, "
+           "in contact too (the solver applies the no-slip constraint last).";
   }
   std::vector<std::string> tags() const override { return {"physics"}; }
   std::string tolerance() const override {
-    return "|v_lateral| <= " + Mps(c_.lateral_tol_mps) + " on free robots (as for P2)";
+    return "|v_lateral| <= " + Mps(c_.lateral_tol_mps) + " on every robot";
   }
   std::string Begin(const RolloutContext& r) override {
     model_ = r.model;
-    exempt_ = checked_ = 0;
-    worst_exempt_ = 0;
-    return model_ ? std::string() : "needs the scenario's contact margin: " + r.model_error;
+    checked_ = 0;
+    worst_ = 0;
+    return model_ ? std::string() : "needs the scenario's model: " + r.model_error;
   }
-  std::string NotApplicableReason() const override {
-    return "no robot was free of contacts at any step";
-  }
+  std::string NotApplicableReason() const override { return "no robot was recorded"; }
   std::string Note() const override {
-    if (exempt_ == 0) return {};
-    return "checked " + std::to_string(checked_) + " robot-step(s); " + std::to_string(exempt_) +
-           " exempt (in or near contact); largest exempt lateral speed " + Mps(worst_exempt_);
+    return "checked " + std::to_string(checked_) + " robot-step(s); largest lateral speed " +
+           Mps(worst_);
   }
 
   Coverage Observe(const StepContext& ctx, std::vector<Violation>& out) override {
     const sim::StepRecord& s = *ctx.step;
-    free_.Compute(ctx, FreeThreshold(*model_, c_));
     bool any = false;
     for (int i = 0; i < static_cast<int>(s.robots.size()); ++i) {
       const sim::RobotFrame& r = s.robots[i];
       const double lateral = -std::sin(r.theta) * r.vx + std::cos(r.theta) * r.vy;
-      if (!free_.free(i)) {
-        ++exempt_;
-        if (std::isfinite(lateral)) worst_exempt_ = std::max(worst_exempt_, std::abs(lateral));
-        continue;
-      }
       any = true;
       ++checked_;
+      if (std::isfinite(lateral)) worst_ = std::max(worst_, std::abs(lateral));
       if (std::abs(lateral) <= c_.lateral_tol_mps) continue;
       out.push_back(
           ctx.At("P3", i, -1,
                  "lateral velocity " + Mps(lateral) + " at heading " + G6(r.theta) +
-                     " rad (velocity (" + G6(r.vx) + ", " + G6(r.vy) +
-                     ") m/s, free of contacts, tolerance " + Mps(c_.lateral_tol_mps) + ")",
+                     " rad (velocity (" + G6(r.vx) + ", " + G6(r.vy) + ") m/s, tolerance " +
+                     Mps(c_.lateral_tol_mps) + ")",
                  {{"v_lateral_mps", lateral}, {"theta", r.theta}, {"vx", r.vx}, {"vy", r.vy}}));
     }
     return any ? Coverage::kFull : Coverage::kNone;
@@ -289,9 +281,8 @@ class NoSlipMonitor final : public Monitor {
  private:
   MonitorConfig c_;
   const model::Model* model_ = nullptr;
-  FreeRobots free_;
-  long long exempt_ = 0, checked_ = 0;
-  double worst_exempt_ = 0;
+  long long checked_ = 0;
+  double worst_ = 0;
 };
 
 // --- P4: contact penetration within tolerance. ---

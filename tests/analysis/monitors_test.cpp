@@ -330,8 +330,10 @@ TEST_F(MonitorsTest, P2FindsASpeedAboveTheLimitAndABadCommand) {
   EXPECT_THAT(ExpectOne(c2, "P2", 1, -1).message, HasSubstr("commanded wheel speed"));
 }
 
-TEST_F(MonitorsTest, P2AndP3ExemptRobotsInContact) {
-  // Robot 0 touches object 1's neighbourhood at t = 1 and 2: shoved and sliding, not judged.
+TEST_F(MonitorsTest, P2ExemptsRobotsInContactButP3DoesNot) {
+  // Robot 0 is in object 1's neighbourhood at t = 1 and 2: shoved faster than its motors may
+  // drive it (P2 exempts it), but the solver keeps no-slip in contact too, so sliding sideways
+  // is still a P3 violation.
   std::vector<sim::StepRecord> steps = {Clean(0), Clean(1), Clean(2)};
   for (int t = 1; t < 3; ++t) {
     steps[t].robots[0].x = 1.0 - 0.31;
@@ -340,9 +342,9 @@ TEST_F(MonitorsTest, P2AndP3ExemptRobotsInContact) {
   steps[2].robots[0].vx = 0.35;
   steps[2].robots[0].vy = 0.05;
   const RolloutCheck c = CheckSteps(steps);
-  ExpectOnly(c, {});
+  ExpectOnly(c, {"P3"});
   EXPECT_THAT(Result(c, "P2").note, HasSubstr("fastest exempt robot 0.353553 m/s"));
-  EXPECT_THAT(Result(c, "P3").note, HasSubstr("largest exempt lateral speed 0.05 m/s"));
+  EXPECT_THAT(Result(c, "P3").note, HasSubstr("largest lateral speed 0.05 m/s"));
 }
 
 TEST_F(MonitorsTest, P3FindsARobotSlidingSideways) {
