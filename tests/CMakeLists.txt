@@ -13,7 +13,7 @@ foreach(folder model sim policy analysis reports apps)
     target_compile_definitions(${folder}_tests PRIVATE
         TIHDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TIHDP_TESTDATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
     if(folder STREQUAL "analysis")
-      target_link_libraries(${folder}_tests PRIVATE tihdp_properties)
+      target_link_libraries(${folder}_tests PRIVATE tihdp_properties nlohmann_json::nlohmann_json)
     endif()
     if(folder STREQUAL "reports")
       target_link_libraries(${folder}_tests PRIVATE nlohmann_json::nlohmann_json)
