@@ -3,7 +3,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -14,33 +13,18 @@
 #include "model/builtin_scenarios.h"
 #include "sim/record.h"
 #include "sim/rollout_io.h"
+#include "tests/apps/run_tihdp.h"
 
 namespace {
 
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-struct Result {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
-
-Result RunTihdp(const std::string& args) {
-  const std::string cmd = std::string(TIHDP_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return {-1, "popen failed"};
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using tihdp_testing::Result;
+using tihdp_testing::RunTihdp;
 
 std::string TempDir(const std::string& name) {
-  const std::string d = ::testing::TempDir() + "/tihdp_check_cli_" + name;
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
+  return tihdp_testing::FreshDir("check_cli_" + name);
 }
 
 std::string ReadFile(const std::string& path) {

@@ -2,39 +2,22 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 
 #include "sim/rollout_io.h"
+#include "tests/apps/run_tihdp.h"
 
 namespace {
 
 using ::testing::HasSubstr;
-
-struct Result {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
-
-Result RunTihdp(const std::string& args) {
-  const std::string cmd = std::string(TIHDP_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return {-1, "popen failed"};
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using tihdp_testing::Result;
+using tihdp_testing::RunTihdp;
 
 std::string TempDir(const std::string& name) {
-  const std::string d = ::testing::TempDir() + "/tihdp_cli_" + name;
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
+  return tihdp_testing::FreshDir("cli_" + name);
 }
 
 TEST(CliTest, HelpEverywhere) {

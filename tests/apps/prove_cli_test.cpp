@@ -2,24 +2,20 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+
+#include "tests/apps/run_tihdp.h"
 
 namespace {
 
 using ::testing::HasSubstr;
 
 std::pair<int, std::string> Prove(const std::string& args) {
-  const std::string cmd = std::string(TIHDP_BINARY) + " prove " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  const tihdp_testing::Result r = tihdp_testing::RunTihdp("prove " + args);
+  return {r.exit_code, r.output};
 }
 
 TEST(ProveCliTest, SmallSizesProveProjectedAndRefutePaper) {

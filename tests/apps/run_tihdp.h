@@ -1,0 +1,38 @@
+#pragma once
+// Runs the `tihdp` program (TIHDP_BINARY, set by tests/CMakeLists.txt) for end-to-end tests.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+namespace tihdp_testing {
+
+struct Result {
+  int exit_code;
+  std::string output;  ///< stdout and stderr together
+};
+
+/// Runs `tihdp ARGS` through the shell and returns its exit code and output.
+inline Result RunTihdp(const std::string& args) {
+  const std::string cmd = std::string(TIHDP_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return {-1, "popen failed"};
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+/// A fresh, empty directory under the test temp dir.
+inline std::string FreshDir(const std::string& name) {
+  const std::string d = ::testing::TempDir() + "/tihdp_" + name;
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+}  // namespace tihdp_testing
