@@ -97,10 +97,10 @@ PriorityOutput UpdatePriorities(const PriorityConfig& cfg, const PriorityInput& 
   for (int l = 0; l < M; ++l) undelivered += in.delivered[l] == 0;
   for (int i = 0; i < N; ++i) {
     const double sigma = cfg.communication && in.beta[i] == 1 ? 1.0 : 0.0;
-    double* raw = &out.phi_raw[static_cast<std::size_t>(i) * M];
-    double* phi = &out.phi[static_cast<std::size_t>(i) * M];
-    const double* old = &in.phi[static_cast<std::size_t>(i) * M];
-    const int* cbar = &in.cbar[static_cast<std::size_t>(i) * M];
+    double* raw = out.phi_raw.data() + static_cast<std::size_t>(i) * M;
+    double* phi = out.phi.data() + static_cast<std::size_t>(i) * M;
+    const double* old = in.phi.data() + static_cast<std::size_t>(i) * M;
+    const int* cbar = in.cbar.data() + static_cast<std::size_t>(i) * M;
     for (int l = 0; l < M; ++l) {
       raw[l] = in.delivered[l] ? 0.0
                                : (1.0 - k) * old[l] + k * (cbar[l] + sigma * out.requests[l]);
@@ -155,7 +155,7 @@ PriorityOutput InitialPriorities(int num_robots, std::span<const unsigned char> 
     for (int l = 0; l < M; ++l) {
       if (!delivered[l]) out.phi[static_cast<std::size_t>(i) * M + l] = 1.0 / undelivered;
     }
-    out.target[i] = ArgmaxTarget({&out.phi[static_cast<std::size_t>(i) * M],
+    out.target[i] = ArgmaxTarget({out.phi.data() + static_cast<std::size_t>(i) * M,
                                   static_cast<std::size_t>(M)}, delivered);
   }
   out.phi_raw = out.phi;
