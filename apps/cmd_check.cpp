@@ -121,12 +121,8 @@ int RunCheck(const CheckArgs& a) {
       std::fprintf(stderr, "%s%s\n", kPrefix, checks.back().error.c_str());
   }
   if (fresh) {
-    analysis::RunOptions o;
-    o.episodes = a.episodes;
-    o.seed = a.seed;
-    o.num_threads = a.threads;
-    o.max_batch = a.batch;
-    o.priority = a.priority.Config();
+    analysis::RunOptions o =
+        MakeRunOptions(a.episodes, a.seed, a.threads, a.batch, a.priority);
     Progress bar("check " + team + " on " + model.spec.name, !a.quiet);
     o.progress = [&bar](double f) { bar.Update(f); };
     checks.push_back(analysis::CheckFreshRollouts(model, team, o, *suite));

@@ -51,12 +51,8 @@ int RunEval(const EvalArgs& a) {
   for (const model::Model& m : models) {
     for (const std::string& team : a.teams) {
       Progress bar(m.spec.name + " / " + team, !a.quiet);
-      analysis::RunOptions o;
-      o.episodes = a.episodes;
-      o.seed = a.seed;
-      o.num_threads = a.threads;
-      o.max_batch = a.batch;
-      o.priority = a.priority.Config();
+      analysis::RunOptions o =
+          MakeRunOptions(a.episodes, a.seed, a.threads, a.batch, a.priority);
       o.progress = [&bar](double f) { bar.Update(f); };
       const analysis::RunResult r = analysis::RunEpisodes(m, team, o);
       bar.Finish();

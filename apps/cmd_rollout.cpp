@@ -68,12 +68,9 @@ int RunRollout(const RolloutArgs& a) {
     if (a.team == "prioritized") header.priority_variant = a.priority.variant;
     sim::RolloutWriter writer(file, header);
     Progress bar("rollout " + m.spec.name + " / " + a.team, !a.quiet);
-    analysis::RunOptions o;
-    o.episodes = a.episodes;
-    o.seed = a.seed;
-    o.num_threads = a.threads;
+    analysis::RunOptions o = MakeRunOptions(a.episodes, a.seed, a.threads,
+                                            analysis::RunOptions{}.max_batch, a.priority);
     o.writer = &writer;
-    o.priority = a.priority.Config();
     o.progress = [&bar](double f) { bar.Update(f); };
     const analysis::RunResult r = analysis::RunEpisodes(m, a.team, o);
     bar.Finish();

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "analysis/runner.h"
 #include "policy/priority_layer.h"
 
 namespace apps {
@@ -22,6 +23,10 @@ struct PriorityArgs {
   policy::PriorityConfig Config() const;
 };
 void AddPriorityOptions(CLI::App* cmd, PriorityArgs& args);
+
+/// RunOptions from the flags every episode-running command has.
+analysis::RunOptions MakeRunOptions(int episodes, std::uint64_t seed, int threads, int batch,
+                                    const PriorityArgs& priority);
 
 /// Default simulator threads: the machine's cores, at least 1.
 int DefaultThreads();

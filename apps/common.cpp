@@ -20,6 +20,17 @@ void AddPriorityOptions(CLI::App* cmd, PriorityArgs& args) {
   cmd->add_flag("--no-com", args.no_com, "Switch the priority layer's communication off");
 }
 
+analysis::RunOptions MakeRunOptions(int episodes, std::uint64_t seed, int threads, int batch,
+                                    const PriorityArgs& priority) {
+  analysis::RunOptions o;
+  o.episodes = episodes;
+  o.seed = seed;
+  o.num_threads = threads;
+  o.max_batch = batch;
+  o.priority = priority.Config();
+  return o;
+}
+
 int DefaultThreads() {
   const unsigned n = std::thread::hardware_concurrency();
   return n == 0 ? 1 : static_cast<int>(n);
