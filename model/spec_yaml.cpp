@@ -167,7 +167,14 @@ class TreeBuilder final : public YAML::EventHandler {
   void OnDocumentEnd() override {}
 
   void OnNull(const YAML::Mark& mark, YAML::anchor_t /*anchor*/) override {
-    Add(YamlNode::Kind::kNull, mark);
+    const int id = Add(YamlNode::Kind::kNull, mark);
+    // yaml-cpp marks an empty value ("count:" then a newline) with the position of the *next*
+    // token, which can be lines further down (or the end of the file). The missing value
+    // belongs to its key, so a null map value takes the key's line.
+    if (const int key = KeyOf(id); key >= 0) {
+      tree_.nodes[static_cast<std::size_t>(id)].line =
+          tree_.nodes[static_cast<std::size_t>(key)].line;
+    }
   }
   void OnAlias(const YAML::Mark& mark, YAML::anchor_t /*anchor*/) override {
     throw SpecError(source_, LineOf(mark), "",
@@ -220,6 +227,17 @@ class TreeBuilder final : public YAML::EventHandler {
     return id;
   }
 
+  /// The key node of `id` if `id` was just added as a map value, else -1.
+  int KeyOf(int id) const {
+    if (stack_.empty()) return -1;
+    const YamlNode& parent = tree_.nodes[static_cast<std::size_t>(stack_.back())];
+    const std::size_t n = parent.children.size();
+    if (parent.kind != YamlNode::Kind::kMap || n < 2 || n % 2 != 0 || parent.children.back() != id) {
+      return -1;
+    }
+    return parent.children[n - 2];
+  }
+
   void Open(int id, const YAML::Mark& mark) {
     if (static_cast<int>(stack_.size()) >= kMaxNesting) {
       throw SpecError(source_, LineOf(mark), "",
@@ -237,6 +255,25 @@ class TreeBuilder final : public YAML::EventHandler {
   std::vector<int> stack_;  // Open collections.
 };
 
+/// YAML forbids NUL in a stream, and yaml-cpp 0.7 does not reject it: in a plain scalar it
+/// reads a raw NUL as the start of an escape sequence (plain scalars have escape character 0),
+/// so "a<NUL>b" loads as "a<BS>" (backspace) and "a<NUL> b" silently as "a b". Refuse such input
+/// before yaml-cpp sees it; an intended NUL can still be written as "\0" in double quotes (and
+/// Validate then rejects it in the text fields).
+void RejectNulBytes(std::string_view text, const std::string& source) {
+  const std::size_t at = text.find('\0');
+  if (at == std::string_view::npos) return;
+  const std::string_view before = text.substr(0, at);
+  const int line = 1 + static_cast<int>(std::count(before.begin(), before.end(), '\n'));
+  const std::size_t line_start = before.rfind('\n');
+  const std::size_t column = at - (line_start == std::string_view::npos ? 0 : line_start + 1) + 1;
+  throw SpecError(source, line, "",
+                  "NUL byte at byte offset " + std::to_string(at) + " (column " +
+                      std::to_string(column) +
+                      "): YAML does not allow NUL characters in a file (scenario files are "
+                      "UTF-8, not UTF-16 or UTF-32)");
+}
+
 /// Parses exactly one YAML document into a tree. Every failure is a SpecError.
 YamlTree ParseYaml(std::string_view text, const std::string& source) {
   if (text.size() > kMaxInputBytes) {
@@ -244,6 +281,7 @@ YamlTree ParseYaml(std::string_view text, const std::string& source) {
                     "input is larger than the limit of 1 MiB (" + std::to_string(kMaxInputBytes) +
                         " bytes)");
   }
+  RejectNulBytes(text, source);
   const NestingEstimate nesting = EstimateNesting(text);
   if (nesting.depth > kMaxNesting) {
     throw SpecError(source, nesting.line, "",
@@ -622,6 +660,9 @@ class SpecReader {
   /// A plain (unquoted) scalar's text; anything else is a type error naming `expected`.
   const std::string& PlainScalar(const std::string& field, const YamlNode& n,
                                  const char* expected) const {
+    if (n.kind == YamlNode::Kind::kNull) {
+      Fail(n.line, field, std::string("has no value (expected ") + expected + ")");
+    }
     if (n.kind != YamlNode::Kind::kScalar || n.quoted) {
       Fail(n.line, field, std::string("expected ") + expected + ", got " + Describe(n));
     }
@@ -664,6 +705,7 @@ class SpecReader {
   }
 
   std::string ReadString(const std::string& field, const YamlNode& n) const {
+    if (n.kind == YamlNode::Kind::kNull) Fail(n.line, field, "has no value (expected a string)");
     if (n.kind != YamlNode::Kind::kScalar) {
       Fail(n.line, field, "expected a string, got " + Describe(n));
     }

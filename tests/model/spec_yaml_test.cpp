@@ -340,7 +340,7 @@ TEST(LoadSpecErrors, StringWhereANumberIsExpected) {
   EXPECT_THAT(ErrorText("name: t\nrobots: {count: \"3\"}\nobjects: {light: 1}\n"),
               HasSubstr("robots.count: expected an integer, got the quoted string '3'"));
   EXPECT_THAT(ErrorText("name: t\nrobots: {count: 3, mass_kg: }\nobjects: {light: 1}\n"),
-              HasSubstr("robots.mass_kg: expected a number, got nothing (null)"));
+              HasSubstr("test.yaml:2: robots.mass_kg: has no value (expected a number)"));
 }
 
 TEST(LoadSpecErrors, BoolMustBeTrueOrFalse) {
@@ -377,6 +377,53 @@ TEST(LoadSpecErrors, AliasesAndTagsAreRejected) {
               HasSubstr("test.yaml:2: explicit YAML tags are not supported"));
 }
 
+// A key with no value ("count:" then a newline). yaml-cpp marks such an implicit null with the
+// position of the *next* token, so the line must come from the key instead.
+TEST(LoadSpecErrors, KeyWithoutValueNamesItsOwnLine) {
+  const SpecError e = LoadError("name: t\nrobots:\n  count:\n  mass_kg: 2\nobjects: {light: 1}\n");
+  EXPECT_STREQ(e.what(), "test.yaml:3: robots.count: has no value (expected an integer)");
+  EXPECT_EQ(e.line(), 3);
+  EXPECT_EQ(e.field(), "robots.count");
+  // The next token several lines (and comments) further down, or the end of the file.
+  EXPECT_STREQ(LoadError("name: t\nobjects: {light: 1}\nrobots:\n  mass_kg:\n\n# c\n\n"
+                         "  count: 3\n").what(),
+               "test.yaml:4: robots.mass_kg: has no value (expected a number)");
+  EXPECT_STREQ(LoadError("name: t\nobjects: {light: 1}\nrobots: {count: 3}\nlayout:\n"
+                         "  random_heading:\n").what(),
+               "test.yaml:5: layout.random_heading: has no value (expected true or false)");
+  EXPECT_STREQ(LoadError("robots: {count: 3}\nobjects: {light: 1}\nname:\n\n\nversion: 1\n")
+                   .what(),
+               "test.yaml:3: name: has no value (expected a string)");
+  // The line recorded for the field (used by Validate's messages) is the key's too.
+  const ScenarioSpec s =
+      LoadSpecFromString("name: t\ndescription:\n\nrobots: {count: 3}\nobjects: {light: 1}\n",
+                         "test.yaml");
+  EXPECT_EQ(s.description, "");
+  EXPECT_EQ(s.source.line_of.at("description"), 2);
+}
+
+// yaml-cpp reads a raw NUL in a plain scalar as an escape: "ab<NUL> cd" would load as "ab cd"
+// and "a<NUL>b" as "a<BS>". The loader refuses the byte instead of passing on altered text.
+TEST(LoadSpecErrors, RawNulByteIsRejectedNotAltered) {
+  const std::string nul(1, '\0');
+  const SpecError e =
+      LoadError("robots: {count: 3}\nobjects: {light: 1}\nname: ab" + nul + " cd\n");
+  EXPECT_STREQ(e.what(),
+               "test.yaml:3: NUL byte at byte offset 47 (column 9): YAML does not allow NUL "
+               "characters in a file (scenario files are UTF-8, not UTF-16 or UTF-32)");
+  for (const std::string& yaml :
+       {"name: a" + nul + "b\nrobots: {count: 3}\nobjects: {light: 1}\n",
+        "name: 'a" + nul + "b'\nrobots: {count: 3}\nobjects: {light: 1}\n",
+        "name: t\n# a comment with " + nul + "\nrobots: {count: 3}\nobjects: {light: 1}\n"}) {
+    EXPECT_THAT(ErrorText(yaml), HasSubstr("NUL byte at byte offset"));
+  }
+  // Written as an escape, the NUL loads exactly (Validate rejects it in a text field).
+  EXPECT_EQ(LoadSpecFromString("name: \"a\\0b\"\nrobots: {count: 3}\nobjects: {light: 1}\n",
+                               "test.yaml")
+                .name,
+            std::string("a") + nul + "b");
+}
+
 // ---------------------------------------------------------------------------------------------
 // Required fields.
 
@@ -386,7 +433,7 @@ TEST(LoadSpecErrors, MissingName) {
   EXPECT_THAT(ErrorText("name: ''\nrobots: {count: 3}\nobjects: {light: 1}\n"),
               HasSubstr("test.yaml:1: name: must be a non-empty string (got '')"));
   EXPECT_THAT(ErrorText("name:\nrobots: {count: 3}\nobjects: {light: 1}\n"),
-              HasSubstr("name: expected a string, got nothing (null)"));
+              HasSubstr("test.yaml:1: name: has no value (expected a string)"));
 }
 
 TEST(LoadSpecErrors, MissingRobotCount) {
