@@ -85,7 +85,13 @@ struct SourceInfo {
 
 struct ScenarioSpec {
   int version = 1;                      ///< Format version; only 1 exists.
-  std::string name;                     ///< Required, non-empty.
+  /// Required. 1 to 64 bytes of letters a-z A-Z, digits, '.', '_' and '-', not starting with
+  /// '.' or '-': the name becomes part of output file names (`tihdp rollout` writes
+  /// out/rollouts/NAME-TEAM-seedN.jsonl), so it must be safe as a file name everywhere.
+  std::string name;
+  /// Free text, at most 4096 bytes of well-formed UTF-8 (no overlong forms, surrogates or code
+  /// points above U+10FFFF: it is written into JSON). No control characters (U+0000..U+001F,
+  /// U+007F..U+009F) except newline and tab, which multi-line descriptions need.
   std::string description;
   RobotSpec robots;
   ObjectSpec objects;

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <numbers>
 #include <string>
+#include <string_view>
 
 #include "model/error.h"
 #include "model/model.h"
@@ -232,6 +233,150 @@ void CheckLayout(const Checker& c, const ScenarioSpec& s) {
   CheckInArena(c, "goals", "goal ring", l.goal_ring_radius_m, nullptr, object_radius, half);
 }
 
+// ---------------------------------------------------------------------------------------------
+// Text fields (the rules are documented next to the fields in model/spec.h).
+//
+// The text ends up in JSON (results.json, rollout headers; nlohmann::json throws on invalid
+// UTF-8, i.e. after the whole run), in terminals and HTML, and the name in output file names.
+// Checking here, before anything runs, turns each of those late failures into an error that
+// names the field and the offending byte.
+
+constexpr std::size_t kMaxNameBytes = 64;
+constexpr std::size_t kMaxDescriptionBytes = 4096;
+
+std::string Hex(unsigned char b) {
+  static constexpr char kDigits[] = "0123456789ABCDEF";
+  return std::string("0x") + kDigits[b >> 4] + kDigits[b & 0xf];
+}
+
+std::string CodePoint(char32_t cp) {
+  static constexpr char kDigits[] = "0123456789ABCDEF";
+  std::string hex;
+  for (char32_t v = cp; v != 0 || hex.size() < 4; v >>= 4) hex.insert(hex.begin(), kDigits[v & 0xf]);
+  return "U+" + hex;
+}
+
+/// One decoded UTF-8 sequence: its length in bytes, or 0 and the reason it is malformed.
+struct Utf8Char {
+  std::size_t length = 0;
+  char32_t cp = 0;
+  std::string error;
+};
+
+/// Decodes the sequence at s[i] by the well-formed byte ranges of Unicode 15, Table 3-7: this
+/// rejects overlong forms (C0, C1, E0 80..9F, F0 80..8F), surrogates (ED A0..BF) and code
+/// points above U+10FFFF (F4 90..BF, F5..FF), not only bad continuation bytes.
+Utf8Char DecodeUtf8(std::string_view s, std::size_t i) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(s[i + k]); };
+  const unsigned char b0 = byte(0);
+  if (b0 < 0x80) return {1, b0, ""};
+  std::size_t length = 0;
+  unsigned char lo = 0x80, hi = 0xBF;  // Allowed range of the second byte.
+  if (b0 < 0xC0) return {0, 0, Hex(b0) + " is a continuation byte without a lead byte"};
+  if (b0 < 0xC2) return {0, 0, Hex(b0) + " starts an overlong encoding"};
+  if (b0 < 0xE0) {
+    length = 2;
+  } else if (b0 < 0xF0) {
+    length = 3;
+    if (b0 == 0xE0) lo = 0xA0;
+    if (b0 == 0xED) hi = 0x9F;
+  } else if (b0 < 0xF5) {
+    length = 4;
+    if (b0 == 0xF0) lo = 0x90;
+    if (b0 == 0xF4) hi = 0x8F;
+  } else {
+    return {0, 0, Hex(b0) + " never occurs in UTF-8 (it would start a code point above U+10FFFF)"};
+  }
+  if (i + length > s.size()) {
+    return {0, 0, "truncated sequence: " + Hex(b0) + " starts " + std::to_string(length) +
+                      " bytes, only " + std::to_string(s.size() - i) + " left"};
+  }
+  const unsigned char b1 = byte(1);
+  if (b1 >= 0x80 && b1 <= 0xBF && (b1 < lo || b1 > hi)) {
+    const char* what = b0 == 0xED ? "encodes a UTF-16 surrogate (U+D800..U+DFFF)"
+                       : b0 == 0xF4 ? "encodes a code point above U+10FFFF"
+                                    : "is an overlong encoding";
+    return {0, 0, Hex(b0) + " " + Hex(b1) + " " + what};
+  }
+  char32_t cp = b0 & (length == 2 ? 0x1F : length == 3 ? 0x0F : 0x07);
+  for (std::size_t k = 1; k < length; ++k) {
+    const unsigned char b = byte(k);
+    if (b < 0x80 || b > 0xBF) {
+      return {0, 0, Hex(b0) + " is followed by " + Hex(b) + ", which is not a continuation byte"};
+    }
+    cp = (cp << 6) | (b & 0x3F);
+  }
+  return {length, cp, ""};
+}
+
+std::string ControlName(char32_t cp) {
+  switch (cp) {
+    case 0x00: return " (NUL)";
+    case 0x09: return " (tab)";
+    case 0x0A: return " (newline)";
+    case 0x0D: return " (carriage return)";
+    case 0x1B: return " (escape)";
+    case 0x7F: return " (delete)";
+    default: return "";
+  }
+}
+
+/// C0 controls, DEL and the C1 controls U+0080..U+009F.
+bool IsControl(char32_t cp) { return cp < 0x20 || (cp >= 0x7F && cp <= 0x9F); }
+
+/// Characters that are safe in a file name on every system we write to (POSIX's portable
+/// file name set).
+bool IsFileNameChar(char32_t cp) {
+  return (cp >= 'a' && cp <= 'z') || (cp >= 'A' && cp <= 'Z') || (cp >= '0' && cp <= '9') ||
+         cp == '.' || cp == '_' || cp == '-';
+}
+
+struct TextRules {
+  std::size_t max_bytes;
+  bool allow_newline_and_tab;
+  bool file_name;  ///< Only IsFileNameChar, and not starting with '.' or '-'.
+};
+
+void CheckText(const Checker& c, const std::string& field, std::string_view text,
+               const TextRules& rules) {
+  if (text.size() > rules.max_bytes) {
+    c.Fail(field, "is " + std::to_string(text.size()) + " bytes long; at most " +
+                      std::to_string(rules.max_bytes) + " are allowed");
+  }
+  for (std::size_t i = 0; i < text.size();) {
+    const Utf8Char ch = DecodeUtf8(text, i);
+    const std::string at = " at byte " + std::to_string(i);
+    if (ch.length == 0) c.Fail(field, "invalid UTF-8" + at + ": " + ch.error);
+    const bool allowed_space = rules.allow_newline_and_tab && (ch.cp == '\n' || ch.cp == '\t');
+    if (IsControl(ch.cp) && !allowed_space) {
+      c.Fail(field, "control character " + CodePoint(ch.cp) + ControlName(ch.cp) + at +
+                        (rules.allow_newline_and_tab
+                             ? " is not allowed (of the control characters only newline and tab are)"
+                             : " is not allowed"));
+    }
+    if (rules.file_name) {
+      const std::string shown = ch.cp < 0x80 ? "'" + std::string(1, static_cast<char>(ch.cp)) + "'"
+                                             : CodePoint(ch.cp);
+      if (!IsFileNameChar(ch.cp)) {
+        c.Fail(field, "character " + shown + at +
+                          " is not allowed: the name is part of output file names, so it may "
+                          "hold only letters a-z A-Z, digits, '.', '_' and '-'");
+      }
+      if (i == 0 && (ch.cp == '.' || ch.cp == '-')) {
+        c.Fail(field, "must not start with " + shown +
+                          " (a hidden file, or a file name that reads as a command-line option)");
+      }
+    }
+    i += ch.length;
+  }
+}
+
+/// Every text field of the scenario. Called from Validate.
+void ValidateText(const Checker& c, const ScenarioSpec& s) {
+  CheckText(c, "name", s.name, {kMaxNameBytes, false, true});
+  CheckText(c, "description", s.description, {kMaxDescriptionBytes, true, false});
+}
+
 }  // namespace
 
 void Validate(const ScenarioSpec& spec) {
@@ -241,6 +386,7 @@ void Validate(const ScenarioSpec& spec) {
                           "; only version 1 exists");
   }
   if (spec.name.empty()) c.Fail("name", "must be a non-empty string (got '')");
+  ValidateText(c, spec);
   CheckRobots(c, spec.robots);
   CheckObjects(c, spec.objects);
   CheckTask(c, spec.task);

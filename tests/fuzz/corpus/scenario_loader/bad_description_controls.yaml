@@ -1,0 +1,4 @@
+name: t
+description: "tab\there, nul \0, esc \e"
+robots: {count: 3}
+objects: {light: 1}

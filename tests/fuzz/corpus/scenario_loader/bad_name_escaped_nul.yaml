@@ -1,0 +1,3 @@
+name: "ab\0cd"
+robots: {count: 3}
+objects: {light: 1}

@@ -1,0 +1,3 @@
+name: ../out/x y
+robots: {count: 3}
+objects: {light: 1}

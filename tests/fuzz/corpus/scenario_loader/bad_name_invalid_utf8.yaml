@@ -1,0 +1,3 @@
+name: a√(z
+robots: {count: 3}
+objects: {light: 1}
