@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package the project needs. Idempotent: installs only what is
 # missing; uses sudo when not root. Usage: scripts/setup.sh
+# Prints one line per stage; apt's own output goes to a log (SETUP_LOG, default
+# ${TMPDIR:-/tmp}/tihdp-setup.log) whose path and last lines are shown if a stage fails.
 set -euo pipefail
 
 PACKAGES=(
@@ -11,22 +13,54 @@ PACKAGES=(
   libz3-dev catch2                  # SMT proofs of the priority layer; user-facing property suite
 )
 
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+installed() {
+  dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"
+}
 
+echo "setup: checking ${#PACKAGES[@]} packages"
 missing=()
 for p in "${PACKAGES[@]}"; do
-  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
-    missing+=("$p")
-  fi
+  installed "$p" || missing+=("$p")
 done
-
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#PACKAGES[@]} packages present"
   exit 0
 fi
-echo "setup: installing ${missing[*]}"
+
+SUDO=()
+if [ "$(id -u)" -ne 0 ]; then
+  if ! command -v sudo > /dev/null; then
+    echo "setup: ${#missing[@]} packages missing (${missing[*]}); run this as root or install sudo" >&2
+    exit 1
+  fi
+  SUDO=(sudo)
+fi
+
+LOG=${SETUP_LOG:-${TMPDIR:-/tmp}/tihdp-setup.log}
+: > "$LOG"
+# Runs one stage with its output in the log; on failure shows where and why.
+stage() {
+  local what=$1; shift
+  echo "setup: $what"
+  if ! "$@" >> "$LOG" 2>&1; then
+    echo "setup: '$what' failed; last lines of $LOG:" >&2
+    tail -n 25 "$LOG" | sed 's/^/  | /' >&2
+    exit 1
+  fi
+}
+
 export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
-echo "setup: done"
+stage "apt-get update (log: $LOG)" "${SUDO[@]}" apt-get update
+noun=packages; [ ${#missing[@]} -eq 1 ] && noun=package
+stage "installing ${#missing[@]} $noun: ${missing[*]}" \
+  "${SUDO[@]}" apt-get install -y --no-install-recommends "${missing[@]}"
+
+still=()
+for p in "${missing[@]}"; do
+  installed "$p" || still+=("$p")
+done
+if [ ${#still[@]} -ne 0 ]; then
+  echo "setup: still missing after apt-get install: ${still[*]} (log: $LOG)" >&2
+  exit 1
+fi
+echo "setup: done, ${#missing[@]} $noun installed"
