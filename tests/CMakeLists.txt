@@ -26,6 +26,23 @@ foreach(folder model sim policy analysis reports apps)
   endif()
 endforeach()
 
+# The README's figures table against a fresh default `tihdp eval` (scripts/readme_figures.sh).
+# Not in fuzz builds (they build only the fuzz targets). The default eval (128 episodes x
+# 3 teams x 4 scenarios) takes 1.5 s in the release build (2 shared cores).
+if(NOT TIHDP_FUZZ)
+  add_executable(readme_figures readme/readme_figures.cpp)
+  target_link_libraries(readme_figures PRIVATE nlohmann_json::nlohmann_json)
+  add_test(NAME readme_figures_tool
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme/readme_figures_test.sh
+                   $<TARGET_FILE:readme_figures>)
+  add_test(NAME readme_figures_current
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/readme_figures.sh --check)
+  set_tests_properties(readme_figures_current PROPERTIES
+      ENVIRONMENT "TIHDP=$<TARGET_FILE:tihdp>;README_FIGURES=$<TARGET_FILE:readme_figures>"
+      TIMEOUT 300 LABELS readme)
+  set_tests_properties(readme_figures_tool PROPERTIES LABELS readme)
+endif()
+
 if(TIHDP_FUZZ)
   add_subdirectory(fuzz)
 endif()
