@@ -265,7 +265,8 @@ struct Utf8Char {
 
 /// Decodes the sequence at s[i] by the well-formed byte ranges of Unicode 15, Table 3-7: this
 /// rejects overlong forms (C0, C1, E0 80..9F, F0 80..8F), surrogates (ED A0..BF) and code
-/// points above U+10FFFF (F4 90..BF, F5..FF), not only bad continuation bytes.
+/// points above U+10FFFF (F4 90..BF, F5..F7; F8..FF never start anything), not only bad
+/// continuation bytes.
 Utf8Char DecodeUtf8(std::string_view s, std::size_t i) {
   const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(s[i + k]); };
   const unsigned char b0 = byte(0);
@@ -284,25 +285,26 @@ Utf8Char DecodeUtf8(std::string_view s, std::size_t i) {
     length = 4;
     if (b0 == 0xF0) lo = 0x90;
     if (b0 == 0xF4) hi = 0x8F;
-  } else {
+  } else if (b0 < 0xF8) {
     return {0, 0, Hex(b0) + " never occurs in UTF-8 (it would start a code point above U+10FFFF)"};
-  }
-  if (i + length > s.size()) {
-    return {0, 0, "truncated sequence: " + Hex(b0) + " starts " + std::to_string(length) +
-                      " bytes, only " + std::to_string(s.size() - i) + " left"};
-  }
-  const unsigned char b1 = byte(1);
-  if (b1 >= 0x80 && b1 <= 0xBF && (b1 < lo || b1 > hi)) {
-    const char* what = b0 == 0xED ? "encodes a UTF-16 surrogate (U+D800..U+DFFF)"
-                       : b0 == 0xF4 ? "encodes a code point above U+10FFFF"
-                                    : "is an overlong encoding";
-    return {0, 0, Hex(b0) + " " + Hex(b1) + " " + what};
+  } else {
+    return {0, 0, Hex(b0) + " never occurs in UTF-8"};
   }
   char32_t cp = b0 & (length == 2 ? 0x1F : length == 3 ? 0x0F : 0x07);
   for (std::size_t k = 1; k < length; ++k) {
+    if (i + k >= s.size()) {
+      return {0, 0, "truncated sequence: " + Hex(b0) + " starts " + std::to_string(length) +
+                        " bytes, only " + std::to_string(k) + " left"};
+    }
     const unsigned char b = byte(k);
     if (b < 0x80 || b > 0xBF) {
       return {0, 0, Hex(b0) + " is followed by " + Hex(b) + ", which is not a continuation byte"};
+    }
+    if (k == 1 && (b < lo || b > hi)) {
+      const char* what = b0 == 0xED ? "encodes a UTF-16 surrogate (U+D800..U+DFFF)"
+                         : b0 == 0xF4 ? "encodes a code point above U+10FFFF"
+                                      : "is an overlong encoding";
+      return {0, 0, Hex(b0) + " " + Hex(b) + " " + what};
     }
     cp = (cp << 6) | (b & 0x3F);
   }

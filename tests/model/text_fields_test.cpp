@@ -72,11 +72,17 @@ const std::vector<BadUtf8>& BadUtf8Cases() {
       {"\xf4\x90\x80\x80", "0xF4 0x90 encodes a code point above U+10FFFF"},
       {"\xf5\x80\x80\x80",
        "0xF5 never occurs in UTF-8 (it would start a code point above U+10FFFF)"},
-      {"\xff", "0xFF never occurs in UTF-8 (it would start a code point above U+10FFFF)"},
+      {"\xf7\xbf\xbf\xbf",
+       "0xF7 never occurs in UTF-8 (it would start a code point above U+10FFFF)"},
+      {"\xf8\x88\x80\x80\x80", "0xF8 never occurs in UTF-8"},
+      {"\xff", "0xFF never occurs in UTF-8"},
       {"\xc3\x28", "0xC3 is followed by 0x28, which is not a continuation byte"},
       {"\xe2\x82\x41", "0xE2 is followed by 0x41, which is not a continuation byte"},
       {"\xe2\x82", "truncated sequence: 0xE2 starts 3 bytes, only 2 left"},
       {"\xf0\x9f\x98", "truncated sequence: 0xF0 starts 4 bytes, only 3 left"},
+      {"\xf0\x9f", "truncated sequence: 0xF0 starts 4 bytes, only 2 left"},
+      {"\xe2\x41", "0xE2 is followed by 0x41, which is not a continuation byte"},
+      {"\xe0\x80", "0xE0 0x80 is an overlong encoding"},
   };
   return cases;
 }
@@ -104,6 +110,55 @@ TEST(TextFields, EveryWellFormedBoundaryCodePointIsAccepted) {
   s.description = "\xc2\xa0 \xdf\xbf \xe0\xa0\x80 \xed\x9f\xbf \xee\x80\x80 \xef\xbf\xbf "
                   "\xf0\x90\x80\x80 \xf4\x8f\xbf\xbf \xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80";
   EXPECT_NO_THROW(Validate(s));
+}
+
+/// UTF-8 of `cp` in exactly `bytes` bytes (1 to 4), overlong or out of range if asked to: the
+/// plain bit layout, independent of the decoder under test.
+std::string Encode(char32_t cp, int bytes) {
+  if (bytes == 1) return std::string(1, static_cast<char>(cp));
+  static constexpr unsigned char kLead[] = {0, 0, 0xC0, 0xE0, 0xF0};
+  std::string out(static_cast<std::size_t>(bytes), '\0');
+  for (int k = bytes - 1; k > 0; --k, cp >>= 6) out[k] = static_cast<char>(0x80 | (cp & 0x3F));
+  out[0] = static_cast<char>(kLead[bytes] | cp);
+  return out;
+}
+
+int ShortestLength(char32_t cp) { return cp < 0x80 ? 1 : cp < 0x800 ? 2 : cp < 0x10000 ? 3 : 4; }
+
+// Exhaustive over the code space: every Unicode scalar value outside the control ranges is
+// accepted in its shortest form; every surrogate, every longer-than-shortest form and every
+// 4-byte form above U+10FFFF is rejected.
+TEST(TextFields, Utf8AcceptsExactlyTheShortestFormsOfScalarValues) {
+  ScenarioSpec s = Train();
+  s.description.clear();
+  const auto flush = [&] {
+    ASSERT_NO_THROW(Validate(s)) << "first bytes " << s.description.substr(0, 8);
+    s.description.clear();
+  };
+  for (char32_t cp = 0xA0; cp <= 0x10FFFF; ++cp) {
+    if (cp == 0xD800) cp = 0xE000;
+    s.description += Encode(cp, ShortestLength(cp));
+    if (s.description.size() > 4090) flush();
+  }
+  flush();
+  const auto rejected = [&](const std::string& bytes) {
+    s.description = bytes;
+    try {
+      Validate(s);
+    } catch (const SpecError& e) {
+      return std::string(e.what()).find("invalid UTF-8 at byte 0") != std::string::npos;
+    }
+    return false;
+  };
+  int wrongly_accepted = 0;
+  for (char32_t cp = 0xD800; cp <= 0xDFFF; ++cp) wrongly_accepted += !rejected(Encode(cp, 3));
+  // Every overlong form up to U+07FF, then a stride (prime, so every second byte occurs):
+  // each rejection throws, and 10^5 throws would make this test slow under ASan.
+  for (char32_t cp = 0; cp < 0x10000; cp += cp < 0x800 ? 1 : 13) {
+    for (int n = ShortestLength(cp) + 1; n <= 4; ++n) wrongly_accepted += !rejected(Encode(cp, n));
+  }
+  for (char32_t cp = 0x110000; cp <= 0x1FFFFF; cp += 257) wrongly_accepted += !rejected(Encode(cp, 4));
+  EXPECT_EQ(wrongly_accepted, 0);
 }
 
 // ---------------------------------------------------------------------------------------------
