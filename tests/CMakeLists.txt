@@ -27,8 +27,10 @@ foreach(folder model sim policy analysis reports apps)
 endforeach()
 
 # The README's figures table against a fresh default `tihdp eval` (scripts/readme_figures.sh).
-# Not in fuzz builds (they build only the fuzz targets). The default eval (128 episodes x
-# 3 teams x 4 scenarios) takes 1.5 s in the release build (2 shared cores).
+# Registered in the sanitizer build too: the default eval (128 episodes x 3 teams x
+# 4 scenarios) takes 1.5 s in the release build and 11.6 s under ASan + UBSan
+# (RelWithDebInfo), measured on 2 shared cores, with the same figures in both. Not in fuzz
+# builds (they build only the fuzz targets).
 if(NOT TIHDP_FUZZ)
   add_executable(readme_figures readme/readme_figures.cpp)
   target_link_libraries(readme_figures PRIVATE nlohmann_json::nlohmann_json)
