@@ -1,0 +1,91 @@
+// End-to-end physics test: the penetration bound of monitor P4 (1 cm) holds for every shipped
+// scenario and every scripted team over many episodes, and for a crowded team of 8 robots.
+//
+// Robots of the scripted teams drive into each other, into objects they push together and into
+// walls; these are the contacts in which the sequential-impulse solver was seen to leave 10.8 mm
+// (prioritized, eval_3L2M1H_4R) and 12.6 mm (greedy, 8 robots) of overlap. The episodes are
+// the ones `tihdp check -t TEAM -s SCENARIO -n 64` runs (seed 1, one batch).
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "model/builtin_scenarios.h"
+#include "model/model.h"
+#include "policy/team_policy.h"
+#include "sim/rng.h"
+#include "sim/step.h"
+
+namespace {
+
+constexpr double kPenetrationBoundM = 0.01;  // MonitorConfig::penetration_tol_m (P4).
+
+/// Deepest overlap of any two discs or a disc and a wall in env e, from the positions.
+double DeepestOverlap(const model::Model& m, const sim::BatchState& s, int e) {
+  const int N = m.num_robots, B = m.num_bodies;
+  auto x = [&](int b) { return b < N ? s.robot_x(e, b) : s.object_x(e, b - N); };
+  auto y = [&](int b) { return b < N ? s.robot_y(e, b) : s.object_y(e, b - N); };
+  auto r = [&](int b) { return double{b < N ? m.robot_radius_m : m.object_radius_m}; };
+  const double L = m.arena_half_extent_m;
+  double deepest = 0;
+  for (int a = 0; a < B; ++a) {
+    deepest = std::max({deepest, std::abs(x(a)) + r(a) - L, std::abs(y(a)) + r(a) - L});
+    for (int b = a + 1; b < B; ++b) {
+      deepest = std::max(deepest, r(a) + r(b) - std::hypot(x(b) - x(a), y(b) - y(a)));
+    }
+  }
+  return deepest;
+}
+
+/// Deepest overlap over `episodes` full episodes of `team` (one batch, as `tihdp check`).
+double DeepestOverlapOfRun(const model::Model& m, const std::string& team, int episodes) {
+  const std::uint64_t seed = sim::DeriveSeed(1, 0);
+  sim::BatchState state(m, {.num_envs = episodes, .seed = seed});
+  sim::ResetAll(m, state);
+  auto policy = policy::MakeTeam(team, m, episodes, {.seed = seed});
+  std::vector<int> all(episodes);
+  std::iota(all.begin(), all.end(), 0);
+  policy->OnEpisodeStart(m, state, all);
+  sim::Actions actions(state);
+  double deepest = 0;
+  for (int t = 0; t < m.episode_steps; ++t) {
+    policy->Act(m, state, actions);
+    sim::Step(m, state, actions, nullptr, {.auto_reset = false});
+    for (int e = 0; e < episodes; ++e) {
+      deepest = std::max({deepest, DeepestOverlap(m, state, e),
+                          double{state.max_penetration(e)}});
+    }
+  }
+  return deepest;
+}
+
+TEST(PenetrationTest, EveryShippedScenarioAndTeamStaysWithinTheMonitorBound) {
+  for (const std::string& scenario : model::BuiltinScenarioNames()) {
+    const model::Model m = model::Compile(model::LoadScenario(scenario));
+    for (const std::string team : {"greedy", "prioritized", "random"}) {
+      const double deepest = DeepestOverlapOfRun(m, team, 64);
+      EXPECT_LE(deepest, kPenetrationBoundM) << team << " on " << scenario;
+      RecordProperty(team + "_" + scenario + "_max_overlap_m", std::to_string(deepest));
+      std::printf("  %-12s %-22s deepest overlap %.5f m\n", team.c_str(), scenario.c_str(),
+                  deepest);
+    }
+  }
+}
+
+TEST(PenetrationTest, EightGreedyRobotsStayWithinTheMonitorBound) {
+  model::ScenarioSpec spec = model::LoadScenario("train");
+  spec.robots.count = 8;
+  const model::Model m = model::Compile(spec);
+  for (const std::string team : {"greedy", "prioritized"}) {
+    const double deepest = DeepestOverlapOfRun(m, team, 64);
+    EXPECT_LE(deepest, kPenetrationBoundM) << team << " with 8 robots";
+    std::printf("  %-12s %-22s deepest overlap %.5f m\n", team.c_str(), "train, 8 robots",
+                deepest);
+  }
+}
+
+}  // namespace
