@@ -9,8 +9,17 @@
 //   5. Relax        iterations without push-out bias, removing the bias velocity again.
 // Constraints, all velocity-level with bounded impulses:
 //   - robot wheels: each wheel drives its ground speed to the commanded wheel speed with at
-//     most F_push/2 of traction, so a robot pushing something too heavy stalls;
-//   - robot lateral no-slip at the axle (unbounded);
+//     most F_push/2 of traction, so a robot pushing something too heavy stalls; the two wheels
+//     are solved together, exactly (a 2x2 box-constrained problem), because one after the other
+//     they converge slowly when the track is narrow (the yaw mode is then much heavier than the
+//     forward mode: with a 1 cm track a robot overshot its yaw-rate limit, 1.92 for 1.82 rad/s);
+//   - robot lateral no-slip at the axle (unbounded): built into the robot's coordinates rather
+//     than solved as a constraint. A robot moves only along its heading (forward speed u, yaw
+//     rate w; its world velocity is u (cos, sin)), so every impulse on it acts through
+//     u += (P . heading) / m, and contacts see a robot as infinitely heavy sideways. As a
+//     solved row, no-slip had to come last in each iteration to hold exactly, which left the
+//     robots' motors the last word over the contacts: robots pressed by other robots drove
+//     into them by up to 12.6 mm. Now contacts come last and no-slip still holds exactly;
 //   - object ground friction: Coulomb with stiction, |impulse| <= mu m g h (a 2-D friction
 //     constraint toward zero velocity), and a torsional limit (2/3) mu m g r h;
 //   - contacts: inelastic normal impulse >= 0 and Coulomb friction |t| <= mu_c n.
@@ -22,18 +31,22 @@
 
 #include "sim/detail/solver.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace sim::detail {
 
 Scratch::Scratch(const model::Model& m)
-    : num_bodies(m.num_bodies), num_pairs(m.num_bodies * (m.num_bodies - 1) / 2) {
+    : num_bodies(m.num_bodies),
+      num_pairs(m.num_bodies * (m.num_bodies - 1) / 2),
+      num_robots(m.num_robots) {
   const std::size_t B = m.num_bodies + 1;  // + the static wall body
   for (std::vector<f8>* v : {&px, &py, &px0, &py0, &vx, &vy, &w, &im, &ii}) v->assign(B, f8{});
   radius.assign(B, 0.0f);
   const std::size_t N = m.num_robots, M = m.num_objects;
-  for (std::vector<f8>* v : {&c, &s, &target_l, &target_r, &j_l, &j_r, &j_lat}) v->assign(N, f8{});
-  for (std::vector<f8>* v : {&mass, &inertia, &fric_f, &fric_t, &j_fx, &j_fy, &j_fw, &th}) {
+  for (std::vector<f8>* v : {&c, &s, &target_l, &target_r, &j_l, &j_r}) v->assign(N, f8{});
+  for (std::vector<f8>* v : {&mass, &inertia, &fric_f, &fric_t, &j_fx, &j_fy, &j_fw, &th,
+                             &dx_fric, &dy_fric, &scale_fric}) {
     v->assign(M, f8{});
   }
   const std::size_t slots = num_pairs + m.num_bodies * 4;
@@ -46,9 +59,73 @@ namespace {
 
 struct Params {
   float h, inv_h;
-  f8 half_track, wheel_mass, wheel_limit, lateral_mass;
+  f8 half_track, wheel_limit;
   float margin, slop, beta, max_corr, mu_c, arena;
+  /// Largest speed change one contact needs: 2 v_max + max_correction_speed + the rim speed
+  /// of two discs spinning at the yaw-rate limit (for the tangential row).
+  float max_dv;
 };
+
+inline f8 Abs(f8 x) { return Select(x < f8{}, -x, x); }
+
+/// 1 / x where x > 0, else 0: the effective mass of a row along which nothing can move (a
+/// robot side-on to a wall: it cannot slide sideways) is infinite, and such a row can apply
+/// no impulse that changes anything; 0 makes it inert instead of dividing by zero.
+inline f8 InvOrZero(f8 x) {
+  const m8 ok = x > f8{};
+  return Select(ok, 1.0f / Select(ok, x, Splat(1.0f)), f8{});
+}
+
+/// Inverse mass of body `b` along unit direction (nx, ny), as the solver uses it: a robot
+/// moves only along its heading, so its true value is im (n . heading)^2, which is used down to
+/// (n . heading)^2 = 1/4 (60 degrees off the heading) and floored there. Near side-on the true
+/// effective mass diverges: one solve would send the robot along its heading at v / |n . h|
+/// to close a normal speed v, and warm-started into the next sub-step after the robot had
+/// turned a little, such an impulse launched robots pressed side by side at tens of m/s. With
+/// the floor a side-on row converges over the iterations instead (each step at most closes
+/// the gap, never overshoots), as free bodies would.
+inline f8 InvMassAlong(const Scratch& sc, int b, f8 nx, f8 ny) {
+  if (b >= sc.num_robots) return sc.im[b];
+  const f8 along = nx * sc.c[b] + ny * sc.s[b];
+  return sc.im[b] * Max(along * along, Splat(0.25f));
+}
+
+/// Linear impulse (ix, iy) applied to body b: robots take only its component along the heading.
+inline void ApplyLinear(Scratch& sc, int b, f8 ix, f8 iy) {
+  if (b >= sc.num_robots) {
+    sc.vx[b] += sc.im[b] * ix;
+    sc.vy[b] += sc.im[b] * iy;
+    return;
+  }
+  const f8 du = sc.im[b] * (ix * sc.c[b] + iy * sc.s[b]);
+  sc.vx[b] += du * sc.c[b];
+  sc.vy[b] += du * sc.s[b];
+}
+
+/// Speed of body b along its free direction per unit impulse along n: im |n . heading| for a
+/// robot (it moves along its heading), im otherwise.
+inline f8 SpeedPerImpulse(const Scratch& sc, int b, f8 nx, f8 ny) {
+  if (b >= sc.num_robots) return sc.im[b];
+  return sc.im[b] * Abs(nx * sc.c[b] + ny * sc.s[b]);
+}
+
+/// Factor on a contact's push-out speed so that no body is pushed faster than that speed.
+/// Closing a separation rate v along n takes an impulse v / kn, which moves body x at
+/// v * SpeedPerImpulse(x) / kn: at most v for bodies that move freely, but a robot nearly
+/// side-on to the normal (|n . heading| = d) moves at about v / d, and d -> 0 launched robots
+/// pressed sideways between a wall and a robot at hundreds of m/s. Only the push-out is
+/// scaled: stopping an approach needs at most the robot's own speed.
+inline f8 PushScale(f8 kn, f8 fastest) { return Min(Splat(1.0f), kn * InvOrZero(fastest)); }
+
+/// Cap on a contact's accumulated normal impulse: the impulse that changes the speed of the
+/// fastest-responding body by max_dv. No contact needs more: bodies close at most at
+/// 2 v_max and are pushed apart at most at max_correction_speed, and stopping a closing speed
+/// v takes v / kn <= v / fastest (kn >= fastest^2 / im for every body kind). A robot side-on
+/// to the normal needs a huge impulse to be held (it cannot slide sideways); uncapped, such an
+/// impulse, warm-started into the next sub-step after the robot turned a little, launched it.
+inline f8 MaxNormalImpulse(const Params& p, f8 fastest) {
+  return Splat(p.max_dv) * InvOrZero(fastest);
+}
 
 // --- Stage 1: collide. ---
 void Collide(Scratch& sc, const Params& p, f8& max_pen) {
@@ -83,11 +160,17 @@ void Collide(Scratch& sc, const Params& p, f8& max_pen) {
       k.ny = Select(ok, dy / safe_d, zero);
       k.sep0 = sep;
       k.active = active;
-      const f8 kn = sc.im[a] + sc.im[b];
-      const f8 kt = kn + sc.ii[a] * (k.ra * k.ra) + sc.ii[b] * (k.rb * k.rb);
-      k.mass_n = 1.0f / kn;
-      k.mass_t = 1.0f / kt;
-      k.impulse_n = Select(active, sc.slot_n[slot], zero);
+      const f8 tx = -k.ny, ty = k.nx;
+      const f8 kn = InvMassAlong(sc, a, k.nx, k.ny) + InvMassAlong(sc, b, k.nx, k.ny);
+      const f8 kt = InvMassAlong(sc, a, tx, ty) + InvMassAlong(sc, b, tx, ty) +
+                    sc.ii[a] * (k.ra * k.ra) + sc.ii[b] * (k.rb * k.rb);
+      k.mass_n = InvOrZero(kn);
+      k.mass_t = InvOrZero(kt);
+      const f8 fastest =
+          Max(SpeedPerImpulse(sc, a, k.nx, k.ny), SpeedPerImpulse(sc, b, k.nx, k.ny));
+      k.push_scale = PushScale(kn, fastest);
+      k.max_impulse_n = MaxNormalImpulse(p, fastest);
+      k.impulse_n = Select(active, Min(sc.slot_n[slot], k.max_impulse_n), zero);
       k.impulse_t = Select(active, sc.slot_t[slot], zero);
       max_pen = Max(max_pen, Select(active, -sep, zero));
       sc.contacts.push_back(k);
@@ -118,9 +201,13 @@ void Collide(Scratch& sc, const Params& p, f8& max_pen) {
       k.ny = Splat(kWallNy[wall]);
       k.sep0 = sep;
       k.active = active;
-      k.mass_n = 1.0f / sc.im[a];
-      k.mass_t = 1.0f / (sc.im[a] + sc.ii[a] * (k.ra * k.ra));
-      k.impulse_n = Select(active, sc.slot_n[s], zero);
+      const f8 kn = InvMassAlong(sc, a, k.nx, k.ny);
+      k.mass_n = InvOrZero(kn);
+      const f8 fastest = SpeedPerImpulse(sc, a, k.nx, k.ny);
+      k.push_scale = PushScale(kn, fastest);
+      k.max_impulse_n = MaxNormalImpulse(p, fastest);
+      k.mass_t = InvOrZero(InvMassAlong(sc, a, -k.ny, k.nx) + sc.ii[a] * (k.ra * k.ra));
+      k.impulse_n = Select(active, Min(sc.slot_n[s], k.max_impulse_n), zero);
       k.impulse_t = Select(active, sc.slot_t[s], zero);
       max_pen = Max(max_pen, Select(active, -sep, zero));
       sc.contacts.push_back(k);
@@ -133,11 +220,9 @@ inline void ApplyContactImpulse(Scratch& sc, const Contact& k, f8 jn, f8 jt) {
   const f8 tx = -k.ny, ty = k.nx;
   const f8 ix = jn * k.nx + jt * tx;
   const f8 iy = jn * k.ny + jt * ty;
-  sc.vx[k.a] -= sc.im[k.a] * ix;
-  sc.vy[k.a] -= sc.im[k.a] * iy;
+  ApplyLinear(sc, k.a, -ix, -iy);
   sc.w[k.a] -= sc.ii[k.a] * (k.ra * jt);
-  sc.vx[k.b] += sc.im[k.b] * ix;
-  sc.vy[k.b] += sc.im[k.b] * iy;
+  ApplyLinear(sc, k.b, ix, iy);
   sc.w[k.b] -= sc.ii[k.b] * (k.rb * jt);
 }
 
@@ -146,8 +231,8 @@ void WarmStart(Scratch& sc, const model::Model& m, const Params& p) {
   for (int i = 0; i < m.num_robots; ++i) {
     const f8 jf = sc.j_l[i] + sc.j_r[i];
     const f8 jw = (sc.j_r[i] - sc.j_l[i]) * p.half_track;
-    sc.vx[i] += sc.im[i] * (jf * sc.c[i] - sc.j_lat[i] * sc.s[i]);
-    sc.vy[i] += sc.im[i] * (jf * sc.s[i] + sc.j_lat[i] * sc.c[i]);
+    sc.vx[i] += sc.im[i] * (jf * sc.c[i]);
+    sc.vy[i] += sc.im[i] * (jf * sc.s[i]);
     sc.w[i] += sc.ii[i] * jw;
   }
   for (int l = 0; l < m.num_objects; ++l) {
@@ -159,30 +244,63 @@ void WarmStart(Scratch& sc, const model::Model& m, const Params& p) {
   for (const Contact& k : sc.contacts) ApplyContactImpulse(sc, k, k.impulse_n, k.impulse_t);
 }
 
-// Robot i: lateral no-slip, then the two wheel motors (traction-limited).
+// Robot i: the two wheel motors (traction-limited), solved together and exactly.
+//
+// With accumulated wheel impulses (jl, jr) in the box [-lim, lim]^2 and wheel speed errors
+// (eL, eR) = (u - ht w - target_l, u + ht w - target_r), increments (dl, dr) change the
+// errors by K (dl, dr) with K = [[a, b], [b, a]], a = im + ht^2 ii, b = im - ht^2 ii: the sum
+// dl + dr drives the forward mode (stiffness im), the difference the yaw mode (ht^2 ii). The
+// new impulses minimise the convex g = 1/2 d.K d + d.e over the box: the unconstrained
+// minimiser if it lies in the box, else the best of the four edges' clamped 1-D minimisers
+// (the minimum of a convex function over a box it does not contain lies on an edge).
 inline void SolveRobot(Scratch& sc, int i, const Params& p) {
   const f8 c = sc.c[i], s = sc.s[i];
-  {
-    const f8 v_lat = c * sc.vy[i] - s * sc.vx[i];
-    const f8 dj = -v_lat * p.lateral_mass;
-    sc.j_lat[i] += dj;
-    sc.vx[i] -= sc.im[i] * (dj * s);
-    sc.vy[i] += sc.im[i] * (dj * c);
-  }
+  const f8 im = sc.im[i], ht = p.half_track;
+  const f8 kd = ht * ht * sc.ii[i];  // yaw-mode compliance of a wheel impulse
+  const f8 ka = im + kd, kb = im - kd, inv_ka = 1.0f / ka;
+  const f8 u = c * sc.vx[i] + s * sc.vy[i];
+  const f8 el = u - ht * sc.w[i] - sc.target_l[i];
+  const f8 er = u + ht * sc.w[i] - sc.target_r[i];
+  const f8 jl = sc.j_l[i], jr = sc.j_r[i];
   const f8 lim = p.wheel_limit;
+  const f8 dsum = -(el + er) / (2.0f * im);
+  const f8 ddiff = (el - er) / (2.0f * kd);
+  f8 best_l = jl + 0.5f * (dsum - ddiff);
+  f8 best_r = jr + 0.5f * (dsum + ddiff);
+  const m8 inside = (Abs(best_l) <= lim) & (Abs(best_r) <= lim);
+  auto cost = [&](f8 dl, f8 dr) {
+    const f8 ds = dl + dr, dd = dr - dl;
+    return 0.5f * (im * ds * ds + kd * dd * dd) + dl * el + dr * er;
+  };
+  f8 best_cost = Splat(__builtin_inff());
+  f8 edge_l = best_l, edge_r = best_r;
   for (int side = 0; side < 2; ++side) {
-    // Left wheel sits at +half_track (body y), so its ground speed is v - half_track * w.
-    const f8 sign = Splat(side == 0 ? -1.0f : 1.0f);
-    f8& j = side == 0 ? sc.j_l[i] : sc.j_r[i];
-    const f8 target = side == 0 ? sc.target_l[i] : sc.target_r[i];
-    const f8 v_wheel = c * sc.vx[i] + s * sc.vy[i] + sign * p.half_track * sc.w[i];
-    const f8 j_new = Clamp(j - p.wheel_mass * (v_wheel - target), -lim, lim);
-    const f8 dj = j_new - j;
-    j = j_new;
-    sc.vx[i] += sc.im[i] * (dj * c);
-    sc.vy[i] += sc.im[i] * (dj * s);
-    sc.w[i] += sc.ii[i] * (sign * p.half_track * dj);
+    for (int end = 0; end < 2; ++end) {
+      const f8 bound = end == 0 ? -lim : lim;
+      f8 l, r;
+      if (side == 0) {  // left wheel at its bound, right wheel free
+        l = bound;
+        r = Clamp(jr - (er + kb * (l - jl)) * inv_ka, -lim, lim);
+      } else {
+        r = bound;
+        l = Clamp(jl - (el + kb * (r - jr)) * inv_ka, -lim, lim);
+      }
+      const f8 g = cost(l - jl, r - jr);
+      const m8 better = g < best_cost;
+      best_cost = Select(better, g, best_cost);
+      edge_l = Select(better, l, edge_l);
+      edge_r = Select(better, r, edge_r);
+    }
   }
+  best_l = Select(inside, best_l, edge_l);
+  best_r = Select(inside, best_r, edge_r);
+  const f8 dl = best_l - jl, dr = best_r - jr;
+  sc.j_l[i] = best_l;
+  sc.j_r[i] = best_r;
+  const f8 du = im * (dl + dr);
+  sc.vx[i] += du * c;
+  sc.vy[i] += du * s;
+  sc.w[i] += sc.ii[i] * (ht * (dr - dl));
 }
 
 // Object l: Coulomb ground friction with stiction (linear disc limit, torsional limit).
@@ -212,12 +330,14 @@ inline void SolveContact(Scratch& sc, Contact& k, const Params& p, bool use_bias
   const f8 sep = k.sep0 + ((sc.px[b] - sc.px0[b]) - (sc.px[a] - sc.px0[a])) * k.nx +
                  ((sc.py[b] - sc.py0[b]) - (sc.py[a] - sc.py0[a])) * k.ny;
   // Speculative (sep > 0): allow closing only as far as the gap. Penetrating: push out.
-  const f8 push = use_bias ? Max(Min(sep + p.slop, zero) * (p.beta * p.inv_h), Splat(-p.max_corr))
+  const f8 push = use_bias ? Max(Min(sep + p.slop, zero) * (p.beta * p.inv_h), Splat(-p.max_corr)) *
+                                 k.push_scale
                            : zero;
   const f8 bias = Select(sep > zero, sep * p.inv_h, push);
   {
     const f8 vn = (sc.vx[b] - sc.vx[a]) * k.nx + (sc.vy[b] - sc.vy[a]) * k.ny;
-    const f8 jn = Select(k.active, Max(k.impulse_n - k.mass_n * (vn + bias), zero), zero);
+    const f8 jn = Select(
+        k.active, Clamp(k.impulse_n - k.mass_n * (vn + bias), zero, k.max_impulse_n), zero);
     const f8 dj = jn - k.impulse_n;
     k.impulse_n = jn;
     ApplyContactImpulse(sc, k, dj, zero);
@@ -226,7 +346,10 @@ inline void SolveContact(Scratch& sc, Contact& k, const Params& p, bool use_bias
     const f8 tx = -k.ny, ty = k.nx;
     const f8 vt = (sc.vx[b] - sc.vx[a]) * tx + (sc.vy[b] - sc.vy[a]) * ty - k.rb * sc.w[b] -
                   k.ra * sc.w[a];
-    const f8 lim = p.mu_c * k.impulse_n;
+    // Coulomb, and never more than stopping a slip of max_dv takes: a robot held side-on carries
+    // a normal impulse far above what moves it, and mu times that would launch it along its
+    // heading (the rotational terms keep mass_t finite, so this cap bounds the speed change).
+    const f8 lim = Min(p.mu_c * k.impulse_n, k.mass_t * p.max_dv);
     const f8 jt = Clamp(k.impulse_t - k.mass_t * vt, -lim, lim);
     const f8 dj = jt - k.impulse_t;
     k.impulse_t = jt;
@@ -234,34 +357,110 @@ inline void SolveContact(Scratch& sc, Contact& k, const Params& p, bool use_bias
   }
 }
 
-// Robots last: Gauss-Seidel leaves the constraints solved last most exactly satisfied, and
-// "no lateral slip" must hold at the end of the step even for a robot pressed by contacts
-// (solved first, contacts left robots sliding sideways at up to 0.1 m/s in pile-ups).
+// Contacts last: Gauss-Seidel leaves the constraints solved last most exactly satisfied, and
+// non-penetration is the one with a hard bound (monitor P4). The motors' targets and the
+// ground friction are bounded forces whose small residuals only change speeds; no-slip holds
+// by construction in any order (see ApplyLinear).
 void Iterate(Scratch& sc, const model::Model& m, const Params& p, bool use_bias) {
   for (int l = 0; l < m.num_objects; ++l) SolveGroundFriction(sc, m, l, p.h);
-  for (Contact& k : sc.contacts) SolveContact(sc, k, p, use_bias);
   for (int i = 0; i < m.num_robots; ++i) SolveRobot(sc, i, p);
+  for (Contact& k : sc.contacts) SolveContact(sc, k, p, use_bias);
 }
 
-// --- Stage 4: integrate positions; headings rotate by w h (Taylor series to 7th order,
-// exact to float precision for |w h| < 0.5, then renormalized). ---
-void Integrate(Scratch& sc, const model::Model& m, float h) {
+// cos and sin of a, for |a| <= 0.5: Taylor series to 7th order, exact to float precision.
+inline void CosSinSmall(f8 a, f8& ca, f8& sa) {
+  const f8 a2 = a * a;
+  ca = 1.0f - a2 * (1.0f / 2 - a2 * (1.0f / 24 - a2 * (1.0f / 720)));
+  sa = a * (1.0f - a2 * (1.0f / 6 - a2 * (1.0f / 120 - a2 * (1.0f / 5040))));
+}
+
+// cos and sin of any finite a, the same operations in every lane: reduce to [-pi, pi], take an
+// eighth (|a / 8| <= 0.393, where the series is exact) and double the angle three times.
+// Lanes with |a| <= 0.5 use the series directly (one rounding step instead of four).
+inline void CosSin(f8 a, f8& ca, f8& sa) {
+  CosSinSmall(a, ca, sa);
+  const m8 large = Abs(a) > Splat(0.5f);
+  if (!Any(large)) return;
+  constexpr float kTwoPi = 6.28318530717958647692f;
+  f8 turns = a * (1.0f / kTwoPi);
+  for (int k = 0; k < kLanes; ++k) turns[k] = __builtin_rintf(turns[k]);
+  f8 cb, sb;
+  CosSinSmall((a - turns * kTwoPi) * 0.125f, cb, sb);
+  for (int k = 0; k < 3; ++k) {
+    const f8 c2 = cb * cb - sb * sb;
+    sb = 2.0f * sb * cb;
+    cb = c2;
+  }
+  ca = Select(large, cb, ca);
+  sa = Select(large, sb, sa);
+}
+
+// --- Stage 4: integrate positions and headings.
+//
+// Positions: x += h v, which the speculative contacts assume (they let a gap close only as far
+// as h v). For an object that friction alone decelerates during the sub-step, this backward
+// Euler step misses displacement: friction brings its speed down linearly over the time t_f it
+// acts (t_f = h while sliding, shorter in the sub-step it stops in), so it travels
+// h v_end - dv_f t_f / 2 (dv_f = friction impulse / m, t_f = h |j_f| / (mu m g h)), about
+// mu g h^2 / 2 more than h v_end per sub-step: a slide stopped short by about v0 h / 2 (34 %
+// at 0.26 m/s, 96 % at 0.1 m/s). The term is added where the object carries no contact
+// impulse (a push or a collision acts impulsively here, and a pushed object moves with its
+// pusher), and is scaled down so that no speculative contact closes past touching.
+// Headings: rotated by w h exactly (any angle) and renormalized; a robot's velocity turns with
+// it (it has no sideways velocity), which keeps the no-slip condition exact after the update.
+void Integrate(Scratch& sc, const model::Model& m, const Params& p) {
+  const f8 zero{}, one = Splat(1.0f);
+  const float h = p.h;
+  const int N = m.num_robots;
+  for (int l = 0; l < m.num_objects; ++l) {
+    const int b = N + l;
+    const f8 jmag = Sqrt(sc.j_fx[l] * sc.j_fx[l] + sc.j_fy[l] * sc.j_fy[l]);
+    // t_f / (2 m) in units of h: |j| / (2 m limit), 0 on a frictionless floor.
+    const f8 k = Splat(0.5f * h) * sc.im[b] * jmag * InvOrZero(sc.fric_f[l] * h);
+    sc.dx_fric[l] = -k * sc.j_fx[l];
+    sc.dy_fric[l] = -k * sc.j_fy[l];
+    sc.scale_fric[l] = one;
+  }
+  for (const Contact& k : sc.contacts) {
+    const int a = k.a, b = k.b;
+    const bool a_obj = a >= N && a < sc.num_bodies, b_obj = b >= N && b < sc.num_bodies;
+    if (!a_obj && !b_obj) continue;
+    const m8 pushed = k.active & (k.impulse_n > zero);
+    const f8 dax = a_obj ? sc.dx_fric[a - N] : zero, day = a_obj ? sc.dy_fric[a - N] : zero;
+    const f8 dbx = b_obj ? sc.dx_fric[b - N] : zero, dby = b_obj ? sc.dy_fric[b - N] : zero;
+    // Separation after x += h v, and how much the friction terms would close it further.
+    const f8 sep = k.sep0 + h * ((sc.vx[b] - sc.vx[a]) * k.nx + (sc.vy[b] - sc.vy[a]) * k.ny);
+    const f8 closing = (dax - dbx) * k.nx + (day - dby) * k.ny;
+    const m8 limited = k.active & (closing > zero) & (sep < closing);
+    const f8 fit = Select(limited, Max(sep, zero) / Select(limited, closing, one), one);
+    const f8 scale = Select(pushed, zero, fit);
+    if (a_obj) sc.scale_fric[a - N] = Min(sc.scale_fric[a - N], scale);
+    if (b_obj) sc.scale_fric[b - N] = Min(sc.scale_fric[b - N], scale);
+  }
   for (int b = 0; b < sc.num_bodies; ++b) {
     sc.px[b] += h * sc.vx[b];
     sc.py[b] += h * sc.vy[b];
   }
-  for (int i = 0; i < m.num_robots; ++i) {
-    const f8 a = h * sc.w[i];
-    const f8 a2 = a * a;
-    const f8 ca = 1.0f - a2 * (1.0f / 2 - a2 * (1.0f / 24 - a2 * (1.0f / 720)));
-    const f8 sa = a * (1.0f - a2 * (1.0f / 6 - a2 * (1.0f / 120 - a2 * (1.0f / 5040))));
+  for (int l = 0; l < m.num_objects; ++l) {
+    const int b = N + l;
+    sc.px[b] += sc.scale_fric[l] * sc.dx_fric[l];
+    sc.py[b] += sc.scale_fric[l] * sc.dy_fric[l];
+    const f8 jw = sc.j_fw[l];
+    const f8 dth = Splat(-0.5f * h) * sc.ii[b] * jw * Abs(jw) * InvOrZero(sc.fric_t[l] * h);
+    sc.th[l] += h * sc.w[b] + sc.scale_fric[l] * dth;
+  }
+  for (int i = 0; i < N; ++i) {
+    f8 ca, sa;
+    CosSin(h * sc.w[i], ca, sa);
     const f8 c = sc.c[i] * ca - sc.s[i] * sa;
     const f8 s = sc.s[i] * ca + sc.c[i] * sa;
     const f8 inv = 1.0f / Sqrt(c * c + s * s);
+    const f8 u = sc.c[i] * sc.vx[i] + sc.s[i] * sc.vy[i];
     sc.c[i] = c * inv;
     sc.s[i] = s * inv;
+    sc.vx[i] = u * sc.c[i];
+    sc.vy[i] = u * sc.s[i];
   }
-  for (int l = 0; l < m.num_objects; ++l) sc.th[l] += h * sc.w[m.num_robots + l];
 }
 
 void LoadBlock(const model::Model& m, const BatchState& st, int block, Scratch& sc) {
@@ -272,11 +471,14 @@ void LoadBlock(const model::Model& m, const BatchState& st, int block, Scratch& 
     const std::size_t k = i * P + off;
     sc.px[i] = Load(&st.rx[k]);
     sc.py[i] = Load(&st.ry[k]);
-    sc.vx[i] = Load(&st.rvx[k]);
-    sc.vy[i] = Load(&st.rvy[k]);
     sc.w[i] = Load(&st.rw[k]);
     sc.c[i] = Load(&st.rc[k]);
     sc.s[i] = Load(&st.rs[k]);
+    // A robot's velocity lies along its heading (no-slip); a state set from outside with a
+    // sideways component loses it here, as its wheels would take it.
+    const f8 u = sc.c[i] * Load(&st.rvx[k]) + sc.s[i] * Load(&st.rvy[k]);
+    sc.vx[i] = u * sc.c[i];
+    sc.vy[i] = u * sc.s[i];
     sc.im[i] = Splat(m.robot_inv_mass);
     sc.ii[i] = Splat(m.robot_inv_inertia);
     sc.radius[i] = m.robot_radius_m;
@@ -285,7 +487,6 @@ void LoadBlock(const model::Model& m, const BatchState& st, int block, Scratch& 
     sc.target_r[i] = v + m.half_track_m * w;
     sc.j_l[i] = Load(&st.imp_wheel_l[k]);
     sc.j_r[i] = Load(&st.imp_wheel_r[k]);
-    sc.j_lat[i] = Load(&st.imp_lateral[k]);
   }
   for (int l = 0; l < m.num_objects; ++l) {
     const std::size_t k = l * P + off;
@@ -334,7 +535,6 @@ void StoreBack(const model::Model& m, BatchState& st, int block, const Scratch& 
     Store(&st.rs[k], sc.s[i]);
     Store(&st.imp_wheel_l[k], sc.j_l[i]);
     Store(&st.imp_wheel_r[k], sc.j_r[i]);
-    Store(&st.imp_lateral[k], sc.j_lat[i]);
   }
   for (int l = 0; l < m.num_objects; ++l) {
     const std::size_t k = l * P + off;
@@ -398,16 +598,15 @@ bool StepBlock(const model::Model& m, BatchState& st, int block, Scratch& sc) {
   p.h = m.substep_dt_s;
   p.inv_h = 1.0f / p.h;
   p.half_track = Splat(m.half_track_m);
-  p.wheel_mass = Splat(1.0f / (m.robot_inv_mass +
-                               m.half_track_m * m.half_track_m * m.robot_inv_inertia));
   p.wheel_limit = Splat(m.wheel_force_max_n * p.h);
-  p.lateral_mass = Splat(m.robot_mass_kg);
   p.margin = m.speculative_margin_m;
   p.slop = m.contact_slop_m;
   p.beta = m.position_correction;
   p.max_corr = m.max_correction_speed_mps;
   p.mu_c = m.contact_friction;
   p.arena = m.arena_half_extent_m;
+  p.max_dv = 2.0f * m.max_speed_mps + m.max_correction_speed_mps +
+             m.max_yaw_rate_radps * (m.robot_radius_m + std::max(m.robot_radius_m, m.object_radius_m));
 
   LoadBlock(m, st, block, sc);
   f8 max_pen{};
@@ -419,7 +618,7 @@ bool StepBlock(const model::Model& m, BatchState& st, int block, Scratch& sc) {
     }
     WarmStart(sc, m, p);
     for (int it = 0; it < m.solver_iterations; ++it) Iterate(sc, m, p, /*use_bias=*/true);
-    Integrate(sc, m, p.h);
+    Integrate(sc, m, p);
     for (int it = 0; it < m.relax_iterations; ++it) Iterate(sc, m, p, /*use_bias=*/false);
     for (const Contact& k : sc.contacts) {
       sc.slot_n[k.slot] = k.impulse_n;
