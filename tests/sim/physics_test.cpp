@@ -20,7 +20,7 @@ constexpr double kGap = 0.005;  // initial gap between a robot and the object it
 
 double Contact(const model::Model& m) { return m.robot_radius_m + m.object_radius_m + kGap; }
 
-TEST(PhysicsTest, OneRobotPushesLightObjectAtSixtyPercentOfTopSpeed) {
+TEST(PhysicsTest, OneRobotPushesLightObjectAtTopSpeed) {
   const model::Model m = MakeModel(1, 1, 0, 0);
   BatchState s(m, {.num_envs = 1, .seed = 1});
   SetConfiguration(m, s, 0, MakeConfig(m, {{-2.0, 0, 0}}, {{-2.0 + Contact(m), 0, 3.5, 0}},
@@ -29,7 +29,9 @@ TEST(PhysicsTest, OneRobotPushesLightObjectAtSixtyPercentOfTopSpeed) {
   const double x0 = s.object_x(0, 0);
   Drive(m, s, 50, m.max_speed_mps, 0);  // 5 s measured
   const double speed = (s.object_x(0, 0) - x0) / 5.0;
-  EXPECT_GE(speed, 0.6 * m.max_speed_mps) << "object speed " << speed;
+  RecordProperty("push_speed_mps", std::to_string(speed));
+  // One robot pushes a light object at its top speed (traction 10 N > mu m g = 3.9 N).
+  EXPECT_GE(speed, 0.99 * m.max_speed_mps) << "object speed " << speed;
   EXPECT_LE(speed, m.max_speed_mps * 1.001);
   EXPECT_NEAR(s.object_y(0, 0), 0.0, 0.02);  // straight toward its goal (along +x)
   EXPECT_GT(s.reward(0, 0), 0.6 * m.max_speed_mps);  // eq. (1): velocity toward the goal
@@ -75,18 +77,44 @@ TEST(PhysicsTest, FourRobotsCannotMoveHeavyObject) {
   EXPECT_LT(moved, 0.01) << "heavy object moved " << moved << " m";
 }
 
-TEST(PhysicsTest, SlidingObjectDeceleratesAtMuG) {
-  // No contact, initial speed v0: Coulomb friction stops it after v0^2 / (2 mu g).
+TEST(PhysicsTest, SlidingObjectStopsAtTheCoulombDistance) {
+  // No contact, initial speed v0: Coulomb friction stops it after v0^2 / (2 mu g), at every
+  // speed robots push at. Backward Euler alone stopped it short by about v0 h / 2 (ratio 0.66
+  // at 0.26 m/s, 0.04 at 0.1 m/s); the tolerance, 2 % + 0.1 mm, is far below that error.
+  const model::Model m = MakeModel(1, 1, 0, 0);
+  const double mu_g = m.spec.objects.ground_friction * m.spec.physics.gravity_mps2;
+  for (const float v0 : {0.05f, 0.1f, 0.15f, 0.2f, 0.26f, 0.5f}) {
+    SCOPED_TRACE(v0);
+    BatchState s(m, {.num_envs = 1, .seed = 1});
+    SetConfiguration(m, s, 0, MakeConfig(m, {{-3, -3, 0}}, {{0, 0}}, {WeightClass::kLight}));
+    s.ovx[s.R(0, 0)] = 0.6f * v0;
+    s.ovy[s.R(0, 0)] = 0.8f * v0;
+    Drive(m, s, 10, 0, 0);
+    const double expected = v0 * v0 / (2 * mu_g);
+    const double slid = std::hypot(s.object_x(0, 0), s.object_y(0, 0));
+    EXPECT_NEAR(slid, expected, 0.02 * expected + 1e-4) << "ratio " << slid / expected;
+    EXPECT_NEAR(std::atan2(s.object_y(0, 0), s.object_x(0, 0)), std::atan2(0.8, 0.6), 1e-4);
+    EXPECT_EQ(s.object_vx(0, 0), 0.0f);  // and then it stays at rest
+    EXPECT_EQ(s.object_vy(0, 0), 0.0f);
+    RecordProperty("slide_ratio_" + std::to_string(v0), std::to_string(slid / expected));
+  }
+}
+
+TEST(PhysicsTest, SpinningObjectStopsAtTheTorsionalFrictionAngle) {
+  // Torsional friction (2/3) mu m g r decelerates a spinning disc at 4 mu g / (3 r): it stops
+  // after w0^2 / (2 alpha) radians.
   const model::Model m = MakeModel(1, 1, 0, 0);
   BatchState s(m, {.num_envs = 1, .seed = 1});
   SetConfiguration(m, s, 0, MakeConfig(m, {{-3, -3, 0}}, {{0, 0}}, {WeightClass::kLight}));
-  const float v0 = 0.5f;
-  s.ovx[s.R(0, 0)] = v0;
+  const float w0 = 2.0f;
+  s.ow[s.R(0, 0)] = w0;
   Drive(m, s, 10, 0, 0);
   const double mu_g = m.spec.objects.ground_friction * m.spec.physics.gravity_mps2;
-  const double expected = v0 * v0 / (2 * mu_g);
-  EXPECT_NEAR(s.object_x(0, 0), expected, 0.03 * expected + m.substep_dt_s * v0);
-  EXPECT_EQ(s.object_vx(0, 0), 0.0f);  // and then it stays at rest
+  const double alpha = 4.0 * mu_g / (3.0 * m.object_radius_m);
+  const double expected = w0 * w0 / (2 * alpha);
+  EXPECT_NEAR(s.object_theta(0, 0), expected, 0.02 * expected);
+  EXPECT_EQ(s.object_omega(0, 0), 0.0f);
+  EXPECT_EQ(s.object_x(0, 0), 0.0);  // spinning in place does not move it
 }
 
 TEST(PhysicsTest, NothingAcceleratesWithoutAForce) {
