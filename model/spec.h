@@ -6,6 +6,19 @@
 // validated model::Model (model/model.h). Every field below that has a default is optional
 // in YAML; `tihdp scenario show NAME` prints the fully resolved spec so no default is hidden.
 // Units are SI and named in the field.
+//
+// Solver limits. Besides sign and magnitude ranges (model/validate.cpp), the fields below are
+// bounded together by what the simulator (sim/detail/solver.cpp: sequential impulses with
+// speculative contacts, sub-step h = control_period_s / substeps) stays stable and accurate
+// for. Each bound is derived at the field it names; `tihdp scenario check` reports the first
+// one violated with file, line, field and the numbers:
+//   (T) tunnelling     (2 max_speed_mps + max_correction_speed_mps) h <= speculative_margin_m
+//   (R) rotation       max_yaw_rate_radps h <= 0.5 rad
+//   (A) motor authority max_push_force_n h / mass_kg <= 2 max_speed_mps
+//   (M) margin         speculative_margin_m <= min(collision_radius_m, objects.radius_m)
+//   (S) slop           contact_slop_m <= 5 mm
+//   (W) wheels         wheel_track_m <= 2 collision_radius_m
+// The train scenario's values: (T) 0.0255 <= 0.05 m, (R) 0.0455 rad, (A) 0.139 <= 0.52 m/s.
 
 #include <map>
 #include <string>
@@ -16,15 +29,35 @@ namespace model {
 /// 281 mm x 306 mm footprint, 287 mm wheel separation).
 struct RobotSpec {
   int count = 0;                        ///< Required, >= 1.
-  double max_speed_mps = 0.26;          ///< Top linear speed (also the wheel speed limit).
-  double max_yaw_rate_radps = 1.82;     ///< Top yaw rate.
+  /// Top linear speed (also the wheel speed limit). (T): speculative contacts are created at
+  /// the start of a sub-step for pairs closer than the margin; two robots driving head-on close
+  /// at 2 v_max (objects move no faster than what pushes them), and the push-out separates at
+  /// most at max_correction_speed, so a pair that is not yet a contact cannot meet within the
+  /// sub-step iff (2 v_max + max_correction_speed) h <= margin.
+  double max_speed_mps = 0.26;
+  /// Top yaw rate. (R): a robot moves along its start-of-sub-step heading for the whole
+  /// sub-step while it turns by w h, and its contacts' effective masses are taken at that
+  /// heading; the chord misses the arc sideways by v h (w h) / 2, a quarter of the sub-step's
+  /// travel at w h = 0.5 rad (29 degrees), which is the bound. (The rotation itself is exact
+  /// for any angle.)
+  double max_yaw_rate_radps = 1.82;
+  /// (A): full traction changes the robot's speed by F h / m in one sub-step. The wheel rows
+  /// are solved before the contacts in each iteration; a motor that can do more than a full
+  /// reversal (2 v_max) in one sub-step is never held back by its own robot's inertia, only by
+  /// the contacts, which then must take back up to F h / m per iteration through chains of
+  /// heavier bodies. Measured (eval_3L2M1H_4R, 64 episodes): mass 0.5 kg (ratio 1.9) keeps
+  /// overlaps below 3.4 mm; 0.1 kg (ratio 9.6) and 1 g gave 12.8 mm (> the 1 cm bound).
   double mass_kg = 1.8;
   double footprint_length_m = 0.281;    ///< Along the heading; sets the yaw inertia.
   double footprint_width_m = 0.306;     ///< Across the heading; sets the yaw inertia.
   /// Radius of the collision disc. Between the footprint's inscribed (0.140 m) and
   /// circumscribed (0.208 m) circles.
   double collision_radius_m = 0.16;
-  double wheel_track_m = 0.287;         ///< Distance between the two drive wheels.
+  /// Distance between the two drive wheels. (W): at most the collision disc's diameter (the
+  /// wheels sit under the robot). Any narrower track is fine: both wheels are solved together
+  /// exactly, so a 1 cm track still turns at exactly the yaw-rate limit (one wheel after the
+  /// other converged so slowly there that robots overshot it, 1.92 for 1.82 rad/s).
+  double wheel_track_m = 0.287;
   /// Traction limit of the whole robot: the two wheels together push at most this hard,
   /// each wheel at most half of it.
   double max_push_force_n = 10.0;
@@ -48,7 +81,9 @@ struct ObjectSpec {
 struct TaskSpec {
   double goal_radius_m = 0.1;           ///< D: delivered iff ||z_l - z*_l|| <= D.
   int episode_steps = 400;              ///< Control steps per episode.
-  double control_period_s = 0.1;        ///< 10 Hz control.
+  /// 10 Hz control. With PhysicsSpec::substeps it sets the sub-step h, which (T), (R) and (A)
+  /// bound from above (e.g. 10000 s is rejected: two robots would close 650 m per sub-step).
+  double control_period_s = 0.1;
 };
 
 /// The paper's circular layout (Fig. 3b): robots near a ring of radius 1 m, objects near a
@@ -66,15 +101,29 @@ struct LayoutSpec {
 };
 
 struct PhysicsSpec {
-  int substeps = 4;                     ///< Physics sub-steps per control step.
-  int solver_iterations = 4;            ///< Velocity iterations per sub-step (with bias).
-  int relax_iterations = 1;             ///< Iterations after position update (no bias).
+  int substeps = 4;                     ///< Physics sub-steps per control step; see (T), (R), (A).
+  int solver_iterations = 4;            ///< Velocity iterations per sub-step (with bias), >= 1.
+  /// Iterations after the position update, without push-out bias; 0 is allowed. They remove
+  /// the push-out velocity again (Box2D v3's relax); with 0 it stays (Catto 2005's plain
+  /// Baumgarte). No lateral slip does not depend on them: a robot's velocity is along its
+  /// heading by construction (measured with 0: lateral speed 1e-8 m/s, overlaps < 3.2 mm).
+  int relax_iterations = 1;
   double gravity_mps2 = 9.81;
   double contact_friction = 0.3;        ///< Coulomb coefficient at disc-disc and wall contacts.
-  double contact_slop_m = 0.002;        ///< Penetration tolerated before correction.
-  double position_correction = 0.3;     ///< Baumgarte factor (fraction corrected per sub-step).
-  double max_correction_speed_mps = 0.5;///< Cap on the push-out speed.
-  double speculative_margin_m = 0.05;   ///< Contacts are considered from this separation on.
+  /// Penetration tolerated before correction. (S): resting and pushing contacts settle this
+  /// deep, so it must leave room below the 1 cm penetration bound (monitor P4) for contacts
+  /// being driven in (measured up to 7 mm over the shipped scenarios with 2 mm): at most 5 mm.
+  double contact_slop_m = 0.002;
+  /// Baumgarte factor (fraction corrected per sub-step), in (0, 1]: 0 never pushes out, above
+  /// 1 overshoots (the push-out closes more than the penetration in one sub-step).
+  double position_correction = 0.3;
+  /// Cap on the push-out speed, > 0 (0 never pushes out); part of (T): bodies pushed apart
+  /// also move within the sub-step.
+  double max_correction_speed_mps = 0.5;
+  /// Contacts are considered from this separation on, > 0: (T) from below; (M) from above:
+  /// a contact's normal is the start positions' line of centres, which stays a valid
+  /// description of the pair only while the gap is small against the discs.
+  double speculative_margin_m = 0.05;
 };
 
 /// Where a spec came from: used to name file and line in error messages.

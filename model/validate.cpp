@@ -4,11 +4,16 @@
 //  * Magnitudes. Compile() converts to float and inverts masses and inertias, so every positive
 //    real is kept within [1e-6, 1e6] and every non-negative real within [0, 1e6]: all derived
 //    quantities then stay far inside float range (no overflow, no division by ~0).
+//  * Solver limits. Cross-field bounds under which the sequential-impulse solver keeps its
+//    invariants (contacts found before bodies meet, exact headings, motors that do not
+//    overpower contacts); each is derived in model/spec.h next to the field.
 //  * Layout feasibility. The simulator places entities on rings with random phases and, if
 //    random offsets fail, falls back to zero offsets; that fallback must never overlap, for any
 //    pair of ring phases, and everything must stay inside the arena at maximal offset.
 
+#include <algorithm>
 #include <charconv>
+#include <initializer_list>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -30,6 +35,9 @@ constexpr int kMaxSolverCount = 100;
 constexpr double kMaxRobotsNeeded = 1e6;
 /// Slack for sums of decimal inputs ("3.85 + 0.15 <= 4" must hold despite rounding).
 constexpr double kFitTolerance = 1e-9;
+/// Solver limits (derived in model/spec.h).
+constexpr double kMaxContactSlopM = 0.005;
+constexpr double kMaxTurnPerSubstepRad = 0.5;
 
 /// An input value, exactly (shortest round-trip form, as SaveSpecToString writes it).
 std::string Exact(double v) {
@@ -52,6 +60,15 @@ std::string Got(double v) { return " (got " + Exact(v) + ")"; }
 class Checker {
  public:
   explicit Checker(const ScenarioSpec& spec) : spec_(spec) {}
+
+  /// The first of `fields` the source gave explicitly (its line is then known), else the
+  /// first: a cross-field bound names the value the user most likely changed.
+  std::string Blame(std::initializer_list<const char*> fields) const {
+    for (const char* f : fields) {
+      if (spec_.source.line_of.contains(f)) return f;
+    }
+    return *fields.begin();
+  }
 
   [[noreturn]] void Fail(const std::string& field, const std::string& reason) const {
     const auto it = spec_.source.line_of.find(field);
@@ -142,9 +159,77 @@ void CheckPhysics(const Checker& c, const PhysicsSpec& p) {
   c.Positive("physics.gravity_mps2", p.gravity_mps2);
   c.NonNegative("physics.contact_friction", p.contact_friction);
   c.NonNegative("physics.contact_slop_m", p.contact_slop_m);
+  if (p.contact_slop_m > kMaxContactSlopM) {
+    c.Fail("physics.contact_slop_m",
+           "must be at most " + Exact(kMaxContactSlopM) +
+               " m: resting contacts settle this deep, and the penetration bound (1 cm, "
+               "monitor P4) needs the rest for contacts being pushed in" +
+               Got(p.contact_slop_m));
+  }
   c.Fraction("physics.position_correction", p.position_correction);
-  c.NonNegative("physics.max_correction_speed_mps", p.max_correction_speed_mps);
-  c.NonNegative("physics.speculative_margin_m", p.speculative_margin_m);
+  if (!(p.position_correction > 0)) {
+    c.Fail("physics.position_correction",
+           "must be positive: with 0 no penetration is ever pushed out" +
+               Got(p.position_correction));
+  }
+  c.Positive("physics.max_correction_speed_mps", p.max_correction_speed_mps);
+  c.Positive("physics.speculative_margin_m", p.speculative_margin_m);
+}
+
+/// The cross-field bounds of the solver (derivations in model/spec.h).
+void CheckSolverLimits(const Checker& c, const ScenarioSpec& s) {
+  const RobotSpec& r = s.robots;
+  const PhysicsSpec& p = s.physics;
+  const double h = s.task.control_period_s / p.substeps;
+  const std::string sub = "sub-step h = control_period_s " + Exact(s.task.control_period_s) +
+                          " s / substeps " + std::to_string(p.substeps) + " = " + Approx(h) +
+                          " s";
+  // Tunnelling: everything that moves within a sub-step stays inside the contact margin.
+  const double travel = (2 * r.max_speed_mps + p.max_correction_speed_mps) * h;
+  if (travel > p.speculative_margin_m) {
+    c.Fail(c.Blame({"task.control_period_s", "physics.substeps", "robots.max_speed_mps",
+                    "physics.max_correction_speed_mps", "physics.speculative_margin_m"}),
+           "bodies can tunnel through each other: in one " + sub + " two bodies close by up to "
+               "(2 * max_speed_mps " + Exact(r.max_speed_mps) + " + max_correction_speed_mps " +
+               Exact(p.max_correction_speed_mps) + ") * h = " + Approx(travel) +
+               " m > speculative_margin_m " + Exact(p.speculative_margin_m) +
+               " m (use more substeps)");
+  }
+  // Rotation per sub-step.
+  const double turn = r.max_yaw_rate_radps * h;
+  if (turn > kMaxTurnPerSubstepRad) {
+    c.Fail(c.Blame({"task.control_period_s", "physics.substeps", "robots.max_yaw_rate_radps"}),
+           "a robot turns by max_yaw_rate_radps " + Exact(r.max_yaw_rate_radps) + " rad/s * " +
+               sub + " = " + Approx(turn) + " rad per sub-step > " +
+               Exact(kMaxTurnPerSubstepRad) +
+               " rad: it moves along its start heading for a whole sub-step (use more "
+               "substeps)");
+  }
+  // Motor authority: one sub-step of full traction changes the robot's speed by F h / m.
+  const double dv = r.max_push_force_n * h / r.mass_kg;
+  if (dv > 2 * r.max_speed_mps) {
+    c.Fail(c.Blame({"robots.mass_kg", "robots.max_push_force_n", "task.control_period_s",
+                    "physics.substeps", "robots.max_speed_mps"}),
+           "the motors overpower the contacts: full traction changes the robot's speed by "
+           "max_push_force_n " + Exact(r.max_push_force_n) + " N * h / mass_kg " +
+               Exact(r.mass_kg) + " kg = " + Approx(dv) + " m/s in one " + sub +
+               ", more than a full reversal 2 * max_speed_mps = " +
+               Approx(2 * r.max_speed_mps) + " m/s (robots then push " +
+               "into what they touch by more than 1 cm)");
+  }
+  // The margin and the slop are lengths at the scale of the smallest disc.
+  const double smallest = std::min(r.collision_radius_m, s.objects.radius_m);
+  if (p.speculative_margin_m > smallest) {
+    c.Fail("physics.speculative_margin_m",
+           "must be at most the smallest disc radius " + Exact(smallest) +
+               " m: contacts are predicted along the normal of the start positions, which a "
+               "disc's width of motion no longer resembles" + Got(p.speculative_margin_m));
+  }
+  if (r.wheel_track_m > 2 * r.collision_radius_m) {
+    c.Fail("robots.wheel_track_m",
+           "must be at most the collision disc's diameter 2 * " + Exact(r.collision_radius_m) +
+               " m: the wheels sit under the robot" + Got(r.wheel_track_m));
+  }
 }
 
 /// The team size Compile() derives per weight class must be a sane integer.
@@ -245,6 +330,7 @@ void Validate(const ScenarioSpec& spec) {
   CheckObjects(c, spec.objects);
   CheckTask(c, spec.task);
   CheckPhysics(c, spec.physics);
+  CheckSolverLimits(c, spec);
   CheckRobotsNeeded(c, spec);
   CheckLayout(c, spec);
 }

@@ -206,9 +206,9 @@ TEST(Validate, TaskAndPhysicsRanges) {
       {[](ScenarioSpec& s) { s.physics.contact_slop_m = -0.001; },
        "physics.contact_slop_m: must not be negative (got -0.001)"},
       {[](ScenarioSpec& s) { s.physics.speculative_margin_m = -1; },
-       "physics.speculative_margin_m: must not be negative (got -1)"},
+       "physics.speculative_margin_m: must be positive (got -1)"},
       {[](ScenarioSpec& s) { s.physics.max_correction_speed_mps = -1; },
-       "physics.max_correction_speed_mps: must not be negative (got -1)"},
+       "physics.max_correction_speed_mps: must be positive (got -1)"},
       {[](ScenarioSpec& s) { s.physics.gravity_mps2 = 0; },
        "physics.gravity_mps2: must be positive (got 0)"},
       {[](ScenarioSpec& s) { s.objects.ground_friction = -0.1; },
@@ -238,6 +238,93 @@ TEST(Validate, TaskAndPhysicsRanges) {
   ok.objects.ground_friction = 0;        // Allowed: frictionless floor.
   ok.physics.position_correction = 1;    // Allowed: full correction.
   ok.layout.robot_offset_max_m = 0;
+  EXPECT_NO_THROW(Validate(ok));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Solver limits (derived in model/spec.h).
+
+TEST(ValidateSolverLimits, HugeControlPeriodIsRejectedWithFileAndLine) {
+  // Passed validation and then stopped rollouts with a non-finite value.
+  EXPECT_EQ(CompileError("name: t\nrobots: {count: 3}\nobjects: {light: 1}\n"
+                         "task: {control_period_s: 10000}\n"),
+            "test.yaml:4: task.control_period_s: bodies can tunnel through each other: in one "
+            "sub-step h = control_period_s 10000 s / substeps 4 = 2.5e+03 s two bodies close by "
+            "up to (2 * max_speed_mps 0.26 + max_correction_speed_mps 0.5) * h = 2.55e+03 m > "
+            "speculative_margin_m 0.05 m (use more substeps)");
+  // More sub-steps make the same period valid (T: 0.52 * 0.196 = 0.1 m > 0.05; 0.0255 ok).
+  ScenarioSpec s = Train();
+  s.task.control_period_s = 0.4;
+  EXPECT_THAT(ValidateError(s), HasSubstr("bodies can tunnel"));
+  s.physics.substeps = 16;
+  EXPECT_NO_THROW(Validate(s));
+}
+
+TEST(ValidateSolverLimits, TunnellingBlamesTheFieldTheFileGave) {
+  EXPECT_THAT(CompileError("name: t\nrobots: {count: 3, max_speed_mps: 2.0}\n"
+                           "objects: {light: 1}\n"),
+              HasSubstr("test.yaml:2: robots.max_speed_mps: bodies can tunnel"));
+  EXPECT_THAT(CompileError("name: t\nrobots: {count: 3}\nobjects: {light: 1}\n"
+                           "physics: {speculative_margin_m: 0.02}\n"),
+              HasSubstr("test.yaml:4: physics.speculative_margin_m: bodies can tunnel"));
+}
+
+TEST(ValidateSolverLimits, RotationPerSubstep) {
+  ScenarioSpec s = Train();
+  s.robots.max_yaw_rate_radps = 21;  // 21 * 0.025 = 0.525 rad per sub-step
+  EXPECT_EQ(ValidateError(s),
+            "<spec>: task.control_period_s: a robot turns by max_yaw_rate_radps 21 rad/s * "
+            "sub-step h = control_period_s 0.1 s / substeps 4 = 0.025 s = 0.525 rad per sub-step "
+            "> 0.5 rad: it moves along its start heading for a whole sub-step (use more "
+            "substeps)");
+  s.robots.max_yaw_rate_radps = 20;  // 0.5 rad: allowed
+  EXPECT_NO_THROW(Validate(s));
+}
+
+TEST(ValidateSolverLimits, LightRobotsWhoseMotorsOverpowerContacts) {
+  // The 1 g robot overlapped objects by 2.5 cm.
+  EXPECT_EQ(CompileError("name: t\nrobots:\n  count: 3\n  mass_kg: 0.001\nobjects: {light: 1}\n"),
+            "test.yaml:4: robots.mass_kg: the motors overpower the contacts: full traction "
+            "changes the robot's speed by max_push_force_n 10 N * h / mass_kg 0.001 kg = 250 m/s "
+            "in one sub-step h = control_period_s 0.1 s / substeps 4 = 0.025 s, more than a full "
+            "reversal 2 * max_speed_mps = 0.52 m/s (robots then push into what they touch by "
+            "more than 1 cm)");
+  ScenarioSpec s = Train();
+  s.robots.mass_kg = 0.48;  // 10 * 0.025 / 0.48 = 0.521 > 0.52
+  EXPECT_THAT(ValidateError(s), HasSubstr("robots.mass_kg: the motors overpower"));
+  s.robots.mass_kg = 0.5;   // 0.5 m/s: allowed (measured: overlaps below 3.4 mm)
+  EXPECT_NO_THROW(Validate(s));
+}
+
+TEST(ValidateSolverLimits, MarginSlopCorrectionAndWheels) {
+  struct Case {
+    void (*edit)(ScenarioSpec&);
+    const char* message;
+  };
+  const Case cases[] = {
+      {[](ScenarioSpec& s) { s.physics.speculative_margin_m = 0.151; },
+       "physics.speculative_margin_m: must be at most the smallest disc radius 0.15 m"},
+      {[](ScenarioSpec& s) { s.physics.contact_slop_m = 0.006; },
+       "physics.contact_slop_m: must be at most 0.005 m"},
+      {[](ScenarioSpec& s) { s.physics.position_correction = 0; },
+       "physics.position_correction: must be positive: with 0 no penetration is ever pushed "
+       "out (got 0)"},
+      {[](ScenarioSpec& s) { s.physics.max_correction_speed_mps = 0; },
+       "physics.max_correction_speed_mps: must be positive (got 0)"},
+      {[](ScenarioSpec& s) { s.robots.wheel_track_m = 0.33; },
+       "robots.wheel_track_m: must be at most the collision disc's diameter 2 * 0.16 m"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.message);
+    ScenarioSpec s = Train();
+    c.edit(s);
+    EXPECT_THAT(ValidateError(s), HasSubstr(c.message));
+  }
+  ScenarioSpec ok = Train();
+  ok.robots.wheel_track_m = 0.01;        // Physics holds (tests/sim/effects_test.cpp).
+  ok.physics.relax_iterations = 0;       // Physics holds (no-slip is structural).
+  ok.physics.contact_slop_m = 0.005;
+  ok.physics.speculative_margin_m = 0.15;
   EXPECT_NO_THROW(Validate(ok));
 }
 
