@@ -220,14 +220,15 @@ void CheckSolverLimits(const Checker& c, const ScenarioSpec& s) {
   // The margin and the slop are lengths at the scale of the smallest disc.
   const double smallest = std::min(r.collision_radius_m, s.objects.radius_m);
   if (p.speculative_margin_m > smallest) {
-    c.Fail("physics.speculative_margin_m",
-           "must be at most the smallest disc radius " + Exact(smallest) +
+    c.Fail(c.Blame({"physics.speculative_margin_m", "objects.radius_m",
+                    "robots.collision_radius_m"}),
+           "speculative_margin_m must be at most the smallest disc radius " + Exact(smallest) +
                " m: contacts are predicted along the normal of the start positions, which a "
                "disc's width of motion no longer resembles" + Got(p.speculative_margin_m));
   }
   if (r.wheel_track_m > 2 * r.collision_radius_m) {
-    c.Fail("robots.wheel_track_m",
-           "must be at most the collision disc's diameter 2 * " + Exact(r.collision_radius_m) +
+    c.Fail(c.Blame({"robots.wheel_track_m", "robots.collision_radius_m"}),
+           "wheel_track_m must be at most the collision disc's diameter 2 * " + Exact(r.collision_radius_m) +
                " m: the wheels sit under the robot" + Got(r.wheel_track_m));
   }
 }
