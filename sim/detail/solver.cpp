@@ -357,14 +357,17 @@ inline void SolveContact(Scratch& sc, Contact& k, const Params& p, bool use_bias
   }
 }
 
-// Contacts last: Gauss-Seidel leaves the constraints solved last most exactly satisfied, and
-// non-penetration is the one with a hard bound (monitor P4). The motors' targets and the
-// ground friction are bounded forces whose small residuals only change speeds; no-slip holds
-// by construction in any order (see ApplyLinear).
+// Order: motors, contacts, ground friction. Gauss-Seidel leaves the rows solved last most
+// exactly satisfied. Ground friction last makes stiction exact: an object pushed below
+// mu m g ends every iteration at rest (with friction first, the contacts solved after it
+// left it creeping, 46 um over 10 s). Contacts after the motors: a motor solved last drove
+// its robot back into what the contacts had just stopped it at (overlaps up to 12.6 mm);
+// friction after the contacts only slows objects, which opens contacts rather than closing
+// them. No-slip holds by construction in any order (see ApplyLinear).
 void Iterate(Scratch& sc, const model::Model& m, const Params& p, bool use_bias) {
-  for (int l = 0; l < m.num_objects; ++l) SolveGroundFriction(sc, m, l, p.h);
   for (int i = 0; i < m.num_robots; ++i) SolveRobot(sc, i, p);
   for (Contact& k : sc.contacts) SolveContact(sc, k, p, use_bias);
+  for (int l = 0; l < m.num_objects; ++l) SolveGroundFriction(sc, m, l, p.h);
 }
 
 // cos and sin of a, for |a| <= 0.5: Taylor series to 7th order, exact to float precision.

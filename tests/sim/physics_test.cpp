@@ -48,6 +48,24 @@ TEST(PhysicsTest, OneRobotCannotMoveMediumObject) {
   EXPECT_LT(std::abs(s.robot_vx(0, 0)), 0.01) << "robot should stall";
 }
 
+TEST(PhysicsTest, StictionHoldsExactlyBelowMuMG) {
+  // A robot in touch with a medium object pushes with its full 10 N < mu m g = 13.7 N: the
+  // object does not move at all (static friction takes the whole push), and neither does
+  // the robot.
+  const model::Model m = MakeModel(1, 0, 1, 0);
+  BatchState s(m, {.num_envs = 1, .seed = 1});
+  const double touch = m.robot_radius_m + m.object_radius_m;
+  SetConfiguration(m, s, 0, MakeConfig(m, {{0, 0, 0}}, {{touch, 0}}, {WeightClass::kMedium}));
+  const float x0 = s.object_x(0, 0);
+  double farthest = 0;
+  for (int k = 0; k < 100; ++k) {
+    Drive(m, s, 1, m.max_speed_mps, 0);
+    farthest = std::max<double>(farthest, std::hypot(s.object_x(0, 0) - x0, s.object_y(0, 0)));
+  }
+  EXPECT_LT(farthest, 1e-6) << "object crept " << farthest << " m";
+  EXPECT_LT(std::abs(s.robot_vx(0, 0)), 1e-6);
+}
+
 TEST(PhysicsTest, TwoRobotsSideBySideMoveMediumObject) {
   const model::Model m = MakeModel(2, 0, 1, 0);
   BatchState s(m, {.num_envs = 1, .seed = 1});
