@@ -46,7 +46,14 @@ TEST(EffectsTest, EachWallStopsAnObjectSlidingIntoIt) {
                                          {WeightClass::kLight}));
     s.ovx[s.R(0, 0)] = static_cast<float>(walls[w].vx);
     s.ovy[s.R(0, 0)] = static_cast<float>(walls[w].vy);
-    Drive(m, s, 20, 0, 0);
+    // Inelastic: the object never moves away from the wall (a bounce would, at ~1 m/s).
+    const double nx = walls[w].vx / 1.5, ny = walls[w].vy / 1.5;
+    double outward = 0;
+    for (int k = 0; k < 20; ++k) {
+      Drive(m, s, 1, 0, 0);
+      outward = std::max(outward, -(nx * s.object_vx(0, 0) + ny * s.object_vy(0, 0)));
+    }
+    EXPECT_LT(outward, 0.01) << "bounced off wall " << w;
     const double reach = std::max(std::abs(s.object_x(0, 0)), std::abs(s.object_y(0, 0))) + r;
     EXPECT_LE(reach, L + m.contact_slop_m + 1e-4) << "through wall " << w;
     EXPECT_GE(reach, L - 0.003) << "bounced off wall " << w;
@@ -79,9 +86,9 @@ TEST(EffectsTest, ObjectHitsObjectInelastically) {
   const model::Model m = MakeModel(1, 2, 0, 0);
   BatchState s(m, {.num_envs = 1, .seed = 1});
   const double gap = 0.02;
+  const float v0 = 1.0f;
   SetConfiguration(m, s, 0, MakeConfig(m, {{-3, -3, 0}}, {{0, 0}, {2 * m.object_radius_m + gap, 0}},
                                        {WeightClass::kLight, WeightClass::kLight}));
-  const float v0 = 1.0f;
   s.ovx[s.R(0, 0)] = v0;
   Drive(m, s, 1, 0, 0);  // contact happens during this step
   const double mu_g = m.spec.objects.ground_friction * m.spec.physics.gravity_mps2;
@@ -89,6 +96,7 @@ TEST(EffectsTest, ObjectHitsObjectInelastically) {
   const double p = s.object_vx(0, 0) + s.object_vx(0, 1);
   EXPECT_NEAR(p, v0 - 2 * mu_g * m.control_dt_s, mu_g * m.control_dt_s);
   EXPECT_NEAR(s.object_vx(0, 0), s.object_vx(0, 1), 0.02);  // moving together
+  EXPECT_GT(s.object_vx(0, 0), 0.2);  // the striker is not stopped (elastic exchange)
   EXPECT_GE(s.object_x(0, 1) - s.object_x(0, 0), 2 * m.object_radius_m - m.contact_slop_m - 1e-4);
 }
 
