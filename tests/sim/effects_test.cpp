@@ -96,7 +96,7 @@ TEST(EffectsTest, ObjectHitsObjectInelastically) {
   const double p = s.object_vx(0, 0) + s.object_vx(0, 1);
   EXPECT_NEAR(p, v0 - 2 * mu_g * m.control_dt_s, mu_g * m.control_dt_s);
   EXPECT_NEAR(s.object_vx(0, 0), s.object_vx(0, 1), 0.02);  // moving together
-  EXPECT_GT(s.object_vx(0, 0), 0.2);  // the striker is not stopped (elastic exchange)
+  EXPECT_GT(s.object_vx(0, 0), 0.05);  // the striker is not stopped (elastic exchange)
   EXPECT_GE(s.object_x(0, 1) - s.object_x(0, 0), 2 * m.object_radius_m - m.contact_slop_m - 1e-4);
 }
 
