@@ -70,11 +70,13 @@ TEST(EffectsTest, RobotDrivingIntoASideOnRobotStopsAtContact) {
   Actions a(s);
   a.SetContinuous(0, 0, m.max_speed_mps, 0);
   a.SetContinuous(0, 1, 0, 0);
-  double closest = 1e9;
+  double closest = 1e9, backwards = 0;
   for (int k = 0; k < 30; ++k) {
     Step(m, s, a, nullptr, {.auto_reset = false});
     closest = std::min<double>(closest, s.robot_x(0, 1) - s.robot_x(0, 0));
+    backwards = std::max<double>(backwards, -s.robot_vx(0, 0));
   }
+  EXPECT_LT(backwards, 1e-3) << "robot 0 bounced back";  // inelastic
   EXPECT_GE(closest, 2 * m.robot_radius_m - m.contact_slop_m - 1e-4) << "robots overlap";
   EXPECT_LE(closest, 2 * m.robot_radius_m + 0.002) << "robot 0 stopped short or bounced";
   EXPECT_NEAR(s.robot_y(0, 1), 0.0, 1e-6);  // side-on: not pushed sideways
