@@ -41,9 +41,15 @@ double DeepestOverlap(const model::Model& m, const sim::BatchState& s, int e) {
   return deepest;
 }
 
-/// Deepest overlap over `episodes` full episodes of `team` (one batch, as `tihdp check`).
-double DeepestOverlapOfRun(const model::Model& m, const std::string& team, int episodes) {
-  const std::uint64_t seed = sim::DeriveSeed(1, 0);
+struct RunExtremes {
+  double deepest_overlap_m = 0;
+  double fastest_robot_mps = 0;
+};
+
+/// Extremes over `episodes` full episodes of `team` (one batch, as `tihdp check --seed`).
+RunExtremes ExtremesOfRun(const model::Model& m, const std::string& team, int episodes,
+                          std::uint64_t run_seed = 1) {
+  const std::uint64_t seed = sim::DeriveSeed(run_seed, 0);
   sim::BatchState state(m, {.num_envs = episodes, .seed = seed});
   sim::ResetAll(m, state);
   auto policy = policy::MakeTeam(team, m, episodes, {.seed = seed});
@@ -51,24 +57,36 @@ double DeepestOverlapOfRun(const model::Model& m, const std::string& team, int e
   std::iota(all.begin(), all.end(), 0);
   policy->OnEpisodeStart(m, state, all);
   sim::Actions actions(state);
-  double deepest = 0;
+  RunExtremes x;
   for (int t = 0; t < m.episode_steps; ++t) {
     policy->Act(m, state, actions);
     sim::Step(m, state, actions, nullptr, {.auto_reset = false});
     for (int e = 0; e < episodes; ++e) {
-      deepest = std::max({deepest, DeepestOverlap(m, state, e),
-                          double{state.max_penetration(e)}});
+      x.deepest_overlap_m = std::max({x.deepest_overlap_m, DeepestOverlap(m, state, e),
+                                      double{state.max_penetration(e)}});
+      for (int i = 0; i < m.num_robots; ++i) {
+        x.fastest_robot_mps = std::max<double>(
+            x.fastest_robot_mps, std::hypot(state.robot_vx(e, i), state.robot_vy(e, i)));
+      }
     }
   }
-  return deepest;
+  return x;
+}
+
+/// Contacts may shove a robot faster than its motors drive it, but not faster than its
+/// pusher (v_max) plus the push-out speed: anything above means the solver launched it.
+double ShoveLimit(const model::Model& m) {
+  return double{m.max_speed_mps} + m.max_correction_speed_mps;
 }
 
 TEST(PenetrationTest, EveryShippedScenarioAndTeamStaysWithinTheMonitorBound) {
   for (const std::string& scenario : model::BuiltinScenarioNames()) {
     const model::Model m = model::Compile(model::LoadScenario(scenario));
     for (const std::string team : {"greedy", "prioritized", "random"}) {
-      const double deepest = DeepestOverlapOfRun(m, team, 64);
+      const RunExtremes x = ExtremesOfRun(m, team, 64);
+      const double deepest = x.deepest_overlap_m;
       EXPECT_LE(deepest, kPenetrationBoundM) << team << " on " << scenario;
+      EXPECT_LE(x.fastest_robot_mps, ShoveLimit(m)) << team << " on " << scenario;
       RecordProperty(team + "_" + scenario + "_max_overlap_m", std::to_string(deepest));
       std::printf("  %-12s %-22s deepest overlap %.5f m\n", team.c_str(), scenario.c_str(),
                   deepest);
@@ -81,11 +99,24 @@ TEST(PenetrationTest, EightGreedyRobotsStayWithinTheMonitorBound) {
   spec.robots.count = 8;
   const model::Model m = model::Compile(spec);
   for (const std::string team : {"greedy", "prioritized"}) {
-    const double deepest = DeepestOverlapOfRun(m, team, 64);
+    const RunExtremes x = ExtremesOfRun(m, team, 64);
+    const double deepest = x.deepest_overlap_m;
     EXPECT_LE(deepest, kPenetrationBoundM) << team << " with 8 robots";
+    EXPECT_LE(x.fastest_robot_mps, ShoveLimit(m)) << team << " with 8 robots";
     std::printf("  %-12s %-22s deepest overlap %.5f m\n", team.c_str(), "train, 8 robots",
                 deepest);
   }
+}
+
+TEST(PenetrationTest, RobotsPressedSideOnAreNotLaunched) {
+  // Seed 10 has prioritized robots pressed side by side while turning; with the true
+  // effective mass of a side-on robot (it cannot slide sideways, so it is infinite along such
+  // a normal) the solver launched one at 5.5 m/s there (solver.cpp, InvMassAlong).
+  const model::Model m = model::Compile(model::LoadScenario("train"));
+  const RunExtremes x = ExtremesOfRun(m, "prioritized", 64, 10);
+  EXPECT_LE(x.fastest_robot_mps, ShoveLimit(m));
+  EXPECT_LE(x.deepest_overlap_m, kPenetrationBoundM);
+  std::printf("  fastest robot %.3f m/s (limit %.3f)\n", x.fastest_robot_mps, ShoveLimit(m));
 }
 
 }  // namespace

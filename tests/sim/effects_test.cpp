@@ -82,6 +82,35 @@ TEST(EffectsTest, RobotDrivingIntoASideOnRobotStopsAtContact) {
   EXPECT_NEAR(s.robot_y(0, 1), 0.0, 1e-6);  // side-on: not pushed sideways
 }
 
+TEST(EffectsTest, RobotsSideBySideTurningInPlaceStayCalm) {
+  // Two robots side by side, touching, both turning in place: the contact normal is nearly
+  // perpendicular to both headings, where a robot's true effective mass along it diverges
+  // (it cannot slide sideways). Solved with that mass, such a pair launched robots at tens of
+  // m/s (seen in a prioritized episode of eval_3L1M1H_3R); nothing here may move fast.
+  const model::Model m = MakeModel(2, 1, 0, 0);
+  for (const double turn1 : {1.0, -1.0}) {
+    for (const double overlap : {0.0, 0.002}) {
+      SCOPED_TRACE(turn1 * 10 + overlap);
+      BatchState s(m, {.num_envs = 1, .seed = 1});
+      const double d = 2 * m.robot_radius_m - overlap, th = 2.4589;
+      SetConfiguration(m, s, 0, MakeConfig(m, {{0, 0, th}, {d * std::sin(th), -d * std::cos(th),
+                                                            th - 0.0034}},
+                                           {{-3, 3}}, {WeightClass::kLight}));
+      Actions a(s);
+      a.SetContinuous(0, 0, 0, m.max_yaw_rate_radps);
+      a.SetContinuous(0, 1, 0, static_cast<float>(turn1) * m.max_yaw_rate_radps);
+      double fastest = 0;
+      for (int k = 0; k < 20; ++k) {
+        Step(m, s, a, nullptr, {.auto_reset = false});
+        for (int i = 0; i < 2; ++i) {
+          fastest = std::max<double>(fastest, std::hypot(s.robot_vx(0, i), s.robot_vy(0, i)));
+        }
+      }
+      EXPECT_LT(fastest, m.max_speed_mps) << "a robot was launched";
+    }
+  }
+}
+
 TEST(EffectsTest, ObjectHitsObjectInelastically) {
   // Equal masses, inelastic: right after the hit both move at v/2 (momentum conserved, no
   // bounce). A doubled impulse would stop the striker (elastic exchange); none lets it pass.
