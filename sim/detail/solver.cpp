@@ -17,9 +17,11 @@
 //     than solved as a constraint. A robot moves only along its heading (forward speed u, yaw
 //     rate w; its world velocity is u (cos, sin)), so every impulse on it acts through
 //     u += (P . heading) / m, and contacts see a robot as infinitely heavy sideways. As a
-//     solved row, no-slip had to come last in each iteration to hold exactly, which left the
-//     robots' motors the last word over the contacts: robots pressed by other robots drove
-//     into them by up to 12.6 mm. Now contacts come last and no-slip still holds exactly;
+//     solved row (last in each iteration, to hold exactly), no-slip took back every sideways
+//     push a contact had just given a robot, so contacts on the side of a robot converged only
+//     geometrically over the iterations while its neighbours' motors kept driving in: overlaps
+//     reached 10.8 mm (prioritized, eval_3L2M1H_4R) and 12.6 mm (8 greedy robots); now each
+//     contact sees the robot's true effective mass and no-slip holds in any solve order;
 //   - object ground friction: Coulomb with stiction, |impulse| <= mu m g h (a 2-D friction
 //     constraint toward zero velocity), and a torsional limit (2/3) mu m g r h;
 //   - contacts: inelastic normal impulse >= 0 and Coulomb friction |t| <= mu_c n.
@@ -31,7 +33,6 @@
 
 #include "sim/detail/solver.h"
 
-#include <algorithm>
 #include <cmath>
 
 namespace sim::detail {
@@ -61,9 +62,6 @@ struct Params {
   float h, inv_h;
   f8 half_track, wheel_limit;
   float margin, slop, beta, max_corr, mu_c, arena;
-  /// Largest speed change one contact needs: 2 v_max + max_correction_speed + the rim speed
-  /// of two discs spinning at the yaw-rate limit (for the tangential row).
-  float max_dv;
 };
 
 inline f8 Abs(f8 x) { return Select(x < f8{}, -x, x); }
@@ -100,31 +98,6 @@ inline void ApplyLinear(Scratch& sc, int b, f8 ix, f8 iy) {
   const f8 du = sc.im[b] * (ix * sc.c[b] + iy * sc.s[b]);
   sc.vx[b] += du * sc.c[b];
   sc.vy[b] += du * sc.s[b];
-}
-
-/// Speed of body b along its free direction per unit impulse along n: im |n . heading| for a
-/// robot (it moves along its heading), im otherwise.
-inline f8 SpeedPerImpulse(const Scratch& sc, int b, f8 nx, f8 ny) {
-  if (b >= sc.num_robots) return sc.im[b];
-  return sc.im[b] * Abs(nx * sc.c[b] + ny * sc.s[b]);
-}
-
-/// Factor on a contact's push-out speed so that no body is pushed faster than that speed.
-/// Closing a separation rate v along n takes an impulse v / kn, which moves body x at
-/// v * SpeedPerImpulse(x) / kn: at most v for bodies that move freely, but a robot nearly
-/// side-on to the normal (|n . heading| = d) moves at about v / d, and d -> 0 launched robots
-/// pressed sideways between a wall and a robot at hundreds of m/s. Only the push-out is
-/// scaled: stopping an approach needs at most the robot's own speed.
-inline f8 PushScale(f8 kn, f8 fastest) { return Min(Splat(1.0f), kn * InvOrZero(fastest)); }
-
-/// Cap on a contact's accumulated normal impulse: the impulse that changes the speed of the
-/// fastest-responding body by max_dv. No contact needs more: bodies close at most at
-/// 2 v_max and are pushed apart at most at max_correction_speed, and stopping a closing speed
-/// v takes v / kn <= v / fastest (kn >= fastest^2 / im for every body kind). A robot side-on
-/// to the normal needs a huge impulse to be held (it cannot slide sideways); uncapped, such an
-/// impulse, warm-started into the next sub-step after the robot turned a little, launched it.
-inline f8 MaxNormalImpulse(const Params& p, f8 fastest) {
-  return Splat(p.max_dv) * InvOrZero(fastest);
 }
 
 // --- Stage 1: collide. ---
@@ -166,11 +139,7 @@ void Collide(Scratch& sc, const Params& p, f8& max_pen) {
                     sc.ii[a] * (k.ra * k.ra) + sc.ii[b] * (k.rb * k.rb);
       k.mass_n = InvOrZero(kn);
       k.mass_t = InvOrZero(kt);
-      const f8 fastest =
-          Max(SpeedPerImpulse(sc, a, k.nx, k.ny), SpeedPerImpulse(sc, b, k.nx, k.ny));
-      k.push_scale = PushScale(kn, fastest);
-      k.max_impulse_n = MaxNormalImpulse(p, fastest);
-      k.impulse_n = Select(active, Min(sc.slot_n[slot], k.max_impulse_n), zero);
+      k.impulse_n = Select(active, sc.slot_n[slot], zero);
       k.impulse_t = Select(active, sc.slot_t[slot], zero);
       max_pen = Max(max_pen, Select(active, -sep, zero));
       sc.contacts.push_back(k);
@@ -201,13 +170,9 @@ void Collide(Scratch& sc, const Params& p, f8& max_pen) {
       k.ny = Splat(kWallNy[wall]);
       k.sep0 = sep;
       k.active = active;
-      const f8 kn = InvMassAlong(sc, a, k.nx, k.ny);
-      k.mass_n = InvOrZero(kn);
-      const f8 fastest = SpeedPerImpulse(sc, a, k.nx, k.ny);
-      k.push_scale = PushScale(kn, fastest);
-      k.max_impulse_n = MaxNormalImpulse(p, fastest);
+      k.mass_n = InvOrZero(InvMassAlong(sc, a, k.nx, k.ny));
       k.mass_t = InvOrZero(InvMassAlong(sc, a, -k.ny, k.nx) + sc.ii[a] * (k.ra * k.ra));
-      k.impulse_n = Select(active, Min(sc.slot_n[s], k.max_impulse_n), zero);
+      k.impulse_n = Select(active, sc.slot_n[s], zero);
       k.impulse_t = Select(active, sc.slot_t[s], zero);
       max_pen = Max(max_pen, Select(active, -sep, zero));
       sc.contacts.push_back(k);
@@ -330,14 +295,12 @@ inline void SolveContact(Scratch& sc, Contact& k, const Params& p, bool use_bias
   const f8 sep = k.sep0 + ((sc.px[b] - sc.px0[b]) - (sc.px[a] - sc.px0[a])) * k.nx +
                  ((sc.py[b] - sc.py0[b]) - (sc.py[a] - sc.py0[a])) * k.ny;
   // Speculative (sep > 0): allow closing only as far as the gap. Penetrating: push out.
-  const f8 push = use_bias ? Max(Min(sep + p.slop, zero) * (p.beta * p.inv_h), Splat(-p.max_corr)) *
-                                 k.push_scale
+  const f8 push = use_bias ? Max(Min(sep + p.slop, zero) * (p.beta * p.inv_h), Splat(-p.max_corr))
                            : zero;
   const f8 bias = Select(sep > zero, sep * p.inv_h, push);
   {
     const f8 vn = (sc.vx[b] - sc.vx[a]) * k.nx + (sc.vy[b] - sc.vy[a]) * k.ny;
-    const f8 jn = Select(
-        k.active, Clamp(k.impulse_n - k.mass_n * (vn + bias), zero, k.max_impulse_n), zero);
+    const f8 jn = Select(k.active, Max(k.impulse_n - k.mass_n * (vn + bias), zero), zero);
     const f8 dj = jn - k.impulse_n;
     k.impulse_n = jn;
     ApplyContactImpulse(sc, k, dj, zero);
@@ -346,10 +309,7 @@ inline void SolveContact(Scratch& sc, Contact& k, const Params& p, bool use_bias
     const f8 tx = -k.ny, ty = k.nx;
     const f8 vt = (sc.vx[b] - sc.vx[a]) * tx + (sc.vy[b] - sc.vy[a]) * ty - k.rb * sc.w[b] -
                   k.ra * sc.w[a];
-    // Coulomb, and never more than stopping a slip of max_dv takes: a robot held side-on carries
-    // a normal impulse far above what moves it, and mu times that would launch it along its
-    // heading (the rotational terms keep mass_t finite, so this cap bounds the speed change).
-    const f8 lim = Min(p.mu_c * k.impulse_n, k.mass_t * p.max_dv);
+    const f8 lim = p.mu_c * k.impulse_n;
     const f8 jt = Clamp(k.impulse_t - k.mass_t * vt, -lim, lim);
     const f8 dj = jt - k.impulse_t;
     k.impulse_t = jt;
@@ -608,8 +568,6 @@ bool StepBlock(const model::Model& m, BatchState& st, int block, Scratch& sc) {
   p.max_corr = m.max_correction_speed_mps;
   p.mu_c = m.contact_friction;
   p.arena = m.arena_half_extent_m;
-  p.max_dv = 2.0f * m.max_speed_mps + m.max_correction_speed_mps +
-             m.max_yaw_rate_radps * (m.robot_radius_m + std::max(m.robot_radius_m, m.object_radius_m));
 
   LoadBlock(m, st, block, sc);
   f8 max_pen{};

@@ -17,8 +17,6 @@ struct Contact {
   f8 nx, ny;        ///< Unit normal from a to b.
   f8 sep0;          ///< Separation at the start of the sub-step (< 0: penetration).
   f8 mass_n, mass_t;  ///< Effective masses (0 where the bodies cannot move along the row).
-  f8 push_scale;      ///< Push-out speed factor, <= 1 (see PushScale in solver.cpp).
-  f8 max_impulse_n;   ///< Normal impulse cap (see MaxNormalImpulse in solver.cpp).
   f8 impulse_n, impulse_t;
   m8 active;        ///< Lanes where the bodies are within the speculative margin.
 };

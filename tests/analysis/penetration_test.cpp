@@ -52,7 +52,7 @@ RunExtremes ExtremesOfRun(const model::Model& m, const std::string& team, int ep
   const std::uint64_t seed = sim::DeriveSeed(run_seed, 0);
   sim::BatchState state(m, {.num_envs = episodes, .seed = seed});
   sim::ResetAll(m, state);
-  auto policy = policy::MakeTeam(team, m, episodes, {.seed = seed});
+  auto policy = policy::MakeTeam(team, m, episodes, {.seed = seed, .priority = {}});
   std::vector<int> all(episodes);
   std::iota(all.begin(), all.end(), 0);
   policy->OnEpisodeStart(m, state, all);
@@ -73,10 +73,11 @@ RunExtremes ExtremesOfRun(const model::Model& m, const std::string& team, int ep
   return x;
 }
 
-/// Contacts may shove a robot faster than its motors drive it, but not faster than its
-/// pusher (v_max) plus the push-out speed: anything above means the solver launched it.
+/// Contacts may shove a robot faster than its motors drive it, but not faster than two bodies
+/// close (2 v_max) plus the push-out speed: anything above means the solver launched it
+/// (measured up to 0.87 m/s with 8 greedy robots, 5.5 m/s when robots were launched).
 double ShoveLimit(const model::Model& m) {
-  return double{m.max_speed_mps} + m.max_correction_speed_mps;
+  return 2.0 * m.max_speed_mps + m.max_correction_speed_mps;
 }
 
 TEST(PenetrationTest, EveryShippedScenarioAndTeamStaysWithinTheMonitorBound) {
