@@ -198,49 +198,55 @@ TEST(PhysicsTest, NoLateralSlipWhenPushedSideways) {
 
 TEST(PhysicsTest, StressEveryRobotDrivesIntoTheOthers) {
   // Eight robots and four objects in a ring, all driving at full speed toward the centre for
-  // 30 s, with the arena walls close by: no contact may penetrate more than 1 cm.
-  model::ScenarioSpec spec;
-  spec.name = "stress";
-  spec.robots.count = 8;
-  spec.objects.light = 2;
-  spec.objects.medium = 1;
-  spec.objects.heavy = 1;
-  spec.layout.robot_ring_radius_m = 1.0;
-  spec.layout.robot_offset_max_m = 0.0;
-  spec.layout.object_ring_radius_m = 1.6;
-  spec.layout.object_offset_max_m = 0.0;
-  spec.layout.goal_ring_radius_m = 1.8;
-  spec.layout.arena_half_extent_m = 2.0;
-  const model::Model m = model::Compile(spec);
-  BatchState s(m, {.num_envs = 16, .seed = 3});
-  ResetAll(m, s);
-  Actions a(s);
-  float worst = 0, worst_slip = 0;
-  for (int k = 0; k < 300; ++k) {
-    for (int e = 0; e < s.num_envs(); ++e) {
-      for (int i = 0; i < m.num_robots; ++i) {
-        // Steer toward the centre, with a per-env twist so the pile-ups differ.
-        const float to_c = std::atan2(-s.robot_y(e, i), -s.robot_x(e, i)) + 0.05f * (e % 5);
-        const float err = std::remainder(to_c - static_cast<float>(s.robot_theta(e, i)),
-                                         2.0f * std::numbers::pi_v<float>);
-        a.SetContinuous(e, i, m.max_speed_mps, 3.0f * err);
+  // 30 s, with the arena walls close by: no contact may penetrate more than 1 cm. Also with no
+  // relax iterations (allowed: they only remove push-out velocity; with the no-slip row of
+  // the old solver, 0 left robots sliding sideways at 2.3 mm/s after the heading update).
+  for (const int relax : {1, 0}) {
+    SCOPED_TRACE(relax);
+    model::ScenarioSpec spec;
+    spec.name = "stress";
+    spec.robots.count = 8;
+    spec.objects.light = 2;
+    spec.objects.medium = 1;
+    spec.objects.heavy = 1;
+    spec.layout.robot_ring_radius_m = 1.0;
+    spec.layout.robot_offset_max_m = 0.0;
+    spec.layout.object_ring_radius_m = 1.6;
+    spec.layout.object_offset_max_m = 0.0;
+    spec.layout.goal_ring_radius_m = 1.8;
+    spec.layout.arena_half_extent_m = 2.0;
+    spec.physics.relax_iterations = relax;
+    const model::Model m = model::Compile(spec);
+    BatchState s(m, {.num_envs = 16, .seed = 3});
+    ResetAll(m, s);
+    Actions a(s);
+    float worst = 0, worst_slip = 0;
+    for (int k = 0; k < 300; ++k) {
+      for (int e = 0; e < s.num_envs(); ++e) {
+        for (int i = 0; i < m.num_robots; ++i) {
+          // Steer toward the centre, with a per-env twist so the pile-ups differ.
+          const float to_c = std::atan2(-s.robot_y(e, i), -s.robot_x(e, i)) + 0.05f * (e % 5);
+          const float err = std::remainder(to_c - static_cast<float>(s.robot_theta(e, i)),
+                                           2.0f * std::numbers::pi_v<float>);
+          a.SetContinuous(e, i, m.max_speed_mps, 3.0f * err);
+        }
+      }
+      Step(m, s, a, nullptr, {.auto_reset = false});
+      for (int e = 0; e < s.num_envs(); ++e) {
+        worst = std::max(worst, s.max_penetration(e));
+        for (int i = 0; i < m.num_robots; ++i) {
+          const float lateral = -s.robot_sin(e, i) * s.robot_vx(e, i) +
+                                s.robot_cos(e, i) * s.robot_vy(e, i);
+          worst_slip = std::max(worst_slip, std::abs(lateral));
+        }
       }
     }
-    Step(m, s, a, nullptr, {.auto_reset = false});
-    for (int e = 0; e < s.num_envs(); ++e) {
-      worst = std::max(worst, s.max_penetration(e));
-      for (int i = 0; i < m.num_robots; ++i) {
-        const float lateral = -s.robot_sin(e, i) * s.robot_vx(e, i) +
-                              s.robot_cos(e, i) * s.robot_vy(e, i);
-        worst_slip = std::max(worst_slip, std::abs(lateral));
-      }
-    }
+    EXPECT_LT(worst, 0.01f) << "deepest penetration " << worst << " m";
+    // No lateral slip even for robots pressed from all sides (this was 0.1 m/s when the wheel
+    // and no-slip constraints were solved before the contacts in each iteration).
+    EXPECT_LT(worst_slip, 1e-4f) << "largest lateral speed " << worst_slip << " m/s";
+    RecordProperty("max_penetration_m_relax" + std::to_string(relax), std::to_string(worst));
   }
-  EXPECT_LT(worst, 0.01f) << "deepest penetration " << worst << " m";
-  // No lateral slip even for robots pressed from all sides (this was 0.1 m/s when the wheel
-  // and no-slip constraints were solved before the contacts in each iteration).
-  EXPECT_LT(worst_slip, 1e-4f) << "largest lateral speed " << worst_slip << " m/s";
-  RecordProperty("max_penetration_m", std::to_string(worst));
 }
 
 }  // namespace
