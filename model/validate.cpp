@@ -228,8 +228,9 @@ void CheckSolverLimits(const Checker& c, const ScenarioSpec& s) {
   }
   if (r.wheel_track_m > 2 * r.collision_radius_m) {
     c.Fail(c.Blame({"robots.wheel_track_m", "robots.collision_radius_m"}),
-           "wheel_track_m must be at most the collision disc's diameter 2 * " + Exact(r.collision_radius_m) +
-               " m: the wheels sit under the robot" + Got(r.wheel_track_m));
+           "wheel_track_m must be at most the collision disc's diameter 2 * " +
+               Exact(r.collision_radius_m) + " m: the wheels sit under the robot" +
+               Got(r.wheel_track_m));
   }
 }
 

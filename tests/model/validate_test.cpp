@@ -303,7 +303,8 @@ TEST(ValidateSolverLimits, MarginSlopCorrectionAndWheels) {
   };
   const Case cases[] = {
       {[](ScenarioSpec& s) { s.physics.speculative_margin_m = 0.151; },
-       "physics.speculative_margin_m: speculative_margin_m must be at most the smallest disc radius 0.15 m"},
+       "physics.speculative_margin_m: speculative_margin_m must be at most the smallest disc "
+       "radius 0.15 m"},
       {[](ScenarioSpec& s) { s.physics.contact_slop_m = 0.006; },
        "physics.contact_slop_m: must be at most 0.005 m"},
       {[](ScenarioSpec& s) { s.physics.position_correction = 0; },
@@ -312,7 +313,8 @@ TEST(ValidateSolverLimits, MarginSlopCorrectionAndWheels) {
       {[](ScenarioSpec& s) { s.physics.max_correction_speed_mps = 0; },
        "physics.max_correction_speed_mps: must be positive (got 0)"},
       {[](ScenarioSpec& s) { s.robots.wheel_track_m = 0.33; },
-       "robots.wheel_track_m: wheel_track_m must be at most the collision disc's diameter 2 * 0.16 m"},
+       "robots.wheel_track_m: wheel_track_m must be at most the collision disc's diameter 2 * "
+       "0.16 m"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.message);

@@ -192,7 +192,8 @@ TEST(EffectsTest, NarrowTrackRobotTurnsAtExactlyItsYawLimit) {
                                        {WeightClass::kLight, WeightClass::kLight}));
   double fastest = 0;
   for (int k = 0; k < 100; ++k) {
-    Drive(m, s, 1, k < 60 ? 0.0f : 0.2f, k % 20 < 10 ? m.max_yaw_rate_radps : -m.max_yaw_rate_radps);
+    const float w = k % 20 < 10 ? m.max_yaw_rate_radps : -m.max_yaw_rate_radps;
+    Drive(m, s, 1, k < 60 ? 0.0f : 0.2f, w);
     fastest = std::max<double>(fastest, std::abs(s.robot_omega(0, 0)));
   }
   EXPECT_LE(fastest, m.max_yaw_rate_radps + 1e-4);
