@@ -218,6 +218,13 @@ void WarmStart(Scratch& sc, const model::Model& m, const Params& p) {
 // new impulses minimise the convex g = 1/2 d.K d + d.e over the box: the unconstrained
 // minimiser if it lies in the box, else the best of the four edges' clamped 1-D minimisers
 // (the minimum of a convex function over a box it does not contain lies on an edge).
+inline void ApplyWheels(Scratch& sc, int i, f8 dl, f8 dr, f8 ht) {
+  const f8 du = sc.im[i] * (dl + dr);
+  sc.vx[i] += du * sc.c[i];
+  sc.vy[i] += du * sc.s[i];
+  sc.w[i] += sc.ii[i] * (ht * (dr - dl));
+}
+
 inline void SolveRobot(Scratch& sc, int i, const Params& p) {
   const f8 c = sc.c[i], s = sc.s[i];
   const f8 im = sc.im[i], ht = p.half_track;
@@ -233,6 +240,14 @@ inline void SolveRobot(Scratch& sc, int i, const Params& p) {
   f8 best_l = jl + 0.5f * (dsum - ddiff);
   f8 best_r = jr + 0.5f * (dsum + ddiff);
   const m8 inside = (Abs(best_l) <= lim) & (Abs(best_r) <= lim);
+  // Per block: lanes inside the box keep the interior solution either way, so skipping the
+  // edges when every lane is inside changes no lane's bits.
+  if (!Any(~inside)) {
+    ApplyWheels(sc, i, best_l - jl, best_r - jr, ht);
+    sc.j_l[i] = best_l;
+    sc.j_r[i] = best_r;
+    return;
+  }
   auto cost = [&](f8 dl, f8 dr) {
     const f8 ds = dl + dr, dd = dr - dl;
     return 0.5f * (im * ds * ds + kd * dd * dd) + dl * el + dr * er;
@@ -259,13 +274,9 @@ inline void SolveRobot(Scratch& sc, int i, const Params& p) {
   }
   best_l = Select(inside, best_l, edge_l);
   best_r = Select(inside, best_r, edge_r);
-  const f8 dl = best_l - jl, dr = best_r - jr;
+  ApplyWheels(sc, i, best_l - jl, best_r - jr, ht);
   sc.j_l[i] = best_l;
   sc.j_r[i] = best_r;
-  const f8 du = im * (dl + dr);
-  sc.vx[i] += du * c;
-  sc.vy[i] += du * s;
-  sc.w[i] += sc.ii[i] * (ht * (dr - dl));
 }
 
 // Object l: Coulomb ground friction with stiction (linear disc limit, torsional limit).
@@ -375,30 +386,35 @@ void Integrate(Scratch& sc, const model::Model& m, const Params& p) {
   const f8 zero{}, one = Splat(1.0f);
   const float h = p.h;
   const int N = m.num_robots;
+  m8 sliding{};
   for (int l = 0; l < m.num_objects; ++l) {
     const int b = N + l;
     const f8 jmag = Sqrt(sc.j_fx[l] * sc.j_fx[l] + sc.j_fy[l] * sc.j_fy[l]);
+    sliding |= jmag > zero;
     // t_f / (2 m) in units of h: |j| / (2 m limit), 0 on a frictionless floor.
     const f8 k = Splat(0.5f * h) * sc.im[b] * jmag * InvOrZero(sc.fric_f[l] * h);
     sc.dx_fric[l] = -k * sc.j_fx[l];
     sc.dy_fric[l] = -k * sc.j_fy[l];
     sc.scale_fric[l] = one;
   }
-  for (const Contact& k : sc.contacts) {
-    const int a = k.a, b = k.b;
-    const bool a_obj = a >= N && a < sc.num_bodies, b_obj = b >= N && b < sc.num_bodies;
-    if (!a_obj && !b_obj) continue;
-    const m8 pushed = k.active & (k.impulse_n > zero);
-    const f8 dax = a_obj ? sc.dx_fric[a - N] : zero, day = a_obj ? sc.dy_fric[a - N] : zero;
-    const f8 dbx = b_obj ? sc.dx_fric[b - N] : zero, dby = b_obj ? sc.dy_fric[b - N] : zero;
-    // Separation after x += h v, and how much the friction terms would close it further.
-    const f8 sep = k.sep0 + h * ((sc.vx[b] - sc.vx[a]) * k.nx + (sc.vy[b] - sc.vy[a]) * k.ny);
-    const f8 closing = (dax - dbx) * k.nx + (day - dby) * k.ny;
-    const m8 limited = k.active & (closing > zero) & (sep < closing);
-    const f8 fit = Select(limited, Max(sep, zero) / Select(limited, closing, one), one);
-    const f8 scale = Select(pushed, zero, fit);
-    if (a_obj) sc.scale_fric[a - N] = Min(sc.scale_fric[a - N], scale);
-    if (b_obj) sc.scale_fric[b - N] = Min(sc.scale_fric[b - N], scale);
+  // Per block: with no friction impulse in any lane every term is zero, whatever the scale.
+  if (Any(sliding)) {
+    for (const Contact& k : sc.contacts) {
+      const int a = k.a, b = k.b;
+      const bool a_obj = a >= N && a < sc.num_bodies, b_obj = b >= N && b < sc.num_bodies;
+      if (!a_obj && !b_obj) continue;
+      const m8 pushed = k.active & (k.impulse_n > zero);
+      const f8 dax = a_obj ? sc.dx_fric[a - N] : zero, day = a_obj ? sc.dy_fric[a - N] : zero;
+      const f8 dbx = b_obj ? sc.dx_fric[b - N] : zero, dby = b_obj ? sc.dy_fric[b - N] : zero;
+      // Separation after x += h v, and how much the friction terms would close it further.
+      const f8 sep = k.sep0 + h * ((sc.vx[b] - sc.vx[a]) * k.nx + (sc.vy[b] - sc.vy[a]) * k.ny);
+      const f8 closing = (dax - dbx) * k.nx + (day - dby) * k.ny;
+      const m8 limited = k.active & (closing > zero) & (sep < closing);
+      const f8 fit = Select(limited, Max(sep, zero) / Select(limited, closing, one), one);
+      const f8 scale = Select(pushed, zero, fit);
+      if (a_obj) sc.scale_fric[a - N] = Min(sc.scale_fric[a - N], scale);
+      if (b_obj) sc.scale_fric[b - N] = Min(sc.scale_fric[b - N], scale);
+    }
   }
   for (int b = 0; b < sc.num_bodies; ++b) {
     sc.px[b] += h * sc.vx[b];
