@@ -45,8 +45,9 @@ struct RobotSpec {
   /// are solved before the contacts in each iteration; a motor that can do more than a full
   /// reversal (2 v_max) in one sub-step is never held back by its own robot's inertia, only by
   /// the contacts, which then must take back up to F h / m per iteration through chains of
-  /// heavier bodies. Measured (eval_3L2M1H_4R, 64 episodes): mass 0.5 kg (ratio 1.9) keeps
-  /// overlaps below 3.4 mm; 0.1 kg (ratio 9.6) and 1 g gave 12.8 mm (> the 1 cm bound).
+  /// heavier bodies. Measured (eval_3L2M1H_4R with 4 robots, greedy and prioritized, 64
+  /// episodes each): mass 0.5 kg (ratio 1.9) keeps overlaps below 5.5 mm; 0.1 kg (ratio 9.6)
+  /// reached 10.1 mm and 1 g 10.3 mm in 605 steps (> the 1 cm bound of monitor P4).
   double mass_kg = 1.8;
   double footprint_length_m = 0.281;    ///< Along the heading; sets the yaw inertia.
   double footprint_width_m = 0.306;     ///< Across the heading; sets the yaw inertia.
@@ -112,7 +113,8 @@ struct PhysicsSpec {
   double contact_friction = 0.3;        ///< Coulomb coefficient at disc-disc and wall contacts.
   /// Penetration tolerated before correction. (S): resting and pushing contacts settle this
   /// deep, so it must leave room below the 1 cm penetration bound (monitor P4) for contacts
-  /// being driven in (measured up to 7 mm over the shipped scenarios with 2 mm): at most 5 mm.
+  /// being driven in (measured with 2 mm: up to 2.8 mm over the shipped scenarios and teams,
+  /// 6.1 mm with 8 robots over 512 episodes): at most 5 mm.
   double contact_slop_m = 0.002;
   /// Baumgarte factor (fraction corrected per sub-step), in (0, 1]: 0 never pushes out, above
   /// 1 overshoots (the push-out closes more than the penetration in one sub-step).
