@@ -2,8 +2,8 @@
 // effect is removed or doubled in sim/detail/solver.cpp: the four walls, the three pair kinds,
 // contact friction, the motors' traction and speed limits, narrow-track turning and the exact
 // heading update. (Ground friction, torsional friction, stiction and no-slip are covered in
-// physics_test.cpp.) The list of seeded faults and the test that caught each is in the
-// commit that added this file.
+// physics_test.cpp.) Each effect was removed and doubled in the solver once, and these tests
+// were seen to fail (the list is in the issue 6 closing note).
 
 #include <gtest/gtest.h>
 
