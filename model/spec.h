@@ -71,6 +71,12 @@ struct ObjectSpec {
   int medium = 0;                       ///< Number of medium objects (two robots are needed).
   int heavy = 0;                        ///< Number of heavy objects (immovable by the team).
   double radius_m = 0.15;
+  /// Object masses have no solver bound beyond magnitude: objects are moved only through
+  /// contacts and held by friction (no motor of their own), and mass ratios to the robots do
+  /// not break the contacts (measured, eval_3L2M1H_4R, 64 episodes: a 0.01 kg light class and
+  /// a 1000 kg heavy class keep overlaps below 2.6 mm). Sequential impulses do converge slowly
+  /// on chains with large ratios, but only heavy objects sit in such chains, and they do not
+  /// move. What bounds the robot's side is its motor, see RobotSpec::mass_kg.
   double light_mass_kg = 1.0;
   double medium_mass_kg = 3.5;
   double heavy_mass_kg = 20.0;
@@ -109,8 +115,13 @@ struct PhysicsSpec {
   /// Baumgarte). No lateral slip does not depend on them: a robot's velocity is along its
   /// heading by construction (measured with 0: lateral speed 1e-8 m/s, overlaps < 3.2 mm).
   int relax_iterations = 1;
+  /// Only sets the friction limits mu m g (impulses mu m g h per sub-step, any magnitude is
+  /// stable: friction is a clamp). The friction-stop displacement term of the integrator is
+  /// mu g h^2 / 2 per sub-step and is clipped so that no contact closes past touching.
   double gravity_mps2 = 9.81;
-  double contact_friction = 0.3;        ///< Coulomb coefficient at disc-disc and wall contacts.
+  /// Coulomb coefficient at disc-disc and wall contacts; any value >= 0 (a clamp on the
+  /// tangential impulse, stable for any bound).
+  double contact_friction = 0.3;
   /// Penetration tolerated before correction. (S): resting and pushing contacts settle this
   /// deep, so it must leave room below the 1 cm penetration bound (monitor P4) for contacts
   /// being driven in (measured with 2 mm: up to 2.8 mm over the shipped scenarios and teams,
