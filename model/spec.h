@@ -74,7 +74,7 @@ struct ObjectSpec {
   /// Object masses have no solver bound beyond magnitude: objects are moved only through
   /// contacts and held by friction (no motor of their own), and mass ratios to the robots do
   /// not break the contacts (measured, eval_3L2M1H_4R, 64 episodes: a 0.01 kg light class and
-  /// a 1000 kg heavy class keep overlaps below 2.6 mm). Sequential impulses do converge slowly
+  /// a 1000 kg heavy class keep overlaps below 2.8 mm). Sequential impulses do converge slowly
   /// on chains with large ratios, but only heavy objects sit in such chains, and they do not
   /// move. What bounds the robot's side is its motor, see RobotSpec::mass_kg.
   double light_mass_kg = 1.0;
