@@ -6,16 +6,16 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 
-#include "analysis/check_report.h"
-#include "analysis/monitors.h"
+#include "analysis/monitors/feed.h"
 #include "apps/commands.h"
 #include "apps/progress.h"
 #include "model/builtin_scenarios.h"
 #include "model/error.h"
+#include "reports/check_report.h"
+#include "reports/output.h"
 
 namespace apps {
 namespace {
@@ -52,17 +52,12 @@ void ListMonitors(const analysis::MonitorConfig& config) {
   }
 }
 
-// Writes `text` to `path`, creating its directory. @return false (with a message) on failure.
+// Writes `text` to `path` atomically. @return false (with a message) on failure.
 bool WriteText(const std::string& path, const std::string& text, const char* what) {
-  std::error_code ec;
-  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.close();
-  if (ec || !out) {
-    std::fprintf(stderr, "%s%s: cannot write %s%s%s\n", kPrefix, path.c_str(), what, ec ? ": " : "",
-                 ec ? ec.message().c_str() : "");
+  try {
+    reports::WriteFileAtomic(path, text);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%scannot write %s: %s\n", kPrefix, what, e.what());
     return false;
   }
   return true;
@@ -131,22 +126,22 @@ int RunCheck(const CheckArgs& a) {
       std::fprintf(stderr, "%s%s\n", kPrefix, checks.back().error.c_str());
   }
 
-  std::cout << analysis::FormatCheckSummary(checks);
-  const analysis::CheckMeta meta{a.command, NowUtc()};
+  std::cout << reports::FormatCheckSummary(checks);
+  const reports::CheckMeta meta{a.command, NowUtc()};
   bool written = true;
   if (!a.json.empty()) {
-    written = WriteText(a.json, analysis::CheckResultsToJson(checks, meta), "JSON") && written;
+    written = WriteText(a.json, reports::CheckResultsToJson(checks, meta), "JSON") && written;
     if (written) std::cout << "json: " << a.json << "\n";
   }
   if (!a.junit.empty()) {
-    const bool ok = WriteText(a.junit, analysis::CheckResultsToJUnit(checks, meta), "JUnit XML");
+    const bool ok = WriteText(a.junit, reports::CheckResultsToJUnit(checks, meta), "JUnit XML");
     if (ok) std::cout << "junit: " << a.junit << "\n";
     written = written && ok;
   }
-  switch (analysis::Verdict(checks)) {
-    case analysis::CheckVerdict::kBadInput: return 2;
-    case analysis::CheckVerdict::kViolated: return 1;
-    case analysis::CheckVerdict::kPassed: return written ? 0 : 2;
+  switch (reports::Verdict(checks)) {
+    case reports::CheckVerdict::kBadInput: return 2;
+    case reports::CheckVerdict::kViolated: return 1;
+    case reports::CheckVerdict::kPassed: return written ? 0 : 2;
   }
   return 2;
 }

@@ -5,7 +5,7 @@
 #include <iostream>
 #include <memory>
 
-#include "analysis/runner.h"
+#include "analysis/run/runner.h"
 #include "apps/commands.h"
 #include "apps/progress.h"
 #include "model/builtin_scenarios.h"

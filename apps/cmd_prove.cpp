@@ -2,14 +2,15 @@
 // projected variant, and replayed counterexamples for the paper's equations as written.
 
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "analysis/priority_proofs.h"
+#include "analysis/proofs/priority_proofs.h"
 #include "apps/commands.h"
+#include "reports/output.h"
+#include "reports/proof_report.h"
 
 namespace apps {
 namespace {
@@ -34,11 +35,9 @@ int RunProve(const ProveArgs& a) {
   if (a.variant != "paper") o.variants.push_back(policy::PriorityVariant::kProjected);
   if (a.variant != "projected") o.variants.push_back(policy::PriorityVariant::kPaper);
   // Open the JSON file before hours of solving, so a bad path fails at once (exit 2).
-  std::ofstream json_file;
   if (!a.json.empty()) {
-    json_file.open(a.json);
-    if (!json_file) {
-      std::fprintf(stderr, "tihdp prove: --json: cannot write '%s'\n", a.json.c_str());
+    if (const std::string why = reports::CheckWritable(a.json); !why.empty()) {
+      std::fprintf(stderr, "tihdp prove: --json: %s\n", why.c_str());
       return 2;
     }
   }
@@ -51,12 +50,12 @@ int RunProve(const ProveArgs& a) {
     };
   }
   const analysis::ProofReport report = analysis::ProvePriorityInvariants(o);
-  std::cout << analysis::FormatProofReportText(report);
-  if (json_file.is_open()) {
-    json_file << analysis::FormatProofReportJson(report);
-    json_file.close();
-    if (!json_file) {
-      std::fprintf(stderr, "tihdp prove: --json: writing '%s' failed\n", a.json.c_str());
+  std::cout << reports::FormatProofReportText(report);
+  if (!a.json.empty()) {
+    try {
+      reports::WriteFileAtomic(a.json, reports::FormatProofReportJson(report));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "tihdp prove: --json: %s\n", e.what());
       return 2;
     }
     std::cout << "\nJSON: " << a.json << "\n";

@@ -4,7 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "analysis/runner.h"
+#include "analysis/run/runner.h"
 #include "policy/priority_layer.h"
 
 namespace apps {

@@ -1,3 +1,5 @@
+# reports/: every formatter (Table III, the check report, the proof report) and the one set of
+# text, escaping and atomic-output helpers (output.h).
 file(GLOB TIHDP_REPORTS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(tihdp_reports ${TIHDP_REPORTS_SOURCES})
 target_include_directories(tihdp_reports PUBLIC ${PROJECT_SOURCE_DIR})

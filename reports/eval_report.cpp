@@ -2,10 +2,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "reports/detail/json.h"
+#include "reports/output.h"
+
 #include <algorithm>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <cstdio>
 #include <map>
 #include <stdexcept>
 
@@ -42,37 +44,6 @@ std::string Cell(const EvalRow* r, bool cor) {
   if (!r) return "-";
   const analysis::Interval& i = cor ? r->metrics.cor : r->metrics.tocr;
   return Fmt("%.3f [%.3f, %.3f]", i.value, i.lo, i.hi);
-}
-
-std::string Pad(const std::string& s, std::size_t w) {
-  return s.size() >= w ? s : s + std::string(w - s.size(), ' ');
-}
-
-void WriteAtomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error(tmp + ": cannot write");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error(path + ": cannot rename from " + tmp + ": " + ec.message());
-}
-
-std::string HtmlEscape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '&': o += "&amp;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
-    }
-  }
-  return o;
 }
 
 }  // namespace
@@ -186,15 +157,14 @@ std::string FormatTable3Json(const std::vector<EvalRow>& rows, const EvalMeta& m
 
 std::vector<std::string> WriteEvalReport(const std::string& dir, const std::vector<EvalRow>& rows,
                                          const EvalMeta& meta) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw std::runtime_error(dir + ": cannot create directory: " + ec.message());
-  const std::string md = dir + "/report.md", html = dir + "/report.html",
-                    json = dir + "/results.json";
-  WriteAtomic(md, FormatTable3Markdown(rows, meta));
-  WriteAtomic(html, FormatTable3Html(rows, meta));
-  WriteAtomic(json, FormatTable3Json(rows, meta));
-  return {html, md, json};
+  // Everything is formatted before anything is written: a formatter that throws leaves no
+  // file, and OutputSet commits the three files together.
+  const std::filesystem::path d(dir);
+  OutputSet set;
+  set.Add((d / "report.html").string(), FormatTable3Html(rows, meta));
+  set.Add((d / "report.md").string(), FormatTable3Markdown(rows, meta));
+  set.Add((d / "results.json").string(), FormatTable3Json(rows, meta));
+  return set.Commit();
 }
 
 }  // namespace reports

@@ -168,11 +168,8 @@ class RolloutWriter {
 /// @throws std::invalid_argument / std::runtime_error as RolloutWriter does.
 void WriteRollout(std::ostream& out, const Rollout& rollout);
 
-/// Writes to `path + ".tmp"`, syncs it, then renames it to `path`, so a crash never leaves a
-/// half-written file under the final name.
-/// @throws std::invalid_argument as RolloutWriter; std::runtime_error on I/O failure (the
-///   temporary file is removed).
-void WriteRolloutFile(const std::string& path, const Rollout& rollout);
+// Writing a whole rollout to a file atomically: WriteRollout into a string, then
+// reports::WriteFileAtomic (reports/output.h), the one atomic writer of the toolkit.
 
 /// True if the two rollouts hold the same header and episodes, comparing doubles bit for bit
 /// except that any NaN equals any NaN (the format does not keep NaN payloads or signs).

@@ -1,19 +1,12 @@
-// RolloutWriter, WriteRollout and WriteRolloutFile (format: sim/rollout_format.md).
+// RolloutWriter and WriteRollout (format: sim/rollout_format.md).
 //
 // Step lines are the bulk of a rollout, so they are formatted by hand with std::to_chars
 // (shortest representation that reads back to the same double) instead of building a JSON
 // document per line: that would cost a heap allocation per number. nlohmann is used only to
 // quote strings, which also rejects invalid UTF-8.
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <initializer_list>
 #include <limits>
 #include <map>
@@ -359,58 +352,6 @@ void WriteRollout(std::ostream& out, const Rollout& rollout) {
     }
   }
   writer.Flush();
-}
-
-namespace {
-
-// fsync through a fresh descriptor: std::ofstream does not expose its own. Without it a power
-// loss after the rename could leave the final name pointing at an empty file on some file systems.
-void SyncPath(const std::string& path, bool directory) {
-  const int fd = ::open(path.c_str(), O_RDONLY | (directory ? O_DIRECTORY : 0));
-  if (fd < 0) {
-    if (directory) return;  // Best effort: some file systems refuse to open directories.
-    throw std::runtime_error("WriteRolloutFile: cannot reopen " + path +
-                             " to sync it: " + std::strerror(errno));
-  }
-  const int rc = ::fsync(fd);
-  const int err = errno;
-  ::close(fd);
-  if (rc != 0 && !directory) {
-    throw std::runtime_error("WriteRolloutFile: fsync of " + path +
-                             " failed: " + std::strerror(err));
-  }
-}
-
-}  // namespace
-
-void WriteRolloutFile(const std::string& path, const Rollout& rollout) {
-  const std::string tmp = path + ".tmp";
-  try {
-    {
-      std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-      if (!f) {
-        throw std::runtime_error("WriteRolloutFile: cannot open " + tmp + ": " +
-                                 std::strerror(errno));
-      }
-      WriteRollout(f, rollout);
-      f.close();
-      if (!f) throw std::runtime_error("WriteRolloutFile: closing " + tmp + " failed");
-    }
-    SyncPath(tmp, /*directory=*/false);
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) {
-      throw std::runtime_error("WriteRolloutFile: cannot rename " + tmp + " to " + path + ": " +
-                               ec.message());
-    }
-  } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw;
-  }
-  // Make the rename itself durable.
-  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  SyncPath(parent.empty() ? std::string(".") : parent.string(), /*directory=*/true);
 }
 
 }  // namespace sim

@@ -706,30 +706,6 @@ TEST(RolloutIoTest, MissingFileIsARolloutErrorAtLineZero) {
 // ---------------------------------------------------------------------------------------------
 // Files and the writer's own checks.
 
-TEST(RolloutIoTest, WriteRolloutFileIsAtomic) {
-  const std::filesystem::path dir = ScratchPath("atomic");
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / "r.jsonl").string();
-  Rollout r;
-  WriteInterleaved(true, &r);
-  WriteRolloutFile(path, r);
-  EXPECT_TRUE(std::filesystem::exists(path));
-  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
-  std::string why;
-  EXPECT_TRUE(SameRolloutData(r, ReadRolloutFile(path), &why)) << why;
-
-  // A write that fails midway (episode 1 is invalid) leaves the old file and no temporary.
-  Rollout bad = r;
-  bad.episodes[1].steps[1].robots.pop_back();
-  EXPECT_THROW(WriteRolloutFile(path, bad), std::invalid_argument);
-  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
-  EXPECT_TRUE(SameRolloutData(r, ReadRolloutFile(path), &why)) << why;
-
-  EXPECT_THROW(WriteRolloutFile((dir / "no_such_dir" / "r.jsonl").string(), r), std::runtime_error);
-  std::filesystem::remove_all(dir);
-}
-
 TEST(RolloutIoTest, WriterRejectsWhatTheReaderWouldReject) {
   std::ostringstream out;
   RolloutHeader h = MakeHeader(2, 1);

@@ -1,4 +1,4 @@
-#include "analysis/check_report.h"
+#include "reports/check_report.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,75 +6,22 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-namespace analysis {
+#include "reports/detail/json.h"
+#include "reports/output.h"
+
+namespace reports {
 namespace {
+
+using analysis::MonitorResult;
+using analysis::RolloutCheck;
+using analysis::Violation;
+using analysis::Applicability;
+using analysis::Describe;
 
 using json = nlohmann::json;
 
 std::string Plural(long long n, const char* word) {
   return std::to_string(n) + " " + word + (n == 1 ? "" : "s");
-}
-
-// Length of a valid UTF-8 sequence starting at s[i], or 0 if it is not one.
-std::size_t Utf8Length(const std::string& s, std::size_t i) {
-  const auto b = static_cast<unsigned char>(s[i]);
-  std::size_t n = b < 0x80           ? 1
-                  : (b >> 5) == 0x6  ? 2
-                  : (b >> 4) == 0xE  ? 3
-                  : (b >> 3) == 0x1E ? 4
-                                     : 0;
-  if (n == 0 || i + n > s.size()) return 0;
-  for (std::size_t k = 1; k < n; ++k) {
-    if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) return 0;
-  }
-  const auto b1 = n > 1 ? static_cast<unsigned char>(s[i + 1]) : 0;
-  if (n == 2 && b < 0xC2) return 0;                 // overlong
-  if (n == 3 && b == 0xE0 && b1 < 0xA0) return 0;   // overlong
-  if (n == 3 && b == 0xED && b1 >= 0xA0) return 0;  // UTF-16 surrogate
-  if (n == 3 && b == 0xEF && b1 == 0xBF &&          // U+FFFE, U+FFFF: not XML characters
-      static_cast<unsigned char>(s[i + 2]) >= 0xBE)
-    return 0;
-  if (n == 4 && ((b == 0xF0 && b1 < 0x90) || b > 0xF4 || (b == 0xF4 && b1 >= 0x90))) return 0;
-  return n;
-}
-
-// Escapes text for XML 1.0 content and attributes: markup characters as entities, line breaks
-// in attributes as character references, other control characters and invalid UTF-8 as '?'.
-std::string Xml(const std::string& s, bool attribute = false) {
-  std::string out;
-  out.reserve(s.size());
-  for (std::size_t i = 0; i < s.size();) {
-    const char c = s[i];
-    const std::size_t n = Utf8Length(s, i);
-    if (n == 0) {
-      out += '?';
-      ++i;
-      continue;
-    }
-    if (n > 1) {
-      out.append(s, i, n);
-      i += n;
-      continue;
-    }
-    ++i;
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      case '\n': out += attribute ? "&#10;" : "\n"; break;
-      case '\t': out += attribute ? "&#9;" : "\t"; break;
-      case '\r': out += "&#13;"; break;
-      default: out += static_cast<unsigned char>(c) < 0x20 ? '?' : c;
-    }
-  }
-  return out;
-}
-
-json Number(double x) {
-  if (std::isfinite(x)) return x;
-  return std::isnan(x) ? "nan" : (x > 0 ? "inf" : "-inf");
 }
 
 std::string VerdictLine(const std::vector<RolloutCheck>& checks) {
@@ -98,11 +45,6 @@ std::string VerdictLine(const std::vector<RolloutCheck>& checks) {
   return line.empty()
              ? "PASS: no violations in " + Plural(static_cast<long long>(checks.size()), "input")
              : line;
-}
-
-std::string Pad(std::string s, std::size_t width, bool right = false) {
-  if (s.size() >= width) return s;
-  return right ? std::string(width - s.size(), ' ') + s : s + std::string(width - s.size(), ' ');
 }
 
 // A violation without its source (the table names the source above it), with its line.
@@ -220,7 +162,7 @@ std::string CheckResultsToJson(const std::vector<RolloutCheck>& checks, const Ch
         vj["line"] = x.line;
         vj["message"] = x.message;
         json values = json::object();
-        for (const auto& [name, value] : x.values) values[name] = Number(value);
+        for (const auto& [name, value] : x.values) values[name] = detail::JsonNumber(value);
         vj["values"] = std::move(values);
         first.push_back(std::move(vj));
       }
@@ -234,7 +176,7 @@ std::string CheckResultsToJson(const std::vector<RolloutCheck>& checks, const Ch
   }
   doc["totals"] = {{"inputs", checks.size()}, {"violations", violations}, {"errors", errors}};
   doc["inputs"] = std::move(inputs);
-  return doc.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
+  return detail::DumpJson(doc);
 }
 
 std::string CheckResultsToJUnit(const std::vector<RolloutCheck>& checks, const CheckMeta& meta) {
@@ -245,8 +187,8 @@ std::string CheckResultsToJUnit(const std::vector<RolloutCheck>& checks, const C
     std::string cases;
     for (const MonitorResult& m : c.monitors) {
       ++t;
-      cases += "    <testcase classname=\"" + Xml(c.source, true) + "\" name=\"" +
-               Xml(m.id + " " + m.name, true) + "\" assertions=\"" +
+      cases += "    <testcase classname=\"" + XmlEscape(c.source, true) + "\" name=\"" +
+               XmlEscape(m.id + " " + m.name, true) + "\" assertions=\"" +
                std::to_string(m.steps_checked) + "\">\n";
       if (m.violations > 0) {
         ++f;
@@ -256,27 +198,27 @@ std::string CheckResultsToJUnit(const std::vector<RolloutCheck>& checks, const C
         for (const Violation& v : m.first) text += Describe(v) + "\n";
         const std::string first = m.first.empty() ? std::string() : ": " + Short(m.first.front());
         cases += "      <failure type=\"violation\" message=\"" +
-                 Xml(Plural(m.violations, "violation") + first, true) + "\">" + Xml(text) +
+                 XmlEscape(Plural(m.violations, "violation") + first, true) + "\">" + XmlEscape(text) +
                  "</failure>\n";
       } else if (m.applicability == Applicability::kNotApplicable) {
         ++s;
-        cases += "      <skipped message=\"" + Xml("not applicable: " + m.note, true) + "\"/>\n";
+        cases += "      <skipped message=\"" + XmlEscape("not applicable: " + m.note, true) + "\"/>\n";
       }
       if (!m.note.empty() && m.applicability != Applicability::kNotApplicable) {
-        cases += "      <system-out>" + Xml(m.note) + "</system-out>\n";
+        cases += "      <system-out>" + XmlEscape(m.note) + "</system-out>\n";
       }
       cases += "    </testcase>\n";
     }
     if (!c.error.empty()) {
       ++t;
       ++e;
-      cases += "    <testcase classname=\"" + Xml(c.source, true) +
+      cases += "    <testcase classname=\"" + XmlEscape(c.source, true) +
                "\" name=\"read\">\n      <error type=\"bad_input\" message=\"" +
-               Xml(c.error, true) + "\">" + Xml(c.error) + "</error>\n    </testcase>\n";
+               XmlEscape(c.error, true) + "\">" + XmlEscape(c.error) + "</error>\n    </testcase>\n";
     }
-    body += "  <testsuite name=\"" + Xml(c.source, true) + "\" tests=\"" + std::to_string(t) +
+    body += "  <testsuite name=\"" + XmlEscape(c.source, true) + "\" tests=\"" + std::to_string(t) +
             "\" failures=\"" + std::to_string(f) + "\" errors=\"" + std::to_string(e) +
-            "\" skipped=\"" + std::to_string(s) + "\" timestamp=\"" + Xml(meta.time_utc, true) +
+            "\" skipped=\"" + std::to_string(s) + "\" timestamp=\"" + XmlEscape(meta.time_utc, true) +
             "\">\n    <properties>\n";
     const std::pair<const char*, std::string> props[] = {{"scenario", c.scenario},
                                                          {"team", c.team},
@@ -285,14 +227,14 @@ std::string CheckResultsToJUnit(const std::vector<RolloutCheck>& checks, const C
                                                          {"steps", std::to_string(c.steps)},
                                                          {"command", meta.command}};
     for (const auto& [name, value] : props) {
-      body += "      <property name=\"" + std::string(name) + "\" value=\"" + Xml(value, true) +
+      body += "      <property name=\"" + std::string(name) + "\" value=\"" + XmlEscape(value, true) +
               "\"/>\n";
     }
     body += "    </properties>\n" + cases;
     if (!c.warnings.empty()) {
       std::string w;
       for (const std::string& x : c.warnings) w += "warning: " + x + "\n";
-      body += "    <system-err>" + Xml(w) + "</system-err>\n";
+      body += "    <system-err>" + XmlEscape(w) + "</system-err>\n";
     }
     body += "  </testsuite>\n";
     tests += t;
@@ -306,4 +248,4 @@ std::string CheckResultsToJUnit(const std::vector<RolloutCheck>& checks, const C
          "</testsuites>\n";
 }
 
-}  // namespace analysis
+}  // namespace reports

@@ -28,7 +28,6 @@
 // monitor too (not only of I4/P1), so a monitor run alone never passes over a NaN.
 
 #include <cstdint>
-#include <functional>
 #include <iosfwd>
 #include <map>
 #include <memory>
@@ -37,7 +36,6 @@
 #include <utility>
 #include <vector>
 
-#include "analysis/runner.h"
 #include "model/model.h"
 #include "sim/rollout.h"
 #include "sim/rollout_io.h"
@@ -276,32 +274,6 @@ class MonitorSuite {
   long long episodes_ = 0, steps_ = 0;
 };
 
-/// Progress callback: fraction of the input done, in [0, 1].
-using CheckProgress = std::function<void(double)>;
-
-/// Streams a rollout through `suite` with sim::RolloutReader. A truncated last line or an
-/// incomplete episode is checked up to its last complete record and reported in warnings. A
-/// corrupt record stops the check: RolloutCheck::error holds the RolloutError message and the
-/// results cover the records before it. Never throws RolloutError.
-/// @param total_bytes  size of the input for progress (0: unknown, no progress).
-RolloutCheck CheckRolloutStream(std::istream& in, const std::string& source, MonitorSuite& suite,
-                                const CheckProgress& progress = {}, std::uintmax_t total_bytes = 0);
-
-/// CheckRolloutStream on the file at `path`; a file that cannot be opened gives an error.
-RolloutCheck CheckRolloutFile(const std::string& path, MonitorSuite& suite,
-                              const CheckProgress& progress = {});
-
-/// Runs fresh episodes of `team` (analysis::RunEpisodes) and checks every record live: the
-/// run's writer feeds an in-memory pipe that is drained through RolloutReader into `suite`
-/// after every control step, so records are checked as they are produced (and exactly as a
-/// file of the same run would be), in bounded memory.
-/// @param options  as for RunEpisodes; options.writer must be null (the check supplies one).
-/// A run that stops half-way (the simulator's non-finite guard, a team emitting a NaN command)
-/// is reported in RolloutCheck::error, with the results of the records produced before it.
-/// @param run  if given, receives RunEpisodes' result.
-/// @throws std::invalid_argument for an unknown team, bad options or a non-null writer.
-RolloutCheck CheckFreshRollouts(const model::Model& model, const std::string& team,
-                                const RunOptions& options, MonitorSuite& suite,
-                                RunResult* run = nullptr);
+// Feeding a suite from a stream, a file or a fresh run: analysis/monitors/feed.h.
 
 }  // namespace analysis

@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "analysis/priority_proofs.h"
+#include "analysis/proofs/priority_proofs.h"
 
 namespace analysis {
 

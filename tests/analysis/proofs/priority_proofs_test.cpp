@@ -1,15 +1,14 @@
 // Tests of the Z3 proofs about the priority layer: the projected invariants are proved, the
 // paper's equations are refuted with counterexamples that the C++ layer reproduces, a false
-// property is refuted (so the harness can fail), and the report formats are usable.
+// property is refuted (so the harness can fail). The report formats: tests/reports/proof_report_test.cpp.
 
-#include "analysis/priority_proofs.h"
+#include "analysis/proofs/priority_proofs.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
-#include <nlohmann/json.hpp>
 #include <random>
 #include <string>
 #include <vector>
@@ -159,51 +158,6 @@ TEST(PriorityProofsTest, ProgressIsReportedPerSize) {
   EXPECT_EQ(seen[1].num_objects, 1);
   EXPECT_EQ(seen[1].num_robots, 2);
   EXPECT_FALSE(report.options.progress);  // not kept in the report
-}
-
-TEST(PriorityProofsTest, JsonParsesAndCarriesTheCounterexample) {
-  ProofOptions o = SmallOptions({PriorityVariant::kProjected, PriorityVariant::kPaper}, 2, 1);
-  const ProofReport report = ProvePriorityInvariants(o);
-  const nlohmann::json j = nlohmann::json::parse(FormatProofReportJson(report));
-  EXPECT_TRUE(j.at("expected_state").get<bool>());
-  EXPECT_EQ(j.at("options").at("max_objects").get<int>(), 2);
-  EXPECT_FALSE(j.at("z3_version").get<std::string>().empty());
-  const nlohmann::json& results = j.at("results");
-  ASSERT_EQ(results.size(), report.results.size());
-  int counterexamples = 0;
-  for (const nlohmann::json& r : results) {
-    const std::string outcome = r.at("outcome").get<std::string>();
-    if (r.at("variant") == "projected") {
-      EXPECT_EQ(outcome, "proved");
-      continue;
-    }
-    {
-      EXPECT_EQ(outcome, "counterexample");
-      const nlohmann::json& c = r.at("counterexample");
-      EXPECT_TRUE(c.at("confirmed").get<bool>());
-      const int n = c.at("input").at("num_robots").get<int>();
-      const int m = c.at("input").at("num_objects").get<int>();
-      EXPECT_EQ(c.at("input").at("phi").size(), static_cast<std::size_t>(n * m));
-      EXPECT_EQ(c.at("output").at("phi").size(), static_cast<std::size_t>(n * m));
-      for (const nlohmann::json& x : c.at("output").at("phi")) {
-        // Finite values are numbers; NaN and infinities are written as strings.
-        EXPECT_TRUE(x.is_number() || x == "nan" || x == "inf" || x == "-inf") << x;
-      }
-      ++counterexamples;
-    }
-  }
-  EXPECT_EQ(counterexamples, 2 * 3);
-}
-
-TEST(PriorityProofsTest, TextReportShowsTableCounterexampleAndVerdict) {
-  const ProofReport report = ProvePriorityInvariants(
-      SmallOptions({PriorityVariant::kProjected, PriorityVariant::kPaper}, 2, 1));
-  const std::string text = FormatProofReportText(report);
-  EXPECT_THAT(text, HasSubstr("solver ms"));
-  EXPECT_THAT(text, HasSubstr("projected  I1"));
-  EXPECT_THAT(text, HasSubstr("C++ replay, policy::UpdatePriorities(paper)"));
-  EXPECT_THAT(text, HasSubstr("Expected state (projected proved, paper refuted with a confirmed "
-                              "replay): yes"));
 }
 
 TEST(PriorityProofsTest, BadSizesAreRejectedWithTheValues) {

@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <sstream>
 
-#include "analysis/monitors.h"
+#include "analysis/monitors/feed.h"
 #include "model/builtin_scenarios.h"
 #include "sim/record.h"
 

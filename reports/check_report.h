@@ -6,9 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "analysis/monitors.h"
+#include "analysis/monitors/monitors.h"
 
-namespace analysis {
+namespace reports {
+
+using analysis::RolloutCheck;
 
 /// Who produced a check, recorded in JSON and JUnit.
 struct CheckMeta {
@@ -40,4 +42,4 @@ std::string CheckResultsToJson(const std::vector<RolloutCheck>& checks, const Ch
 /// characters and invalid UTF-8 are replaced, so the document is always well-formed.
 std::string CheckResultsToJUnit(const std::vector<RolloutCheck>& checks, const CheckMeta& meta);
 
-}  // namespace analysis
+}  // namespace reports

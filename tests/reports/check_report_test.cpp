@@ -1,6 +1,6 @@
 // Summary, JSON and JUnit formatting of monitor results.
 
-#include "analysis/check_report.h"
+#include "reports/check_report.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,8 +8,10 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
-namespace analysis {
+namespace reports {
 namespace {
+
+using namespace analysis;  // NOLINT: the tests build monitor results by hand.
 
 using ::testing::HasSubstr;
 using ::testing::Not;
@@ -163,4 +165,4 @@ TEST(CheckReportTest, JUnitIsWellFormedWithFailuresSkipsAndErrors) {
 }
 
 }  // namespace
-}  // namespace analysis
+}  // namespace reports

@@ -1,4 +1,4 @@
-#include "analysis/runner.h"
+#include "analysis/run/runner.h"
 
 #include <chrono>
 #include <numeric>

@@ -2,7 +2,7 @@
 // at the right step, environment, episode, robot and object, and the clean base rollout is
 // clean. Fresh and file-based rollouts of the real simulator: monitors_live_test.cpp.
 
-#include "analysis/monitors.h"
+#include "analysis/monitors/monitors.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "analysis/monitors.h"
+#include "analysis/monitors/monitors.h"
 
 namespace analysis {
 namespace {

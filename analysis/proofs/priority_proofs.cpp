@@ -51,7 +51,7 @@
 // the update exactly. CompareEncodingWithLayer evaluates the encoding on concrete inputs, so
 // tests can check it against the code (and mutations of it are caught there and by the replay).
 
-#include "analysis/priority_proofs.h"
+#include "analysis/proofs/priority_proofs.h"
 
 #include <z3++.h>
 

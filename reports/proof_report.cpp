@@ -1,4 +1,4 @@
-// Text and JSON forms of a ProofReport (see priority_proofs.h).
+// Text and JSON forms of a ProofReport (see reports/proof_report.h).
 
 #include <algorithm>
 #include <cmath>
@@ -12,18 +12,16 @@
 
 #include <nlohmann/json.hpp>
 
-#include "analysis/priority_proofs.h"
+#include "reports/detail/json.h"
+#include "reports/output.h"
+#include "reports/proof_report.h"
 
-namespace analysis {
+namespace reports {
 namespace {
 
-using policy::PriorityVariant;
+using namespace analysis;  // NOLINT: the formatter names many proof types.
 
-std::string Fixed(double x, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, x);
-  return buf;
-}
+using policy::PriorityVariant;
 
 std::string Short(double x) {
   char buf[40];
@@ -45,15 +43,7 @@ std::string List(const T* v, std::size_t n) {
   return s + "]";
 }
 
-std::string Pad(std::string s, std::size_t width) {
-  if (s.size() < width) s.append(width - s.size(), ' ');
-  return s;
-}
-
-std::string PadLeft(std::string s, std::size_t width) {
-  if (s.size() < width) s.insert(0, width - s.size(), ' ');
-  return s;
-}
+std::string PadLeft(const std::string& s, std::size_t width) { return Pad(s, width, true); }
 
 std::string ReplayCell(const ProofResult& r) {
   if (!r.counterexample) return r.note;
@@ -94,14 +84,11 @@ void WriteCounterexample(std::ostringstream& out, const ProofResult& r) {
   }
 }
 
-nlohmann::json Number(double x) {
-  if (std::isfinite(x)) return x;
-  return std::isnan(x) ? "nan" : (x > 0 ? "inf" : "-inf");
-}
+using detail::JsonNumber;
 
 nlohmann::json Numbers(const std::vector<double>& v) {
   nlohmann::json a = nlohmann::json::array();
-  for (double x : v) a.push_back(Number(x));
+  for (double x : v) a.push_back(JsonNumber(x));
   return a;
 }
 
@@ -234,7 +221,7 @@ std::string FormatProofReportJson(const ProofReport& report) {
     if (r.counterexample) {
       const ProofCounterexample& c = *r.counterexample;
       e["counterexample"] = {
-          {"k_phi", Number(c.k_phi)},
+          {"k_phi", JsonNumber(c.k_phi)},
           {"k_exact", c.k_exact},
           {"communication", true},
           {"witness", c.witness},
@@ -261,7 +248,7 @@ std::string FormatProofReportJson(const ProofReport& report) {
     results.push_back(std::move(e));
   }
   j["results"] = std::move(results);
-  return j.dump(2) + "\n";
+  return detail::DumpJson(j);
 }
 
-}  // namespace analysis
+}  // namespace reports

@@ -138,11 +138,6 @@ std::string CompareEncodingWithLayer(const policy::PriorityConfig& config,
                                      const policy::PriorityInput& in,
                                      const std::vector<unsigned char>& delivered_before);
 
-/// A table, one row per result, and the counterexamples below it (input and C++ output).
-std::string FormatProofReportText(const ProofReport& report);
-
-/// The report as JSON (an object with "z3_version", "options", "results", "total_ms",
-/// "expected_state"); doubles are written with full precision, non-finite ones as strings.
-std::string FormatProofReportJson(const ProofReport& report);
+// Text and JSON forms of a ProofReport: reports/proof_report.h.
 
 }  // namespace analysis

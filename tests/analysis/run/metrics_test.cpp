@@ -1,4 +1,4 @@
-#include "analysis/metrics.h"
+#include "analysis/run/metrics.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "analysis/metrics.h"
+#include "analysis/run/metrics.h"
 #include "model/model.h"
 #include "policy/team_policy.h"
 #include "sim/rollout_io.h"

@@ -1,0 +1,233 @@
+#include "reports/output.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+namespace reports {
+
+std::size_t Utf8SequenceLength(std::string_view s, std::size_t i) {
+  const auto b = static_cast<unsigned char>(s[i]);
+  const std::size_t n = b < 0x80           ? 1
+                        : (b >> 5) == 0x6  ? 2
+                        : (b >> 4) == 0xE  ? 3
+                        : (b >> 3) == 0x1E ? 4
+                                           : 0;
+  if (n == 0 || i + n > s.size()) return 0;
+  for (std::size_t k = 1; k < n; ++k) {
+    if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) return 0;
+  }
+  const auto b1 = n > 1 ? static_cast<unsigned char>(s[i + 1]) : 0;
+  if (n == 2 && b < 0xC2) return 0;                 // overlong
+  if (n == 3 && b == 0xE0 && b1 < 0xA0) return 0;   // overlong
+  if (n == 3 && b == 0xED && b1 >= 0xA0) return 0;  // UTF-16 surrogate
+  if (n == 3 && b == 0xEF && b1 == 0xBF &&          // U+FFFE, U+FFFF: not XML characters
+      static_cast<unsigned char>(s[i + 2]) >= 0xBE)
+    return 0;
+  if (n == 4 && ((b == 0xF0 && b1 < 0x90) || b > 0xF4 || (b == 0xF4 && b1 >= 0x90))) return 0;
+  return n;
+}
+
+bool IsValidUtf8(std::string_view s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const std::size_t n = Utf8SequenceLength(s, i);
+    if (n == 0) return false;
+    i += n;
+  }
+  return true;
+}
+
+std::string RepairUtf8(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (std::size_t i = 0; i < s.size();) {
+    const std::size_t n = Utf8SequenceLength(s, i);
+    if (n == 0) {
+      out += "\xEF\xBF\xBD";
+      ++i;
+    } else {
+      out.append(s, i, n);
+      i += n;
+    }
+  }
+  return out;
+}
+
+std::string XmlEscape(std::string_view s, bool attribute) {
+  std::string out;
+  out.reserve(s.size());
+  for (std::size_t i = 0; i < s.size();) {
+    const char c = s[i];
+    const std::size_t n = Utf8SequenceLength(s, i);
+    if (n == 0) {
+      out += '?';
+      ++i;
+      continue;
+    }
+    if (n > 1) {
+      out.append(s, i, n);
+      i += n;
+      continue;
+    }
+    ++i;
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      case '\n': out += attribute ? "&#10;" : "\n"; break;
+      case '\t': out += attribute ? "&#9;" : "\t"; break;
+      case '\r': out += "&#13;"; break;
+      default: out += static_cast<unsigned char>(c) < 0x20 ? '?' : c;
+    }
+  }
+  return out;
+}
+
+std::string HtmlEscape(std::string_view s) { return XmlEscape(s, /*attribute=*/true); }
+
+std::string Pad(std::string_view s, std::size_t width, bool left) {
+  std::string out(s);
+  if (out.size() >= width) return out;
+  const std::string fill(width - out.size(), ' ');
+  return left ? fill + out : out + fill;
+}
+
+std::string Fixed(double x, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, x);
+  return buf;
+}
+
+namespace {
+
+std::string Errno(int err) { return std::strerror(err); }
+
+// Writes all of `text` to a new file and fsyncs it; throws naming `path` on any failure.
+void WriteAndSync(const std::string& path, std::string_view text) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error(path + ": cannot create: " + Errno(errno));
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = errno;
+      ::close(fd);
+      throw std::runtime_error(path + ": write failed: " + Errno(err));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  // Without the fsync a power loss after the rename could leave the final name pointing at an
+  // empty file on some file systems (ext4 with delalloc, XFS).
+  if (::fsync(fd) != 0) {
+    const int err = errno;
+    ::close(fd);
+    throw std::runtime_error(path + ": fsync failed: " + Errno(err));
+  }
+  if (::close(fd) != 0) throw std::runtime_error(path + ": close failed: " + Errno(errno));
+}
+
+// Best effort: makes the renames durable; some file systems refuse to open directories.
+void SyncDirectory(const std::filesystem::path& dir) {
+  const int fd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;
+  (void)::fsync(fd);
+  ::close(fd);
+}
+
+void CreateParent(const std::string& path) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (parent.empty()) return;
+  std::error_code ec;
+  std::filesystem::create_directories(parent, ec);
+  if (ec) {
+    throw std::runtime_error(parent.string() + ": cannot create directory: " + ec.message());
+  }
+}
+
+}  // namespace
+
+std::string TemporaryPathFor(const std::string& path) {
+  const std::filesystem::path p(path);
+  const std::filesystem::path name =
+      "." + p.filename().string() + ".tmp." + std::to_string(::getpid());
+  return (p.parent_path() / name).string();
+}
+
+void WriteFileAtomic(const std::string& path, std::string_view text) {
+  OutputSet set;
+  set.Add(path, std::string(text));
+  set.Commit();
+}
+
+std::string CheckWritable(const std::string& path) {
+  try {
+    CreateParent(path);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return path + ": is a directory";
+  const std::string probe = TemporaryPathFor(path);
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) return path + ": cannot create a file there: " + Errno(errno);
+  ::close(fd);
+  ::unlink(probe.c_str());
+  return {};
+}
+
+std::string CheckWritableDirectory(const std::string& dir) {
+  return CheckWritable((std::filesystem::path(dir) / "probe").string());
+}
+
+void OutputSet::Add(std::string path, std::string text) {
+  for (const auto& f : files_) {
+    if (f.first == path) throw std::invalid_argument("OutputSet: " + path + " added twice");
+  }
+  files_.emplace_back(std::move(path), std::move(text));
+}
+
+std::vector<std::string> OutputSet::Commit() {
+  std::vector<std::string> temps;
+  auto remove_temps = [&temps]() {
+    for (const std::string& t : temps) ::unlink(t.c_str());
+  };
+  // Phase 1: every temporary written and synced; nothing under a final name changes.
+  try {
+    for (const auto& [path, text] : files_) {
+      CreateParent(path);
+      std::error_code ec;
+      if (std::filesystem::is_directory(path, ec)) {
+        throw std::runtime_error(path + ": is a directory");
+      }
+      temps.push_back(TemporaryPathFor(path));
+      WriteAndSync(temps.back(), text);
+    }
+  } catch (...) {
+    remove_temps();
+    throw;
+  }
+  // Phase 2: renames only. After phase 1 they fail only if the directory itself changes under
+  // us; the temporaries not yet renamed are removed then.
+  std::vector<std::string> written;
+  for (std::size_t k = 0; k < files_.size(); ++k) {
+    if (std::rename(temps[k].c_str(), files_[k].first.c_str()) != 0) {
+      const int err = errno;
+      for (std::size_t j = k; j < temps.size(); ++j) ::unlink(temps[j].c_str());
+      throw std::runtime_error(files_[k].first + ": cannot rename from " + temps[k] + ": " +
+                               Errno(err));
+    }
+    written.push_back(files_[k].first);
+  }
+  for (const auto& f : files_) SyncDirectory(std::filesystem::path(f.first).parent_path());
+  return written;
+}
+
+}  // namespace reports
