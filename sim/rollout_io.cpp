@@ -3,6 +3,8 @@
 
 #include "sim/rollout_io.h"
 
+#include "sim/rollout_columns.h"
+
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -84,32 +86,35 @@ bool SameInfo(Comparer& c, const EpisodeInfo& a, const EpisodeInfo& b, const std
          c.SameVec(a.goal_y, b.goal_y, p + ".goal_y");
 }
 
+template <typename Frame, std::size_t K>
+bool SameFrame(Comparer& c, const Frame& x, const Frame& y, const FrameColumn<Frame> (&columns)[K],
+               const std::string& q) {
+  for (const FrameColumn<Frame>& col : columns) {
+    const std::string what = q + "." + std::string(col.name);
+    bool same = true;
+    switch (col.kind) {
+      case ColumnKind::kReal: same = c.Same(x.*col.real, y.*col.real, what); break;
+      case ColumnKind::kInt: same = c.Same(x.*col.integer, y.*col.integer, what); break;
+      case ColumnKind::kFlag: same = c.Same(x.*col.flag, y.*col.flag, what); break;
+    }
+    if (!same) return false;
+  }
+  return true;
+}
+
 bool SameStep(Comparer& c, const StepRecord& a, const StepRecord& b, const std::string& p) {
   if (!c.Same(a.t, b.t, p + ".t")) return false;
   if (a.robots.size() != b.robots.size()) return c.Fail(p + ".robots: size differs");
   for (std::size_t i = 0; i < a.robots.size(); ++i) {
-    const RobotFrame& x = a.robots[i];
-    const RobotFrame& y = b.robots[i];
-    const std::string q = p + ".robots[" + std::to_string(i) + "]";
-    if (!(c.Same(x.x, y.x, q + ".x") && c.Same(x.y, y.y, q + ".y") &&
-          c.Same(x.theta, y.theta, q + ".theta") && c.Same(x.vx, y.vx, q + ".vx") &&
-          c.Same(x.vy, y.vy, q + ".vy") && c.Same(x.omega, y.omega, q + ".omega") &&
-          c.Same(x.cmd_v, y.cmd_v, q + ".cmd_v") &&
-          c.Same(x.cmd_omega, y.cmd_omega, q + ".cmd_omega") &&
-          c.Same(x.cmd_discrete, y.cmd_discrete, q + ".cmd_discrete"))) {
+    if (!SameFrame(c, a.robots[i], b.robots[i], kRobotColumns,
+                   p + ".robots[" + std::to_string(i) + "]")) {
       return false;
     }
   }
   if (a.objects.size() != b.objects.size()) return c.Fail(p + ".objects: size differs");
   for (std::size_t i = 0; i < a.objects.size(); ++i) {
-    const ObjectFrame& x = a.objects[i];
-    const ObjectFrame& y = b.objects[i];
-    const std::string q = p + ".objects[" + std::to_string(i) + "]";
-    if (!(c.Same(x.x, y.x, q + ".x") && c.Same(x.y, y.y, q + ".y") &&
-          c.Same(x.theta, y.theta, q + ".theta") && c.Same(x.vx, y.vx, q + ".vx") &&
-          c.Same(x.vy, y.vy, q + ".vy") && c.Same(x.omega, y.omega, q + ".omega") &&
-          c.Same(x.delivered, y.delivered, q + ".delivered") &&
-          c.Same(x.reward, y.reward, q + ".reward"))) {
+    if (!SameFrame(c, a.objects[i], b.objects[i], kObjectColumns,
+                   p + ".objects[" + std::to_string(i) + "]")) {
       return false;
     }
   }

@@ -18,6 +18,7 @@
 #include <system_error>
 #include <utility>
 
+#include "sim/rollout_columns.h"
 #include "sim/rollout_io.h"
 
 namespace sim {
@@ -30,14 +31,6 @@ constexpr std::size_t kReadChunkBytes = std::size_t{64} << 10;
 constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
 constexpr std::int64_t kIntMin = std::numeric_limits<int>::min();
 
-constexpr const char* kRobotColumns[] = {"x",     "y",     "theta",     "vx",          "vy",
-                                         "omega", "cmd_v", "cmd_omega", "cmd_discrete"};
-constexpr const char* kObjectColumns[] = {"x",  "y",     "theta",     "vx",
-                                          "vy", "omega", "delivered", "reward"};
-constexpr std::size_t kRobotWidth = std::size(kRobotColumns);
-constexpr std::size_t kObjectWidth = std::size(kObjectColumns);
-constexpr const char* kRobotLayout = "[x, y, theta, vx, vy, omega, cmd_v, cmd_omega, cmd_discrete]";
-constexpr const char* kObjectLayout = "[x, y, theta, vx, vy, omega, delivered, reward]";
 
 std::string KeyName(int env, int episode) {
   return "env=" + std::to_string(env) + " episode=" + std::to_string(episode);
@@ -405,6 +398,31 @@ struct RolloutReader::Impl {
     return st;
   }
 
+  // One frame array, column by column as the table (sim/rollout_columns.h) says.
+  template <typename Frame, std::size_t K>
+  static void ReadFrame(const Fields& f, const json& v, const char* what, std::size_t index,
+                        const FrameColumn<Frame> (&columns)[K], Frame* out) {
+    static const std::string layout = ColumnLayout<Frame>(columns);
+    const json::array_t& a = f.Array(v, {what, index}, K, layout.c_str());
+    for (std::size_t k = 0; k < K; ++k) {
+      const FrameColumn<Frame>& c = columns[k];
+      const Path col(what, index, "", k, c.name.data());
+      switch (c.kind) {
+        case ColumnKind::kReal: out->*c.real = f.AsDouble(a[k], col); break;
+        case ColumnKind::kInt:
+          out->*c.integer = static_cast<int>(f.AsInt(a[k], col, kIntMin, kIntMax));
+          break;
+        case ColumnKind::kFlag:
+          if (!a[k].is_number_integer() || (a[k] != 0 && a[k] != 1)) {
+            f.FailField(col, "expected 0 or 1, got " +
+                                 (a[k].is_number_integer() ? a[k].dump() : Describe(a[k])));
+          }
+          out->*c.flag = a[k] == 1;
+          break;
+      }
+    }
+  }
+
   void ReadStep(const json& j, const Fields& f, RolloutRecord* out) {
     EpisodeState& st = OpenEpisode(*out, f);
     StepRecord& step = out->step;
@@ -420,39 +438,11 @@ struct RolloutReader::Impl {
 
     const json::array_t& robots = f.Array(f.Get(j, "robots"), "robots", n, "num_robots");
     step.robots.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const json::array_t& a = f.Array(robots[i], {"robots", i}, kRobotWidth, kRobotLayout);
-      const auto col = [i](std::size_t k) { return Path("robots", i, "", k, kRobotColumns[k]); };
-      RobotFrame& r = step.robots[i];
-      r.x = f.AsDouble(a[0], col(0));
-      r.y = f.AsDouble(a[1], col(1));
-      r.theta = f.AsDouble(a[2], col(2));
-      r.vx = f.AsDouble(a[3], col(3));
-      r.vy = f.AsDouble(a[4], col(4));
-      r.omega = f.AsDouble(a[5], col(5));
-      r.cmd_v = f.AsDouble(a[6], col(6));
-      r.cmd_omega = f.AsDouble(a[7], col(7));
-      r.cmd_discrete = static_cast<int>(f.AsInt(a[8], col(8), kIntMin, kIntMax));
-    }
-
+    for (std::size_t i = 0; i < n; ++i) ReadFrame(f, robots[i], "robots", i, kRobotColumns, &step.robots[i]);
     const json::array_t& objects = f.Array(f.Get(j, "objects"), "objects", m, "num_objects");
     step.objects.resize(m);
     for (std::size_t l = 0; l < m; ++l) {
-      const json::array_t& a = f.Array(objects[l], {"objects", l}, kObjectWidth, kObjectLayout);
-      const auto col = [l](std::size_t k) { return Path("objects", l, "", k, kObjectColumns[k]); };
-      ObjectFrame& o = step.objects[l];
-      o.x = f.AsDouble(a[0], col(0));
-      o.y = f.AsDouble(a[1], col(1));
-      o.theta = f.AsDouble(a[2], col(2));
-      o.vx = f.AsDouble(a[3], col(3));
-      o.vy = f.AsDouble(a[4], col(4));
-      o.omega = f.AsDouble(a[5], col(5));
-      if (!a[6].is_number_integer() || (a[6] != 0 && a[6] != 1)) {
-        f.FailField(col(6), "expected 0 or 1, got " +
-                                (a[6].is_number_integer() ? a[6].dump() : Describe(a[6])));
-      }
-      o.delivered = a[6] == 1;
-      o.reward = f.AsDouble(a[7], col(7));
+      ReadFrame(f, objects[l], "objects", l, kObjectColumns, &step.objects[l]);
     }
 
     const auto internals = j.find("internals");

@@ -7,7 +7,6 @@
 
 #include <charconv>
 #include <cmath>
-#include <initializer_list>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -16,6 +15,7 @@
 #include <string>
 #include <utility>
 
+#include "sim/rollout_columns.h"
 #include "sim/rollout_io.h"
 
 namespace sim {
@@ -59,15 +59,20 @@ void AppendDouble(std::string& s, double v) {
   }
 }
 
-// Opens a compact frame array and writes `vs` into it (the caller appends the rest and ']').
-void AppendDoubles(std::string& s, std::initializer_list<double> vs) {
+// One frame array, column by column as the table says.
+template <typename Frame, std::size_t K>
+void AppendFrame(std::string& s, const Frame& f, const FrameColumn<Frame> (&columns)[K]) {
   s += '[';
-  bool first = true;
-  for (double v : vs) {
-    if (!first) s += ',';
-    first = false;
-    AppendDouble(s, v);
+  for (std::size_t k = 0; k < K; ++k) {
+    if (k > 0) s += ',';
+    const FrameColumn<Frame>& c = columns[k];
+    switch (c.kind) {
+      case ColumnKind::kReal: AppendDouble(s, f.*c.real); break;
+      case ColumnKind::kInt: AppendInt(s, f.*c.integer); break;
+      case ColumnKind::kFlag: s += f.*c.flag ? '1' : '0'; break;
+    }
   }
+  s += ']';
 }
 
 void AppendString(std::string& s, const std::string& v, const std::string& field) {
@@ -277,19 +282,9 @@ void RolloutWriter::WriteStep(int env, int episode, const StepRecord& step) {
   AppendKey(s, "t");
   AppendInt(s, step.t);
   AppendKey(s, "robots");
-  AppendArray(s, step.robots, [&](const RobotFrame& r) {
-    AppendDoubles(s, {r.x, r.y, r.theta, r.vx, r.vy, r.omega, r.cmd_v, r.cmd_omega});
-    s += ',';
-    AppendInt(s, r.cmd_discrete);
-    s += ']';
-  });
+  AppendArray(s, step.robots, [&](const RobotFrame& r) { AppendFrame(s, r, kRobotColumns); });
   AppendKey(s, "objects");
-  AppendArray(s, step.objects, [&](const ObjectFrame& o) {
-    AppendDoubles(s, {o.x, o.y, o.theta, o.vx, o.vy, o.omega});
-    s += o.delivered ? ",1," : ",0,";
-    AppendDouble(s, o.reward);
-    s += ']';
-  });
+  AppendArray(s, step.objects, [&](const ObjectFrame& o) { AppendFrame(s, o, kObjectColumns); });
   if (!step.internals.empty()) {
     AppendKey(s, "internals");
     AppendArray(s, step.internals, [&](const RobotInternals& in) {

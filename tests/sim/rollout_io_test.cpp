@@ -3,6 +3,8 @@
 
 #include "sim/rollout_io.h"
 
+#include "sim/rollout_columns.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
@@ -756,6 +758,52 @@ TEST(RolloutIoTest, SameRolloutDataTreatsNaNsAsEqualAndNamesTheDifference) {
   b.episodes[1].steps[2].objects[1].vy = 0.0;  // Was -0.0.
   EXPECT_FALSE(SameRolloutData(a, b, &why));
   EXPECT_THAT(why, HasSubstr("episodes[1].steps[2].objects[1].vy"));
+}
+
+
+// ---------------------------------------------------------------------------------------------
+// The column table and the format document.
+
+// The row of the format document's step table for `field`: "| `robots` | N arrays of 9 | `[...]`".
+std::string DocRow(const std::string& field) {
+  std::ifstream in(std::string(TIHDP_SOURCE_DIR) + "/sim/rollout_format.md");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("| `" + field + "` |", 0) == 0) return line;
+  }
+  ADD_FAILURE() << "rollout_format.md has no row for " << field;
+  return {};
+}
+
+template <typename Frame, std::size_t K>
+void ExpectDocumented(const std::string& field, const std::string& count,
+                      const FrameColumn<Frame> (&columns)[K]) {
+  const std::string row = DocRow(field);
+  EXPECT_THAT(row, HasSubstr(count + " arrays of " + std::to_string(K) + " |")) << row;
+  const std::size_t open = row.find("`[");
+  ASSERT_NE(open, std::string::npos) << row;
+  const std::size_t close = row.find("]`", open);
+  ASSERT_NE(close, std::string::npos) << row;
+  EXPECT_EQ(row.substr(open + 1, close - open), ColumnLayout<Frame>(columns));
+}
+
+TEST(RolloutColumnsTest, FormatDocumentListsExactlyTheTableColumns) {
+  ExpectDocumented("robots", "N", kRobotColumns);
+  ExpectDocumented("objects", "M", kObjectColumns);
+}
+
+TEST(RolloutColumnsTest, EveryColumnHasTheMemberItsKindNames) {
+  auto check = [](const auto& columns) {
+    for (const auto& c : columns) {
+      const int set = (c.real != nullptr) + (c.integer != nullptr) + (c.flag != nullptr);
+      EXPECT_EQ(set, 1) << c.name;
+      EXPECT_EQ(c.kind == ColumnKind::kReal, c.real != nullptr) << c.name;
+      EXPECT_EQ(c.kind == ColumnKind::kInt, c.integer != nullptr) << c.name;
+      EXPECT_EQ(c.kind == ColumnKind::kFlag, c.flag != nullptr) << c.name;
+    }
+  };
+  check(kRobotColumns);
+  check(kObjectColumns);
 }
 
 }  // namespace
