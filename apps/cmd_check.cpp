@@ -26,7 +26,7 @@ struct CheckArgs {
   std::string scenario;
   int episodes = 8;
   std::uint64_t seed = 1;
-  PriorityArgs priority;
+  TeamArgs team_args;
   int threads = 1;
   int batch = 256;
   std::vector<std::string> monitors;
@@ -90,6 +90,7 @@ int RunCheck(const CheckArgs& a) {
   // Validate the fresh run's inputs before reading any file, so a typo fails fast.
   model::Model model;
   const std::string team = a.team.empty() ? "greedy" : a.team;
+  std::optional<policy::TeamSpec> spec;
   if (fresh) {
     try {
       model = model::Compile(model::LoadScenario(a.scenario.empty() ? "train" : a.scenario));
@@ -97,14 +98,8 @@ int RunCheck(const CheckArgs& a) {
       std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
       return 2;
     }
-    const auto names = policy::TeamNames();
-    if (std::find(names.begin(), names.end(), team) == names.end()) {
-      std::string known;
-      for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-      std::fprintf(stderr, "%s--team: unknown team '%s' (known: %s)\n", kPrefix, team.c_str(),
-                   known.c_str());
-      return 2;
-    }
+    spec = MakeTeamSpec(a.team_args, team, a.seed, kPrefix);
+    if (!spec) return 2;
   }
 
   std::vector<analysis::RolloutCheck> checks;
@@ -117,10 +112,10 @@ int RunCheck(const CheckArgs& a) {
   }
   if (fresh) {
     analysis::RunOptions o =
-        MakeRunOptions(a.episodes, a.seed, a.threads, a.batch, a.priority);
+        MakeRunOptions(a.episodes, a.seed, a.threads, a.batch);
     Progress bar("check " + team + " on " + model.spec.name, !a.quiet);
     o.progress = [&bar](double f) { bar.Update(f); };
-    checks.push_back(analysis::CheckFreshRollouts(model, team, o, *suite));
+    checks.push_back(analysis::CheckFreshRollouts(model, *spec, o, *suite));
     bar.Finish();
     if (!checks.back().error.empty())
       std::fprintf(stderr, "%s%s\n", kPrefix, checks.back().error.c_str());
@@ -168,17 +163,22 @@ void AddCheckCommand(CLI::App& app, const std::string& command_line, int* exit_c
   cmd->add_option("-n,--episodes", args->episodes, "Fresh episodes to run")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Random seed of the fresh rollouts")->capture_default_str();
-  AddPriorityOptions(cmd, args->priority);
+  AddSeedOption(cmd, args->seed, "Random seed of the fresh rollouts");
+  AddTeamOptions(cmd, args->team_args);
   cmd->add_option("-j,--threads", args->threads, "Simulator threads")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
   cmd->add_option("--batch", args->batch, "Environments stepped together")
       ->check(CLI::Range(1, 65536))
       ->capture_default_str();
+  // One value per occurrence (or a comma list): a greedy vector option would take the rollout
+  // file after `-m I1` as a second monitor name.
   cmd->add_option("-m,--monitor", args->monitors,
                   "Monitors to run: an id (I1), a name (simplex) or a tag (priority, physics, "
-                  "task); repeatable; default all. --list-monitors shows them");
+                  "task); repeatable or comma-separated (-m I1,P2); default all. "
+                  "--list-monitors shows them")
+      ->allow_extra_args(false)
+      ->delimiter(',');
   cmd->add_flag("--list-monitors", args->list, "List the monitors and their tolerances, then exit");
   cmd->add_option("--json", args->json, "Write the results as JSON here ('' to skip)")
       ->capture_default_str();
@@ -188,10 +188,10 @@ void AddCheckCommand(CLI::App& app, const std::string& command_line, int* exit_c
       ->check(CLI::Range(0, 1000000))
       ->capture_default_str();
   cmd->add_option("--simplex-tol", args->simplex_tol, "I1: allowed |sum phi - 1|")
-      ->check(CLI::PositiveNumber)
+      ->check(FiniteTolerance(/*positive=*/true))
       ->capture_default_str();
   cmd->add_option("--penetration-tol", args->penetration_tol, "P4: allowed overlap (m)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(FiniteTolerance(/*positive=*/false))
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
   cmd->callback([args, exit_code, &command_line]() {

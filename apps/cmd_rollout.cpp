@@ -2,20 +2,22 @@
 // file (sim/rollout_format.md).
 
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "analysis/run/runner.h"
 #include "apps/commands.h"
+#include "apps/interrupt.h"
 #include "apps/progress.h"
 #include "model/builtin_scenarios.h"
 #include "model/error.h"
+#include "reports/output.h"
 #include "sim/record.h"
 
 namespace apps {
 namespace {
+
+constexpr const char* kPrefix = "tihdp rollout: ";
 
 struct RolloutArgs {
   std::string scenario = "train";
@@ -25,7 +27,7 @@ struct RolloutArgs {
   int threads = 1;
   std::string out;
   bool quiet = false;
-  PriorityArgs priority;
+  TeamArgs team_args;
 };
 
 int RunRollout(const RolloutArgs& a) {
@@ -33,56 +35,49 @@ int RunRollout(const RolloutArgs& a) {
   try {
     m = model::Compile(model::LoadScenario(a.scenario));
   } catch (const model::SpecError& e) {
-    std::fprintf(stderr, "tihdp rollout: %s\n", e.what());
+    std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
     return 2;
   }
-  try {
-    (void)policy::MakeTeam(a.team, m, 1);
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "tihdp rollout: --team: %s\n", e.what());
-    return 2;
-  }
+  const std::optional<policy::TeamSpec> spec = MakeTeamSpec(a.team_args, a.team, a.seed, kPrefix);
+  if (!spec) return 2;
   const std::string path = a.out.empty() ? "out/rollouts/" + m.spec.name + "-" + a.team +
                                                "-seed" + std::to_string(a.seed) + ".jsonl"
                                          : a.out;
-  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  std::error_code ec;
-  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
-  if (ec) {
-    std::fprintf(stderr, "tihdp rollout: %s: cannot create directory: %s\n",
-                 parent.c_str(), ec.message().c_str());
+  if (const std::string why = reports::CheckWritable(path); !why.empty()) {
+    std::fprintf(stderr, "%s--out: %s\n", kPrefix, why.c_str());
     return 2;
   }
-  // Stream into a temporary file and rename at the end: an interrupted run never leaves a
-  // file that looks complete under the final name.
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream file(tmp, std::ios::binary | std::ios::trunc);
-    if (!file) {
-      std::fprintf(stderr, "tihdp rollout: %s: cannot open for writing\n", tmp.c_str());
-      return 2;
-    }
+  // The file is streamed to a hidden temporary and renamed at the end: an interrupted or
+  // failed run leaves nothing under either name (the temporary is removed on the way out).
+  const InterruptGuard interrupt;
+  try {
+    reports::StreamedFile file(path);
     sim::RolloutHeader header = sim::MakeRolloutHeader(m);
-    header.team = a.team;
+    header.team = policy::ToRolloutTeam(*spec);
     header.seed = a.seed;
-    if (a.team == "prioritized") header.priority_variant = a.priority.variant;
-    sim::RolloutWriter writer(file, header);
+    sim::RolloutWriter writer(file.stream(), header);
     Progress bar("rollout " + m.spec.name + " / " + a.team, !a.quiet);
-    analysis::RunOptions o = MakeRunOptions(a.episodes, a.seed, a.threads,
-                                            analysis::RunOptions{}.max_batch, a.priority);
+    analysis::RunOptions o =
+        MakeRunOptions(a.episodes, a.seed, a.threads, analysis::RunOptions{}.max_batch);
     o.writer = &writer;
-    o.progress = [&bar](double f) { bar.Update(f); };
-    const analysis::RunResult r = analysis::RunEpisodes(m, a.team, o);
+    o.progress = [&bar, &interrupt](double f) {
+      interrupt.ThrowIfInterrupted();
+      bar.Update(f);
+    };
+    const analysis::RunResult r = analysis::RunEpisodes(m, *spec, o);
     bar.Finish();
     writer.Flush();
+    file.Commit();
     const analysis::TransportMetrics metrics = analysis::ComputeMetrics(r.outcomes);
-    std::printf("%d episode(s) of %s on %s: COR %.3f, TOCR %.3f\n", metrics.episodes,
-                a.team.c_str(), m.spec.name.c_str(), metrics.cor.value, metrics.tocr.value);
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::fprintf(stderr, "tihdp rollout: %s: cannot rename: %s\n", path.c_str(),
-                 ec.message().c_str());
+    std::printf("%d episode(s) of %s on %s: COR %.3f, TOCR %.3f, layout fallbacks %lld\n",
+                metrics.episodes, policy::Describe(*spec).c_str(), m.spec.name.c_str(),
+                metrics.cor.value, metrics.tocr.value, r.layout_fallbacks);
+  } catch (const Interrupted& e) {
+    std::fprintf(stderr, "\n%s%s: stopped, no rollout written (%s not created)\n", kPrefix,
+                 e.what(), path.c_str());
+    return 128 + e.signal();
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
     return 1;
   }
   std::printf("rollout: %s\n", path.c_str());
@@ -101,13 +96,13 @@ void AddRolloutCommand(CLI::App& app, const std::string&, int* exit_code) {
   cmd->add_option("-n,--episodes", args->episodes, "Episodes to record")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Random seed")->capture_default_str();
+  AddSeedOption(cmd, args->seed, "Random seed (episode k starts from (seed, k))");
   cmd->add_option("-j,--threads", args->threads, "Simulator threads")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
   cmd->add_option("-o,--out", args->out,
                   "Output file (default out/rollouts/<scenario>-<team>-seed<seed>.jsonl)");
-  AddPriorityOptions(cmd, args->priority);
+  AddTeamOptions(cmd, args->team_args);
   cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
   cmd->callback([args, exit_code]() { *exit_code = RunRollout(*args); });
 }

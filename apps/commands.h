@@ -1,11 +1,16 @@
 #pragma once
 // Subcommands of the `tihdp` program. Each Add* registers one subcommand on `app`; when it
-// runs, it stores its exit code in `*exit_code` (0 ok, 1 a finding/failure, 2 bad input).
+// runs, it stores its exit code in `*exit_code` (0 ok, 1 a finding/failure, 2 bad input,
+// 128 + N when stopped by signal N).
 
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
+#include <optional>
+#include <string>
+
 #include "analysis/run/runner.h"
-#include "policy/priority_layer.h"
+#include "policy/team_spec.h"
 
 namespace apps {
 
@@ -16,17 +21,35 @@ void AddScenarioCommand(CLI::App& app, int* exit_code);
 void AddCheckCommand(CLI::App& app, const std::string& command_line, int* exit_code);
 void AddProveCommand(CLI::App& app, const std::string& command_line, int* exit_code);
 
-/// --variant and --no-com, for commands that run teams with a priority layer.
-struct PriorityArgs {
+/// The team-spec flags of every command that runs teams: --variant, --no-com, --k-phi (the
+/// team name and seed come from each command's own --team and --seed).
+struct TeamArgs {
   std::string variant = "projected";
   bool no_com = false;
-  policy::PriorityConfig Config() const;
+  double k_phi = policy::PriorityConfig{}.k_phi;
+  /// The spec of team `name`, unvalidated (see MakeTeamSpec).
+  policy::TeamSpec Spec(const std::string& name, std::uint64_t seed) const;
 };
-void AddPriorityOptions(CLI::App* cmd, PriorityArgs& args);
+void AddTeamOptions(CLI::App* cmd, TeamArgs& args);
+
+/// The validated spec of team `name`, or nullopt after printing "<prefix><reason>" to stderr
+/// (the caller exits 2). The one place the command line checks team names and k_phi.
+std::optional<policy::TeamSpec> MakeTeamSpec(const TeamArgs& args, const std::string& name,
+                                             std::uint64_t seed, const char* prefix);
+
+/// --seed: exactly a decimal 64-bit unsigned integer ("-1", "2^64" and beyond, "1e3", "+1" and
+/// " 1" are rejected, exit 2), instead of CLI11's conversion, which wraps negatives and
+/// saturates overflow.
+CLI::Option* AddSeedOption(CLI::App* cmd, std::uint64_t& seed, const std::string& help);
+/// Parses a seed as AddSeedOption does. @return false if `text` is not one.
+bool ParseSeed(const std::string& text, std::uint64_t* seed);
+
+/// A validator for tolerances: a finite number >= 0 (> 0 if `positive`); NaN and infinities are
+/// rejected with the value in the message.
+CLI::Validator FiniteTolerance(bool positive);
 
 /// RunOptions from the flags every episode-running command has.
-analysis::RunOptions MakeRunOptions(int episodes, std::uint64_t seed, int threads, int batch,
-                                    const PriorityArgs& priority);
+analysis::RunOptions MakeRunOptions(int episodes, std::uint64_t seed, int threads, int batch);
 
 /// Default simulator threads: the machine's cores, at least 1.
 int DefaultThreads();

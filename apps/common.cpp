@@ -1,3 +1,6 @@
+#include <charconv>
+#include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <thread>
 
@@ -5,29 +8,81 @@
 
 namespace apps {
 
-policy::PriorityConfig PriorityArgs::Config() const {
-  policy::PriorityConfig c;
-  c.variant = policy::ParsePriorityVariant(variant);
-  c.communication = !no_com;
-  return c;
+policy::TeamSpec TeamArgs::Spec(const std::string& name, std::uint64_t seed) const {
+  policy::TeamSpec s;
+  s.name = name;
+  s.seed = seed;
+  s.priority.variant = policy::ParsePriorityVariant(variant);
+  s.priority.communication = !no_com;
+  s.priority.k_phi = k_phi;
+  return s;
 }
 
-void AddPriorityOptions(CLI::App* cmd, PriorityArgs& args) {
+void AddTeamOptions(CLI::App* cmd, TeamArgs& args) {
   cmd->add_option("--variant", args.variant,
                   "Priority layer variant of teams that have one (prioritized)")
       ->check(CLI::IsMember({"paper", "projected"}))
       ->capture_default_str();
   cmd->add_flag("--no-com", args.no_com, "Switch the priority layer's communication off");
+  cmd->add_option("--k-phi", args.k_phi,
+                  "Priority layer time constant k_phi, in (0, 1) (Table II: 0.1)")
+      ->capture_default_str();
 }
 
-analysis::RunOptions MakeRunOptions(int episodes, std::uint64_t seed, int threads, int batch,
-                                    const PriorityArgs& priority) {
+std::optional<policy::TeamSpec> MakeTeamSpec(const TeamArgs& args, const std::string& name,
+                                             std::uint64_t seed, const char* prefix) {
+  try {
+    policy::TeamSpec spec = args.Spec(name, seed);
+    policy::ValidateTeamSpec(spec);
+    return spec;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "%s%s\n", prefix, e.what());
+    return std::nullopt;
+  }
+}
+
+bool ParseSeed(const std::string& text, std::uint64_t* seed) {
+  // from_chars takes no sign, no space and no exponent, and reports overflow: exactly the
+  // decimal integers of [0, 2^64 - 1].
+  if (text.empty() || text.size() > 20) return false;
+  std::uint64_t v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v, 10);
+  if (ec != std::errc() || end != text.data() + text.size()) return false;
+  *seed = v;
+  return true;
+}
+
+CLI::Option* AddSeedOption(CLI::App* cmd, std::uint64_t& seed, const std::string& help) {
+  CLI::Validator seed_check(
+      [](std::string& text) -> std::string {
+        std::uint64_t v = 0;
+        if (ParseSeed(text, &v)) return {};
+        return "'" + text + "' is not a seed: expected a decimal integer in [0, " +
+               std::to_string(UINT64_MAX) + "]";
+      },
+      "UINT64");
+  return cmd->add_option("--seed", seed, help)->check(seed_check)->capture_default_str();
+}
+
+CLI::Validator FiniteTolerance(bool positive) {
+  return CLI::Validator(
+      [positive](std::string& text) -> std::string {
+        double v = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+        const bool parsed = ec == std::errc() && end == text.data() + text.size();
+        if (parsed && std::isfinite(v) && (positive ? v > 0 : v >= 0)) return {};
+        return "'" + text + "' is not a tolerance: expected a finite number " +
+               (positive ? "> 0" : ">= 0");
+      },
+      positive ? "POSITIVE FINITE" : "NONNEGATIVE FINITE");
+}
+
+analysis::RunOptions MakeRunOptions(int episodes, std::uint64_t seed, int threads, int batch) {
   analysis::RunOptions o;
   o.episodes = episodes;
   o.seed = seed;
   o.num_threads = threads;
   o.max_batch = batch;
-  o.priority = priority.Config();
   return o;
 }
 

@@ -14,6 +14,9 @@
 #include "sim/batch_state.h"
 #include "sim/rollout.h"
 
+// TeamSpec, the table of team names and MakeTeam: policy/team_spec.h.
+#include "policy/team_spec.h"
+
 namespace policy {
 
 class TeamPolicy {
@@ -25,7 +28,9 @@ class TeamPolicy {
 
   /// Called once the environments in `envs` have started new episodes (all environments
   /// after ResetAll; the ended ones after an auto-reset). Policies with per-robot memory
-  /// (recurrent state, priorities, controller modes) reset it here, per environment.
+  /// (recurrent state, priorities, controller modes) reset it here, per environment. A
+  /// stochastic policy seeds the env's stream here from state.episode_seed(env) (and its own
+  /// seed), so an episode's actions depend on the episode, not on its batch or thread.
   virtual void OnEpisodeStart(const model::Model& model, const sim::BatchState& state,
                               std::span<const int> envs) = 0;
 
@@ -47,19 +52,5 @@ class TeamPolicy {
     out.target = Target(env, robot);
   }
 };
-
-struct TeamOptions {
-  std::uint64_t seed = 0;  ///< For stochastic teams; each env derives its own stream.
-  /// For teams with TIHDP's priority layer ("prioritized"): variant, k_phi, communication.
-  PriorityConfig priority;
-};
-
-/// Names accepted by MakeTeam.
-std::vector<std::string> TeamNames();
-
-/// Builds a team by name for `model` and batches of `num_envs` environments.
-/// @throws std::invalid_argument for an unknown name (listing the known ones).
-std::unique_ptr<TeamPolicy> MakeTeam(const std::string& name, const model::Model& model,
-                                     int num_envs, const TeamOptions& options = {});
 
 }  // namespace policy

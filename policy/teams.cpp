@@ -1,25 +1,115 @@
+// The table of known teams, and building a team from its spec (policy/team_spec.h).
+
+#include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "policy/greedy_team.h"
 #include "policy/prioritized_team.h"
 #include "policy/random_team.h"
 #include "policy/team_policy.h"
+#include "policy/team_spec.h"
 
 namespace policy {
+namespace {
 
-std::vector<std::string> TeamNames() { return {"greedy", "prioritized", "random"}; }
+constexpr TeamKind kTeams[] = {
+    {.name = "greedy",
+     .description = "each robot pushes the nearest undelivered object (scripted)"},
+    {.name = "prioritized",
+     .description = "scripted higher layer + TIHDP priority layer + push controller",
+     .priority_layer = true},
+    {.name = "random",
+     .description = "uniform random discrete actions",
+     .stochastic = true},
+};
 
-std::unique_ptr<TeamPolicy> MakeTeam(const std::string& name, const model::Model& model,
-                                     int num_envs, const TeamOptions& options) {
-  if (num_envs < 1) throw std::invalid_argument("MakeTeam: num_envs must be >= 1");
-  if (name == "greedy") return std::make_unique<GreedyTeam>(model, num_envs);
-  if (name == "prioritized") {
-    return std::make_unique<PrioritizedTeam>(model, num_envs, options.priority);
-  }
-  if (name == "random") return std::make_unique<RandomTeam>(model, num_envs, options.seed);
+std::string Known() {
   std::string known;
-  for (const std::string& n : TeamNames()) known += (known.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("unknown team '" + name + "' (known: " + known + ")");
+  for (const TeamKind& k : kTeams) known += (known.empty() ? "" : ", ") + std::string(k.name);
+  return known;
+}
+
+std::string Num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", x);
+  return buf;
+}
+
+}  // namespace
+
+std::span<const TeamKind> TeamKinds() { return kTeams; }
+
+std::vector<std::string> TeamNames() {
+  std::vector<std::string> names;
+  for (const TeamKind& k : kTeams) names.emplace_back(k.name);
+  return names;
+}
+
+const TeamKind* FindTeamKind(std::string_view name) {
+  for (const TeamKind& k : kTeams) {
+    if (k.name == name) return &k;
+  }
+  return nullptr;
+}
+
+void ValidateTeamSpec(const TeamSpec& spec) {
+  const TeamKind* kind = FindTeamKind(spec.name);
+  if (kind == nullptr) {
+    throw std::invalid_argument("team '" + spec.name + "': unknown team (known: " + Known() + ")");
+  }
+  const double k = spec.priority.k_phi;
+  // Written so that NaN fails too: k_phi = 0 freezes the priorities, 1 forgets them at once.
+  if (!(k > 0.0 && k < 1.0)) {
+    throw std::invalid_argument("k_phi = " + Num(k) +
+                                ": must lie in (0, 1) (the priority layer's time constant, "
+                                "Table II: 0.1)");
+  }
+  if (kind->needs_policy_file && spec.policy_file.empty()) {
+    throw std::invalid_argument("team '" + spec.name + "': needs a policy file");
+  }
+  if (!kind->needs_policy_file && !spec.policy_file.empty()) {
+    throw std::invalid_argument("team '" + spec.name + "' is scripted and takes no policy file (got '" +
+                                spec.policy_file + "')");
+  }
+}
+
+std::unique_ptr<TeamPolicy> MakeTeam(const TeamSpec& spec, const model::Model& model,
+                                     int num_envs) {
+  ValidateTeamSpec(spec);
+  if (num_envs < 1) throw std::invalid_argument("MakeTeam: num_envs must be >= 1");
+  if (spec.name == "greedy") return std::make_unique<GreedyTeam>(model, num_envs);
+  if (spec.name == "prioritized") {
+    return std::make_unique<PrioritizedTeam>(model, num_envs, spec.priority);
+  }
+  if (spec.name == "random") return std::make_unique<RandomTeam>(model, num_envs, spec.seed);
+  // A name in the table without a constructor here is a programming error.
+  throw std::logic_error("MakeTeam: no constructor for team '" + spec.name + "'");
+}
+
+sim::RolloutTeam ToRolloutTeam(const TeamSpec& spec) {
+  sim::RolloutTeam t;
+  t.name = spec.name;
+  t.seed = spec.seed;
+  t.policy_file = spec.policy_file;
+  const TeamKind* kind = FindTeamKind(spec.name);
+  if (kind != nullptr && kind->priority_layer) {
+    t.priority = sim::RolloutPriority{std::string(ToString(spec.priority.variant)),
+                                      spec.priority.k_phi, spec.priority.communication};
+  }
+  return t;
+}
+
+std::string Describe(const TeamSpec& spec) {
+  std::string s = spec.name;
+  const TeamKind* kind = FindTeamKind(spec.name);
+  if (kind != nullptr && kind->priority_layer) {
+    s += " (" + std::string(ToString(spec.priority.variant)) + ", k_phi " +
+         Num(spec.priority.k_phi) + ", communication " +
+         (spec.priority.communication ? "on" : "off") + ")";
+  }
+  if (!spec.policy_file.empty()) s += " from " + spec.policy_file;
+  return s;
 }
 
 }  // namespace policy

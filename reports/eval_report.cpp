@@ -79,6 +79,12 @@ std::string FormatTable3Markdown(const std::vector<EvalRow>& rows, const EvalMet
   out += "- command: `" + meta.command + "`\n";
   out += "- episodes per cell: " + std::to_string(meta.episodes) + ", seed " +
          std::to_string(meta.seed) + ", date " + meta.date_utc + "\n";
+  out += "- build: " + meta.producer.tool + ", commit " + meta.producer.commit + ", " +
+         meta.producer.build_type + "; CPU " + meta.producer.cpu + "\n";
+  long long fallbacks = 0;
+  for (const EvalRow& r : rows) fallbacks += r.layout_fallbacks;
+  out += "- layout fallbacks (episodes laid out from the reference layout): " +
+         std::to_string(fallbacks) + "\n";
   out += "- cells: value [95 % interval]; COR: Student-t on the mean, TOCR: Wilson\n\n";
   out += "| #L | #M | #H | #Robots | Metric |";
   for (const std::string& t : g.teams) out += " " + t + " |";
@@ -111,7 +117,9 @@ std::string FormatTable3Html(const std::vector<EvalRow>& rows, const EvalMeta& m
       "text-align:center}th{background:#eee}</style></head><body>\n"
       "<h1>Transport performance</h1>\n<p>Command: <code>" + HtmlEscape(meta.command) +
       "</code><br>Episodes per cell: " + std::to_string(meta.episodes) + ", seed " +
-      std::to_string(meta.seed) + ", " + HtmlEscape(meta.date_utc) +
+      std::to_string(meta.seed) + ", " + HtmlEscape(meta.date_utc) + "<br>Build: " +
+      HtmlEscape(meta.producer.tool) + ", commit " + HtmlEscape(meta.producer.commit) + ", " +
+      HtmlEscape(meta.producer.build_type) + "; CPU " + HtmlEscape(meta.producer.cpu) +
       "<br>Cells: value [95 % interval]; COR Student-t, TOCR Wilson.</p>\n<table>\n<tr>"
       "<th>#L</th><th>#M</th><th>#H</th><th>#Robots</th><th>Metric</th>";
   for (const std::string& t : g.teams) out += "<th>" + HtmlEscape(t) + "</th>";
@@ -140,7 +148,9 @@ std::string FormatTable3Html(const std::vector<EvalRow>& rows, const EvalMeta& m
 std::string FormatTable3Json(const std::vector<EvalRow>& rows, const EvalMeta& meta) {
   nlohmann::json j;
   j["meta"] = {{"command", meta.command}, {"seed", meta.seed}, {"episodes", meta.episodes},
-               {"date_utc", meta.date_utc}};
+               {"date_utc", meta.date_utc},
+               {"tool", meta.producer.tool}, {"commit", meta.producer.commit},
+               {"build_type", meta.producer.build_type}, {"cpu", meta.producer.cpu}};
   j["rows"] = nlohmann::json::array();
   auto iv = [](const analysis::Interval& i) {
     return nlohmann::json{{"value", i.value}, {"lo", i.lo}, {"hi", i.hi}};
@@ -150,7 +160,9 @@ std::string FormatTable3Json(const std::vector<EvalRow>& rows, const EvalMeta& m
                          {"heavy", r.heavy}, {"robots", r.robots}, {"team", r.team},
                          {"episodes", r.metrics.episodes}, {"cor", iv(r.metrics.cor)},
                          {"tocr", iv(r.metrics.tocr)}, {"mean_return", r.metrics.mean_return},
-                         {"wall_seconds", r.wall_seconds}});
+                         {"wall_seconds", r.wall_seconds},
+                         {"team_spec", r.team_description},
+                         {"layout_fallbacks", r.layout_fallbacks}});
   }
   return j.dump(2) + "\n";
 }

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "analysis/run/metrics.h"
+#include "sim/rollout.h"
 
 namespace reports {
 
@@ -13,8 +14,10 @@ struct EvalRow {
   std::string scenario;
   int light = 0, medium = 0, heavy = 0, robots = 0;
   std::string team;
+  std::string team_description;  ///< policy::Describe of the spec ("prioritized (projected, ...)").
   analysis::TransportMetrics metrics;
   double wall_seconds = 0;
+  long long layout_fallbacks = 0;  ///< Episodes that fell back to the reference layout.
 };
 
 struct EvalMeta {
@@ -22,6 +25,7 @@ struct EvalMeta {
   std::uint64_t seed = 0;
   int episodes = 0;
   std::string date_utc;     ///< ISO 8601.
+  sim::RolloutProducer producer;  ///< Version, commit, build type, CPU model.
 };
 
 /// Fixed-width table for a terminal: one block of two rows (COR, TOCR) per scenario, one
@@ -38,9 +42,10 @@ std::string FormatTable3Html(const std::vector<EvalRow>& rows, const EvalMeta& m
 /// lo, hi}, tocr: {...}, episodes, mean_return}]}.
 std::string FormatTable3Json(const std::vector<EvalRow>& rows, const EvalMeta& meta);
 
-/// Writes report.md, report.html and results.json into `dir` (created if needed), each via a
-/// temporary file and a rename. Returns the paths written.
-/// @throws std::runtime_error naming the path on I/O failure.
+/// Writes report.html, report.md and results.json into `dir` (created if needed), all or
+/// nothing: the three are formatted in memory first, then committed together (OutputSet). A
+/// formatter or write that fails leaves none of them changed. Returns the paths written.
+/// @throws std::runtime_error naming the path on I/O failure; whatever a formatter throws.
 std::vector<std::string> WriteEvalReport(const std::string& dir, const std::vector<EvalRow>& rows,
                                          const EvalMeta& meta);
 

@@ -230,4 +230,40 @@ std::vector<std::string> OutputSet::Commit() {
   return written;
 }
 
+StreamedFile::StreamedFile(std::string path) : path_(std::move(path)) {
+  CreateParent(path_);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path_, ec)) throw std::runtime_error(path_ + ": is a directory");
+  temp_ = TemporaryPathFor(path_);
+  out_ = std::make_unique<std::ofstream>(temp_, std::ios::binary | std::ios::trunc);
+  if (!*out_) throw std::runtime_error(temp_ + ": cannot create: " + Errno(errno));
+}
+
+StreamedFile::~StreamedFile() {
+  if (committed_) return;
+  out_.reset();
+  ::unlink(temp_.c_str());
+}
+
+std::ostream& StreamedFile::stream() { return *out_; }
+
+void StreamedFile::Commit() {
+  out_->flush();
+  out_->close();
+  if (!*out_) throw std::runtime_error(temp_ + ": write failed");
+  // fsync through a fresh descriptor: std::ofstream does not expose its own.
+  const int fd = ::open(temp_.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0 || ::fsync(fd) != 0) {
+    const int err = errno;
+    if (fd >= 0) ::close(fd);
+    throw std::runtime_error(temp_ + ": fsync failed: " + Errno(err));
+  }
+  ::close(fd);
+  if (std::rename(temp_.c_str(), path_.c_str()) != 0) {
+    throw std::runtime_error(path_ + ": cannot rename from " + temp_ + ": " + Errno(errno));
+  }
+  committed_ = true;
+  SyncDirectory(std::filesystem::path(path_).parent_path());
+}
+
 }  // namespace reports

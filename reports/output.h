@@ -11,6 +11,8 @@
 // files untouched and no temporary behind.
 
 #include <cstdint>
+#include <fstream>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -72,6 +74,32 @@ class OutputSet {
 
  private:
   std::vector<std::pair<std::string, std::string>> files_;
+};
+
+/// A file too large to format in memory (a rollout), streamed to a temporary in its directory
+/// and renamed to its final name by Commit(). Destroyed without Commit() (an error, an
+/// interrupt unwinding the stack) it removes the temporary, so no partial file is ever left,
+/// under either name.
+class StreamedFile {
+ public:
+  /// Creates the temporary (and the parent directory).
+  /// @throws std::runtime_error naming the path and reason.
+  explicit StreamedFile(std::string path);
+  ~StreamedFile();
+  StreamedFile(const StreamedFile&) = delete;
+  StreamedFile& operator=(const StreamedFile&) = delete;
+
+  std::ostream& stream();
+  const std::string& path() const { return path_; }
+  const std::string& temporary_path() const { return temp_; }
+  /// Flushes, syncs and renames into place. @throws std::runtime_error on failure (the
+  /// temporary is removed).
+  void Commit();
+
+ private:
+  std::string path_, temp_;
+  std::unique_ptr<std::ofstream> out_;
+  bool committed_ = false;
 };
 
 }  // namespace reports

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "model/spec_yaml.h"
+#include "sim/rollout_producer.h"
 
 namespace sim {
 
@@ -10,6 +11,7 @@ RolloutHeader MakeRolloutHeader(const model::Model& m) {
   RolloutHeader h;
   h.scenario_name = m.spec.name;
   h.scenario_yaml = model::SaveSpecToString(m.spec);
+  h.producer = ThisProducer();
   h.num_robots = m.num_robots;
   h.num_objects = m.num_objects;
   h.control_period_s = m.control_dt_s;

@@ -7,7 +7,8 @@
 
 namespace sim {
 
-/// Header fields that come from the model (scenario name and YAML, sizes, geometry).
+/// Header fields that come from the model (scenario name and YAML, sizes, geometry) and the
+/// producer (this build and machine); the caller fills the team and the seed.
 RolloutHeader MakeRolloutHeader(const model::Model& model);
 
 /// The static facts of the episode currently running in `env` (goals, true classes, masses).

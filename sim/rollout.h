@@ -13,7 +13,10 @@
 
 namespace sim {
 
-inline constexpr int kRolloutFormatVersion = 1;
+/// The version the writer writes. Version 2 added the whole team spec (seed, k_phi,
+/// communication, policy file) and the producer; the reader still reads version 1.
+inline constexpr int kRolloutFormatVersion = 2;
+inline constexpr int kOldestReadableRolloutVersion = 1;
 
 /// Per-robot policy internals (TIHDP's priority layer and signals); all fields optional
 /// in the sense that an empty vector / -1 means "the policy does not have it".
@@ -64,13 +67,39 @@ struct Episode {
   bool complete = false;                 ///< The file held its end-of-episode record.
 };
 
+/// Priority-layer settings of the team that acted (policy::PriorityConfig as plain data).
+struct RolloutPriority {
+  std::string variant;                ///< "paper" or "projected".
+  /// Empty if not recorded: a version 1 file recorded only the variant. This toolkit always
+  /// records both.
+  std::optional<double> k_phi;
+  std::optional<bool> communication;
+};
+
+/// The team that acted: policy::TeamSpec as plain data (sim/ does not know policies).
+struct RolloutTeam {
+  std::string name;                   ///< Team name ("greedy", "prioritized", ...).
+  std::uint64_t seed = 0;             ///< The team's own seed.
+  std::optional<RolloutPriority> priority;  ///< Empty: the team has no priority layer.
+  std::string policy_file;            ///< The policy file a learned team loaded; "" if scripted.
+};
+
+/// What wrote the file, so that a result can be traced to a build and a machine. All empty in
+/// version 1 files; a converter from another simulator fills `tool` with its own name.
+struct RolloutProducer {
+  std::string tool;        ///< E.g. "tihdp 0.1.0".
+  std::string commit;      ///< `git describe` of the build, or "unknown".
+  std::string build_type;  ///< CMake build type ("Release", ...).
+  std::string cpu;         ///< CPU model (/proc/cpuinfo), or "unknown".
+};
+
 struct RolloutHeader {
-  int version = kRolloutFormatVersion;
+  int version = kRolloutFormatVersion;  ///< The version the file had (1 or 2) when read.
   std::string scenario_name;
   std::string scenario_yaml;            ///< The fully resolved spec, so a rollout replays.
-  std::string team;                     ///< Name of the team policy that acted.
-  std::string priority_variant;         ///< "paper", "projected" or "" (no priority layer).
-  std::uint64_t seed = 0;
+  RolloutTeam team;
+  RolloutProducer producer;
+  std::uint64_t seed = 0;               ///< Run seed: episode k is laid out from (seed, k).
   int num_robots = 0;
   int num_objects = 0;
   double control_period_s = 0;

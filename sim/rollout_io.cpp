@@ -62,12 +62,28 @@ class Comparer {
   std::string why_;
 };
 
+bool SamePriority(Comparer& c, const std::optional<RolloutPriority>& a,
+                  const std::optional<RolloutPriority>& b) {
+  if (a.has_value() != b.has_value()) return c.Fail("header.team.priority: present in one only");
+  if (!a) return true;
+  if (a->k_phi.has_value() != b->k_phi.has_value()) return c.Fail("header.team.priority.k_phi");
+  return c.Same(a->variant, b->variant, "header.team.priority.variant") &&
+         (!a->k_phi || c.Same(*a->k_phi, *b->k_phi, "header.team.priority.k_phi")) &&
+         c.Same(a->communication, b->communication, "header.team.priority.communication");
+}
+
 bool SameHeader(Comparer& c, const RolloutHeader& a, const RolloutHeader& b) {
   return c.Same(a.version, b.version, "header.version") &&
          c.Same(a.scenario_name, b.scenario_name, "header.scenario_name") &&
          c.Same(a.scenario_yaml, b.scenario_yaml, "header.scenario_yaml") &&
-         c.Same(a.team, b.team, "header.team") &&
-         c.Same(a.priority_variant, b.priority_variant, "header.priority_variant") &&
+         c.Same(a.team.name, b.team.name, "header.team.name") &&
+         c.Same(a.team.seed, b.team.seed, "header.team.seed") &&
+         c.Same(a.team.policy_file, b.team.policy_file, "header.team.policy_file") &&
+         SamePriority(c, a.team.priority, b.team.priority) &&
+         c.Same(a.producer.tool, b.producer.tool, "header.producer.tool") &&
+         c.Same(a.producer.commit, b.producer.commit, "header.producer.commit") &&
+         c.Same(a.producer.build_type, b.producer.build_type, "header.producer.build_type") &&
+         c.Same(a.producer.cpu, b.producer.cpu, "header.producer.cpu") &&
          c.Same(a.seed, b.seed, "header.seed") &&
          c.Same(a.num_robots, b.num_robots, "header.num_robots") &&
          c.Same(a.num_objects, b.num_objects, "header.num_objects") &&

@@ -53,7 +53,7 @@ struct RolloutReaderOptions {
   /// Longest accepted line, without its '\n'. A step line costs about 20 bytes per number, so
   /// 64 MiB holds some 3 million numbers: 1000 robots x 1000 objects with priorities fit.
   std::size_t max_line_bytes = std::size_t{64} << 20;
-  /// Deepest accepted bracket nesting; version 1 records need 4. Checked before parsing, so a
+  /// Deepest accepted bracket nesting; version 2 records need 4. Checked before parsing, so a
   /// line of 100000 '[' costs a scan, not a 100000-level document.
   int max_nesting_depth = 16;
 };

@@ -119,6 +119,9 @@ class Fields {
  public:
   Fields(const std::string& source, std::int64_t line, const char* record)
       : source_(source), line_(line), record_(record) {}
+  /// The same line, another record name (a nested object such as "header.team").
+  Fields(const Fields& other, const char* record)
+      : source_(other.source_), line_(other.line_), record_(record) {}
 
   [[noreturn]] void Fail(const std::string& reason) const {
     throw RolloutError(source_, line_, std::string(record_) + ": " + reason);
@@ -174,6 +177,19 @@ class Fields {
     FailField(field, "expected a number or \"nan\", \"inf\", \"-inf\", got " + Describe(v));
   }
   double Double(const json& obj, const char* name) const { return AsDouble(Get(obj, name), name); }
+
+  // A nested object field (null is "expected an object" here; callers that allow null check it
+  // first).
+  const json& Object(const json& obj, const char* name) const {
+    const json& v = Get(obj, name);
+    if (!v.is_object()) FailField(name, "expected an object, got " + Describe(v));
+    return v;
+  }
+  bool Bool(const json& obj, const char* name) const {
+    const json& v = Get(obj, name);
+    if (!v.is_boolean()) FailField(name, "expected true or false, got " + Describe(v));
+    return v.get<bool>();
+  }
 
   std::string AsString(const json& v, const Path& field) const {
     if (!v.is_string()) FailField(field, "expected a string, got " + Describe(v));
@@ -325,18 +341,35 @@ struct RolloutReader::Impl {
     // The version is checked before any other field: another version may lay them out
     // differently, and "unsupported version" is the useful message then.
     const json& version = f.Get(j, "version");
-    if (!version.is_number_integer() || version != kRolloutFormatVersion) {
+    if (!version.is_number_integer() || version < kOldestReadableRolloutVersion ||
+        version > kRolloutFormatVersion) {
       const std::string got = version.is_number() ? version.dump() : Describe(version);
-      f.FailField("version", "unsupported version " + got + " (this reader supports version " +
+      f.FailField("version", "unsupported version " + got + " (this reader supports versions " +
+                                 std::to_string(kOldestReadableRolloutVersion) + " to " +
                                  std::to_string(kRolloutFormatVersion) + ")");
     }
     RolloutHeader& h = header;
-    h.version = kRolloutFormatVersion;
+    h.version = version.get<int>();
     h.scenario_name = f.String(j, "scenario_name");
     h.scenario_yaml = f.String(j, "scenario_yaml");
-    h.team = f.String(j, "team");
-    h.priority_variant = f.String(j, "priority_variant");
     h.seed = f.U64(j, "seed");
+    if (h.version == 1) {
+      // Version 1 recorded the team's name, the run seed and the priority variant only.
+      h.team = RolloutTeam{};
+      h.team.name = f.String(j, "team");
+      h.team.seed = h.seed;
+      const std::string variant = f.String(j, "priority_variant");
+      if (!variant.empty()) h.team.priority = RolloutPriority{variant, std::nullopt, std::nullopt};
+      h.producer = RolloutProducer{};
+    } else {
+      ReadTeam(f.Object(j, "team"), Fields(source, line, "header.team"), &h.team);
+      const json& p = f.Object(j, "producer");
+      const Fields fp(source, line, "header.producer");
+      h.producer.tool = fp.String(p, "tool");
+      h.producer.commit = fp.String(p, "commit");
+      h.producer.build_type = fp.String(p, "build_type");
+      h.producer.cpu = fp.String(p, "cpu");
+    }
     h.num_robots = f.Int(j, "num_robots", 0, kMaxRolloutRobots);
     h.num_objects = f.Int(j, "num_objects", 0, kMaxRolloutObjects);
     h.control_period_s = f.Double(j, "control_period_s");
@@ -344,6 +377,25 @@ struct RolloutReader::Impl {
     h.robot_radius_m = f.Double(j, "robot_radius_m");
     h.object_radius_m = f.Double(j, "object_radius_m");
     h.arena_half_extent_m = f.Double(j, "arena_half_extent_m");
+  }
+
+  static void ReadTeam(const json& j, const Fields& f, RolloutTeam* team) {
+    team->name = f.String(j, "name");
+    team->seed = f.U64(j, "seed");
+    team->policy_file = f.String(j, "policy_file");
+    const json& p = f.Get(j, "priority");
+    if (p.is_null()) {
+      team->priority.reset();
+      return;
+    }
+    const json& obj = f.Object(j, "priority");
+    const Fields fp(f, "header.team.priority");
+    RolloutPriority priority;
+    priority.variant = fp.String(obj, "variant");
+    // null: not recorded (a file converted from version 1 or another source).
+    if (!fp.Get(obj, "k_phi").is_null()) priority.k_phi = fp.Double(obj, "k_phi");
+    if (!fp.Get(obj, "communication").is_null()) priority.communication = fp.Bool(obj, "communication");
+    team->priority = std::move(priority);
   }
 
   void ReadEpisode(const json& j, const Fields& f, RolloutRecord* out) {

@@ -171,9 +171,42 @@ RolloutWriter::RolloutWriter(std::ostream& out, const RolloutHeader& h)
   AppendKey(s, "scenario_yaml");
   AppendString(s, h.scenario_yaml, "header.scenario_yaml");
   AppendKey(s, "team");
-  AppendString(s, h.team, "header.team");
-  AppendKey(s, "priority_variant");
-  AppendString(s, h.priority_variant, "header.priority_variant");
+  s += "{\"name\":";
+  AppendString(s, h.team.name, "header.team.name");
+  AppendKey(s, "seed");
+  AppendU64(s, h.team.seed);
+  AppendKey(s, "priority");
+  if (!h.team.priority) {
+    s += "null";
+  } else {
+    // k_phi and communication are null only in a file converted from version 1 (or from a
+    // source that did not record them); this toolkit always knows them.
+    const RolloutPriority& p = *h.team.priority;
+    s += "{\"variant\":";
+    AppendString(s, p.variant, "header.team.priority.variant");
+    AppendKey(s, "k_phi");
+    if (p.k_phi) {
+      AppendDouble(s, *p.k_phi);
+    } else {
+      s += "null";
+    }
+    AppendKey(s, "communication");
+    s += !p.communication ? "null" : *p.communication ? "true" : "false";
+    s += '}';
+  }
+  AppendKey(s, "policy_file");
+  AppendString(s, h.team.policy_file, "header.team.policy_file");
+  s += '}';
+  AppendKey(s, "producer");
+  s += "{\"tool\":";
+  AppendString(s, h.producer.tool, "header.producer.tool");
+  AppendKey(s, "commit");
+  AppendString(s, h.producer.commit, "header.producer.commit");
+  AppendKey(s, "build_type");
+  AppendString(s, h.producer.build_type, "header.producer.build_type");
+  AppendKey(s, "cpu");
+  AppendString(s, h.producer.cpu, "header.producer.cpu");
+  s += '}';
   AppendKey(s, "seed");
   AppendU64(s, h.seed);
   AppendKey(s, "num_robots");

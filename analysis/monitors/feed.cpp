@@ -111,28 +111,22 @@ class PipeBuffer final : public std::streambuf {
 
 }  // namespace
 
-RolloutCheck CheckFreshRollouts(const model::Model& m, const std::string& team,
+RolloutCheck CheckFreshRollouts(const model::Model& m, const policy::TeamSpec& team,
                                 const RunOptions& options, MonitorSuite& suite, RunResult* run) {
   if (options.writer != nullptr) {
     throw std::invalid_argument("CheckFreshRollouts: options.writer must be null");
   }
-  // RunEpisodes' own option checks, made here so that a throw from inside the run can only
-  // mean the run itself failed.
+  // RunEpisodes' own checks, made here so that a throw from inside the run can only mean the
+  // run itself failed.
   if (options.episodes < 1) throw std::invalid_argument("episodes must be >= 1");
   if (options.max_batch < 1) throw std::invalid_argument("max_batch must be >= 1");
   if (options.num_threads < 1) throw std::invalid_argument("threads must be >= 1");
-  // Probe the team first so that an unknown name fails before anything is written, and to
-  // learn whether it runs a priority layer (the header then names the variant).
-  const bool has_internals =
-      policy::MakeTeam(team, m, 1, {.seed = options.seed, .priority = options.priority})
-          ->HasInternals();
+  policy::ValidateTeamSpec(team);
   sim::RolloutHeader header = sim::MakeRolloutHeader(m);
-  header.team = team;
+  header.team = policy::ToRolloutTeam(team);
   header.seed = options.seed;
-  if (has_internals)
-    header.priority_variant = std::string(policy::ToString(options.priority.variant));
   const std::string source =
-      "fresh:" + team + "@" + m.spec.name + "/seed" + std::to_string(options.seed);
+      "fresh:" + team.name + "@" + m.spec.name + "/seed" + std::to_string(options.seed);
 
   PipeBuffer pipe;
   std::ostream out(&pipe);

@@ -37,8 +37,8 @@ RolloutCheck CheckRolloutFile(const std::string& path, MonitorSuite& suite,
 /// A run that stops half-way (the simulator's non-finite guard, a team emitting a NaN command)
 /// is reported in RolloutCheck::error, with the results of the records produced before it.
 /// @param run  if given, receives RunEpisodes' result.
-/// @throws std::invalid_argument for an unknown team, bad options or a non-null writer.
-RolloutCheck CheckFreshRollouts(const model::Model& model, const std::string& team,
+/// @throws std::invalid_argument for an invalid team spec, bad options or a non-null writer.
+RolloutCheck CheckFreshRollouts(const model::Model& model, const policy::TeamSpec& team,
                                 const RunOptions& options, MonitorSuite& suite,
                                 RunResult* run = nullptr);
 

@@ -332,8 +332,9 @@ RolloutCheck MonitorSuite::EndRollout(std::vector<std::string> warnings) {
   RolloutCheck out;
   out.source = context_.source;
   out.scenario = header_->scenario_name;
-  out.team = header_->team;
-  out.priority_variant = header_->priority_variant;
+  out.team = header_->team.name;
+  out.priority_variant = header_->team.priority ? header_->team.priority->variant : "";
+  out.header_team = header_->team;
   out.episodes = episodes_;
   out.steps = steps_;
   out.warnings = std::move(warnings);

@@ -198,6 +198,7 @@ struct MonitorResult {
 struct RolloutCheck {
   std::string source;
   std::string scenario, team, priority_variant;
+  sim::RolloutTeam header_team;  ///< The whole team spec the input's header records.
   long long episodes = 0;
   long long steps = 0;
   std::vector<MonitorResult> monitors;

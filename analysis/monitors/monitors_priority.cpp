@@ -26,7 +26,7 @@ int CountUndelivered(const sim::StepRecord& s) {
 }
 
 std::string TeamClause(const RolloutContext& r) {
-  return r.header && !r.header->team.empty() ? " (team '" + r.header->team + "')" : "";
+  return r.header && !r.header->team.name.empty() ? " (team '" + r.header->team.name + "')" : "";
 }
 
 /// Shared by the three monitors that need phi_i: counts the steps that had none.

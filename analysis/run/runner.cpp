@@ -9,7 +9,11 @@
 
 namespace analysis {
 
-RunResult RunEpisodes(const model::Model& m, const std::string& team_name,
+std::uint64_t EpisodeSeed(std::uint64_t run_seed, int episode) {
+  return sim::DeriveSeed(run_seed, static_cast<std::uint64_t>(episode));
+}
+
+RunResult RunEpisodes(const model::Model& m, const policy::TeamSpec& spec,
                       const RunOptions& o) {
   if (o.episodes < 1) throw std::invalid_argument("episodes must be >= 1");
   if (o.max_batch < 1) throw std::invalid_argument("max_batch must be >= 1");
@@ -20,18 +24,21 @@ RunResult RunEpisodes(const model::Model& m, const std::string& team_name,
   const int batch_size = std::min(o.episodes, o.max_batch);
   const int batches = (o.episodes + batch_size - 1) / batch_size;
   const double total_steps = static_cast<double>(batches) * m.episode_steps;
+  // One team for the whole run: OnEpisodeStart resets its per-environment memory (and seeds a
+  // stochastic team's streams from the episode seeds) at the start of every batch.
+  const auto team = policy::MakeTeam(spec, m, batch_size);
   for (int b = 0; b < batches; ++b) {
     const int envs = std::min(batch_size, o.episodes - b * batch_size);
-    const std::uint64_t seed = sim::DeriveSeed(o.seed, static_cast<std::uint64_t>(b));
-    sim::BatchState state(m, {.num_envs = envs, .seed = seed});
-    sim::ResetAll(m, state);
-    auto team = policy::MakeTeam(team_name, m, envs, {.seed = seed, .priority = o.priority});
+    const int first = b * batch_size;
+    // Padding environments (the lanes beyond `envs`) start from the batch seed inside Step;
+    // they are never reported and do not influence the real ones.
+    sim::BatchState state(m, {.num_envs = envs, .seed = EpisodeSeed(o.seed, first)});
+    for (int e = 0; e < envs; ++e) sim::ResetEnvWithSeed(m, state, e, EpisodeSeed(o.seed, first + e));
     std::vector<int> all(envs);
     std::iota(all.begin(), all.end(), 0);
     team->OnEpisodeStart(m, state, all);
     sim::Actions actions(state);
     std::vector<double> returns(envs, 0.0);
-    const int first = b * batch_size;
     // Record t holds state t, the commands applied during step t (zero at t = 0), and the
     // policy internals after it observed state t (the decision for step t + 1). The terminal
     // state gets one more Act so that its internals are recorded too.
@@ -74,6 +81,7 @@ RunResult RunEpisodes(const model::Model& m, const std::string& team_name,
       out.team_return = returns[e];
       result.outcomes.push_back(out);
       result.episode_seeds.push_back(state.episode_seed(e));
+      result.layout_fallbacks += state.layout_fallbacks(e);
       if (o.writer) o.writer->EndEpisode(e, first + e, m.episode_steps + 1);
     }
     result.env_steps += static_cast<long long>(envs) * m.episode_steps;

@@ -11,17 +11,18 @@
 #include "analysis/run/metrics.h"
 #include "model/model.h"
 #include "policy/team_policy.h"
+#include "policy/team_spec.h"
 #include "sim/rollout_io.h"
 
 namespace analysis {
 
 struct RunOptions {
   int episodes = 128;          ///< Episodes to run (the paper evaluates 128).
-  std::uint64_t seed = 1;      ///< Same seed, same episodes, any thread count.
+  /// Episode k is laid out from sim::DeriveSeed(seed, k), and stochastic teams draw its actions
+  /// from that episode seed too: same seed, same episodes, for any thread count and batch size.
+  std::uint64_t seed = 1;
   int num_threads = 1;         ///< Threads for the simulator.
   int max_batch = 256;         ///< Environments stepped together.
-  /// Priority layer settings for teams that have one (variant, k_phi, communication).
-  policy::PriorityConfig priority;
   /// If set, every step of every episode is written here (episode, step, episode_end).
   sim::RolloutWriter* writer = nullptr;
   /// Called with the fraction done, at most once per control step.
@@ -33,13 +34,20 @@ struct RunResult {
   std::vector<std::uint64_t> episode_seeds;
   long long env_steps = 0;
   double wall_seconds = 0;
+  /// Episodes whose random layout fell back to the reference layout (sim::BatchState::
+  /// layout_fallbacks): a scenario too crowded for its spawn area shows here.
+  long long layout_fallbacks = 0;
 };
 
-/// Runs `options.episodes` full episodes of the team named `team` (see policy::MakeTeam).
-/// Episode k is environment k % B of batch k / B (B = min(episodes, max_batch)); batch b uses
-/// seed sim::DeriveSeed(seed, b), so results depend only on (scenario, team, seed, max_batch).
-/// @throws std::invalid_argument for bad options or an unknown team.
-RunResult RunEpisodes(const model::Model& model, const std::string& team,
+/// Runs `options.episodes` full episodes of the team `team` (built once, policy::MakeTeam).
+/// Episode k is environment k % B of batch k / B (B = min(episodes, max_batch)) and starts from
+/// episode seed sim::DeriveSeed(options.seed, k), so results depend only on (scenario, team,
+/// seed, episode index): not on the batch size, the thread count or how the work is split.
+/// @throws std::invalid_argument for bad options or an invalid team spec.
+RunResult RunEpisodes(const model::Model& model, const policy::TeamSpec& team,
                       const RunOptions& options);
+
+/// The seed episode `episode` of a run with seed `run_seed` starts from.
+std::uint64_t EpisodeSeed(std::uint64_t run_seed, int episode);
 
 }  // namespace analysis

@@ -39,7 +39,7 @@ std::string ReadFile(const std::string& path) {
 std::string CraftedRollout(bool plant_overlap) {
   const model::Model m = model::Compile(model::LoadScenario("train"));
   sim::RolloutHeader header = sim::MakeRolloutHeader(m);
-  header.team = "crafted";
+  header.team.name = "crafted";
   std::ostringstream out;
   sim::RolloutWriter writer(out, header);
   sim::EpisodeInfo info;
@@ -187,7 +187,7 @@ TEST(CheckCliTest, BadArgumentsExitTwo) {
   EXPECT_THAT(r.output, HasSubstr("nothing to check"));
   r = RunTihdp("check -q --team nobody");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.output, HasSubstr("unknown team 'nobody'"));
+  EXPECT_THAT(r.output, HasSubstr("team 'nobody': unknown team"));
   r = RunTihdp("check -q --team greedy --monitor I7");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr("unknown monitor or tag 'I7'"));

@@ -50,7 +50,7 @@ TEST(CliTest, BadInputGetsExitCodeTwoAndAClearMessage) {
   EXPECT_THAT(r.output, HasSubstr(bad + ":4: robots.count"));
   r = RunTihdp("eval -n 2 -q -s train -t nobody -o " + dir);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.output, HasSubstr("unknown team 'nobody'"));
+  EXPECT_THAT(r.output, HasSubstr("team 'nobody': unknown team"));
   r = RunTihdp("eval -n 0");
   EXPECT_EQ(r.exit_code, 2);
   r = RunTihdp("eval -s no_such_scenario -q");
@@ -70,7 +70,7 @@ TEST(CliTest, RolloutWritesAReadableFile) {
   const sim::Rollout ro = sim::ReadRolloutFile(path);
   EXPECT_EQ(ro.header.scenario_name, "eval_3L2M1H_4R");
   EXPECT_EQ(ro.header.num_robots, 4);
-  EXPECT_EQ(ro.header.team, "greedy");
+  EXPECT_EQ(ro.header.team.name, "greedy");
   ASSERT_EQ(ro.episodes.size(), 2u);
   EXPECT_EQ(ro.episodes[0].steps.size(), 401u);
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));

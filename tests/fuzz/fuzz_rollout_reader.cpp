@@ -76,6 +76,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;  // Corrupt input, reported as such: the expected outcome for most inputs.
   }
 
+  // The writer writes the current version only; a version 1 file converts to it without loss
+  // (the fields version 1 lacks are written as null / empty).
+  first.header.version = sim::kRolloutFormatVersion;
   std::ostringstream out;
   sim::WriteRollout(out, first);  // Must not throw (property 2).
   sim::Rollout second;

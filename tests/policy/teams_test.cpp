@@ -106,12 +106,28 @@ TEST(RandomTeamTest, DrawsAllNineActionsDeterministically) {
   for (int n : seen) EXPECT_GT(n, 10);
 }
 
-TEST(TeamFactoryTest, KnownAndUnknownNames) {
-  const model::Model m = MakeModel(1, 1, 0, 0);
-  for (const std::string& n : TeamNames()) EXPECT_EQ(MakeTeam(n, m, 2)->name(), n);
-  EXPECT_THAT([&] { MakeTeam("oracle", m, 1); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
-                  ::testing::HasSubstr("unknown team 'oracle' (known: greedy, prioritized, random)")));
+// The random team's actions in an episode depend on (team seed, episode seed) only: the same
+// episode in env 3 of one batch and env 0 of another acts the same. Before, each env's stream
+// came from its index in the batch.
+TEST(RandomTeamTest, ActionsFollowTheEpisodeSeedNotTheEnvIndex) {
+  const model::Model m = MakeModel(3, 1, 0, 0);
+  sim::BatchState s4(m, {.num_envs = 4, .seed = 1});
+  sim::BatchState s1(m, {.num_envs = 1, .seed = 99});
+  sim::ResetAll(m, s4);
+  sim::ResetAll(m, s1);
+  sim::ResetEnvWithSeed(m, s4, 3, 12345);
+  sim::ResetEnvWithSeed(m, s1, 0, 12345);
+  RandomTeam a(m, 4, 7), b(m, 1, 7);
+  const int all4[] = {0, 1, 2, 3};
+  const int all1[] = {0};
+  a.OnEpisodeStart(m, s4, all4);
+  b.OnEpisodeStart(m, s1, all1);
+  sim::Actions xa(s4), xb(s1);
+  for (int k = 0; k < 50; ++k) {
+    a.Act(m, s4, xa);
+    b.Act(m, s1, xb);
+    for (int i = 0; i < 3; ++i) ASSERT_EQ(xa.discrete[s4.R(3, i)], xb.discrete[s1.R(0, i)]) << k;
+  }
 }
 
 }  // namespace

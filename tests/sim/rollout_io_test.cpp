@@ -35,8 +35,10 @@ RolloutHeader MakeHeader(int n, int m) {
   RolloutHeader h;
   h.scenario_name = "two_heavy";
   h.scenario_yaml = "robots: 2\nobjects: [heavy]\n# \"quoted\" \\ and ünïcödé\n";
-  h.team = "tihdp";
-  h.priority_variant = "paper";
+  h.team.name = "tihdp";
+  h.team.seed = 99;
+  h.team.priority = RolloutPriority{"paper", 0.25, false};
+  h.producer = RolloutProducer{"tihdp 0.1.0", "abc123-dirty", "Release", "Some CPU @ 2 GHz"};
   h.seed = 1234567890123456789ull;
   h.num_robots = n;
   h.num_objects = m;
@@ -167,6 +169,15 @@ const std::string kHeader21 =
     R"("scenario_yaml":"","team":"","priority_variant":"","seed":0,"num_robots":2,)"
     R"("num_objects":1,"control_period_s":0.1,"goal_radius_m":0,"robot_radius_m":0,)"
     R"("object_radius_m":0,"arena_half_extent_m":0})";
+// A version 2 header with the given team and producer objects (N = 2, M = 1).
+std::string V2Header(const std::string& team, const std::string& producer) {
+  return R"({"type":"header","format":"tihdp-rollout","version":2,"scenario_name":"s",)"
+         R"("scenario_yaml":"","team":)" + team + R"(,"producer":)" + producer +
+         R"(,"seed":0,"num_robots":2,"num_objects":1,"control_period_s":0.1,"goal_radius_m":0,)"
+         R"("robot_radius_m":0,"object_radius_m":0,"arena_half_extent_m":0})";
+}
+const std::string kGreedyTeam = R"({"name":"greedy","seed":1,"priority":null,"policy_file":""})";
+const std::string kProducer = R"({"tool":"t","commit":"c","build_type":"b","cpu":"x"})";
 const std::string kEpisode00 =
     R"({"type":"episode","env":0,"episode":0,"seed":1,"classes":["heavy"],"masses_kg":[1],)"
     R"("goals":[[0,0]]})";
@@ -573,12 +584,28 @@ INSTANTIATE_TEST_SUITE_P(
         CorruptCase{"WrongFormat", 0, R"({"type":"header","format":"tihdp-rollouts","version":1})",
                     R"(header: field "format": expected "tihdp-rollout", got "tihdp-rollouts")"},
         CorruptCase{"UnsupportedVersion", 0,
-                    R"({"type":"header","format":"tihdp-rollout","version":2,"whatever":1})",
-                    "header: field \"version\": unsupported version 2 (this reader supports "
-                    "version 1)"},
+                    R"({"type":"header","format":"tihdp-rollout","version":3,"whatever":1})",
+                    "header: field \"version\": unsupported version 3 (this reader supports "
+                    "versions 1 to 2)"},
+        CorruptCase{"VersionZero", 0,
+                    R"({"type":"header","format":"tihdp-rollout","version":0})",
+                    "unsupported version 0 (this reader supports versions 1 to 2)"},
         CorruptCase{"StringVersion", 0,
                     R"({"type":"header","format":"tihdp-rollout","version":"1"})",
-                    R"(unsupported version string "1" (this reader supports version 1))"},
+                    R"(unsupported version string "1" (this reader supports versions 1 to 2))"},
+        CorruptCase{"V2TeamNotAnObject", 0, V2Header(R"("greedy")", kProducer),
+                    R"(header: field "team": expected an object, got string "greedy")"},
+        CorruptCase{"V2TeamMissingSeed", 0,
+                    V2Header(R"({"name":"greedy","priority":null,"policy_file":""})", kProducer),
+                    R"(header.team: missing field "seed")"},
+        CorruptCase{"V2PriorityCommunicationNotBool", 0,
+                    V2Header(R"({"name":"p","seed":1,"priority":{"variant":"paper","k_phi":0.1,)"
+                             R"("communication":1},"policy_file":""})",
+                             kProducer),
+                    R"(header.team.priority: field "communication": expected true or false, got integer)"},
+        CorruptCase{"V2ProducerMissingCpu", 0,
+                    V2Header(kGreedyTeam, R"({"tool":"t","commit":"c","build_type":"b"})"),
+                    R"(header.producer: missing field "cpu")"},
         CorruptCase{"HeaderMissingField", 0,
                     R"({"type":"header","format":"tihdp-rollout","version":1,"scenario_name":"s"})",
                     R"(header: missing field "scenario_yaml")"},
@@ -711,12 +738,14 @@ TEST(RolloutIoTest, MissingFileIsARolloutErrorAtLineZero) {
 TEST(RolloutIoTest, WriterRejectsWhatTheReaderWouldReject) {
   std::ostringstream out;
   RolloutHeader h = MakeHeader(2, 1);
-  h.version = 2;
+  h.version = 1;  // the writer writes the current version only
+  EXPECT_THROW((RolloutWriter{out, h}), std::invalid_argument);
+  h.version = 3;
   EXPECT_THROW((RolloutWriter{out, h}), std::invalid_argument);
   h = MakeHeader(kMaxRolloutRobots + 1, 1);
   EXPECT_THROW((RolloutWriter{out, h}), std::invalid_argument);
   h = MakeHeader(2, 1);
-  h.team = "\xff\xfe";
+  h.team.name = "\xff\xfe";
   EXPECT_THROW((RolloutWriter{out, h}), std::invalid_argument);
 
   RolloutWriter w(out, MakeHeader(2, 1));
@@ -762,6 +791,64 @@ TEST(RolloutIoTest, SameRolloutDataTreatsNaNsAsEqualAndNamesTheDifference) {
 
 
 // ---------------------------------------------------------------------------------------------
+// Versions.
+
+// A version 1 file (written by the toolkit before the team spec was recorded) still reads: the
+// team's name, the run seed as its seed, the variant without k_phi and communication, no
+// producer.
+TEST(RolloutVersionTest, ReadsAVersionOneFixture) {
+  const Rollout r = ReadRolloutFile(std::string(TIHDP_SOURCE_DIR) +
+                                    "/tests/fuzz/corpus/rollout_reader/valid_interleaved.jsonl");
+  EXPECT_EQ(r.header.version, 1);
+  EXPECT_EQ(r.header.team.name, "tihdp");
+  EXPECT_EQ(r.header.team.seed, std::numeric_limits<std::uint64_t>::max());
+  ASSERT_TRUE(r.header.team.priority.has_value());
+  EXPECT_EQ(r.header.team.priority->variant, "paper");
+  EXPECT_FALSE(r.header.team.priority->k_phi.has_value());
+  EXPECT_FALSE(r.header.team.priority->communication.has_value());
+  EXPECT_EQ(r.header.producer.tool, "");
+  EXPECT_FALSE(r.episodes.empty());
+
+  // Converted to version 2 it round-trips, the unknown settings as null.
+  Rollout v2 = r;
+  v2.header.version = kRolloutFormatVersion;
+  std::ostringstream out;
+  WriteRollout(out, v2);
+  EXPECT_THAT(out.str(), HasSubstr(R"("priority":{"variant":"paper","k_phi":null,"communication":null})"));
+  std::istringstream in(out.str());
+  std::string why;
+  EXPECT_TRUE(SameRolloutData(v2, ReadRollout(in, "v2"), &why)) << why;
+}
+
+// Version 2 keeps the whole team spec and the producer, so a --no-com run is told apart from a
+// normal one by its header alone.
+TEST(RolloutVersionTest, VersionTwoHeaderKeepsTeamSpecAndProducer) {
+  Rollout r;
+  r.header = MakeHeader(2, 1);
+  std::ostringstream out;
+  WriteRollout(out, r);
+  const std::string line = out.str().substr(0, out.str().find('\n'));
+  EXPECT_THAT(line, HasSubstr(R"("version":2)"));
+  EXPECT_THAT(line, HasSubstr(R"("team":{"name":"tihdp","seed":99,"priority":{"variant":"paper",)"
+                              R"("k_phi":0.25,"communication":false},"policy_file":""})"));
+  EXPECT_THAT(line, HasSubstr(R"("producer":{"tool":"tihdp 0.1.0","commit":"abc123-dirty",)"
+                              R"("build_type":"Release","cpu":"Some CPU @ 2 GHz"})"));
+  std::istringstream in(out.str());
+  const Rollout back = ReadRollout(in, "mem");
+  EXPECT_EQ(back.header.version, 2);
+  ASSERT_TRUE(back.header.team.priority.has_value());
+  EXPECT_EQ(back.header.team.priority->communication, false);
+  EXPECT_EQ(back.header.team.priority->k_phi, 0.25);
+  EXPECT_EQ(back.header.producer.cpu, "Some CPU @ 2 GHz");
+  std::string why;
+  EXPECT_TRUE(SameRolloutData(r, back, &why)) << why;
+  Rollout other = back;
+  other.header.team.priority->communication = true;
+  EXPECT_FALSE(SameRolloutData(r, other, &why));
+  EXPECT_THAT(why, HasSubstr("communication"));
+}
+
+// ---------------------------------------------------------------------------------------------
 // The column table and the format document.
 
 // The row of the format document's step table for `field`: "| `robots` | N arrays of 9 | `[...]`".
@@ -790,6 +877,29 @@ void ExpectDocumented(const std::string& field, const std::string& count,
 TEST(RolloutColumnsTest, FormatDocumentListsExactlyTheTableColumns) {
   ExpectDocumented("robots", "N", kRobotColumns);
   ExpectDocumented("objects", "M", kObjectColumns);
+}
+
+// The example at the end of the format document is a valid rollout as described there.
+TEST(RolloutColumnsTest, FormatDocumentExampleReads) {
+  std::ifstream in(std::string(TIHDP_SOURCE_DIR) + "/sim/rollout_format.md");
+  std::string line, example;
+  bool inside = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("```", 0) == 0) {
+      if (inside) break;
+      inside = true;
+      continue;
+    }
+    if (inside) example += line + "\n";
+  }
+  std::istringstream text(example);
+  const Rollout r = ReadRollout(text, "rollout_format.md");
+  EXPECT_EQ(r.header.version, 2);
+  ASSERT_TRUE(r.header.team.priority.has_value());
+  EXPECT_EQ(r.header.team.priority->communication, false);
+  ASSERT_EQ(r.episodes.size(), 2u);
+  EXPECT_TRUE(r.episodes[0].complete);
+  EXPECT_FALSE(r.episodes[1].complete);
 }
 
 TEST(RolloutColumnsTest, EveryColumnHasTheMemberItsKindNames) {

@@ -43,16 +43,24 @@ void ExpectNoViolations(const RolloutCheck& c, bool physics_and_task_only) {
   }
 }
 
+policy::TeamSpec Spec(const std::string& name,
+                      policy::PriorityVariant variant = policy::PriorityVariant::kProjected) {
+  policy::TeamSpec spec;
+  spec.name = name;
+  spec.priority.variant = variant;
+  return spec;
+}
+
 bool HasTeam(const std::string& name) {
   const auto names = policy::TeamNames();
   return std::find(names.begin(), names.end(), name) != names.end();
 }
 
 // A recorded rollout of `team` as a JSON Lines string.
-std::string Record(const model::Model& m, const std::string& team, RunOptions o) {
+std::string Record(const model::Model& m, const policy::TeamSpec& team, RunOptions o) {
   std::stringstream file;
   sim::RolloutHeader header = sim::MakeRolloutHeader(m);
-  header.team = team;
+  header.team = policy::ToRolloutTeam(team);
   sim::RolloutWriter writer(file, header);
   o.writer = &writer;
   RunEpisodes(m, team, o);
@@ -70,7 +78,7 @@ TEST(MonitorsLiveTest, FreshGreedyRolloutsHaveNoPhysicsOrTaskViolation) {
   o.progress = [&last](double f) { last = f; };
   MonitorSuite suite;
   RunResult run;
-  const RolloutCheck c = CheckFreshRollouts(m, "greedy", o, suite, &run);
+  const RolloutCheck c = CheckFreshRollouts(m, Spec("greedy"), o, suite, &run);
   EXPECT_DOUBLE_EQ(last, 1.0);
   EXPECT_EQ(run.outcomes.size(), 6u);
   EXPECT_EQ(c.episodes, 6);
@@ -97,7 +105,7 @@ TEST(MonitorsLiveTest, GreedyRolloutRecordedByRunEpisodesReadsBackClean) {
   RunOptions o;
   o.episodes = 4;
   o.seed = 21;
-  std::istringstream in(Record(m, "greedy", o));
+  std::istringstream in(Record(m, Spec("greedy"), o));
   MonitorSuite suite;
   const RolloutCheck c = CheckRolloutStream(in, "greedy.jsonl", suite);
   EXPECT_EQ(c.steps, 4 * 401);
@@ -116,7 +124,7 @@ TEST(MonitorsLiveTest, EveryTeamOnEveryKindOfScenarioKeepsThePhysicsInvariants) 
       o.episodes = 3;
       o.seed = 11;
       MonitorSuite suite;
-      ExpectNoViolations(CheckFreshRollouts(m, team, o, suite), /*physics_and_task_only=*/true);
+      ExpectNoViolations(CheckFreshRollouts(m, Spec(team), o, suite), /*physics_and_task_only=*/true);
     }
   }
 }
@@ -127,8 +135,9 @@ TEST(MonitorsLiveTest, LiveAndFileChecksOfTheSameRunAgree) {
   o.episodes = 5;
   o.max_batch = 2;
   o.seed = 9;
-  const std::string team = HasTeam("prioritized") ? "prioritized" : "greedy";
-  o.priority.variant = policy::PriorityVariant::kPaper;  // violations to compare, if any
+  // The paper variant: violations to compare, if any.
+  const policy::TeamSpec team =
+      Spec(HasTeam("prioritized") ? "prioritized" : "greedy", policy::PriorityVariant::kPaper);
   MonitorSuite live_suite, file_suite;
   const RolloutCheck live = CheckFreshRollouts(m, team, o, live_suite);
   std::istringstream in(Record(m, team, o));
@@ -157,7 +166,7 @@ TEST(MonitorsLiveTest, PrioritizedTeamKeepsTheInvariantsProjectedAndBreaksThemAs
   o.episodes = 4;
   o.seed = 5;
   MonitorSuite suite;
-  const RolloutCheck projected = CheckFreshRollouts(m, "prioritized", o, suite);
+  const RolloutCheck projected = CheckFreshRollouts(m, Spec("prioritized"), o, suite);
   EXPECT_EQ(projected.priority_variant, "projected");
   ExpectNoViolations(projected, /*physics_and_task_only=*/false);
   for (const char* id : {"I1", "I2", "I3"}) {
@@ -165,8 +174,8 @@ TEST(MonitorsLiveTest, PrioritizedTeamKeepsTheInvariantsProjectedAndBreaksThemAs
   }
   // The paper's equations as written drive priorities negative (cbar = -1): the monitors must
   // see it, at a concrete step and robot.
-  o.priority.variant = policy::PriorityVariant::kPaper;
-  const RolloutCheck paper = CheckFreshRollouts(m, "prioritized", o, suite);
+  const RolloutCheck paper =
+      CheckFreshRollouts(m, Spec("prioritized", policy::PriorityVariant::kPaper), o, suite);
   EXPECT_EQ(paper.priority_variant, "paper");
   const MonitorResult& i1 = Result(paper, "I1");
   ASSERT_GT(i1.violations, 0);
@@ -179,7 +188,7 @@ TEST(MonitorsLiveTest, TruncatedStreamIsCheckedUpToItsLastCompleteStep) {
   const model::Model m = Scenario("train", 30);
   RunOptions o;
   o.episodes = 1;
-  std::string text = Record(m, "greedy", o);
+  std::string text = Record(m, Spec("greedy"), o);
   // Lines: header, episode, steps t = 0..30, episode_end. Keep the header, the episode and 10
   // steps, then half of the 11th step line.
   std::size_t cut = 0;
@@ -205,12 +214,12 @@ TEST(MonitorsLiveTest, CorruptStreamReportsFileAndLineAndKeepsWhatCameBefore) {
   const model::Model m = Scenario("train", 30);
   RunOptions o;
   o.episodes = 1;
-  std::string text = Record(m, "greedy", o);
+  std::string text = Record(m, Spec("greedy"), o);
   // Line 6 is the step t = 3: break its first number.
   std::size_t start = 0;
   for (int k = 0; k < 5; ++k) start = text.find('\n', start) + 1;
   const std::size_t robots = text.find("\"robots\":[[", start) + 11;
-  text.replace(robots, 1, "\"NaN\",");
+  text.replace(robots, text.find(',', robots) - robots, "\"NaN\"");
   std::istringstream in(text);
   MonitorSuite suite;
   const RolloutCheck c = CheckRolloutStream(in, "bad.jsonl", suite);
@@ -232,17 +241,17 @@ TEST(MonitorsLiveTest, FreshCheckRejectsBadArguments) {
   MonitorSuite suite;
   RunOptions o;
   o.episodes = 1;
-  EXPECT_THROW(CheckFreshRollouts(m, "nobody", o, suite), std::invalid_argument);
+  EXPECT_THROW(CheckFreshRollouts(m, Spec("nobody"), o, suite), std::invalid_argument);
   std::stringstream sink;
   sim::RolloutWriter writer(sink, sim::MakeRolloutHeader(m));
   o.writer = &writer;
-  EXPECT_THROW(CheckFreshRollouts(m, "greedy", o, suite), std::invalid_argument);
+  EXPECT_THROW(CheckFreshRollouts(m, Spec("greedy"), o, suite), std::invalid_argument);
   o.writer = nullptr;
   o.episodes = 0;
-  EXPECT_THROW(CheckFreshRollouts(m, "greedy", o, suite), std::invalid_argument);
+  EXPECT_THROW(CheckFreshRollouts(m, Spec("greedy"), o, suite), std::invalid_argument);
   // The suite is still usable after the failures.
   o.episodes = 1;
-  EXPECT_TRUE(CheckFreshRollouts(m, "greedy", o, suite).Passed());
+  EXPECT_TRUE(CheckFreshRollouts(m, Spec("greedy"), o, suite).Passed());
 }
 
 }  // namespace

@@ -28,7 +28,7 @@ class MonitorsTest : public ::testing::Test {
  protected:
   MonitorsTest() : model_(model::Compile(model::LoadScenario("train"))) {
     header_ = sim::MakeRolloutHeader(model_);
-    header_.team = "crafted";
+    header_.team.name = "crafted";
     info_.env = kEnv;
     info_.episode = kEpisode;
     for (int l = 0; l < 4; ++l) {

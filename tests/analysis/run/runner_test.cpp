@@ -16,6 +16,13 @@ model::Model Train(int steps = 60) {
   return model::Compile(spec);
 }
 
+policy::TeamSpec Team(const std::string& name, std::uint64_t seed = 1) {
+  policy::TeamSpec spec;
+  spec.name = name;
+  spec.seed = seed;
+  return spec;
+}
+
 TEST(RunnerTest, SameSeedSameOutcomesAnyThreadCountAndProgressReachesOne) {
   const model::Model m = Train(120);
   RunOptions o;
@@ -27,11 +34,11 @@ TEST(RunnerTest, SameSeedSameOutcomesAnyThreadCountAndProgressReachesOne) {
     EXPECT_GE(f, last);
     last = f;
   };
-  const RunResult a = RunEpisodes(m, "greedy", o);
+  const RunResult a = RunEpisodes(m, Team("greedy"), o);
   EXPECT_DOUBLE_EQ(last, 1.0);
   o.progress = nullptr;
   o.num_threads = 2;
-  const RunResult b = RunEpisodes(m, "greedy", o);
+  const RunResult b = RunEpisodes(m, Team("greedy"), o);
   ASSERT_EQ(a.outcomes.size(), 20u);
   EXPECT_EQ(a.env_steps, 20 * 120);
   for (std::size_t k = 0; k < a.outcomes.size(); ++k) {
@@ -40,9 +47,9 @@ TEST(RunnerTest, SameSeedSameOutcomesAnyThreadCountAndProgressReachesOne) {
     EXPECT_EQ(a.outcomes[k].transportable, 3);  // 2 light + 1 medium; the heavy one is not
     EXPECT_EQ(a.episode_seeds[k], b.episode_seeds[k]);
   }
-  EXPECT_THROW(RunEpisodes(m, "nope", o), std::invalid_argument);
+  EXPECT_THROW(RunEpisodes(m, Team("nope"), o), std::invalid_argument);
   o.episodes = 0;
-  EXPECT_THROW(RunEpisodes(m, "greedy", o), std::invalid_argument);
+  EXPECT_THROW(RunEpisodes(m, Team("greedy"), o), std::invalid_argument);
 }
 
 TEST(RunnerTest, RecordedRolloutReadsBackAndAgreesWithOutcomes) {
@@ -52,12 +59,12 @@ TEST(RunnerTest, RecordedRolloutReadsBackAndAgreesWithOutcomes) {
   header.scenario_name = m.spec.name;
   header.num_robots = m.num_robots;
   header.num_objects = m.num_objects;
-  header.team = "greedy";
+  header.team.name = "greedy";
   sim::RolloutWriter writer(file, header);
   RunOptions o;
   o.episodes = 3;
   o.writer = &writer;
-  const RunResult r = RunEpisodes(m, "greedy", o);
+  const RunResult r = RunEpisodes(m, Team("greedy"), o);
   writer.Flush();
   const sim::Rollout back = sim::ReadRollout(file, "mem");
   EXPECT_TRUE(back.warnings.empty());
@@ -82,6 +89,97 @@ TEST(RunnerTest, RecordedRolloutReadsBackAndAgreesWithOutcomes) {
     ASSERT_EQ(ep.steps[5].internals.size(), 3u);
     EXPECT_GE(ep.steps[5].internals[0].target, 0);  // greedy always has a target here
   }
+}
+
+// Results depend on (seed, episode index) only: the same 24 episodes in batches of 5, 8 and 24
+// (and on two threads) give the same outcomes, episode seeds and returns, for a deterministic
+// team and for the stochastic one (whose actions are drawn from the episode seed). Before
+// per-episode seeds, batch b was laid out from (seed, b), and every batch size gave other
+// episodes.
+TEST(RunnerTest, OutcomesDependOnNeitherBatchSizeNorThreads) {
+  const model::Model m = Train(80);
+  for (const char* name : {"greedy", "random", "prioritized"}) {
+    RunOptions o;
+    o.episodes = 24;
+    o.seed = 7;
+    o.max_batch = 24;
+    const RunResult ref = RunEpisodes(m, Team(name, 7), o);
+    for (int batch : {5, 8}) {
+      for (int threads : {1, 2}) {
+        o.max_batch = batch;
+        o.num_threads = threads;
+        const RunResult r = RunEpisodes(m, Team(name, 7), o);
+        ASSERT_EQ(r.outcomes.size(), ref.outcomes.size());
+        for (std::size_t k = 0; k < r.outcomes.size(); ++k) {
+          SCOPED_TRACE(std::string(name) + " batch " + std::to_string(batch) + " threads " +
+                       std::to_string(threads) + " episode " + std::to_string(k));
+          EXPECT_EQ(r.episode_seeds[k], ref.episode_seeds[k]);
+          EXPECT_EQ(r.episode_seeds[k], EpisodeSeed(7, static_cast<int>(k)));
+          EXPECT_EQ(r.outcomes[k].delivered_transportable,
+                    ref.outcomes[k].delivered_transportable);
+          EXPECT_EQ(r.outcomes[k].team_return, ref.outcomes[k].team_return);  // same bits
+        }
+        EXPECT_EQ(r.layout_fallbacks, ref.layout_fallbacks);
+      }
+    }
+  }
+}
+
+// The team seed matters for a stochastic team (and only the team's actions change: the
+// layouts come from the run seed).
+TEST(RunnerTest, RandomTeamSeedChangesActionsNotLayouts) {
+  const model::Model m = Train(80);
+  RunOptions o;
+  o.episodes = 8;
+  o.seed = 3;
+  auto record = [&](std::uint64_t team_seed) {
+    std::stringstream file;
+    sim::RolloutHeader header;
+    header.num_robots = m.num_robots;
+    header.num_objects = m.num_objects;
+    sim::RolloutWriter writer(file, header);
+    RunOptions r = o;
+    r.writer = &writer;
+    RunEpisodes(m, Team("random", team_seed), r);
+    writer.Flush();
+    return sim::ReadRollout(file, "mem");
+  };
+  const sim::Rollout a = record(1), b = record(2);
+  ASSERT_EQ(a.episodes.size(), b.episodes.size());
+  int same_actions = 0, actions = 0;
+  for (std::size_t k = 0; k < a.episodes.size(); ++k) {
+    EXPECT_EQ(a.episodes[k].info.seed, b.episodes[k].info.seed);  // same layouts
+    EXPECT_EQ(a.episodes[k].steps[0].robots[0].x, b.episodes[k].steps[0].robots[0].x);
+    for (std::size_t t = 1; t < a.episodes[k].steps.size(); ++t) {
+      for (std::size_t i = 0; i < a.episodes[k].steps[t].robots.size(); ++i) {
+        ++actions;
+        same_actions += a.episodes[k].steps[t].robots[i].cmd_discrete ==
+                        b.episodes[k].steps[t].robots[i].cmd_discrete;
+      }
+    }
+  }
+  // Independent uniform draws over 9 actions agree about 1 time in 9.
+  EXPECT_LT(same_actions, actions / 4) << same_actions << " of " << actions;
+}
+
+TEST(RunnerTest, LayoutFallbacksAreCounted) {
+  // A spawn area too small for the bodies forces the reference layout in every episode.
+  model::ScenarioSpec spec = model::LoadScenario("train");
+  spec.task.episode_steps = 2;
+  const model::Model normal = model::Compile(spec);
+  RunOptions o;
+  o.episodes = 4;
+  EXPECT_EQ(RunEpisodes(normal, Team("greedy"), o).layout_fallbacks, 0);
+  // Eight robots on a ring just wide enough for their reference spots, with large random
+  // offsets: most draws overlap, so some episodes fall back to the reference layout.
+  spec.robots.count = 8;
+  spec.layout.robot_ring_radius_m = 0.45;
+  spec.layout.robot_offset_max_m = 0.5;
+  const model::Model crowded = model::Compile(spec);
+  o.episodes = 16;
+  const RunResult r = RunEpisodes(crowded, Team("greedy"), o);
+  EXPECT_GT(r.layout_fallbacks, 0);
+  EXPECT_LE(r.layout_fallbacks, 16);
 }
 
 }  // namespace
