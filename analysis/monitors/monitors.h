@@ -20,6 +20,7 @@
 //   P2 speed-limits    commands within the robot limits; free robots move within them
 //   P3 no-slip         robots have no lateral velocity at the axle
 //   P4 penetration     disc-disc and disc-wall overlap within tolerance
+//   P5 kinematics      consecutive poses agree with the recorded velocities (no teleports)
 //   T1 delivery        delivered flag == (||z_l - z*_l|| <= D)
 //   T2 reward          reward == eq. (1) from the recorded object velocity and position
 // Tolerances are fields of MonitorConfig, documented there with the reasoning behind each.
@@ -76,6 +77,14 @@ struct MonitorConfig {
   /// P4: deepest overlap allowed between two discs or a disc and a wall, from the recorded
   /// poses. The solver tolerates contact_slop (2 mm) and its stress test stays below 1 cm.
   double penetration_tol_m = 0.01;
+  /// P5: every speed during a control step is at most max(kinematic_speed_factor * max_speed,
+  /// the recorded speeds at both ends); see monitors_kinematics.cpp for the bound it gives.
+  /// Contact shoves were measured at 0.14 m/s over the 0.26 m/s limit: 2 leaves room.
+  double kinematic_speed_factor = 2.0;
+  /// P5: float slack on top of the bound. Positions are float (7 digits): 1e-5 m covers 4 m
+  /// arenas; headings are integrated as a unit vector and recorded as atan2, 1e-5 rad.
+  double kinematic_abs_tol_m = 1e-5;
+  double kinematic_abs_tol_rad = 1e-5;
   /// T1: flags are not judged when | ||z - z*|| - D | <= this. The simulator computes the
   /// distance in float from the same float coordinates: its error is ~2e-7 relative (2e-8 m
   /// at D = 0.1 m); 1e-6 m is a 50x margin.
@@ -171,8 +180,10 @@ class Monitor {
 std::vector<std::unique_ptr<Monitor>> MakeAllMonitors(const MonitorConfig& config = {});
 /// The priority-layer monitors I1..I5.
 std::vector<std::unique_ptr<Monitor>> MakePriorityMonitors(const MonitorConfig& config);
-/// The physics and task monitors P1..P4, T1, T2.
+/// The physics and task monitors P1..P5, T1, T2.
 std::vector<std::unique_ptr<Monitor>> MakePhysicsMonitors(const MonitorConfig& config);
+/// P5 alone (monitors_kinematics.cpp).
+std::unique_ptr<Monitor> MakeKinematicsMonitor(const MonitorConfig& config);
 
 /// The monitors matching any selector: an id ("I1", any case), a name ("simplex"), a tag
 /// ("priority", "physics", "task") or "all". No selectors: all monitors.

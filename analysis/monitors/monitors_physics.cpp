@@ -505,6 +505,7 @@ std::vector<std::unique_ptr<Monitor>> MakePhysicsMonitors(const MonitorConfig& c
   v.push_back(std::make_unique<SpeedLimitMonitor>(config));
   v.push_back(std::make_unique<NoSlipMonitor>(config));
   v.push_back(std::make_unique<PenetrationMonitor>(config));
+  v.push_back(MakeKinematicsMonitor(config));
   v.push_back(std::make_unique<DeliveryMonitor>(config));
   v.push_back(std::make_unique<RewardMonitor>(config));
   return v;

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include "model/builtin_scenarios.h"
@@ -34,8 +35,9 @@ std::string ReadFile(const std::string& path) {
   return s.str();
 }
 
-// A train-scenario rollout of one episode with three steps at rest; at t = 2 robot 1 overlaps
-// robot 0 by 5 cm.
+// A train-scenario rollout of one episode with three steps at rest; with `plant_overlap` robot 1
+// drives into robot 0 (along its heading, its recorded velocity matching its motion, so only
+// the overlap is wrong) and overlaps it by 5 cm at t = 2.
 std::string CraftedRollout(bool plant_overlap) {
   const model::Model m = model::Compile(model::LoadScenario("train"));
   sim::RolloutHeader header = sim::MakeRolloutHeader(m);
@@ -60,7 +62,11 @@ std::string CraftedRollout(bool plant_overlap) {
       s.robots[i].x = -2.0;
       s.robots[i].y = -1.0 + i;
     }
-    if (plant_overlap && t == 2) s.robots[1].y = -1.0 + 0.32 - 0.05;
+    if (plant_overlap) {
+      s.robots[1].theta = -std::numbers::pi / 2;
+      s.robots[1].y = -1.0 + 0.32 - 0.05 + 0.065 * (2 - t);
+      s.robots[1].vy = t > 0 ? -0.65 : 0.0;
+    }
     s.objects.resize(m.num_objects);
     for (int l = 0; l < m.num_objects; ++l) {
       s.objects[l].x = 1.0;

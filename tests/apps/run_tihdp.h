@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -15,9 +16,16 @@ struct Result {
   std::string output;  ///< stdout and stderr together
 };
 
+/// The program under test: TIHDP_BINARY, or $TIHDP_TEST_BINARY if set (to run these tests
+/// against another build, e.g. an older commit, and see which of them fail there).
+inline std::string TihdpBinary() {
+  const char* other = std::getenv("TIHDP_TEST_BINARY");
+  return other != nullptr && *other != '\0' ? other : TIHDP_BINARY;
+}
+
 /// Runs `tihdp ARGS` through the shell and returns its exit code and output.
 inline Result RunTihdp(const std::string& args) {
-  const std::string cmd = std::string(TIHDP_BINARY) + " " + args + " 2>&1";
+  const std::string cmd = TihdpBinary() + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return {-1, "popen failed"};
   std::string out;

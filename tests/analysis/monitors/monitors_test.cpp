@@ -7,6 +7,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <functional>
+#include <numbers>
+
 #include <cmath>
 #include <limits>
 
@@ -72,6 +75,23 @@ class MonitorsTest : public ::testing::Test {
     }
   }
 
+  // P5 on a trajectory: robot 0 drives along +x at 0.2 m/s (0.02 m per 0.1 s step); robot 1
+  // turns in place at 0.5 rad/s through heading +-pi (theta wraps from ~3.1 to ~-3.1);
+  // everything else at rest. `edit` doctors record 2; `gap` spaces the records' t.
+  RolloutCheck MovingRobot(const std::function<void(sim::StepRecord&)>& edit, int gap = 1) {
+    std::vector<sim::StepRecord> steps;
+    for (int k = 0; k < 4; ++k) {
+      sim::StepRecord s = Clean(k * gap);
+      s.robots[0].x = -2.0 + 0.02 * k * gap;
+      s.robots[0].vx = s.robots[0].cmd_v = k > 0 ? 0.2 : 0.0;
+      s.robots[1].theta = std::remainder(3.1 + 0.05 * k * gap, 2 * std::numbers::pi);
+      s.robots[1].omega = s.robots[1].cmd_omega = k > 0 ? 0.5 : 0.0;
+      if (k == 2) edit(s);
+      steps.push_back(s);
+    }
+    return CheckSteps(steps);
+  }
+
   // Puts object l on its goal and marks it delivered.
   void Deliver(sim::StepRecord& s, int l) const {
     s.objects[l].x = info_.goal_x[l];
@@ -79,16 +99,22 @@ class MonitorsTest : public ::testing::Test {
     s.objects[l].delivered = true;
   }
 
-  // Runs steps t = 0, 1 (clean) and then `planted` as step 2.
+  // Runs steps t = 0, 1 (clean) and then `planted` as step 2. A planted record moves bodies
+  // from the clean poses at once (onto a goal, into a wall), which is a teleport to P5: P5 is
+  // left out here and has its own tests on consistent trajectories (CheckSteps).
   RolloutCheck Check(const sim::StepRecord& planted, const MonitorConfig& config = {}) {
     std::vector<sim::StepRecord> steps = {Clean(0), Clean(1), planted};
     steps[2].t = 2;
-    return CheckSteps(steps, config);
+    return CheckSteps(steps, config, /*kinematics=*/false);
   }
 
   RolloutCheck CheckSteps(const std::vector<sim::StepRecord>& steps,
-                          const MonitorConfig& config = {}) {
-    MonitorSuite suite(MakeAllMonitors(config), config);
+                          const MonitorConfig& config = {}, bool kinematics = true) {
+    std::vector<std::unique_ptr<Monitor>> monitors = MakeAllMonitors(config);
+    if (!kinematics) {
+      std::erase_if(monitors, [](const auto& m) { return m->id() == "P5"; });
+    }
+    MonitorSuite suite(std::move(monitors), config);
     suite.BeginRollout(header_, "crafted.jsonl");
     suite.BeginEpisode(info_);
     for (std::size_t k = 0; k < steps.size(); ++k) {
@@ -341,7 +367,8 @@ TEST_F(MonitorsTest, P2ExemptsRobotsInContactButP3DoesNot) {
   }
   steps[2].robots[0].vx = 0.35;
   steps[2].robots[0].vy = 0.05;
-  const RolloutCheck c = CheckSteps(steps);
+  // Robot 0 appears next to the object at t = 1 (a teleport to P5, which is not the point).
+  const RolloutCheck c = CheckSteps(steps, {}, /*kinematics=*/false);
   ExpectOnly(c, {"P3"});
   EXPECT_THAT(Result(c, "P2").note, HasSubstr("fastest exempt robot 0.353553 m/s"));
   EXPECT_THAT(Result(c, "P3").note, HasSubstr("largest lateral speed 0.05 m/s"));
@@ -387,6 +414,55 @@ TEST_F(MonitorsTest, P4FindsARobotThroughAWallAndOverlappingObjects) {
   c = Check(s);
   EXPECT_EQ(Result(c, "P4").violations, 0);
   EXPECT_THAT(Result(c, "P4").note, HasSubstr("deepest overlap 0.005"));
+}
+
+TEST_F(MonitorsTest, P5AcceptsMotionConsistentWithTheRecordedVelocities) {
+  const RolloutCheck c = MovingRobot([](sim::StepRecord&) {});
+  EXPECT_EQ(Result(c, "P5").violations, 0);
+  EXPECT_EQ(Result(c, "P5").applicability, Applicability::kApplicable);
+  EXPECT_EQ(Result(c, "P5").steps_checked, 3);  // the first record has nothing before it
+  EXPECT_EQ(c.TotalViolations(), 0) << Describe(Result(c, "P5").first.empty()
+                                                    ? Violation{}
+                                                    : Result(c, "P5").first.front());
+}
+
+TEST_F(MonitorsTest, P5FindsARobotThatMovedThreeMetresInOneStep) {
+  const RolloutCheck c = MovingRobot([](sim::StepRecord& s) { s.robots[0].y += 3.0; });
+  // P2 reads the recorded velocity (0.2 m/s) and passes; only P5 sees the jump.
+  EXPECT_EQ(Result(c, "P2").violations, 0);
+  EXPECT_EQ(Result(c, "P4").violations, 0);
+  // Record 2 jumps there and record 3 jumps back: two violations, the first at t = 2.
+  const MonitorResult& m = Result(c, "P5");
+  ASSERT_EQ(m.violations, 2);
+  EXPECT_EQ(m.first[0].t, 2);
+  EXPECT_EQ(m.first[0].robot, 0);
+  EXPECT_THAT(m.first[0].message, HasSubstr("robot 0 moved 3 m in 0.1 s"));
+  EXPECT_THAT(m.first[0].message, HasSubstr("bound 0.104 m"));  // 2 h (2 v_max) + 1e-5
+}
+
+TEST_F(MonitorsTest, P5BoundIsTwiceTheStepTimesTheSpeedBound) {
+  // Just inside and just outside 2 h V with V = 2 * 0.26 m/s: 0.104 m (+1e-5).
+  auto shifted = [&](double dy) {
+    return Result(MovingRobot([dy](sim::StepRecord& s) {
+                    for (int t = 0; t < 1; ++t) s.robots[1].y += dy;
+                  }),
+                  "P5")
+        .violations;
+  };
+  EXPECT_EQ(shifted(0.1039), 0);
+  EXPECT_GT(shifted(0.1042), 0);
+  // After a gap of 3 steps in t the bound is three times as large.
+  const RolloutCheck gap = MovingRobot([](sim::StepRecord& s) { s.robots[1].y += 0.2; }, 3);
+  EXPECT_EQ(Result(gap, "P5").violations, 0);
+}
+
+TEST_F(MonitorsTest, P5FindsAHeadingJumpAndANaN) {
+  RolloutCheck c = MovingRobot([](sim::StepRecord& s) { s.robots[0].theta += 1.0; });
+  ASSERT_GE(Result(c, "P5").violations, 1);
+  EXPECT_THAT(Result(c, "P5").first[0].message, HasSubstr("robot 0 turned 1 rad in 0.1 s"));
+  c = MovingRobot([](sim::StepRecord& s) { s.objects[2].x = kNaN; });
+  EXPECT_GE(Result(c, "P5").violations, 1);
+  EXPECT_EQ(Result(c, "P5").first[0].object, 2);
 }
 
 TEST_F(MonitorsTest, T1FindsDeliveryFlagsThatContradictGeometry) {
@@ -518,9 +594,9 @@ TEST(MonitorSelectionTest, IdsNamesAndTagsSelectAndUnknownNamesAreListed) {
     for (const auto& m : v) out.emplace_back(m->id());
     return out;
   };
-  EXPECT_EQ(ids(SelectMonitors({})).size(), 11u);
+  EXPECT_EQ(ids(SelectMonitors({})).size(), 12u);
   EXPECT_EQ(ids(SelectMonitors({"i1", "physics"})),
-            (std::vector<std::string>{"I1", "P1", "P2", "P3", "P4"}));
+            (std::vector<std::string>{"I1", "P1", "P2", "P3", "P4", "P5"}));
   EXPECT_EQ(ids(SelectMonitors({"target", "task"})), (std::vector<std::string>{"I3", "T1", "T2"}));
   EXPECT_EQ(ids(SelectMonitors({"priority"})),
             (std::vector<std::string>{"I1", "I2", "I3", "I4", "I5"}));
