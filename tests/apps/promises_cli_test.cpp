@@ -72,8 +72,10 @@ TEST(PromisesCliTest, SeedMustBeAnUnsigned64BitInteger) {
   const std::string dir = TempDir("seed");
   for (const char* bad : {"-1", "18446744073709551616", "36893488147419103232", "1e3", "0x10",
                           "+5", "seven"}) {
-    for (const char* cmd : {"eval -n 1 -q -s train -t greedy", "rollout -n 1 -q", "check -n 1 -q -t greedy"}) {
-      const Result r = RunTihdp(std::string(cmd) + " --seed " + bad + " -o " + dir + "/x");
+    for (const std::string cmd : {"eval -n 1 -q -s train -t greedy -o " + dir + "/eval",
+                                  "rollout -n 1 -q -o " + dir + "/r.jsonl",
+                                  std::string("check -n 1 -q -t greedy --json ''")}) {
+      const Result r = RunTihdp(cmd + " --seed " + bad);
       EXPECT_EQ(r.exit_code, 2) << cmd << " --seed " << bad << "\n" << r.output;
       EXPECT_THAT(r.output, HasSubstr("is not a seed: expected a decimal integer in [0, "
                                       "18446744073709551615]"))
@@ -94,6 +96,10 @@ TEST(PromisesCliTest, UnwritableOutputFailsBeforeAnyEpisode) {
   const Result ro = RunTihdp("rollout -n 1 -q -o /proc/1/xx/r.jsonl");
   EXPECT_EQ(ro.exit_code, 2) << ro.output;
   EXPECT_THAT(ro.output, HasSubstr("--out: /proc/1/xx"));
+  // A directory that exists but takes no files (even for root).
+  const Result existing = RunTihdp("rollout -n 1 -q -o /proc/1/r.jsonl");
+  EXPECT_EQ(existing.exit_code, 2) << existing.output;
+  EXPECT_THAT(existing.output, HasSubstr("--out: /proc/1/r.jsonl: cannot create a file there"));
 }
 
 // Before: SIGINT killed the process and left NAME.jsonl.tmp (226 MB after 3 s). Now the first
@@ -120,8 +126,20 @@ TEST(PromisesCliTest, InterruptedRolloutLeavesNoFile) {
     }
     ASSERT_TRUE(writing) << "the rollout never started writing";
     ASSERT_EQ(kill(pid, sig), 0);
+    // The child must stop by itself; one that ignores the signal is killed after ~30 s (a
+    // safety net for the test, not a timing assertion) and the test fails below.
     int status = 0;
-    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    pid_t done = 0;
+    for (int k = 0; k < 3000 && done == 0; ++k) {
+      done = waitpid(pid, &status, WNOHANG);
+      if (done == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    if (done == 0) {
+      kill(pid, SIGKILL);
+      done = waitpid(pid, &status, 0);
+      ADD_FAILURE() << "the rollout ignored " << sig;
+    }
+    ASSERT_EQ(done, pid);
     ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
     EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
     EXPECT_EQ(Entries(dir), std::vector<std::string>{}) << "files left behind";
@@ -144,12 +162,12 @@ TEST(PromisesCliTest, MonitorOptionTakesOneValueAndTolerancesMustBeFinite) {
   EXPECT_THAT(r.output, HasSubstr("P2 speed-limits"));
   EXPECT_THAT(r.output, HasSubstr("T1 delivery"));
   for (const char* bad : {"nan", "inf", "-1e-9", "0"}) {
-    r = RunTihdp(std::string("check -q --simplex-tol ") + bad + " " + file);
+    r = RunTihdp(std::string("check -q --json '' --simplex-tol ") + bad + " " + file);
     EXPECT_EQ(r.exit_code, 2) << bad << "\n" << r.output;
     EXPECT_THAT(r.output, HasSubstr("is not a tolerance")) << bad;
   }
   for (const char* bad : {"nan", "-inf", "-0.5"}) {
-    r = RunTihdp(std::string("check -q --penetration-tol ") + bad + " " + file);
+    r = RunTihdp(std::string("check -q --json '' --penetration-tol ") + bad + " " + file);
     EXPECT_EQ(r.exit_code, 2) << bad << "\n" << r.output;
   }
   EXPECT_EQ(RunTihdp("check -q --penetration-tol 0 --json '' " + file).exit_code != 2, true);

@@ -11,6 +11,7 @@ namespace reports {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 std::vector<EvalRow> Rows() {
   EvalRow a;
@@ -56,6 +57,26 @@ TEST(EvalReportTest, WritesHtmlMarkdownAndJson) {
   EXPECT_DOUBLE_EQ(j["rows"][0]["cor"]["value"].get<double>(), 0.815);
   EXPECT_EQ(j["meta"]["episodes"], 128);
   for (const auto& p : paths) EXPECT_FALSE(std::filesystem::exists(p + ".tmp"));
+}
+
+// A formatter that fails (here the JSON writer, on a name that is not UTF-8) leaves no file of
+// the report, and the previous report stays whole. Before, report.html and report.md were
+// written first and results.json was missing.
+TEST(EvalReportTest, FailingFormatterLeavesNoPartialReport) {
+  const std::string dir = ::testing::TempDir() + "/tihdp_report_partial";
+  std::filesystem::remove_all(dir);
+  WriteEvalReport(dir, Rows(), {"first", 1, 1, "d"});
+  std::vector<EvalRow> bad = Rows();
+  bad[1].team = "bad\xFFname";
+  EXPECT_ANY_THROW(WriteEvalReport(dir, bad, {"SECOND-RUN", 1, 1, "d"}));
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    ++files;
+    std::ifstream in(e.path());
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_THAT(text, Not(HasSubstr("SECOND-RUN"))) << e.path();  // still the first report
+  }
+  EXPECT_EQ(files, 3);
 }
 
 TEST(EvalReportTest, HtmlEscapesTheCommand) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <sstream>
 
 #include "model/builtin_scenarios.h"
@@ -96,6 +97,29 @@ TEST(RunnerTest, RecordedRolloutReadsBackAndAgreesWithOutcomes) {
 // team and for the stochastic one (whose actions are drawn from the episode seed). Before
 // per-episode seeds, batch b was laid out from (seed, b), and every batch size gave other
 // episodes.
+// Every robot's pose and discrete action at every step of every episode, by episode index:
+// what a batch-independent run must reproduce exactly (a random team rarely moves an object,
+// so outcomes alone would not show a change in its actions).
+std::map<int, std::vector<double>> Trajectories(const model::Model& m, const policy::TeamSpec& team,
+                                                RunOptions o, RunResult* result) {
+  std::stringstream file;
+  sim::RolloutHeader header;
+  header.num_robots = m.num_robots;
+  header.num_objects = m.num_objects;
+  sim::RolloutWriter writer(file, header);
+  o.writer = &writer;
+  *result = RunEpisodes(m, team, o);
+  writer.Flush();
+  std::map<int, std::vector<double>> out;
+  for (const sim::Episode& ep : sim::ReadRollout(file, "mem").episodes) {
+    std::vector<double>& v = out[ep.info.episode];
+    for (const sim::StepRecord& s : ep.steps) {
+      for (const sim::RobotFrame& r : s.robots) v.insert(v.end(), {r.x, r.y, r.theta, 1.0 * r.cmd_discrete});
+    }
+  }
+  return out;
+}
+
 TEST(RunnerTest, OutcomesDependOnNeitherBatchSizeNorThreads) {
   const model::Model m = Train(80);
   for (const char* name : {"greedy", "random", "prioritized"}) {
@@ -103,12 +127,15 @@ TEST(RunnerTest, OutcomesDependOnNeitherBatchSizeNorThreads) {
     o.episodes = 24;
     o.seed = 7;
     o.max_batch = 24;
-    const RunResult ref = RunEpisodes(m, Team(name, 7), o);
+    RunResult ref;
+    const auto ref_traj = Trajectories(m, Team(name, 7), o, &ref);
     for (int batch : {5, 8}) {
       for (int threads : {1, 2}) {
         o.max_batch = batch;
         o.num_threads = threads;
-        const RunResult r = RunEpisodes(m, Team(name, 7), o);
+        RunResult r;
+        EXPECT_EQ(Trajectories(m, Team(name, 7), o, &r), ref_traj)
+            << name << " batch " << batch << " threads " << threads;
         ASSERT_EQ(r.outcomes.size(), ref.outcomes.size());
         for (std::size_t k = 0; k < r.outcomes.size(); ++k) {
           SCOPED_TRACE(std::string(name) + " batch " + std::to_string(batch) + " threads " +
