@@ -6,16 +6,16 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 
-#include "analysis/check_report.h"
-#include "analysis/monitors.h"
+#include "analysis/monitors/feed.h"
 #include "apps/commands.h"
 #include "apps/progress.h"
 #include "model/builtin_scenarios.h"
 #include "model/error.h"
+#include "reports/check_report.h"
+#include "reports/output.h"
 
 namespace apps {
 namespace {
@@ -26,7 +26,7 @@ struct CheckArgs {
   std::string scenario;
   int episodes = 8;
   std::uint64_t seed = 1;
-  PriorityArgs priority;
+  TeamArgs team_args;
   int threads = 1;
   int batch = 256;
   std::vector<std::string> monitors;
@@ -52,17 +52,12 @@ void ListMonitors(const analysis::MonitorConfig& config) {
   }
 }
 
-// Writes `text` to `path`, creating its directory. @return false (with a message) on failure.
+// Writes `text` to `path` atomically. @return false (with a message) on failure.
 bool WriteText(const std::string& path, const std::string& text, const char* what) {
-  std::error_code ec;
-  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.close();
-  if (ec || !out) {
-    std::fprintf(stderr, "%s%s: cannot write %s%s%s\n", kPrefix, path.c_str(), what, ec ? ": " : "",
-                 ec ? ec.message().c_str() : "");
+  try {
+    reports::WriteFileAtomic(path, text);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%scannot write %s: %s\n", kPrefix, what, e.what());
     return false;
   }
   return true;
@@ -95,6 +90,7 @@ int RunCheck(const CheckArgs& a) {
   // Validate the fresh run's inputs before reading any file, so a typo fails fast.
   model::Model model;
   const std::string team = a.team.empty() ? "greedy" : a.team;
+  std::optional<policy::TeamSpec> spec;
   if (fresh) {
     try {
       model = model::Compile(model::LoadScenario(a.scenario.empty() ? "train" : a.scenario));
@@ -102,14 +98,8 @@ int RunCheck(const CheckArgs& a) {
       std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
       return 2;
     }
-    const auto names = policy::TeamNames();
-    if (std::find(names.begin(), names.end(), team) == names.end()) {
-      std::string known;
-      for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-      std::fprintf(stderr, "%s--team: unknown team '%s' (known: %s)\n", kPrefix, team.c_str(),
-                   known.c_str());
-      return 2;
-    }
+    spec = MakeTeamSpec(a.team_args, team, a.seed, kPrefix);
+    if (!spec) return 2;
   }
 
   std::vector<analysis::RolloutCheck> checks;
@@ -122,31 +112,31 @@ int RunCheck(const CheckArgs& a) {
   }
   if (fresh) {
     analysis::RunOptions o =
-        MakeRunOptions(a.episodes, a.seed, a.threads, a.batch, a.priority);
+        MakeRunOptions(a.episodes, a.seed, a.threads, a.batch);
     Progress bar("check " + team + " on " + model.spec.name, !a.quiet);
     o.progress = [&bar](double f) { bar.Update(f); };
-    checks.push_back(analysis::CheckFreshRollouts(model, team, o, *suite));
+    checks.push_back(analysis::CheckFreshRollouts(model, *spec, o, *suite));
     bar.Finish();
     if (!checks.back().error.empty())
       std::fprintf(stderr, "%s%s\n", kPrefix, checks.back().error.c_str());
   }
 
-  std::cout << analysis::FormatCheckSummary(checks);
-  const analysis::CheckMeta meta{a.command, NowUtc()};
+  std::cout << reports::FormatCheckSummary(checks);
+  const reports::CheckMeta meta{a.command, NowUtc()};
   bool written = true;
   if (!a.json.empty()) {
-    written = WriteText(a.json, analysis::CheckResultsToJson(checks, meta), "JSON") && written;
+    written = WriteText(a.json, reports::CheckResultsToJson(checks, meta), "JSON") && written;
     if (written) std::cout << "json: " << a.json << "\n";
   }
   if (!a.junit.empty()) {
-    const bool ok = WriteText(a.junit, analysis::CheckResultsToJUnit(checks, meta), "JUnit XML");
+    const bool ok = WriteText(a.junit, reports::CheckResultsToJUnit(checks, meta), "JUnit XML");
     if (ok) std::cout << "junit: " << a.junit << "\n";
     written = written && ok;
   }
-  switch (analysis::Verdict(checks)) {
-    case analysis::CheckVerdict::kBadInput: return 2;
-    case analysis::CheckVerdict::kViolated: return 1;
-    case analysis::CheckVerdict::kPassed: return written ? 0 : 2;
+  switch (reports::Verdict(checks)) {
+    case reports::CheckVerdict::kBadInput: return 2;
+    case reports::CheckVerdict::kViolated: return 1;
+    case reports::CheckVerdict::kPassed: return written ? 0 : 2;
   }
   return 2;
 }
@@ -173,17 +163,22 @@ void AddCheckCommand(CLI::App& app, const std::string& command_line, int* exit_c
   cmd->add_option("-n,--episodes", args->episodes, "Fresh episodes to run")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Random seed of the fresh rollouts")->capture_default_str();
-  AddPriorityOptions(cmd, args->priority);
+  AddSeedOption(cmd, args->seed, "Random seed of the fresh rollouts");
+  AddTeamOptions(cmd, args->team_args);
   cmd->add_option("-j,--threads", args->threads, "Simulator threads")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
   cmd->add_option("--batch", args->batch, "Environments stepped together")
       ->check(CLI::Range(1, 65536))
       ->capture_default_str();
+  // One value per occurrence (or a comma list): a greedy vector option would take the rollout
+  // file after `-m I1` as a second monitor name.
   cmd->add_option("-m,--monitor", args->monitors,
                   "Monitors to run: an id (I1), a name (simplex) or a tag (priority, physics, "
-                  "task); repeatable; default all. --list-monitors shows them");
+                  "task); repeatable or comma-separated (-m I1,P2); default all. "
+                  "--list-monitors shows them")
+      ->allow_extra_args(false)
+      ->delimiter(',');
   cmd->add_flag("--list-monitors", args->list, "List the monitors and their tolerances, then exit");
   cmd->add_option("--json", args->json, "Write the results as JSON here ('' to skip)")
       ->capture_default_str();
@@ -193,10 +188,10 @@ void AddCheckCommand(CLI::App& app, const std::string& command_line, int* exit_c
       ->check(CLI::Range(0, 1000000))
       ->capture_default_str();
   cmd->add_option("--simplex-tol", args->simplex_tol, "I1: allowed |sum phi - 1|")
-      ->check(CLI::PositiveNumber)
+      ->check(FiniteTolerance(/*positive=*/true))
       ->capture_default_str();
   cmd->add_option("--penetration-tol", args->penetration_tol, "P4: allowed overlap (m)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(FiniteTolerance(/*positive=*/false))
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
   cmd->callback([args, exit_code, &command_line]() {

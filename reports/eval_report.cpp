@@ -2,10 +2,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "reports/detail/json.h"
+#include "reports/output.h"
+
 #include <algorithm>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <cstdio>
 #include <map>
 #include <stdexcept>
 
@@ -44,37 +46,6 @@ std::string Cell(const EvalRow* r, bool cor) {
   return Fmt("%.3f [%.3f, %.3f]", i.value, i.lo, i.hi);
 }
 
-std::string Pad(const std::string& s, std::size_t w) {
-  return s.size() >= w ? s : s + std::string(w - s.size(), ' ');
-}
-
-void WriteAtomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error(tmp + ": cannot write");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error(path + ": cannot rename from " + tmp + ": " + ec.message());
-}
-
-std::string HtmlEscape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '&': o += "&amp;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
-    }
-  }
-  return o;
-}
-
 }  // namespace
 
 std::string FormatTable3Text(const std::vector<EvalRow>& rows) {
@@ -108,6 +79,12 @@ std::string FormatTable3Markdown(const std::vector<EvalRow>& rows, const EvalMet
   out += "- command: `" + meta.command + "`\n";
   out += "- episodes per cell: " + std::to_string(meta.episodes) + ", seed " +
          std::to_string(meta.seed) + ", date " + meta.date_utc + "\n";
+  out += "- build: " + meta.producer.tool + ", commit " + meta.producer.commit + ", " +
+         meta.producer.build_type + "; CPU " + meta.producer.cpu + "\n";
+  long long fallbacks = 0;
+  for (const EvalRow& r : rows) fallbacks += r.layout_fallbacks;
+  out += "- layout fallbacks (episodes laid out from the reference layout): " +
+         std::to_string(fallbacks) + "\n";
   out += "- cells: value [95 % interval]; COR: Student-t on the mean, TOCR: Wilson\n\n";
   out += "| #L | #M | #H | #Robots | Metric |";
   for (const std::string& t : g.teams) out += " " + t + " |";
@@ -140,7 +117,9 @@ std::string FormatTable3Html(const std::vector<EvalRow>& rows, const EvalMeta& m
       "text-align:center}th{background:#eee}</style></head><body>\n"
       "<h1>Transport performance</h1>\n<p>Command: <code>" + HtmlEscape(meta.command) +
       "</code><br>Episodes per cell: " + std::to_string(meta.episodes) + ", seed " +
-      std::to_string(meta.seed) + ", " + HtmlEscape(meta.date_utc) +
+      std::to_string(meta.seed) + ", " + HtmlEscape(meta.date_utc) + "<br>Build: " +
+      HtmlEscape(meta.producer.tool) + ", commit " + HtmlEscape(meta.producer.commit) + ", " +
+      HtmlEscape(meta.producer.build_type) + "; CPU " + HtmlEscape(meta.producer.cpu) +
       "<br>Cells: value [95 % interval]; COR Student-t, TOCR Wilson.</p>\n<table>\n<tr>"
       "<th>#L</th><th>#M</th><th>#H</th><th>#Robots</th><th>Metric</th>";
   for (const std::string& t : g.teams) out += "<th>" + HtmlEscape(t) + "</th>";
@@ -169,7 +148,9 @@ std::string FormatTable3Html(const std::vector<EvalRow>& rows, const EvalMeta& m
 std::string FormatTable3Json(const std::vector<EvalRow>& rows, const EvalMeta& meta) {
   nlohmann::json j;
   j["meta"] = {{"command", meta.command}, {"seed", meta.seed}, {"episodes", meta.episodes},
-               {"date_utc", meta.date_utc}};
+               {"date_utc", meta.date_utc},
+               {"tool", meta.producer.tool}, {"commit", meta.producer.commit},
+               {"build_type", meta.producer.build_type}, {"cpu", meta.producer.cpu}};
   j["rows"] = nlohmann::json::array();
   auto iv = [](const analysis::Interval& i) {
     return nlohmann::json{{"value", i.value}, {"lo", i.lo}, {"hi", i.hi}};
@@ -179,22 +160,23 @@ std::string FormatTable3Json(const std::vector<EvalRow>& rows, const EvalMeta& m
                          {"heavy", r.heavy}, {"robots", r.robots}, {"team", r.team},
                          {"episodes", r.metrics.episodes}, {"cor", iv(r.metrics.cor)},
                          {"tocr", iv(r.metrics.tocr)}, {"mean_return", r.metrics.mean_return},
-                         {"wall_seconds", r.wall_seconds}});
+                         {"wall_seconds", r.wall_seconds},
+                         {"team_spec", r.team_description},
+                         {"layout_fallbacks", r.layout_fallbacks}});
   }
   return j.dump(2) + "\n";
 }
 
 std::vector<std::string> WriteEvalReport(const std::string& dir, const std::vector<EvalRow>& rows,
                                          const EvalMeta& meta) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw std::runtime_error(dir + ": cannot create directory: " + ec.message());
-  const std::string md = dir + "/report.md", html = dir + "/report.html",
-                    json = dir + "/results.json";
-  WriteAtomic(md, FormatTable3Markdown(rows, meta));
-  WriteAtomic(html, FormatTable3Html(rows, meta));
-  WriteAtomic(json, FormatTable3Json(rows, meta));
-  return {html, md, json};
+  // Everything is formatted before anything is written: a formatter that throws leaves no
+  // file, and OutputSet commits the three files together.
+  const std::filesystem::path d(dir);
+  OutputSet set;
+  set.Add((d / "report.html").string(), FormatTable3Html(rows, meta));
+  set.Add((d / "report.md").string(), FormatTable3Markdown(rows, meta));
+  set.Add((d / "results.json").string(), FormatTable3Json(rows, meta));
+  return set.Commit();
 }
 
 }  // namespace reports

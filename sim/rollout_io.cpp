@@ -3,6 +3,8 @@
 
 #include "sim/rollout_io.h"
 
+#include "sim/rollout_columns.h"
+
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -60,12 +62,28 @@ class Comparer {
   std::string why_;
 };
 
+bool SamePriority(Comparer& c, const std::optional<RolloutPriority>& a,
+                  const std::optional<RolloutPriority>& b) {
+  if (a.has_value() != b.has_value()) return c.Fail("header.team.priority: present in one only");
+  if (!a) return true;
+  if (a->k_phi.has_value() != b->k_phi.has_value()) return c.Fail("header.team.priority.k_phi");
+  return c.Same(a->variant, b->variant, "header.team.priority.variant") &&
+         (!a->k_phi || c.Same(*a->k_phi, *b->k_phi, "header.team.priority.k_phi")) &&
+         c.Same(a->communication, b->communication, "header.team.priority.communication");
+}
+
 bool SameHeader(Comparer& c, const RolloutHeader& a, const RolloutHeader& b) {
   return c.Same(a.version, b.version, "header.version") &&
          c.Same(a.scenario_name, b.scenario_name, "header.scenario_name") &&
          c.Same(a.scenario_yaml, b.scenario_yaml, "header.scenario_yaml") &&
-         c.Same(a.team, b.team, "header.team") &&
-         c.Same(a.priority_variant, b.priority_variant, "header.priority_variant") &&
+         c.Same(a.team.name, b.team.name, "header.team.name") &&
+         c.Same(a.team.seed, b.team.seed, "header.team.seed") &&
+         c.Same(a.team.policy_file, b.team.policy_file, "header.team.policy_file") &&
+         SamePriority(c, a.team.priority, b.team.priority) &&
+         c.Same(a.producer.tool, b.producer.tool, "header.producer.tool") &&
+         c.Same(a.producer.commit, b.producer.commit, "header.producer.commit") &&
+         c.Same(a.producer.build_type, b.producer.build_type, "header.producer.build_type") &&
+         c.Same(a.producer.cpu, b.producer.cpu, "header.producer.cpu") &&
          c.Same(a.seed, b.seed, "header.seed") &&
          c.Same(a.num_robots, b.num_robots, "header.num_robots") &&
          c.Same(a.num_objects, b.num_objects, "header.num_objects") &&
@@ -84,32 +102,35 @@ bool SameInfo(Comparer& c, const EpisodeInfo& a, const EpisodeInfo& b, const std
          c.SameVec(a.goal_y, b.goal_y, p + ".goal_y");
 }
 
+template <typename Frame, std::size_t K>
+bool SameFrame(Comparer& c, const Frame& x, const Frame& y, const FrameColumn<Frame> (&columns)[K],
+               const std::string& q) {
+  for (const FrameColumn<Frame>& col : columns) {
+    const std::string what = q + "." + std::string(col.name);
+    bool same = true;
+    switch (col.kind) {
+      case ColumnKind::kReal: same = c.Same(x.*col.real, y.*col.real, what); break;
+      case ColumnKind::kInt: same = c.Same(x.*col.integer, y.*col.integer, what); break;
+      case ColumnKind::kFlag: same = c.Same(x.*col.flag, y.*col.flag, what); break;
+    }
+    if (!same) return false;
+  }
+  return true;
+}
+
 bool SameStep(Comparer& c, const StepRecord& a, const StepRecord& b, const std::string& p) {
   if (!c.Same(a.t, b.t, p + ".t")) return false;
   if (a.robots.size() != b.robots.size()) return c.Fail(p + ".robots: size differs");
   for (std::size_t i = 0; i < a.robots.size(); ++i) {
-    const RobotFrame& x = a.robots[i];
-    const RobotFrame& y = b.robots[i];
-    const std::string q = p + ".robots[" + std::to_string(i) + "]";
-    if (!(c.Same(x.x, y.x, q + ".x") && c.Same(x.y, y.y, q + ".y") &&
-          c.Same(x.theta, y.theta, q + ".theta") && c.Same(x.vx, y.vx, q + ".vx") &&
-          c.Same(x.vy, y.vy, q + ".vy") && c.Same(x.omega, y.omega, q + ".omega") &&
-          c.Same(x.cmd_v, y.cmd_v, q + ".cmd_v") &&
-          c.Same(x.cmd_omega, y.cmd_omega, q + ".cmd_omega") &&
-          c.Same(x.cmd_discrete, y.cmd_discrete, q + ".cmd_discrete"))) {
+    if (!SameFrame(c, a.robots[i], b.robots[i], kRobotColumns,
+                   p + ".robots[" + std::to_string(i) + "]")) {
       return false;
     }
   }
   if (a.objects.size() != b.objects.size()) return c.Fail(p + ".objects: size differs");
   for (std::size_t i = 0; i < a.objects.size(); ++i) {
-    const ObjectFrame& x = a.objects[i];
-    const ObjectFrame& y = b.objects[i];
-    const std::string q = p + ".objects[" + std::to_string(i) + "]";
-    if (!(c.Same(x.x, y.x, q + ".x") && c.Same(x.y, y.y, q + ".y") &&
-          c.Same(x.theta, y.theta, q + ".theta") && c.Same(x.vx, y.vx, q + ".vx") &&
-          c.Same(x.vy, y.vy, q + ".vy") && c.Same(x.omega, y.omega, q + ".omega") &&
-          c.Same(x.delivered, y.delivered, q + ".delivered") &&
-          c.Same(x.reward, y.reward, q + ".reward"))) {
+    if (!SameFrame(c, a.objects[i], b.objects[i], kObjectColumns,
+                   p + ".objects[" + std::to_string(i) + "]")) {
       return false;
     }
   }

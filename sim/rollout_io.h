@@ -53,7 +53,7 @@ struct RolloutReaderOptions {
   /// Longest accepted line, without its '\n'. A step line costs about 20 bytes per number, so
   /// 64 MiB holds some 3 million numbers: 1000 robots x 1000 objects with priorities fit.
   std::size_t max_line_bytes = std::size_t{64} << 20;
-  /// Deepest accepted bracket nesting; version 1 records need 4. Checked before parsing, so a
+  /// Deepest accepted bracket nesting; version 2 records need 4. Checked before parsing, so a
   /// line of 100000 '[' costs a scan, not a 100000-level document.
   int max_nesting_depth = 16;
 };
@@ -168,11 +168,8 @@ class RolloutWriter {
 /// @throws std::invalid_argument / std::runtime_error as RolloutWriter does.
 void WriteRollout(std::ostream& out, const Rollout& rollout);
 
-/// Writes to `path + ".tmp"`, syncs it, then renames it to `path`, so a crash never leaves a
-/// half-written file under the final name.
-/// @throws std::invalid_argument as RolloutWriter; std::runtime_error on I/O failure (the
-///   temporary file is removed).
-void WriteRolloutFile(const std::string& path, const Rollout& rollout);
+// Writing a whole rollout to a file atomically: WriteRollout into a string, then
+// reports::WriteFileAtomic (reports/output.h), the one atomic writer of the toolkit.
 
 /// True if the two rollouts hold the same header and episodes, comparing doubles bit for bit
 /// except that any NaN equals any NaN (the format does not keep NaN payloads or signs).

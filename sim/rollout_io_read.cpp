@@ -18,6 +18,7 @@
 #include <system_error>
 #include <utility>
 
+#include "sim/rollout_columns.h"
 #include "sim/rollout_io.h"
 
 namespace sim {
@@ -30,14 +31,6 @@ constexpr std::size_t kReadChunkBytes = std::size_t{64} << 10;
 constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
 constexpr std::int64_t kIntMin = std::numeric_limits<int>::min();
 
-constexpr const char* kRobotColumns[] = {"x",     "y",     "theta",     "vx",          "vy",
-                                         "omega", "cmd_v", "cmd_omega", "cmd_discrete"};
-constexpr const char* kObjectColumns[] = {"x",  "y",     "theta",     "vx",
-                                          "vy", "omega", "delivered", "reward"};
-constexpr std::size_t kRobotWidth = std::size(kRobotColumns);
-constexpr std::size_t kObjectWidth = std::size(kObjectColumns);
-constexpr const char* kRobotLayout = "[x, y, theta, vx, vy, omega, cmd_v, cmd_omega, cmd_discrete]";
-constexpr const char* kObjectLayout = "[x, y, theta, vx, vy, omega, delivered, reward]";
 
 std::string KeyName(int env, int episode) {
   return "env=" + std::to_string(env) + " episode=" + std::to_string(episode);
@@ -126,6 +119,9 @@ class Fields {
  public:
   Fields(const std::string& source, std::int64_t line, const char* record)
       : source_(source), line_(line), record_(record) {}
+  /// The same line, another record name (a nested object such as "header.team").
+  Fields(const Fields& other, const char* record)
+      : source_(other.source_), line_(other.line_), record_(record) {}
 
   [[noreturn]] void Fail(const std::string& reason) const {
     throw RolloutError(source_, line_, std::string(record_) + ": " + reason);
@@ -181,6 +177,19 @@ class Fields {
     FailField(field, "expected a number or \"nan\", \"inf\", \"-inf\", got " + Describe(v));
   }
   double Double(const json& obj, const char* name) const { return AsDouble(Get(obj, name), name); }
+
+  // A nested object field (null is "expected an object" here; callers that allow null check it
+  // first).
+  const json& Object(const json& obj, const char* name) const {
+    const json& v = Get(obj, name);
+    if (!v.is_object()) FailField(name, "expected an object, got " + Describe(v));
+    return v;
+  }
+  bool Bool(const json& obj, const char* name) const {
+    const json& v = Get(obj, name);
+    if (!v.is_boolean()) FailField(name, "expected true or false, got " + Describe(v));
+    return v.get<bool>();
+  }
 
   std::string AsString(const json& v, const Path& field) const {
     if (!v.is_string()) FailField(field, "expected a string, got " + Describe(v));
@@ -332,18 +341,35 @@ struct RolloutReader::Impl {
     // The version is checked before any other field: another version may lay them out
     // differently, and "unsupported version" is the useful message then.
     const json& version = f.Get(j, "version");
-    if (!version.is_number_integer() || version != kRolloutFormatVersion) {
+    if (!version.is_number_integer() || version < kOldestReadableRolloutVersion ||
+        version > kRolloutFormatVersion) {
       const std::string got = version.is_number() ? version.dump() : Describe(version);
-      f.FailField("version", "unsupported version " + got + " (this reader supports version " +
+      f.FailField("version", "unsupported version " + got + " (this reader supports versions " +
+                                 std::to_string(kOldestReadableRolloutVersion) + " to " +
                                  std::to_string(kRolloutFormatVersion) + ")");
     }
     RolloutHeader& h = header;
-    h.version = kRolloutFormatVersion;
+    h.version = version.get<int>();
     h.scenario_name = f.String(j, "scenario_name");
     h.scenario_yaml = f.String(j, "scenario_yaml");
-    h.team = f.String(j, "team");
-    h.priority_variant = f.String(j, "priority_variant");
     h.seed = f.U64(j, "seed");
+    if (h.version == 1) {
+      // Version 1 recorded the team's name, the run seed and the priority variant only.
+      h.team = RolloutTeam{};
+      h.team.name = f.String(j, "team");
+      h.team.seed = h.seed;
+      const std::string variant = f.String(j, "priority_variant");
+      if (!variant.empty()) h.team.priority = RolloutPriority{variant, std::nullopt, std::nullopt};
+      h.producer = RolloutProducer{};
+    } else {
+      ReadTeam(f.Object(j, "team"), Fields(source, line, "header.team"), &h.team);
+      const json& p = f.Object(j, "producer");
+      const Fields fp(source, line, "header.producer");
+      h.producer.tool = fp.String(p, "tool");
+      h.producer.commit = fp.String(p, "commit");
+      h.producer.build_type = fp.String(p, "build_type");
+      h.producer.cpu = fp.String(p, "cpu");
+    }
     h.num_robots = f.Int(j, "num_robots", 0, kMaxRolloutRobots);
     h.num_objects = f.Int(j, "num_objects", 0, kMaxRolloutObjects);
     h.control_period_s = f.Double(j, "control_period_s");
@@ -351,6 +377,25 @@ struct RolloutReader::Impl {
     h.robot_radius_m = f.Double(j, "robot_radius_m");
     h.object_radius_m = f.Double(j, "object_radius_m");
     h.arena_half_extent_m = f.Double(j, "arena_half_extent_m");
+  }
+
+  static void ReadTeam(const json& j, const Fields& f, RolloutTeam* team) {
+    team->name = f.String(j, "name");
+    team->seed = f.U64(j, "seed");
+    team->policy_file = f.String(j, "policy_file");
+    const json& p = f.Get(j, "priority");
+    if (p.is_null()) {
+      team->priority.reset();
+      return;
+    }
+    const json& obj = f.Object(j, "priority");
+    const Fields fp(f, "header.team.priority");
+    RolloutPriority priority;
+    priority.variant = fp.String(obj, "variant");
+    // null: not recorded (a file converted from version 1 or another source).
+    if (!fp.Get(obj, "k_phi").is_null()) priority.k_phi = fp.Double(obj, "k_phi");
+    if (!fp.Get(obj, "communication").is_null()) priority.communication = fp.Bool(obj, "communication");
+    team->priority = std::move(priority);
   }
 
   void ReadEpisode(const json& j, const Fields& f, RolloutRecord* out) {
@@ -405,6 +450,31 @@ struct RolloutReader::Impl {
     return st;
   }
 
+  // One frame array, column by column as the table (sim/rollout_columns.h) says.
+  template <typename Frame, std::size_t K>
+  static void ReadFrame(const Fields& f, const json& v, const char* what, std::size_t index,
+                        const FrameColumn<Frame> (&columns)[K], Frame* out) {
+    static const std::string layout = ColumnLayout<Frame>(columns);
+    const json::array_t& a = f.Array(v, {what, index}, K, layout.c_str());
+    for (std::size_t k = 0; k < K; ++k) {
+      const FrameColumn<Frame>& c = columns[k];
+      const Path col(what, index, "", k, c.name.data());
+      switch (c.kind) {
+        case ColumnKind::kReal: out->*c.real = f.AsDouble(a[k], col); break;
+        case ColumnKind::kInt:
+          out->*c.integer = static_cast<int>(f.AsInt(a[k], col, kIntMin, kIntMax));
+          break;
+        case ColumnKind::kFlag:
+          if (!a[k].is_number_integer() || (a[k] != 0 && a[k] != 1)) {
+            f.FailField(col, "expected 0 or 1, got " +
+                                 (a[k].is_number_integer() ? a[k].dump() : Describe(a[k])));
+          }
+          out->*c.flag = a[k] == 1;
+          break;
+      }
+    }
+  }
+
   void ReadStep(const json& j, const Fields& f, RolloutRecord* out) {
     EpisodeState& st = OpenEpisode(*out, f);
     StepRecord& step = out->step;
@@ -420,39 +490,11 @@ struct RolloutReader::Impl {
 
     const json::array_t& robots = f.Array(f.Get(j, "robots"), "robots", n, "num_robots");
     step.robots.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const json::array_t& a = f.Array(robots[i], {"robots", i}, kRobotWidth, kRobotLayout);
-      const auto col = [i](std::size_t k) { return Path("robots", i, "", k, kRobotColumns[k]); };
-      RobotFrame& r = step.robots[i];
-      r.x = f.AsDouble(a[0], col(0));
-      r.y = f.AsDouble(a[1], col(1));
-      r.theta = f.AsDouble(a[2], col(2));
-      r.vx = f.AsDouble(a[3], col(3));
-      r.vy = f.AsDouble(a[4], col(4));
-      r.omega = f.AsDouble(a[5], col(5));
-      r.cmd_v = f.AsDouble(a[6], col(6));
-      r.cmd_omega = f.AsDouble(a[7], col(7));
-      r.cmd_discrete = static_cast<int>(f.AsInt(a[8], col(8), kIntMin, kIntMax));
-    }
-
+    for (std::size_t i = 0; i < n; ++i) ReadFrame(f, robots[i], "robots", i, kRobotColumns, &step.robots[i]);
     const json::array_t& objects = f.Array(f.Get(j, "objects"), "objects", m, "num_objects");
     step.objects.resize(m);
     for (std::size_t l = 0; l < m; ++l) {
-      const json::array_t& a = f.Array(objects[l], {"objects", l}, kObjectWidth, kObjectLayout);
-      const auto col = [l](std::size_t k) { return Path("objects", l, "", k, kObjectColumns[k]); };
-      ObjectFrame& o = step.objects[l];
-      o.x = f.AsDouble(a[0], col(0));
-      o.y = f.AsDouble(a[1], col(1));
-      o.theta = f.AsDouble(a[2], col(2));
-      o.vx = f.AsDouble(a[3], col(3));
-      o.vy = f.AsDouble(a[4], col(4));
-      o.omega = f.AsDouble(a[5], col(5));
-      if (!a[6].is_number_integer() || (a[6] != 0 && a[6] != 1)) {
-        f.FailField(col(6), "expected 0 or 1, got " +
-                                (a[6].is_number_integer() ? a[6].dump() : Describe(a[6])));
-      }
-      o.delivered = a[6] == 1;
-      o.reward = f.AsDouble(a[7], col(7));
+      ReadFrame(f, objects[l], "objects", l, kObjectColumns, &step.objects[l]);
     }
 
     const auto internals = j.find("internals");

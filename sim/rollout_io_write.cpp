@@ -1,20 +1,12 @@
-// RolloutWriter, WriteRollout and WriteRolloutFile (format: sim/rollout_format.md).
+// RolloutWriter and WriteRollout (format: sim/rollout_format.md).
 //
 // Step lines are the bulk of a rollout, so they are formatted by hand with std::to_chars
 // (shortest representation that reads back to the same double) instead of building a JSON
 // document per line: that would cost a heap allocation per number. nlohmann is used only to
 // quote strings, which also rejects invalid UTF-8.
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <initializer_list>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -23,6 +15,7 @@
 #include <string>
 #include <utility>
 
+#include "sim/rollout_columns.h"
 #include "sim/rollout_io.h"
 
 namespace sim {
@@ -66,15 +59,20 @@ void AppendDouble(std::string& s, double v) {
   }
 }
 
-// Opens a compact frame array and writes `vs` into it (the caller appends the rest and ']').
-void AppendDoubles(std::string& s, std::initializer_list<double> vs) {
+// One frame array, column by column as the table says.
+template <typename Frame, std::size_t K>
+void AppendFrame(std::string& s, const Frame& f, const FrameColumn<Frame> (&columns)[K]) {
   s += '[';
-  bool first = true;
-  for (double v : vs) {
-    if (!first) s += ',';
-    first = false;
-    AppendDouble(s, v);
+  for (std::size_t k = 0; k < K; ++k) {
+    if (k > 0) s += ',';
+    const FrameColumn<Frame>& c = columns[k];
+    switch (c.kind) {
+      case ColumnKind::kReal: AppendDouble(s, f.*c.real); break;
+      case ColumnKind::kInt: AppendInt(s, f.*c.integer); break;
+      case ColumnKind::kFlag: s += f.*c.flag ? '1' : '0'; break;
+    }
   }
+  s += ']';
 }
 
 void AppendString(std::string& s, const std::string& v, const std::string& field) {
@@ -173,9 +171,42 @@ RolloutWriter::RolloutWriter(std::ostream& out, const RolloutHeader& h)
   AppendKey(s, "scenario_yaml");
   AppendString(s, h.scenario_yaml, "header.scenario_yaml");
   AppendKey(s, "team");
-  AppendString(s, h.team, "header.team");
-  AppendKey(s, "priority_variant");
-  AppendString(s, h.priority_variant, "header.priority_variant");
+  s += "{\"name\":";
+  AppendString(s, h.team.name, "header.team.name");
+  AppendKey(s, "seed");
+  AppendU64(s, h.team.seed);
+  AppendKey(s, "priority");
+  if (!h.team.priority) {
+    s += "null";
+  } else {
+    // k_phi and communication are null only in a file converted from version 1 (or from a
+    // source that did not record them); this toolkit always knows them.
+    const RolloutPriority& p = *h.team.priority;
+    s += "{\"variant\":";
+    AppendString(s, p.variant, "header.team.priority.variant");
+    AppendKey(s, "k_phi");
+    if (p.k_phi) {
+      AppendDouble(s, *p.k_phi);
+    } else {
+      s += "null";
+    }
+    AppendKey(s, "communication");
+    s += !p.communication ? "null" : *p.communication ? "true" : "false";
+    s += '}';
+  }
+  AppendKey(s, "policy_file");
+  AppendString(s, h.team.policy_file, "header.team.policy_file");
+  s += '}';
+  AppendKey(s, "producer");
+  s += "{\"tool\":";
+  AppendString(s, h.producer.tool, "header.producer.tool");
+  AppendKey(s, "commit");
+  AppendString(s, h.producer.commit, "header.producer.commit");
+  AppendKey(s, "build_type");
+  AppendString(s, h.producer.build_type, "header.producer.build_type");
+  AppendKey(s, "cpu");
+  AppendString(s, h.producer.cpu, "header.producer.cpu");
+  s += '}';
   AppendKey(s, "seed");
   AppendU64(s, h.seed);
   AppendKey(s, "num_robots");
@@ -284,19 +315,9 @@ void RolloutWriter::WriteStep(int env, int episode, const StepRecord& step) {
   AppendKey(s, "t");
   AppendInt(s, step.t);
   AppendKey(s, "robots");
-  AppendArray(s, step.robots, [&](const RobotFrame& r) {
-    AppendDoubles(s, {r.x, r.y, r.theta, r.vx, r.vy, r.omega, r.cmd_v, r.cmd_omega});
-    s += ',';
-    AppendInt(s, r.cmd_discrete);
-    s += ']';
-  });
+  AppendArray(s, step.robots, [&](const RobotFrame& r) { AppendFrame(s, r, kRobotColumns); });
   AppendKey(s, "objects");
-  AppendArray(s, step.objects, [&](const ObjectFrame& o) {
-    AppendDoubles(s, {o.x, o.y, o.theta, o.vx, o.vy, o.omega});
-    s += o.delivered ? ",1," : ",0,";
-    AppendDouble(s, o.reward);
-    s += ']';
-  });
+  AppendArray(s, step.objects, [&](const ObjectFrame& o) { AppendFrame(s, o, kObjectColumns); });
   if (!step.internals.empty()) {
     AppendKey(s, "internals");
     AppendArray(s, step.internals, [&](const RobotInternals& in) {
@@ -359,58 +380,6 @@ void WriteRollout(std::ostream& out, const Rollout& rollout) {
     }
   }
   writer.Flush();
-}
-
-namespace {
-
-// fsync through a fresh descriptor: std::ofstream does not expose its own. Without it a power
-// loss after the rename could leave the final name pointing at an empty file on some file systems.
-void SyncPath(const std::string& path, bool directory) {
-  const int fd = ::open(path.c_str(), O_RDONLY | (directory ? O_DIRECTORY : 0));
-  if (fd < 0) {
-    if (directory) return;  // Best effort: some file systems refuse to open directories.
-    throw std::runtime_error("WriteRolloutFile: cannot reopen " + path +
-                             " to sync it: " + std::strerror(errno));
-  }
-  const int rc = ::fsync(fd);
-  const int err = errno;
-  ::close(fd);
-  if (rc != 0 && !directory) {
-    throw std::runtime_error("WriteRolloutFile: fsync of " + path +
-                             " failed: " + std::strerror(err));
-  }
-}
-
-}  // namespace
-
-void WriteRolloutFile(const std::string& path, const Rollout& rollout) {
-  const std::string tmp = path + ".tmp";
-  try {
-    {
-      std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-      if (!f) {
-        throw std::runtime_error("WriteRolloutFile: cannot open " + tmp + ": " +
-                                 std::strerror(errno));
-      }
-      WriteRollout(f, rollout);
-      f.close();
-      if (!f) throw std::runtime_error("WriteRolloutFile: closing " + tmp + " failed");
-    }
-    SyncPath(tmp, /*directory=*/false);
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) {
-      throw std::runtime_error("WriteRolloutFile: cannot rename " + tmp + " to " + path + ": " +
-                               ec.message());
-    }
-  } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw;
-  }
-  // Make the rename itself durable.
-  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  SyncPath(parent.empty() ? std::string(".") : parent.string(), /*directory=*/true);
 }
 
 }  // namespace sim

@@ -20,6 +20,7 @@
 //   P2 speed-limits    commands within the robot limits; free robots move within them
 //   P3 no-slip         robots have no lateral velocity at the axle
 //   P4 penetration     disc-disc and disc-wall overlap within tolerance
+//   P5 kinematics      consecutive poses agree with the recorded velocities (no teleports)
 //   T1 delivery        delivered flag == (||z_l - z*_l|| <= D)
 //   T2 reward          reward == eq. (1) from the recorded object velocity and position
 // Tolerances are fields of MonitorConfig, documented there with the reasoning behind each.
@@ -28,7 +29,6 @@
 // monitor too (not only of I4/P1), so a monitor run alone never passes over a NaN.
 
 #include <cstdint>
-#include <functional>
 #include <iosfwd>
 #include <map>
 #include <memory>
@@ -37,7 +37,6 @@
 #include <utility>
 #include <vector>
 
-#include "analysis/runner.h"
 #include "model/model.h"
 #include "sim/rollout.h"
 #include "sim/rollout_io.h"
@@ -78,6 +77,14 @@ struct MonitorConfig {
   /// P4: deepest overlap allowed between two discs or a disc and a wall, from the recorded
   /// poses. The solver tolerates contact_slop (2 mm) and its stress test stays below 1 cm.
   double penetration_tol_m = 0.01;
+  /// P5: every speed during a control step is at most max(kinematic_speed_factor * max_speed,
+  /// the recorded speeds at both ends); see monitors_kinematics.cpp for the bound it gives.
+  /// Contact shoves were measured at 0.14 m/s over the 0.26 m/s limit: 2 leaves room.
+  double kinematic_speed_factor = 2.0;
+  /// P5: float slack on top of the bound. Positions are float (7 digits): 1e-5 m covers 4 m
+  /// arenas; headings are integrated as a unit vector and recorded as atan2, 1e-5 rad.
+  double kinematic_abs_tol_m = 1e-5;
+  double kinematic_abs_tol_rad = 1e-5;
   /// T1: flags are not judged when | ||z - z*|| - D | <= this. The simulator computes the
   /// distance in float from the same float coordinates: its error is ~2e-7 relative (2e-8 m
   /// at D = 0.1 m); 1e-6 m is a 50x margin.
@@ -173,8 +180,10 @@ class Monitor {
 std::vector<std::unique_ptr<Monitor>> MakeAllMonitors(const MonitorConfig& config = {});
 /// The priority-layer monitors I1..I5.
 std::vector<std::unique_ptr<Monitor>> MakePriorityMonitors(const MonitorConfig& config);
-/// The physics and task monitors P1..P4, T1, T2.
+/// The physics and task monitors P1..P5, T1, T2.
 std::vector<std::unique_ptr<Monitor>> MakePhysicsMonitors(const MonitorConfig& config);
+/// P5 alone (monitors_kinematics.cpp).
+std::unique_ptr<Monitor> MakeKinematicsMonitor(const MonitorConfig& config);
 
 /// The monitors matching any selector: an id ("I1", any case), a name ("simplex"), a tag
 /// ("priority", "physics", "task") or "all". No selectors: all monitors.
@@ -200,6 +209,7 @@ struct MonitorResult {
 struct RolloutCheck {
   std::string source;
   std::string scenario, team, priority_variant;
+  sim::RolloutTeam header_team;  ///< The whole team spec the input's header records.
   long long episodes = 0;
   long long steps = 0;
   std::vector<MonitorResult> monitors;
@@ -276,32 +286,6 @@ class MonitorSuite {
   long long episodes_ = 0, steps_ = 0;
 };
 
-/// Progress callback: fraction of the input done, in [0, 1].
-using CheckProgress = std::function<void(double)>;
-
-/// Streams a rollout through `suite` with sim::RolloutReader. A truncated last line or an
-/// incomplete episode is checked up to its last complete record and reported in warnings. A
-/// corrupt record stops the check: RolloutCheck::error holds the RolloutError message and the
-/// results cover the records before it. Never throws RolloutError.
-/// @param total_bytes  size of the input for progress (0: unknown, no progress).
-RolloutCheck CheckRolloutStream(std::istream& in, const std::string& source, MonitorSuite& suite,
-                                const CheckProgress& progress = {}, std::uintmax_t total_bytes = 0);
-
-/// CheckRolloutStream on the file at `path`; a file that cannot be opened gives an error.
-RolloutCheck CheckRolloutFile(const std::string& path, MonitorSuite& suite,
-                              const CheckProgress& progress = {});
-
-/// Runs fresh episodes of `team` (analysis::RunEpisodes) and checks every record live: the
-/// run's writer feeds an in-memory pipe that is drained through RolloutReader into `suite`
-/// after every control step, so records are checked as they are produced (and exactly as a
-/// file of the same run would be), in bounded memory.
-/// @param options  as for RunEpisodes; options.writer must be null (the check supplies one).
-/// A run that stops half-way (the simulator's non-finite guard, a team emitting a NaN command)
-/// is reported in RolloutCheck::error, with the results of the records produced before it.
-/// @param run  if given, receives RunEpisodes' result.
-/// @throws std::invalid_argument for an unknown team, bad options or a non-null writer.
-RolloutCheck CheckFreshRollouts(const model::Model& model, const std::string& team,
-                                const RunOptions& options, MonitorSuite& suite,
-                                RunResult* run = nullptr);
+// Feeding a suite from a stream, a file or a fresh run: analysis/monitors/feed.h.
 
 }  // namespace analysis
