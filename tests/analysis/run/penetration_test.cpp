@@ -4,7 +4,8 @@
 // Robots of the scripted teams drive into each other, into objects they push together and into
 // walls; these are the contacts in which the sequential-impulse solver was seen to leave 10.8 mm
 // (prioritized, eval_3L2M1H_4R) and 12.6 mm (greedy, 8 robots) of overlap. The episodes are
-// the ones `tihdp check -t TEAM -s SCENARIO -n 64` runs (seed 1, one batch).
+// the ones `tihdp check -t TEAM -s SCENARIO -n 64` runs (seed 1: episode k starts from
+// analysis::EpisodeSeed(1, k), as in every run).
 
 #include <gtest/gtest.h>
 
@@ -15,8 +16,10 @@
 #include <vector>
 
 #include "model/builtin_scenarios.h"
+#include "analysis/run/runner.h"
 #include "model/model.h"
 #include "policy/team_policy.h"
+#include "policy/team_spec.h"
 #include "sim/rng.h"
 #include "sim/step.h"
 
@@ -46,13 +49,14 @@ struct RunExtremes {
   double fastest_robot_mps = 0;
 };
 
-/// Extremes over `episodes` full episodes of `team` (one batch, as `tihdp check --seed`).
+/// Extremes over `episodes` full episodes of `team` (as `tihdp check --seed run_seed`).
 RunExtremes ExtremesOfRun(const model::Model& m, const std::string& team, int episodes,
                           std::uint64_t run_seed = 1) {
-  const std::uint64_t seed = sim::DeriveSeed(run_seed, 0);
-  sim::BatchState state(m, {.num_envs = episodes, .seed = seed});
-  sim::ResetAll(m, state);
-  auto policy = policy::MakeTeam(team, m, episodes, {.seed = seed, .priority = {}});
+  sim::BatchState state(m, {.num_envs = episodes, .seed = analysis::EpisodeSeed(run_seed, 0)});
+  for (int e = 0; e < episodes; ++e) {
+    sim::ResetEnvWithSeed(m, state, e, analysis::EpisodeSeed(run_seed, e));
+  }
+  auto policy = policy::MakeTeam({.name = team, .seed = run_seed}, m, episodes);
   std::vector<int> all(episodes);
   std::iota(all.begin(), all.end(), 0);
   policy->OnEpisodeStart(m, state, all);
@@ -110,11 +114,13 @@ TEST(PenetrationTest, EightGreedyRobotsStayWithinTheMonitorBound) {
 }
 
 TEST(PenetrationTest, RobotsPressedSideOnAreNotLaunched) {
-  // Seed 10 has prioritized robots pressed side by side while turning; with the true
+  // Run seed 44 has prioritized robots pressed side by side while turning; with the true
   // effective mass of a side-on robot (it cannot slide sideways, so it is infinite along such
-  // a normal) the solver launched one at 5.5 m/s there (solver.cpp, InvMassAlong).
+  // a normal) the solver launched one at 2.5e8 m/s there (solver.cpp, InvMassAlong; seeds 46,
+  // 75, 97 and 116 of the first 120 do the same). Seed 10 showed it before episodes were
+  // seeded per episode index.
   const model::Model m = model::Compile(model::LoadScenario("train"));
-  const RunExtremes x = ExtremesOfRun(m, "prioritized", 64, 10);
+  const RunExtremes x = ExtremesOfRun(m, "prioritized", 64, 44);
   EXPECT_LE(x.fastest_robot_mps, ShoveLimit(m));
   EXPECT_LE(x.deepest_overlap_m, kPenetrationBoundM);
   std::printf("  fastest robot %.3f m/s (limit %.3f)\n", x.fastest_robot_mps, ShoveLimit(m));
