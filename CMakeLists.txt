@@ -19,6 +19,20 @@ option(TIHDP_TESTS "Build the test suite" ON)
 # baseline of every machine this project runs on. FMA contraction is switched off below, so
 # results are bitwise identical whatever the vector width the compiler picks.
 set(TIHDP_ARCH "x86-64-v3" CACHE STRING "Value for -march (empty: compiler default)")
+# Environments per simulator vector block: 8 (one AVX2 register) or 16 (one AVX-512 register).
+# Both give the same bits per environment (tests/sim/lanes_test.cpp); 16 needs AVX-512F, so
+# with the default architecture it builds for x86-64-v4 and the binaries then need a CPU with
+# AVX-512 (they stop at start-up with a message on one without, see sim/cpu_check.cpp).
+set(TIHDP_LANES 8 CACHE STRING "Float lanes per simulator vector block: 8 (AVX2) or 16 (AVX-512)")
+set_property(CACHE TIHDP_LANES PROPERTY STRINGS 8 16)
+if(NOT TIHDP_LANES MATCHES "^(8|16)$")
+  message(FATAL_ERROR "TIHDP_LANES must be 8 or 16 (got '${TIHDP_LANES}')")
+endif()
+set(TIHDP_MARCH "${TIHDP_ARCH}")
+if(TIHDP_LANES EQUAL 16 AND TIHDP_MARCH STREQUAL "x86-64-v3")
+  set(TIHDP_MARCH "x86-64-v4")
+  message(STATUS "TIHDP_LANES=16: building for x86-64-v4 (AVX-512) instead of x86-64-v3")
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
@@ -28,8 +42,8 @@ endif()
 # Determinism: never fuse a*b+c into an FMA behind our back (GCC does so by default when the
 # target has FMA), and keep IEEE semantics (no -ffast-math). -fno-math-errno lets sqrt vectorize.
 add_compile_options(-ffp-contract=off -fno-math-errno)
-if(TIHDP_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  add_compile_options(-march=${TIHDP_ARCH})
+if(TIHDP_MARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_compile_options(-march=${TIHDP_MARCH})
 endif()
 if(TIHDP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -21,7 +21,14 @@
 
 namespace sim {
 
-inline constexpr int kLanes = 8;
+// Environments per vector block: 8 (AVX2, the default) or 16 (AVX-512), set by the build
+// (CMake option TIHDP_LANES, a public compile definition of tihdp_sim). Either width gives
+// the same bits per environment; padding envs (never reported) differ.
+#ifndef TIHDP_LANES
+#define TIHDP_LANES 8
+#endif
+inline constexpr int kLanes = TIHDP_LANES;
+static_assert(kLanes == 8 || kLanes == 16, "TIHDP_LANES must be 8 or 16");
 
 struct BatchOptions {
   int num_envs = 1;        ///< E >= 1.

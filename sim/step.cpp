@@ -2,20 +2,34 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
 #include "sim/detail/solver.h"
+#include "sim/fp_env.h"
 #include "sim/layout.h"
 
 namespace sim {
 namespace {
 
-// Rejects bad commands before anything is stepped, so a throwing Step changes nothing.
+// Rejects bad commands before anything is stepped, so a throwing Step changes nothing. The
+// scan is branch-free (the compiler vectorizes it: it runs on the caller's thread alone, so
+// it must be cheap); only a batch with a bad command takes the slow path that names it.
+bool CommandBad(int d, float v, float w) {
+  constexpr float kMax = std::numeric_limits<float>::max();
+  const bool finite = (std::abs(v) <= kMax) & (std::abs(w) <= kMax);  // false for NaN, +-inf
+  return (d >= kNumDiscreteActions) | ((d < 0) & !finite);
+}
+
 void ValidateCommands(const BatchState& s, const Actions& a) {
   if (a.num_robots != s.num_robots() || a.padded_envs != s.padded_envs()) {
     throw std::logic_error("Step: actions were made for a different batch");
   }
+  const std::size_t n = a.discrete.size();
+  bool any_bad = false;
+  for (std::size_t k = 0; k < n; ++k) any_bad |= CommandBad(a.discrete[k], a.v_mps[k], a.omega_radps[k]);
+  if (!any_bad) return;
   for (int i = 0; i < s.num_robots(); ++i) {
     for (int e = 0; e < s.padded_envs(); ++e) {
       const std::size_t k = s.R(e, i);
@@ -25,12 +39,31 @@ void ValidateCommands(const BatchState& s, const Actions& a) {
                                     std::to_string(i) + ": discrete action " +
                                     std::to_string(d) + " out of range [0, 9)");
       }
-      if (d < 0 && (!std::isfinite(a.v_mps[k]) || !std::isfinite(a.omega_radps[k]))) {
+      if (CommandBad(d, a.v_mps[k], a.omega_radps[k])) {
         throw std::invalid_argument("Step: env " + std::to_string(e) + " robot " +
                                     std::to_string(i) + ": command (v, omega) = (" +
                                     std::to_string(a.v_mps[k]) + ", " +
                                     std::to_string(a.omega_radps[k]) + ") is not finite");
       }
+    }
+  }
+}
+
+// Every real env must be inside an episode (same two-speed scan as the commands).
+void ValidateEpisodes(const model::Model& m, const BatchState& s) {
+  bool any_bad = false;
+  for (int e = 0; e < s.num_envs(); ++e) {
+    any_bad |= (s.episode[e] < 0) | (s.t[e] >= m.episode_steps);
+  }
+  if (!any_bad) return;
+  for (int e = 0; e < s.num_envs(); ++e) {
+    if (s.episode[e] < 0) {
+      throw std::logic_error("Step: env " + std::to_string(e) +
+                             " was never reset (call ResetAll first)");
+    }
+    if (s.t[e] >= m.episode_steps) {
+      throw std::logic_error("Step: env " + std::to_string(e) +
+                             " has ended its episode; reset it (ResetDone) or use auto_reset");
     }
   }
 }
@@ -128,11 +161,8 @@ void CheckEnv(const BatchState& s, int env) {
   }
 }
 
-}  // namespace
-
-void ResetEnvWithSeed(const model::Model& m, BatchState& s, int env, std::uint64_t seed) {
-  s.CheckModel(m);
-  CheckEnv(s, env);
+// The entry points' bodies, called with the simulator's floating-point mode already set.
+void ResetEnvWithSeedImpl(const model::Model& m, BatchState& s, int env, std::uint64_t seed) {
   Pcg32 rng(seed);
   bool fallback = false;
   const Configuration c = SampleLayout(m, rng, &fallback);
@@ -141,25 +171,69 @@ void ResetEnvWithSeed(const model::Model& m, BatchState& s, int env, std::uint64
   if (fallback) s.fallbacks[env] += 1;
 }
 
-void ResetEnv(const model::Model& m, BatchState& s, int env) {
+void ResetEnvImpl(const model::Model& m, BatchState& s, int env) {
+  ResetEnvWithSeedImpl(m, s, env, s.rng[env].Next64());
+}
+
+// Everything one block of envs does in a step: padding upkeep, commands, physics, the
+// episode clock and auto-reset. Blocks touch only their own envs' entries, so blocks run on
+// any thread in any order with the same bits. False if the physics went non-finite; then the
+// block's envs are left exactly as the physics produced them (no clock, no reset).
+bool StepOneBlock(const model::Model& m, BatchState& s, const Actions& a, int block,
+                  detail::Scratch& sc, bool auto_reset) {
+  const int lo = block * kLanes, hi = lo + kLanes;
+  // Padding environments are internal: keep them running without bothering the caller.
+  for (int e = std::max(lo, s.num_envs()); e < hi; ++e) {
+    if (s.episode[e] < 0 || s.t[e] >= m.episode_steps) ResetEnvImpl(m, s, e);
+  }
+  ApplyCommands(m, s, a, lo, hi);
+  if (!detail::StepBlock(m, s, block, sc)) return false;
+  for (int e = lo; e < hi; ++e) {
+    s.t[e] += 1;
+    s.done_[e] = s.t[e] >= m.episode_steps ? 1 : 0;
+    if (auto_reset && s.done_[e]) {
+      for (int l = 0; l < m.num_objects; ++l) s.final_delivered_[s.R(e, l)] = s.delivered_[s.R(e, l)];
+      ResetEnvImpl(m, s, e);
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+void ResetEnvWithSeed(const model::Model& m, BatchState& s, int env, std::uint64_t seed) {
+  const FpEnvGuard fp;
+  s.CheckModel(m);
   CheckEnv(s, env);
-  ResetEnvWithSeed(m, s, env, s.rng[env].Next64());
+  ResetEnvWithSeedImpl(m, s, env, seed);
+}
+
+void ResetEnv(const model::Model& m, BatchState& s, int env) {
+  const FpEnvGuard fp;
+  s.CheckModel(m);
+  CheckEnv(s, env);
+  ResetEnvImpl(m, s, env);
 }
 
 void ResetAll(const model::Model& m, BatchState& s) {
+  const FpEnvGuard fp;
+  s.CheckModel(m);
   for (int e = 0; e < s.padded_envs(); ++e) {
-    ResetEnv(m, s, e);
+    ResetEnvImpl(m, s, e);
     s.done_[e] = 0;
   }
 }
 
 void ResetDone(const model::Model& m, BatchState& s) {
+  const FpEnvGuard fp;
+  s.CheckModel(m);
   for (int e = 0; e < s.padded_envs(); ++e) {
-    if (s.done_[e] || s.t[e] >= m.episode_steps) ResetEnv(m, s, e);
+    if (s.done_[e] || s.t[e] >= m.episode_steps) ResetEnvImpl(m, s, e);
   }
 }
 
 void SetConfiguration(const model::Model& m, BatchState& s, int env, const Configuration& c) {
+  const FpEnvGuard fp;
   s.CheckModel(m);
   CheckEnv(s, env);
   RequireSize(c.robot_x.size(), m.num_robots, "robot_x");
@@ -208,68 +282,50 @@ Configuration GetConfiguration(const BatchState& s, int env) {
 
 void Step(const model::Model& m, BatchState& s, const Actions& a, ThreadPool* pool,
           const StepOptions& options) {
+  const FpEnvGuard fp;
   s.CheckModel(m);
-  // Padding environments are internal: keep them running without bothering the caller.
-  for (int e = s.num_envs(); e < s.padded_envs(); ++e) {
-    if (s.episode[e] < 0 || s.t[e] >= m.episode_steps) ResetEnv(m, s, e);
-  }
-  for (int e = 0; e < s.num_envs(); ++e) {
-    if (s.episode[e] < 0) {
-      throw std::logic_error("Step: env " + std::to_string(e) +
-                             " was never reset (call ResetAll first)");
-    }
-    if (s.t[e] >= m.episode_steps) {
-      throw std::logic_error("Step: env " + std::to_string(e) +
-                             " has ended its episode; reset it (ResetDone) or use auto_reset");
-    }
-  }
+  // Validation first and whole, so a throwing Step changes nothing; all else is per block.
+  ValidateEpisodes(m, s);
   ValidateCommands(s, a);
-  // Waking a worker costs tens of microseconds, about what 16 blocks (128 envs) take to
-  // step: smaller batches run on fewer threads (results are the same bits either way).
-  constexpr int kMinBlocksPerThread = 16;
+  // Handing work to a worker costs a few microseconds even when it is spinning, about what
+  // 128 envs take to step: smaller batches run on fewer threads (same bits either way).
+  constexpr int kMinEnvsPerThread = 128;
+  const int num_blocks = s.num_blocks();
   const int threads =
-      pool ? std::clamp(s.num_blocks() / kMinBlocksPerThread, 1, pool->num_threads()) : 1;
+      pool ? std::clamp(s.padded_envs() / kMinEnvsPerThread, 1, pool->num_threads()) : 1;
   while (static_cast<int>(s.scratch.size()) < threads) {
     s.scratch.push_back(std::make_unique<detail::Scratch>(m));
   }
-  std::vector<int> bad_block(s.num_blocks(), 0);
-  auto run = [&](int begin, int end, int worker) {
+  std::vector<std::uint8_t> bad_block(num_blocks, 0);
+  // Blocks [lo, hi) on the thread that owns scratch `worker`. Each thread sets the
+  // simulator's floating-point mode itself: MXCSR is per thread, and a pool worker carries
+  // whatever mode its creator had (see sim/fp_env.h).
+  auto run = [&](int lo, int hi, int worker) {
+    const FpEnvGuard worker_fp;
     detail::Scratch& sc = *s.scratch[worker];
-    ApplyCommands(m, s, a, begin * kLanes, end * kLanes);
-    for (int b = begin; b < end; ++b) {
-      if (!detail::StepBlock(m, s, b, sc)) bad_block[b] = 1;
+    for (int b = lo; b < hi; ++b) {
+      if (!StepOneBlock(m, s, a, b, sc, options.auto_reset)) bad_block[b] = 1;
     }
   };
   if (threads > 1) {
-    // Chunk c of ParallelFor runs on one thread; map it to its own scratch.
-    const int n = s.num_blocks();
+    // A static split: chunk c, the c-th contiguous run of blocks, runs on thread c with its
+    // own scratch, so each thread streams through its own part of the state.
     pool->ParallelFor(threads, [&](int begin, int end) {
       for (int c = begin; c < end; ++c) {
-        const int lo = static_cast<int>(static_cast<long>(n) * c / threads);
-        const int hi = static_cast<int>(static_cast<long>(n) * (c + 1) / threads);
+        const int lo = static_cast<int>(static_cast<long>(num_blocks) * c / threads);
+        const int hi = static_cast<int>(static_cast<long>(num_blocks) * (c + 1) / threads);
         run(lo, hi, c);
       }
     });
   } else {
-    run(0, s.num_blocks(), 0);
+    run(0, num_blocks, 0);
   }
-  for (int b = 0; b < s.num_blocks(); ++b) {
+  for (int b = 0; b < num_blocks; ++b) {
     if (bad_block[b]) {
       throw std::runtime_error("Step: the physics produced a non-finite value in envs [" +
                                std::to_string(b * kLanes) + ", " +
                                std::to_string(b * kLanes + kLanes) + ") of scenario '" +
                                m.spec.name + "' (a simulator bug; state kept for inspection)");
-    }
-  }
-  for (int e = 0; e < s.padded_envs(); ++e) {
-    s.t[e] += 1;
-    s.done_[e] = s.t[e] >= m.episode_steps ? 1 : 0;
-  }
-  if (options.auto_reset) {
-    for (int e = 0; e < s.padded_envs(); ++e) {
-      if (!s.done_[e]) continue;
-      for (int l = 0; l < m.num_objects; ++l) s.final_delivered_[s.R(e, l)] = s.delivered_[s.R(e, l)];
-      ResetEnv(m, s, e);
     }
   }
 }

@@ -26,6 +26,16 @@ foreach(folder model sim policy analysis reports apps)
   endif()
 endforeach()
 
+# 8 vs 16 lanes: the lane-comparison run built against the simulator with the other block
+# width (sim/CMakeLists.txt), run by tests/sim/lanes_test.cpp.
+if(TARGET tihdp_sim_other_lanes AND TARGET sim_tests)
+  add_executable(sim_other_lanes sim/other_lanes_main.cpp)
+  target_link_libraries(sim_other_lanes PRIVATE tihdp_sim_other_lanes)
+  target_include_directories(sim_other_lanes PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(sim_tests PRIVATE TIHDP_OTHER_LANES_TOOL="$<TARGET_FILE:sim_other_lanes>")
+  add_dependencies(sim_tests sim_other_lanes)
+endif()
+
 if(TIHDP_FUZZ)
   add_subdirectory(fuzz)
 endif()
