@@ -263,6 +263,7 @@ void SetConfiguration(const model::Model& m, BatchState& s, int env, const Confi
 }
 
 Configuration GetConfiguration(const BatchState& s, int env) {
+  const FpEnvGuard fp;  // headings come from atan2, whose bits depend on the rounding mode
   CheckEnv(s, env);
   Configuration c;
   for (int i = 0; i < s.num_robots(); ++i) {

@@ -89,7 +89,7 @@ void Collide(Scratch& sc, const Params& p, f8& max_pen) {
       k.mass_t = 1.0f / kt;
       k.impulse_n = Select(active, sc.slot_n[slot], zero);
       k.impulse_t = Select(active, sc.slot_t[slot], zero);
-      max_pen = Max(max_pen, Select(active, -sep, zero));
+      max_pen = Select(active, Max(max_pen, -sep), max_pen);  // as if skipped elsewhere
       sc.contacts.push_back(k);
     }
   }
@@ -122,23 +122,28 @@ void Collide(Scratch& sc, const Params& p, f8& max_pen) {
       k.mass_t = 1.0f / (sc.im[a] + sc.ii[a] * (k.ra * k.ra));
       k.impulse_n = Select(active, sc.slot_n[s], zero);
       k.impulse_t = Select(active, sc.slot_t[s], zero);
-      max_pen = Max(max_pen, Select(active, -sep, zero));
+      max_pen = Select(active, Max(max_pen, -sep), max_pen);  // as if skipped elsewhere
       sc.contacts.push_back(k);
     }
   }
 }
 
 // Applies impulse (jn * n + jt * t) to b and its opposite to a, at the contact points.
+// Lanes outside the contact keep their velocities exactly: adding a zero impulse is not a
+// no-op in IEEE arithmetic (-0.0f - -0.0f is +0.0f), and such a lane must come out as if the
+// pair had been skipped, which it is when no lane of the block is near it (the bits of an env
+// must not depend on its block-mates or on the block width).
 inline void ApplyContactImpulse(Scratch& sc, const Contact& k, f8 jn, f8 jt) {
   const f8 tx = -k.ny, ty = k.nx;
   const f8 ix = jn * k.nx + jt * tx;
   const f8 iy = jn * k.ny + jt * ty;
-  sc.vx[k.a] -= sc.im[k.a] * ix;
-  sc.vy[k.a] -= sc.im[k.a] * iy;
-  sc.w[k.a] -= sc.ii[k.a] * (k.ra * jt);
-  sc.vx[k.b] += sc.im[k.b] * ix;
-  sc.vy[k.b] += sc.im[k.b] * iy;
-  sc.w[k.b] -= sc.ii[k.b] * (k.rb * jt);
+  const m8 on = k.active;
+  sc.vx[k.a] = Select(on, sc.vx[k.a] - sc.im[k.a] * ix, sc.vx[k.a]);
+  sc.vy[k.a] = Select(on, sc.vy[k.a] - sc.im[k.a] * iy, sc.vy[k.a]);
+  sc.w[k.a] = Select(on, sc.w[k.a] - sc.ii[k.a] * (k.ra * jt), sc.w[k.a]);
+  sc.vx[k.b] = Select(on, sc.vx[k.b] + sc.im[k.b] * ix, sc.vx[k.b]);
+  sc.vy[k.b] = Select(on, sc.vy[k.b] + sc.im[k.b] * iy, sc.vy[k.b]);
+  sc.w[k.b] = Select(on, sc.w[k.b] - sc.ii[k.b] * (k.rb * jt), sc.w[k.b]);
 }
 
 // --- Stage 2: warm start. ---
@@ -421,9 +426,11 @@ bool StepBlock(const model::Model& m, BatchState& st, int block, Scratch& sc) {
     for (int it = 0; it < m.solver_iterations; ++it) Iterate(sc, m, p, /*use_bias=*/true);
     Integrate(sc, m, p.h);
     for (int it = 0; it < m.relax_iterations; ++it) Iterate(sc, m, p, /*use_bias=*/false);
+    // Lanes outside a contact store +0, as a skipped pair does (their friction impulse may
+    // have come out as -0 from the clamp to [-0, +0]).
     for (const Contact& k : sc.contacts) {
-      sc.slot_n[k.slot] = k.impulse_n;
-      sc.slot_t[k.slot] = k.impulse_t;
+      sc.slot_n[k.slot] = Select(k.active, k.impulse_n, f8{});
+      sc.slot_t[k.slot] = Select(k.active, k.impulse_t, f8{});
     }
   }
   StoreBack(m, st, block, sc);

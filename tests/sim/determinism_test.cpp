@@ -3,13 +3,19 @@
 #include <gtest/gtest.h>
 
 #include "sim/step.h"
+#include "tests/sim/env_hash.h"
 #include "tests/sim/sim_fixtures.h"
 
 namespace sim {
 namespace {
 
-std::uint64_t RunAndHash(const model::Model& m, int envs, int threads, int steps,
-                         std::uint64_t seed) {
+struct RunResult {
+  std::uint64_t hash;
+  int threads_used;
+};
+
+RunResult RunAndHash(const model::Model& m, int envs, int threads, int steps, std::uint64_t seed,
+                     StepOptions options = {}) {
   BatchState s(m, {.num_envs = envs, .seed = seed});
   ResetAll(m, s);
   testing::RandomActions team(envs, seed);
@@ -17,19 +23,35 @@ std::uint64_t RunAndHash(const model::Model& m, int envs, int threads, int steps
   ThreadPool pool(threads);
   for (int k = 0; k < steps; ++k) {
     team.Fill(s, a);
-    Step(m, s, a, &pool);
+    if (!options.auto_reset) ResetDone(m, s);
+    Step(m, s, a, &pool, options);
   }
-  return StateHash(s);
+  testing::EnvHasher h;
+  for (int e = 0; e < envs; ++e) h.Add(testing::EnvHash(s, e));
+  return {h.value(), static_cast<int>(s.scratch.size())};
 }
 
-TEST(DeterminismTest, SameSeedSameBitsAtOneAndTwoThreads) {
+TEST(DeterminismTest, SameSeedSameBitsAtOneTwoAndThreeThreads) {
   const model::Model m = testing::MakeModel(3, 2, 1, 1, /*episode_steps=*/150);
-  // 1000 steps: several episodes with auto-reset, contacts, walls.
-  const std::uint64_t h1 = RunAndHash(m, 37, 1, 1000, 7);
-  const std::uint64_t h2 = RunAndHash(m, 37, 2, 1000, 7);
-  EXPECT_EQ(h1, h2);
-  EXPECT_EQ(h1, RunAndHash(m, 37, 1, 1000, 7));
-  EXPECT_NE(h1, RunAndHash(m, 37, 1, 1000, 8)) << "the seed must matter";
+  // 450 steps: three episodes with auto-reset (done inside the parallel loop), contacts,
+  // walls. 300 envs (not a multiple of the block width): Step keeps batches below 128 envs
+  // per thread on fewer threads, so a smaller batch would never reach the second thread.
+  const RunResult h1 = RunAndHash(m, 300, 1, 450, 7);
+  const RunResult h2 = RunAndHash(m, 300, 2, 450, 7);
+  const RunResult h3 = RunAndHash(m, 300, 3, 450, 7);
+  EXPECT_EQ(h2.threads_used, 2);
+  EXPECT_EQ(h3.threads_used, 2) << "300 envs: at most 2 threads of 128+ envs";
+  EXPECT_EQ(h1.hash, h2.hash);
+  EXPECT_EQ(h1.hash, h3.hash);
+  EXPECT_EQ(h1.hash, RunAndHash(m, 300, 1, 450, 7).hash);
+  EXPECT_NE(h1.hash, RunAndHash(m, 300, 1, 450, 8).hash) << "the seed must matter";
+  // Without auto-reset (the caller resets ended envs between steps): same bits too.
+  EXPECT_EQ(RunAndHash(m, 300, 1, 300, 7, {.auto_reset = false}).hash,
+            RunAndHash(m, 300, 2, 300, 7, {.auto_reset = false}).hash);
+  const model::Model big = testing::MakeModel(4, 3, 2, 1, 200);
+  const RunResult b4 = RunAndHash(big, 1000, 4, 150, 2);
+  EXPECT_EQ(b4.threads_used, 4);
+  EXPECT_EQ(RunAndHash(big, 1000, 1, 150, 2).hash, b4.hash);
 }
 
 TEST(DeterminismTest, EnvTrajectoryDoesNotDependOnBatchSize) {
