@@ -294,15 +294,16 @@ void Step(const model::Model& m, BatchState& s, const Actions& a, ThreadPool* po
   const int num_blocks = s.num_blocks();
   const int threads =
       pool ? std::clamp(s.padded_envs() / kMinEnvsPerThread, 1, pool->num_threads()) : 1;
-  while (static_cast<int>(s.scratch.size()) < threads) {
-    s.scratch.push_back(std::make_unique<detail::Scratch>(m));
-  }
+  if (static_cast<int>(s.scratch.size()) < threads) s.scratch.resize(threads);
   std::vector<std::uint8_t> bad_block(num_blocks, 0);
   // Blocks [lo, hi) on the thread that owns scratch `worker`. Each thread sets the
   // simulator's floating-point mode itself: MXCSR is per thread, and a pool worker carries
   // whatever mode its creator had (see sim/fp_env.h).
   auto run = [&](int lo, int hi, int worker) {
     const FpEnvGuard worker_fp;
+    // Allocated by the thread that uses it (its own malloc arena), so no cache line of one
+    // thread's scratch is shared with another's.
+    if (!s.scratch[worker]) s.scratch[worker] = std::make_unique<detail::Scratch>(m);
     detail::Scratch& sc = *s.scratch[worker];
     for (int b = lo; b < hi; ++b) {
       if (!StepOneBlock(m, s, a, b, sc, options.auto_reset)) bad_block[b] = 1;
@@ -310,13 +311,16 @@ void Step(const model::Model& m, BatchState& s, const Actions& a, ThreadPool* po
   };
   if (threads > 1) {
     // A static split: chunk c, the c-th contiguous run of blocks, runs on thread c with its
-    // own scratch, so each thread streams through its own part of the state.
+    // own scratch, so each thread streams through its own part of the state. Chunk ends fall
+    // on cache-line boundaries of the state arrays (64 bytes: 2 blocks of 8 floats), so no
+    // line is written by two threads.
+    constexpr int kBlocksPerLine = std::max(1, 64 / (kLanes * static_cast<int>(sizeof(float))));
+    auto edge = [&](int c) {
+      const int b = static_cast<int>(static_cast<long>(num_blocks) * c / threads);
+      return c == threads ? num_blocks : b / kBlocksPerLine * kBlocksPerLine;
+    };
     pool->ParallelFor(threads, [&](int begin, int end) {
-      for (int c = begin; c < end; ++c) {
-        const int lo = static_cast<int>(static_cast<long>(num_blocks) * c / threads);
-        const int hi = static_cast<int>(static_cast<long>(num_blocks) * (c + 1) / threads);
-        run(lo, hi, c);
-      }
+      for (int c = begin; c < end; ++c) run(edge(c), edge(c + 1), c);
     });
   } else {
     run(0, num_blocks, 0);
