@@ -288,40 +288,29 @@ void Step(const model::Model& m, BatchState& s, const Actions& a, ThreadPool* po
   // Validation first and whole, so a throwing Step changes nothing; all else is per block.
   ValidateEpisodes(m, s);
   ValidateCommands(s, a);
-  // Handing work to a worker costs a few microseconds even when it is spinning, about what
-  // 128 envs take to step: smaller batches run on fewer threads (same bits either way).
-  constexpr int kMinEnvsPerThread = 128;
   const int num_blocks = s.num_blocks();
-  const int threads =
-      pool ? std::clamp(s.padded_envs() / kMinEnvsPerThread, 1, pool->num_threads()) : 1;
+  const int threads = pool ? pool->num_threads() : 1;
   if (static_cast<int>(s.scratch.size()) < threads) s.scratch.resize(threads);
   std::vector<std::uint8_t> bad_block(num_blocks, 0);
-  // Blocks [lo, hi) on the thread that owns scratch `worker`. Each thread sets the
+  // Blocks [lo, hi) on thread `thread`, with that thread's scratch. Each thread sets the
   // simulator's floating-point mode itself: MXCSR is per thread, and a pool worker carries
   // whatever mode its creator had (see sim/fp_env.h).
-  auto run = [&](int lo, int hi, int worker) {
+  auto run = [&](int lo, int hi, int thread) {
     const FpEnvGuard worker_fp;
     // Allocated by the thread that uses it (its own malloc arena), so no cache line of one
     // thread's scratch is shared with another's.
-    if (!s.scratch[worker]) s.scratch[worker] = std::make_unique<detail::Scratch>(m);
-    detail::Scratch& sc = *s.scratch[worker];
+    if (!s.scratch[thread]) s.scratch[thread] = std::make_unique<detail::Scratch>(m);
+    detail::Scratch& sc = *s.scratch[thread];
     for (int b = lo; b < hi; ++b) {
       if (!StepOneBlock(m, s, a, b, sc, options.auto_reset)) bad_block[b] = 1;
     }
   };
   if (threads > 1) {
-    // A static split: chunk c, the c-th contiguous run of blocks, runs on thread c with its
-    // own scratch, so each thread streams through its own part of the state. Chunk ends fall
-    // on cache-line boundaries of the state arrays (64 bytes: 2 blocks of 8 floats), so no
-    // line is written by two threads.
-    constexpr int kBlocksPerLine = std::max(1, 64 / (kLanes * static_cast<int>(sizeof(float))));
-    auto edge = [&](int c) {
-      const int b = static_cast<int>(static_cast<long>(num_blocks) * c / threads);
-      return c == threads ? num_blocks : b / kBlocksPerLine * kBlocksPerLine;
-    };
-    pool->ParallelFor(threads, [&](int begin, int end) {
-      for (int c = begin; c < end; ++c) run(edge(c), edge(c + 1), c);
-    });
+    // Pieces of 16 envs (~10 us of work): small enough to balance the threads, and a whole
+    // number of 64-byte cache lines of every state array, so no line is written by two
+    // threads. Any block may run on any thread: the scratch carries nothing between blocks.
+    constexpr int kGrain = std::max(1, 16 / kLanes);
+    pool->ParallelFor(num_blocks, kGrain, run);
   } else {
     run(0, num_blocks, 0);
   }

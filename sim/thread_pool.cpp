@@ -1,6 +1,8 @@
 #include "sim/thread_pool.h"
 
+#include <algorithm>
 #include <stdexcept>
+#include <utility>
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
@@ -8,12 +10,6 @@
 
 namespace sim {
 namespace {
-
-void Chunk(int n, int parts, int index, int& begin, int& end) {
-  const int base = n / parts, extra = n % parts;
-  begin = index * base + (index < extra ? index : extra);
-  end = begin + base + (index < extra ? 1 : 0);
-}
 
 inline void CpuRelax() {
 #if defined(__x86_64__) || defined(__i386__)
@@ -36,88 +32,115 @@ bool SpinUntil(std::chrono::microseconds spin, Ready ready) {
   }
 }
 
+constexpr std::uint64_t Word(std::uint32_t gen, int next, int end) {
+  return (static_cast<std::uint64_t>(gen) << 32) | (static_cast<std::uint64_t>(next) << 16) |
+         static_cast<std::uint64_t>(end);
+}
+
 }  // namespace
 
-ThreadPool::ThreadPool(int num_threads, std::chrono::microseconds spin) : spin_(spin) {
+ThreadPool::ThreadPool(int num_threads, std::chrono::microseconds spin)
+    : spin_(spin), ranges_(std::make_unique<Range[]>(num_threads > 0 ? num_threads : 1)) {
   if (num_threads < 1) throw std::invalid_argument("ThreadPool: num_threads must be >= 1");
-  for (int w = 1; w < num_threads; ++w) workers_.emplace_back([this, w] { WorkerLoop(w); });
+  for (int t = 1; t < num_threads; ++t) workers_.emplace_back([this, t] { WorkerLoop(t); });
 }
 
 ThreadPool::~ThreadPool() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    stop_.store(true, std::memory_order_release);
+    stop_.store(true);
   }
   start_cv_.notify_all();
   for (std::thread& t : workers_) t.join();
 }
 
-void ThreadPool::ParallelFor(int n, const std::function<void(int, int)>& fn) {
+void ThreadPool::RunPiece(int piece, int thread) {
+  // Read the job now: once this piece is counted done, the caller may post the next job.
+  const int pieces = job_pieces_;
+  const int begin = piece * job_grain_;
+  const int end = std::min(job_n_, begin + job_grain_);
+  try {
+    (*job_)(begin, end, thread);
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!error_) error_ = std::current_exception();
+  }
+  if (done_pieces_.fetch_add(1, std::memory_order_acq_rel) + 1 == pieces) {
+    // The caller may have given up spinning: wake it. Locking first orders this after its
+    // predicate check, so the notification cannot be lost.
+    std::lock_guard<std::mutex> lock(mutex_);
+    done_cv_.notify_one();
+  }
+}
+
+void ThreadPool::Work(int thread, std::uint32_t gen) {
+  const int T = num_threads();
+  for (int k = 0; k < T; ++k) {
+    std::atomic<std::uint64_t>& word = ranges_[(thread + k) % T].word;
+    std::uint64_t w = word.load(std::memory_order_acquire);
+    for (;;) {
+      if (static_cast<std::uint32_t>(w >> 32) != gen) return;  // that job is over
+      const int next = static_cast<int>((w >> 16) & 0xffff), end = static_cast<int>(w & 0xffff);
+      if (next >= end) break;  // this range is used up: try the next thread's
+      if (word.compare_exchange_weak(w, w + (1u << 16), std::memory_order_acq_rel,
+                                     std::memory_order_acquire)) {
+        RunPiece(next, thread);
+        w = word.load(std::memory_order_acquire);
+      }
+    }
+  }
+}
+
+void ThreadPool::ParallelFor(int n, int grain, const Job& fn) {
   if (n <= 0) return;
-  const int parts = num_threads();
-  if (parts == 1 || n == 1) {
-    fn(0, n);
+  grain = std::max(grain, 1);
+  if (n / grain >= kMaxPieces) grain = n / (kMaxPieces - 1) + 1;  // pieces must fit 16 bits
+  const int pieces = (n + grain - 1) / grain;
+  const int T = num_threads();
+  if (T == 1 || pieces == 1) {
+    fn(0, n, 0);
     return;
   }
-  {
-    // Under the mutex so that a worker that just checked generation_ and is about to block
-    // cannot miss the notification.
+  job_ = &fn;
+  job_n_ = n;
+  job_grain_ = grain;
+  job_pieces_ = pieces;
+  error_ = nullptr;
+  done_pieces_.store(0, std::memory_order_relaxed);
+  const std::uint32_t gen = static_cast<std::uint32_t>(generation_.load() + 1);
+  for (int t = 0; t < T; ++t) {
+    ranges_[t].word.store(Word(gen, pieces * t / T, pieces * (t + 1) / T),
+                          std::memory_order_relaxed);
+  }
+  generation_.store(gen);  // seq_cst: publishes the job and pairs with sleepers_ below
+  if (pieces >= kWakePieces && sleepers_.load() > 0) {
     std::lock_guard<std::mutex> lock(mutex_);
-    job_ = &fn;
-    job_n_ = n;
-    error_ = nullptr;
-    pending_.store(parts - 1, std::memory_order_relaxed);
-    generation_.fetch_add(1, std::memory_order_release);  // publishes job_, job_n_
+    start_cv_.notify_all();
   }
-  start_cv_.notify_all();  // no system call when no worker is blocked
-  std::exception_ptr mine;
-  try {
-    int b, e;
-    Chunk(n, parts, 0, b, e);
-    if (b < e) fn(b, e);
-  } catch (...) {
-    mine = std::current_exception();
-  }
-  auto done = [this] { return pending_.load(std::memory_order_acquire) == 0; };
+  Work(0, gen);
+  auto done = [&] { return done_pieces_.load(std::memory_order_acquire) == pieces; };
   if (!SpinUntil(spin_, done)) {
     std::unique_lock<std::mutex> lock(mutex_);
     done_cv_.wait(lock, done);
   }
   std::lock_guard<std::mutex> lock(mutex_);
   job_ = nullptr;
-  if (mine) std::rethrow_exception(mine);
-  if (error_) std::rethrow_exception(error_);
+  if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
 }
 
-void ThreadPool::WorkerLoop(int worker) {
-  long seen = 0;
+void ThreadPool::WorkerLoop(int thread) {
+  std::uint64_t seen = 0;
   for (;;) {
-    auto ready = [&] {
-      return stop_.load(std::memory_order_acquire) ||
-             generation_.load(std::memory_order_acquire) != seen;
-    };
+    auto ready = [&] { return stop_.load() || generation_.load() != seen; };
     if (!SpinUntil(spin_, ready)) {
       std::unique_lock<std::mutex> lock(mutex_);
+      sleepers_.fetch_add(1);  // seq_cst: the caller reads it after publishing a job
       start_cv_.wait(lock, ready);
+      sleepers_.fetch_sub(1);
     }
-    if (stop_.load(std::memory_order_acquire)) return;
-    seen = generation_.load(std::memory_order_acquire);
-    const std::function<void(int, int)>* job = job_;
-    const int n = job_n_;
-    try {
-      int b, e;
-      Chunk(n, num_threads(), worker, b, e);
-      if (b < e) (*job)(b, e);
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (!error_) error_ = std::current_exception();
-    }
-    if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
-      // The caller may have given up spinning: wake it. Locking first orders this after its
-      // predicate check, so the notification cannot be lost.
-      std::lock_guard<std::mutex> lock(mutex_);
-      done_cv_.notify_one();
-    }
+    if (stop_.load()) return;
+    seen = generation_.load();
+    Work(thread, static_cast<std::uint32_t>(seen));
   }
 }
 

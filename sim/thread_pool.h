@@ -2,19 +2,23 @@
 // A small fixed-size thread pool for data-parallel loops over environment blocks. Owned by
 // the caller (no global pool). The calling thread takes part in the work.
 //
-// Hand-off is through atomics: between jobs the workers spin for a short while before they
-// block on a condition variable, and the caller spins for the workers' completion the same
-// way. A step of a few thousand environments takes about a millisecond, while putting a
-// thread to sleep and waking it again costs tens of microseconds (far more on a virtual
-// machine, where waking an idle vCPU is a trip through the hypervisor); spinning keeps that
-// latency off every step of a stepping loop, and the bounded spin keeps an idle pool from
-// burning a core.
+// Two things keep a second thread close to doubling the throughput:
+//  - Hand-off through atomics: between jobs the workers spin for a short while before they
+//    block, so a tight stepping loop never pays for putting a thread to sleep and waking it
+//    (tens of microseconds, far more on a virtual machine, against ~1 ms per step).
+//  - Owner-first work stealing: thread t owns a contiguous range of the indices and takes it
+//    piece by piece, front to back (so each thread keeps streaming through its own part of
+//    the state); a thread that runs out takes pieces from the others' ranges. A thread that
+//    the OS has descheduled (a loaded machine) or that was asleep holds up no more than the
+//    piece it is on, and the caller does not wait for a worker that has taken nothing.
 
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -23,9 +27,13 @@ namespace sim {
 
 class ThreadPool {
  public:
-  /// How long an idle thread spins for the next job (or the caller for the workers) before
-  /// it blocks: a bit longer than the gap between two steps of a tight stepping loop.
+  /// How long an idle thread spins for the next job (or the caller for the last pieces)
+  /// before it blocks: well above the gap between two steps of a tight stepping loop.
   static constexpr std::chrono::microseconds kDefaultSpin{200};
+
+  /// fn(begin, end, thread): do indices [begin, end) on thread `thread`, in
+  /// [0, num_threads()) (0 is the caller), e.g. to pick that thread's scratch memory.
+  using Job = std::function<void(int begin, int end, int thread)>;
 
   /// @param num_threads total threads including the caller; >= 1.
   /// @param spin how long idle threads spin before blocking (0: block at once).
@@ -36,27 +44,46 @@ class ThreadPool {
 
   int num_threads() const { return static_cast<int>(workers_.size()) + 1; }
 
-  /// Runs fn(begin, end) over [0, n) split into num_threads() contiguous chunks, and waits.
-  /// Chunk c (in index order) runs on thread c, the caller being thread 0. The split depends
-  /// only on n and the thread count; fn must make each index's result independent of the
-  /// chunk it lands in (the simulator does), which keeps runs bitwise identical whatever the
-  /// thread count. Exceptions from fn are rethrown here (the caller's first, else one of the
-  /// workers'). Not reentrant: one ParallelFor at a time per pool.
-  void ParallelFor(int n, const std::function<void(int, int)>& fn);
+  /// Runs fn over [0, n) in pieces of `grain` indices (the last one shorter), each piece
+  /// exactly once, and waits for all of them. Which thread runs which piece varies from call
+  /// to call: fn must make every index's result independent of the thread (the simulator
+  /// does, which keeps runs bitwise identical whatever the thread count). Sleeping workers
+  /// are woken only for jobs of at least kWakePieces pieces; smaller jobs are shared with
+  /// the workers that are awake. The first exception thrown by fn is rethrown here once all
+  /// pieces are done (the other pieces still run). Not reentrant: one job at a time.
+  void ParallelFor(int n, int grain, const Job& fn);
+  static constexpr int kWakePieces = 8;
 
  private:
-  void WorkerLoop(int worker);
+  // Claim word of one thread's range: job generation (high 32 bits), next piece (16 bits),
+  // end piece (16 bits). One atomic word, so a thread still holding an old generation can
+  // never claim a piece of a newer job.
+  struct alignas(64) Range {
+    std::atomic<std::uint64_t> word{0};
+  };
+  static constexpr int kMaxPieces = 0xffff;
+
+  void WorkerLoop(int thread);
+  // Claims and runs pieces of job `gen`, own range first; returns when none are left.
+  void Work(int thread, std::uint32_t gen);
+  void RunPiece(int piece, int thread);
 
   std::chrono::microseconds spin_;
   std::vector<std::thread> workers_;
-  std::mutex mutex_;  // guards the sleeping paths and error_
+  std::unique_ptr<Range[]> ranges_;
+  // The job: written before generation_ is published, read only by a thread holding a
+  // claimed, unfinished piece (the caller does not return before every piece is done).
+  const Job* job_ = nullptr;
+  int job_n_ = 0;
+  int job_grain_ = 1;
+  int job_pieces_ = 0;
+  std::atomic<std::uint64_t> generation_{0};
+  std::atomic<int> done_pieces_{0};
+  std::atomic<int> sleepers_{0};
+  std::atomic<bool> stop_{false};
+  std::mutex mutex_;  // guards the blocking paths and error_
   std::condition_variable start_cv_;
   std::condition_variable done_cv_;
-  const std::function<void(int, int)>* job_ = nullptr;  // published by generation_
-  int job_n_ = 0;
-  std::atomic<long> generation_{0};
-  std::atomic<int> pending_{0};
-  std::atomic<bool> stop_{false};
   std::exception_ptr error_;
 };
 

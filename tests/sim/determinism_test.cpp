@@ -28,19 +28,21 @@ RunResult RunAndHash(const model::Model& m, int envs, int threads, int steps, st
   }
   testing::EnvHasher h;
   for (int e = 0; e < envs; ++e) h.Add(testing::EnvHash(s, e));
-  return {h.value(), static_cast<int>(s.scratch.size())};
+  int used = 0;  // threads that stepped at least one block (each made its scratch)
+  for (const auto& sc : s.scratch) used += sc ? 1 : 0;
+  return {h.value(), used};
 }
 
 TEST(DeterminismTest, SameSeedSameBitsAtOneTwoAndThreeThreads) {
   const model::Model m = testing::MakeModel(3, 2, 1, 1, /*episode_steps=*/150);
   // 450 steps: three episodes with auto-reset (done inside the parallel loop), contacts,
-  // walls. 300 envs (not a multiple of the block width): Step keeps batches below 128 envs
-  // per thread on fewer threads, so a smaller batch would never reach the second thread.
+  // walls. 300 envs (not a multiple of the block width): enough pieces for Step to wake the
+  // workers (small batches are left to the threads that are awake).
   const RunResult h1 = RunAndHash(m, 300, 1, 450, 7);
   const RunResult h2 = RunAndHash(m, 300, 2, 450, 7);
   const RunResult h3 = RunAndHash(m, 300, 3, 450, 7);
-  EXPECT_EQ(h2.threads_used, 2);
-  EXPECT_EQ(h3.threads_used, 2) << "300 envs: at most 2 threads of 128+ envs";
+  EXPECT_EQ(h2.threads_used, 2) << "the worker never stepped a block";
+  EXPECT_GE(h3.threads_used, 2);
   EXPECT_EQ(h1.hash, h2.hash);
   EXPECT_EQ(h1.hash, h3.hash);
   EXPECT_EQ(h1.hash, RunAndHash(m, 300, 1, 450, 7).hash);
@@ -50,7 +52,7 @@ TEST(DeterminismTest, SameSeedSameBitsAtOneTwoAndThreeThreads) {
             RunAndHash(m, 300, 2, 300, 7, {.auto_reset = false}).hash);
   const model::Model big = testing::MakeModel(4, 3, 2, 1, 200);
   const RunResult b4 = RunAndHash(big, 1000, 4, 150, 2);
-  EXPECT_EQ(b4.threads_used, 4);
+  EXPECT_GE(b4.threads_used, 2);
   EXPECT_EQ(RunAndHash(big, 1000, 1, 150, 2).hash, b4.hash);
 }
 

@@ -119,7 +119,9 @@ TEST(FpEnvTest, StepBitsDependNeitherOnTheCallersModeNorOnThreads) {
           ASSERT_EQ(after, caller) << std::hex << "Step did not restore MXCSR " << caller;
           if (k % 10 == 9) hashes.push_back(BatchHash(run.s));
         }
-        ASSERT_EQ(static_cast<int>(run.s.scratch.size()), threads) << "threads really used";
+        int used = 0;  // threads that stepped at least one block
+        for (const auto& sc : run.s.scratch) used += sc ? 1 : 0;
+        ASSERT_EQ(used, threads) << "the worker never stepped a block";
         ++runs;
         if (reference.empty()) {
           reference = hashes;

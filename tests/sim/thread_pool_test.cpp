@@ -13,44 +13,58 @@ namespace {
 
 using std::chrono::microseconds;
 
-// Every index exactly once, chunk c on its own thread, for spinning and non-spinning pools,
-// including jobs issued after the workers have gone to sleep.
-TEST(ThreadPoolTest, CoversEveryIndexOnceInContiguousChunks) {
+// Every index exactly once, in pieces of the grain, on a thread whose number is consistent,
+// for spinning and non-spinning pools, small and large jobs, including jobs posted after the
+// workers have gone to sleep.
+TEST(ThreadPoolTest, RunsEveryIndexOnceInPiecesOfTheGrain) {
   for (microseconds spin : {microseconds(0), ThreadPool::kDefaultSpin}) {
     for (int threads : {1, 2, 3}) {
       ThreadPool pool(threads, spin);
-      for (int round = 0; round < 300; ++round) {
+      int used_workers = 0;
+      for (int round = 0; round < 400; ++round) {
         if (round % 100 == 99) std::this_thread::sleep_for(std::chrono::milliseconds(2));
-        const int n = 1 + round % 17;
+        const int n = 1 + (round * 37) % 300, grain = 1 + round % 5;
         std::vector<std::atomic<int>> hits(n);
-        std::vector<std::thread::id> owner(n);
-        pool.ParallelFor(n, [&](int b, int e) {
+        std::vector<int> thread_of(n, -1);
+        std::atomic<int> bad_piece{0};
+        const std::thread::id caller = std::this_thread::get_id();
+        pool.ParallelFor(n, grain, [&](int b, int e, int t) {
+          if (b % grain != 0 || (e - b != grain && e != n)) bad_piece = 1;
           for (int i = b; i < e; ++i) {
             hits[i].fetch_add(1);
-            owner[i] = std::this_thread::get_id();
+            thread_of[i] = t;
           }
+          // Spread the work over time so that workers get a share.
+          const auto until = std::chrono::steady_clock::now() + microseconds(2);
+          while (std::chrono::steady_clock::now() < until) {
+          }
+          // Thread 0 is the caller, the others are not.
+          if ((t == 0) != (std::this_thread::get_id() == caller)) bad_piece = 2;
         });
-        for (int i = 0; i < n; ++i) ASSERT_EQ(hits[i].load(), 1) << "index " << i;
-        // Contiguous chunks: indices of one thread form one run; chunk 0 is the caller's.
-        EXPECT_EQ(owner[0], std::this_thread::get_id());
-        int runs = 1;
-        for (int i = 1; i < n; ++i) runs += owner[i] != owner[i - 1] ? 1 : 0;
-        EXPECT_EQ(runs, std::min(n, threads)) << "n " << n << " threads " << threads;
+        ASSERT_EQ(bad_piece.load(), 0) << "n " << n << " grain " << grain;
+        for (int i = 0; i < n; ++i) {
+          ASSERT_EQ(hits[i].load(), 1) << "index " << i;
+          ASSERT_GE(thread_of[i], 0);
+          ASSERT_LT(thread_of[i], threads);
+          used_workers += thread_of[i] > 0 ? 1 : 0;
+        }
       }
+      if (threads > 1) EXPECT_GT(used_workers, 0) << "the workers never took a piece";
     }
   }
 }
 
-TEST(ThreadPoolTest, RethrowsWorkerAndCallerExceptionsAndStaysUsable) {
+TEST(ThreadPoolTest, RethrowsAnExceptionAfterAllPiecesAndStaysUsable) {
   ThreadPool pool(2);
-  EXPECT_THROW(pool.ParallelFor(2, [](int b, int) {
-    if (b == 1) throw std::runtime_error("worker");
+  std::atomic<int> ran{0};
+  // Piece 5 throws, on whichever thread; every other piece still runs.
+  EXPECT_THROW(pool.ParallelFor(40, 1, [&](int b, int, int) {
+    ran += 1;
+    if (b == 5) throw std::runtime_error("piece 5");
   }), std::runtime_error);
-  EXPECT_THROW(pool.ParallelFor(2, [](int b, int) {
-    if (b == 0) throw std::logic_error("caller");
-  }), std::logic_error);
+  EXPECT_EQ(ran.load(), 40);
   std::atomic<int> sum{0};
-  pool.ParallelFor(10, [&](int b, int e) { sum += e - b; });
+  pool.ParallelFor(10, 3, [&](int b, int e, int) { sum += e - b; });
   EXPECT_EQ(sum.load(), 10);
   EXPECT_THROW(ThreadPool(0), std::invalid_argument);
 }
