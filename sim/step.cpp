@@ -13,23 +13,30 @@
 namespace sim {
 namespace {
 
-// Rejects bad commands before anything is stepped, so a throwing Step changes nothing. The
-// scan is branch-free (the compiler vectorizes it: it runs on the caller's thread alone, so
-// it must be cheap); only a batch with a bad command takes the slow path that names it.
+// Rejects bad commands before anything is stepped, so a throwing Step changes nothing. This
+// runs on the caller's thread alone, so the common case is two branch-free scans that the
+// compiler vectorizes (one over the discrete actions, one over all continuous values, used
+// or not); only a batch that fails them takes the slow path that decides and names the
+// culprit (a NaN left in an unused continuous slot is fine, it is just slower).
+bool NotFinite(float x) { return !(std::abs(x) <= std::numeric_limits<float>::max()); }
+
 bool CommandBad(int d, float v, float w) {
-  constexpr float kMax = std::numeric_limits<float>::max();
-  const bool finite = (std::abs(v) <= kMax) & (std::abs(w) <= kMax);  // false for NaN, +-inf
-  return (d >= kNumDiscreteActions) | ((d < 0) & !finite);
+  return d >= kNumDiscreteActions || (d < 0 && (NotFinite(v) || NotFinite(w)));
+}
+
+bool MaybeBad(const Actions& a) {
+  const std::size_t n = a.discrete.size();
+  unsigned bad = 0;
+  for (std::size_t k = 0; k < n; ++k) bad |= a.discrete[k] >= kNumDiscreteActions;
+  for (std::size_t k = 0; k < n; ++k) bad |= NotFinite(a.v_mps[k]) | NotFinite(a.omega_radps[k]);
+  return bad != 0;
 }
 
 void ValidateCommands(const BatchState& s, const Actions& a) {
   if (a.num_robots != s.num_robots() || a.padded_envs != s.padded_envs()) {
     throw std::logic_error("Step: actions were made for a different batch");
   }
-  const std::size_t n = a.discrete.size();
-  bool any_bad = false;
-  for (std::size_t k = 0; k < n; ++k) any_bad |= CommandBad(a.discrete[k], a.v_mps[k], a.omega_radps[k]);
-  if (!any_bad) return;
+  if (!MaybeBad(a)) return;
   for (int i = 0; i < s.num_robots(); ++i) {
     for (int e = 0; e < s.padded_envs(); ++e) {
       const std::size_t k = s.R(e, i);
@@ -68,14 +75,23 @@ void ValidateEpisodes(const model::Model& m, const BatchState& s) {
   }
 }
 
+// The nine discrete actions after the limits: computed once per Step instead of per robot.
+struct DiscreteTable {
+  explicit DiscreteTable(const model::Model& m) {
+    for (int d = 0; d < kNumDiscreteActions; ++d) limited[d] = ApplyLimits(m, DiscreteCommand(m, d));
+  }
+  Command limited[kNumDiscreteActions];
+};
+
 // Commands of envs [begin, end) -> limited (v, omega), written to the state ("applied").
-void ApplyCommands(const model::Model& m, BatchState& s, const Actions& a, int begin, int end) {
+void ApplyCommands(const model::Model& m, BatchState& s, const Actions& a,
+                   const DiscreteTable& table, int begin, int end) {
   for (int i = 0; i < s.num_robots(); ++i) {
     for (int e = begin; e < end; ++e) {
       const std::size_t k = s.R(e, i);
       const int d = a.discrete[k];
-      const Command c = ApplyLimits(m, d >= 0 ? DiscreteCommand(m, d)
-                                              : Command{a.v_mps[k], a.omega_radps[k]});
+      const Command c =
+          d >= 0 ? table.limited[d] : ApplyLimits(m, Command{a.v_mps[k], a.omega_radps[k]});
       s.cmd_v[k] = c.v_mps;
       s.cmd_w[k] = c.omega_radps;
       s.cmd_d[k] = static_cast<std::int8_t>(d);
@@ -179,14 +195,14 @@ void ResetEnvImpl(const model::Model& m, BatchState& s, int env) {
 // episode clock and auto-reset. Blocks touch only their own envs' entries, so blocks run on
 // any thread in any order with the same bits. False if the physics went non-finite; then the
 // block's envs are left exactly as the physics produced them (no clock, no reset).
-bool StepOneBlock(const model::Model& m, BatchState& s, const Actions& a, int block,
-                  detail::Scratch& sc, bool auto_reset) {
+bool StepOneBlock(const model::Model& m, BatchState& s, const Actions& a,
+                  const DiscreteTable& table, int block, detail::Scratch& sc, bool auto_reset) {
   const int lo = block * kLanes, hi = lo + kLanes;
   // Padding environments are internal: keep them running without bothering the caller.
   for (int e = std::max(lo, s.num_envs()); e < hi; ++e) {
     if (s.episode[e] < 0 || s.t[e] >= m.episode_steps) ResetEnvImpl(m, s, e);
   }
-  ApplyCommands(m, s, a, lo, hi);
+  ApplyCommands(m, s, a, table, lo, hi);
   if (!detail::StepBlock(m, s, block, sc)) return false;
   for (int e = lo; e < hi; ++e) {
     s.t[e] += 1;
@@ -288,6 +304,7 @@ void Step(const model::Model& m, BatchState& s, const Actions& a, ThreadPool* po
   // Validation first and whole, so a throwing Step changes nothing; all else is per block.
   ValidateEpisodes(m, s);
   ValidateCommands(s, a);
+  const DiscreteTable table(m);
   const int num_blocks = s.num_blocks();
   const int threads = pool ? pool->num_threads() : 1;
   if (static_cast<int>(s.scratch.size()) < threads) s.scratch.resize(threads);
@@ -302,7 +319,7 @@ void Step(const model::Model& m, BatchState& s, const Actions& a, ThreadPool* po
     if (!s.scratch[thread]) s.scratch[thread] = std::make_unique<detail::Scratch>(m);
     detail::Scratch& sc = *s.scratch[thread];
     for (int b = lo; b < hi; ++b) {
-      if (!StepOneBlock(m, s, a, b, sc, options.auto_reset)) bad_block[b] = 1;
+      if (!StepOneBlock(m, s, a, table, b, sc, options.auto_reset)) bad_block[b] = 1;
     }
   };
   if (threads > 1) {

@@ -27,13 +27,20 @@ struct StepOptions {
 /// Advances every environment by one control step: applies the robot limits to `actions`,
 /// runs the physics sub-steps, evaluates rewards and delivery, counts the step, flags ended
 /// episodes and (optionally) resets them.
+///
+/// Every function here runs in the simulator's own floating-point mode (flush-to-zero,
+/// denormals-are-zero, round to nearest; sim/fp_env.h) on every thread it uses, and gives the
+/// caller back its exact MXCSR, also when it throws: results do not depend on the caller's
+/// floating-point mode, and denormals cost nothing on any CPU.
 /// @param pool threads to spread environment blocks over (nullptr: the calling thread only).
 ///        The result is bitwise identical for any thread count.
 /// @throws std::invalid_argument if a command is NaN or infinite or a discrete action is out of
 ///         range (naming env and robot); std::logic_error if an environment was not reset or
-///         is stepped past its end without a reset, or if state and model do not match;
-///         std::runtime_error if the physics produced a non-finite value (a simulator bug:
-///         never silently reset).
+///         is stepped past its end without a reset, or if state and model do not match (these
+///         are checked before anything changes); std::runtime_error if the physics produced a
+///         non-finite value (a simulator bug): the envs of the affected 8- or 16-env block
+///         are kept as the physics left them (not counted, never silently reset) for
+///         inspection, while the other blocks have completed the step.
 void Step(const model::Model& model, BatchState& state, const Actions& actions,
           ThreadPool* pool = nullptr, const StepOptions& options = {});
 

@@ -426,8 +426,8 @@ bool StepBlock(const model::Model& m, BatchState& st, int block, Scratch& sc) {
     for (int it = 0; it < m.solver_iterations; ++it) Iterate(sc, m, p, /*use_bias=*/true);
     Integrate(sc, m, p.h);
     for (int it = 0; it < m.relax_iterations; ++it) Iterate(sc, m, p, /*use_bias=*/false);
-    // Lanes outside a contact store +0, as a skipped pair does (their friction impulse may
-    // have come out as -0 from the clamp to [-0, +0]).
+    // Lanes outside a contact store +0, as a skipped pair does, whatever the solver made of
+    // their unused impulses.
     for (const Contact& k : sc.contacts) {
       sc.slot_n[k.slot] = Select(k.active, k.impulse_n, f8{});
       sc.slot_t[k.slot] = Select(k.active, k.impulse_t, f8{});

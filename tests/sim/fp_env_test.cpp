@@ -56,21 +56,28 @@ TEST(FpEnvTest, GuardSetsTheSimulatorModeAndRestoresTheCallersExactly) {
       after_nested = _mm_getcsr();
     });
     EXPECT_EQ(inside, kSimMxcsr) << std::hex << mode;
+    // Spelled out: exceptions masked (0x1f80), FTZ (0x8000), DAZ (0x40), nearest, no flags.
+    EXPECT_EQ(inside, 0x9fc0u) << std::hex << inside;
     EXPECT_EQ(nested, kSimMxcsr);
     EXPECT_EQ(after_nested, kSimMxcsr);
     EXPECT_EQ(after, mode) << std::hex << "caller's MXCSR " << mode << " came back as " << after;
   }
-  // FTZ/DAZ really are on inside: a denormal reads as zero and a tiny product flushes.
+  // FTZ/DAZ really are on inside: a denormal input reads as zero (DAZ: 2^-149 * 2^24 would
+  // be the normal 2^-125) and a product that underflows is flushed (FTZ).
   volatile float denormal = std::numeric_limits<float>::denorm_min();
   volatile float tiny = 1e-30f;
-  float read = 1, product = 1;
+  float scaled = 1, product = 1, scaled_outside = 0;
   WithMxcsr(kDefault, [&] {
-    const FpEnvGuard guard;
-    read = denormal + 0.0f;
-    product = tiny * tiny;
+    {
+      const FpEnvGuard guard;
+      scaled = denormal * 0x1p24f;
+      product = tiny * tiny;
+    }
+    scaled_outside = denormal * 0x1p24f;
   });
-  EXPECT_EQ(read, 0.0f);
+  EXPECT_EQ(scaled, 0.0f);
   EXPECT_EQ(product, 0.0f);
+  EXPECT_EQ(scaled_outside, 0x1p-125f) << "the caller's default mode has gradual underflow";
 }
 
 // Robots move for a while, then get zero commands for good: velocities and impulses decay
@@ -174,7 +181,8 @@ TEST(FpEnvTest, EntryPointsRestoreTheCallersModeAlsoWhenThrowing) {
     EXPECT_EQ(WithMxcsr(mode, [&] { SetConfiguration(m, s, 5, c6); }), mode);
     Actions a(s);
     EXPECT_EQ(WithMxcsr(mode, [&] { Step(m, s, a, &pool); }), mode);
-    a.SetContinuous(7, 1, std::numeric_limits<float>::infinity(), 0);
+    // NaN: checking it raises the "invalid" flag, which the caller must not see.
+    a.SetContinuous(7, 1, std::numeric_limits<float>::quiet_NaN(), 0);
     std::uint32_t after = 0;
     const std::uint32_t saved = _mm_getcsr();
     _mm_setcsr(mode);

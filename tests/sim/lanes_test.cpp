@@ -6,11 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <string>
 
 #include "tests/sim/lane_run.h"
+#include "tests/sim/sim_fixtures.h"
 
 namespace sim {
 namespace {
@@ -47,6 +49,44 @@ TEST(LanesTest, EnvBitsDoNotDependOnItsBlockMates) {
     }
     EXPECT_EQ(compared, 800 * kEnvs / 2);
     EXPECT_GT(steps_odd_differ, 700) << "the block-mates must actually behave differently";
+  }
+}
+
+// A robot exactly touching an object (separation +0.0f, so the deepest penetration seen is
+// -(+0) = -0.0f) keeps that -0.0f when a block-mate has a contact that this env does not (a
+// later pair, or a wall): that contact is solved masked for this env, and skipped when no
+// lane of the block needs it.
+TEST(LanesTest, ExactTouchKeepsItsPenetrationBitsWhateverTheBlockMates) {
+  const model::Model m = testing::MakeModel(2, 1, 0, 0);
+  const auto light = {model::WeightClass::kLight};
+  const double touch = static_cast<double>(m.robot_radius_m + m.object_radius_m);  // float sum
+  // Pairs are visited (r0, r1), (r0, o), (r1, o), then the walls.
+  const Configuration touching = testing::MakeConfig(m, {{0, 0, 0}, {-2, -2, 0}},
+                                                     {{touch, 0, 3.5, 0}}, light);
+  const Configuration apart = testing::MakeConfig(m, {{-2, 0, 0}, {0, -2, 0}}, {{2, 2, 3.5, 2}},
+                                                  light);
+  const Configuration r1_at_object = testing::MakeConfig(
+      m, {{-2, 0, 0}, {2, 2 - touch - 0.01, 1.57}}, {{2, 2, 3.5, 2}}, light);
+  const double near_wall = m.arena_half_extent_m - m.robot_radius_m - 0.01;
+  const Configuration r0_at_wall = testing::MakeConfig(m, {{near_wall, 0, 0}, {0, -2, 0}},
+                                                       {{2, 2, 3.5, 2}}, light);
+  auto run = [&](const Configuration& mate) {
+    BatchState s(m, {.num_envs = 2, .seed = 1});
+    ResetAll(m, s);
+    SetConfiguration(m, s, 0, touching);
+    SetConfiguration(m, s, 1, mate);
+    Actions a(s);  // everyone stops: the touching pair stays exactly touching
+    Step(m, s, a);
+    return s;
+  };
+  const BatchState alone = run(apart);
+  ASSERT_TRUE(std::signbit(alone.max_penetration(0)) && alone.max_penetration(0) == 0.0f)
+      << "the fixture must touch exactly: max penetration " << alone.max_penetration(0);
+  for (const Configuration* mate : {&r1_at_object, &r0_at_wall}) {
+    const BatchState with = run(*mate);
+    EXPECT_EQ(testing::EnvHash(alone, 0), testing::EnvHash(with, 0))
+        << (mate == &r0_at_wall ? "wall" : "later pair");
+    EXPECT_TRUE(std::signbit(with.max_penetration(0)));
   }
 }
 
