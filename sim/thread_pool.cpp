@@ -17,18 +17,25 @@ inline void CpuRelax() {
 #endif
 }
 
-// Spins until ready() or `spin` has passed; true if ready. The clock is read every 64 polls
-// only: a poll is a few nanoseconds, a clock read tens.
+// Waits until ready() or `spin` has passed, without blocking; true if ready. The first 20 us
+// are a pure spin (the other threads are running and about to finish a piece, or the caller
+// is about to post the next step); after that the wait yields the CPU on every round, in
+// case the thread being waited for is queued behind this one on the same CPU (a machine
+// with more runnable threads than cores). The clock is read every 64 polls only.
 template <typename Ready>
 bool SpinUntil(std::chrono::microseconds spin, Ready ready) {
   if (spin.count() <= 0) return ready();
-  const auto deadline = std::chrono::steady_clock::now() + spin;
+  constexpr std::chrono::microseconds kPureSpin{20};
+  const auto start = std::chrono::steady_clock::now();
+  const auto yield_from = start + std::min(spin, kPureSpin), deadline = start + spin;
   for (;;) {
     for (int k = 0; k < 64; ++k) {
       if (ready()) return true;
       CpuRelax();
     }
-    if (std::chrono::steady_clock::now() >= deadline) return ready();
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= deadline) return ready();
+    if (now >= yield_from) std::this_thread::yield();
   }
 }
 
