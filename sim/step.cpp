@@ -78,7 +78,9 @@ void ValidateEpisodes(const model::Model& m, const BatchState& s) {
 // The nine discrete actions after the limits: computed once per Step instead of per robot.
 struct DiscreteTable {
   explicit DiscreteTable(const model::Model& m) {
-    for (int d = 0; d < kNumDiscreteActions; ++d) limited[d] = ApplyLimits(m, DiscreteCommand(m, d));
+    for (int d = 0; d < kNumDiscreteActions; ++d) {
+      limited[d] = ApplyLimits(m, DiscreteCommand(m, d));
+    }
   }
   Command limited[kNumDiscreteActions];
 };
@@ -208,7 +210,9 @@ bool StepOneBlock(const model::Model& m, BatchState& s, const Actions& a,
     s.t[e] += 1;
     s.done_[e] = s.t[e] >= m.episode_steps ? 1 : 0;
     if (auto_reset && s.done_[e]) {
-      for (int l = 0; l < m.num_objects; ++l) s.final_delivered_[s.R(e, l)] = s.delivered_[s.R(e, l)];
+      for (int l = 0; l < m.num_objects; ++l) {
+        s.final_delivered_[s.R(e, l)] = s.delivered_[s.R(e, l)];
+      }
       ResetEnvImpl(m, s, e);
     }
   }

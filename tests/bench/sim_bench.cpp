@@ -55,13 +55,16 @@ void Run(benchmark::State& bench, const std::string& scenario, Drive drive) {
     ++k;
   }
   bench.counters["env_steps_per_s"] =
-      benchmark::Counter(static_cast<double>(bench.iterations()) * envs, benchmark::Counter::kIsRate);
+      benchmark::Counter(static_cast<double>(bench.iterations()) * envs,
+                         benchmark::Counter::kIsRate);
   bench.counters["bodies"] = m.num_bodies;
   bench.counters["substeps"] = m.substeps;
 }
 
 void BM_TrainScenario(benchmark::State& bench) { Run(bench, "train", Drive::kRandom); }
-void BM_VmasTransportLike(benchmark::State& bench) { Run(bench, "vmas_transport_like", Drive::kRandom); }
+void BM_VmasTransportLike(benchmark::State& bench) {
+  Run(bench, "vmas_transport_like", Drive::kRandom);
+}
 void BM_TrainAtRest(benchmark::State& bench) { Run(bench, "train", Drive::kComeToRest); }
 
 void Args(benchmark::internal::Benchmark* b) {

@@ -53,7 +53,8 @@ inline std::uint64_t EnvHash(const BatchState& s, int e) {
     f.Add(s.delivered_[k]);
     f.Add(s.final_delivered_[k]);
   }
-  for (const AlignedVector<float>* v : {&s.imp_pair_n, &s.imp_pair_t, &s.imp_wall_n, &s.imp_wall_t}) {
+  for (const AlignedVector<float>* v :
+       {&s.imp_pair_n, &s.imp_pair_t, &s.imp_wall_n, &s.imp_wall_t}) {
     for (std::size_t q = 0; q < v->size() / P; ++q) f.Add((*v)[q * P + e]);
   }
   f.Add(s.t[e]);

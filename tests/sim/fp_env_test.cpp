@@ -122,7 +122,8 @@ TEST(FpEnvTest, StepBitsDependNeitherOnTheCallersModeNorOnThreads) {
         std::vector<std::uint64_t> hashes;
         for (int k = 0; k < kSteps; ++k) {
           run.Fill(k);
-          const std::uint32_t after = WithMxcsr(caller, [&] { Step(run.m, run.s, run.a, pool.get()); });
+          const std::uint32_t after =
+              WithMxcsr(caller, [&] { Step(run.m, run.s, run.a, pool.get()); });
           ASSERT_EQ(after, caller) << std::hex << "Step did not restore MXCSR " << caller;
           if (k % 10 == 9) hashes.push_back(BatchHash(run.s));
         }

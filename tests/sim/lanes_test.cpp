@@ -44,7 +44,9 @@ TEST(LanesTest, EnvBitsDoNotDependOnItsBlockMates) {
         ++compared;
       }
       bool odd_differ = false;
-      for (int e = 1; e < kEnvs; e += 2) odd_differ |= testing::EnvHash(sa, e) != testing::EnvHash(sb, e);
+      for (int e = 1; e < kEnvs; e += 2) {
+        odd_differ |= testing::EnvHash(sa, e) != testing::EnvHash(sb, e);
+      }
       steps_odd_differ += odd_differ ? 1 : 0;
     }
     EXPECT_EQ(compared, 800 * kEnvs / 2);
