@@ -14,8 +14,8 @@ struct RunResult {
   int threads_used;
 };
 
-RunResult RunAndHash(const model::Model& m, int envs, int threads, int steps, std::uint64_t seed,
-                     StepOptions options = {}) {
+RunResult RunOnce(const model::Model& m, int envs, int threads, int steps, std::uint64_t seed,
+                  StepOptions options) {
   BatchState s(m, {.num_envs = envs, .seed = seed});
   ResetAll(m, s);
   testing::RandomActions team(envs, seed);
@@ -33,6 +33,20 @@ RunResult RunAndHash(const model::Model& m, int envs, int threads, int steps, st
   return {h.value(), used};
 }
 
+// The workers take blocks only when the OS runs them; on a loaded machine a short run may end
+// before a worker wakes, and proves nothing about the workers: such runs are repeated (the
+// bits must be the same either way).
+RunResult RunAndHash(const model::Model& m, int envs, int threads, int steps, std::uint64_t seed,
+                     StepOptions options = {}) {
+  RunResult r = RunOnce(m, envs, threads, steps, seed, options);
+  for (int attempt = 1; attempt < 20 && threads > 1 && r.threads_used < 2; ++attempt) {
+    const RunResult again = RunOnce(m, envs, threads, steps, seed, options);
+    EXPECT_EQ(again.hash, r.hash);
+    r = again;
+  }
+  return r;
+}
+
 TEST(DeterminismTest, SameSeedSameBitsAtOneTwoAndThreeThreads) {
   const model::Model m = testing::MakeModel(3, 2, 1, 1, /*episode_steps=*/150);
   // 450 steps: three episodes with auto-reset (done inside the parallel loop), contacts,
@@ -41,7 +55,7 @@ TEST(DeterminismTest, SameSeedSameBitsAtOneTwoAndThreeThreads) {
   const RunResult h1 = RunAndHash(m, 300, 1, 450, 7);
   const RunResult h2 = RunAndHash(m, 300, 2, 450, 7);
   const RunResult h3 = RunAndHash(m, 300, 3, 450, 7);
-  EXPECT_EQ(h2.threads_used, 2) << "the worker never stepped a block";
+  EXPECT_EQ(h2.threads_used, 2) << "in 20 runs the worker never stepped a block";
   EXPECT_GE(h3.threads_used, 2);
   EXPECT_EQ(h1.hash, h2.hash);
   EXPECT_EQ(h1.hash, h3.hash);

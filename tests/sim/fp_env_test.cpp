@@ -116,20 +116,27 @@ TEST(FpEnvTest, StepBitsDependNeitherOnTheCallersModeNorOnThreads) {
   for (int threads : {1, 2}) {
     for (std::uint32_t creator : {kDefault, kFtzDaz}) {
       for (std::uint32_t caller : kModes) {
-        std::unique_ptr<ThreadPool> pool;
-        WithMxcsr(creator, [&] { pool = std::make_unique<ThreadPool>(threads); });
-        RestRun run;
+        // The workers take blocks only when the OS runs them; on a loaded machine a short run
+        // may finish before a worker wakes. Such a run proves nothing about the workers, so
+        // it is repeated (bits must match either way).
         std::vector<std::uint64_t> hashes;
-        for (int k = 0; k < kSteps; ++k) {
-          run.Fill(k);
-          const std::uint32_t after =
-              WithMxcsr(caller, [&] { Step(run.m, run.s, run.a, pool.get()); });
-          ASSERT_EQ(after, caller) << std::hex << "Step did not restore MXCSR " << caller;
-          if (k % 10 == 9) hashes.push_back(BatchHash(run.s));
-        }
         int used = 0;  // threads that stepped at least one block
-        for (const auto& sc : run.s.scratch) used += sc ? 1 : 0;
-        ASSERT_EQ(used, threads) << "the worker never stepped a block";
+        for (int attempt = 0; attempt < 20 && used < threads; ++attempt) {
+          std::unique_ptr<ThreadPool> pool;
+          WithMxcsr(creator, [&] { pool = std::make_unique<ThreadPool>(threads); });
+          RestRun run;
+          hashes.clear();
+          for (int k = 0; k < kSteps; ++k) {
+            run.Fill(k);
+            const std::uint32_t after =
+                WithMxcsr(caller, [&] { Step(run.m, run.s, run.a, pool.get()); });
+            ASSERT_EQ(after, caller) << std::hex << "Step did not restore MXCSR " << caller;
+            if (k % 10 == 9) hashes.push_back(BatchHash(run.s));
+          }
+          used = 0;
+          for (const auto& sc : run.s.scratch) used += sc ? 1 : 0;
+        }
+        ASSERT_EQ(used, threads) << "in 20 runs the worker never stepped a block";
         ++runs;
         if (reference.empty()) {
           reference = hashes;

@@ -20,7 +20,7 @@ TEST(ThreadPoolTest, RunsEveryIndexOnceInPiecesOfTheGrain) {
   for (microseconds spin : {microseconds(0), ThreadPool::kDefaultSpin}) {
     for (int threads : {1, 2, 3}) {
       ThreadPool pool(threads, spin);
-      int used_workers = 0;
+      std::atomic<int> used_workers{0};
       for (int round = 0; round < 400; ++round) {
         if (round % 100 == 99) std::this_thread::sleep_for(std::chrono::milliseconds(2));
         const int n = 1 + (round * 37) % 300, grain = 1 + round % 5;
@@ -46,10 +46,18 @@ TEST(ThreadPoolTest, RunsEveryIndexOnceInPiecesOfTheGrain) {
           ASSERT_EQ(hits[i].load(), 1) << "index " << i;
           ASSERT_GE(thread_of[i], 0);
           ASSERT_LT(thread_of[i], threads);
-          used_workers += thread_of[i] > 0 ? 1 : 0;
+          if (thread_of[i] > 0) used_workers = 1;
         }
       }
-      if (threads > 1) EXPECT_GT(used_workers, 0) << "the workers never took a piece";
+      // A loaded machine may not have run a worker during those short jobs: give it longer
+      // ones (up to ~1 s in all) before concluding that workers never take part.
+      for (int attempt = 0; threads > 1 && used_workers == 0 && attempt < 100; ++attempt) {
+        pool.ParallelFor(64, 1, [&](int, int, int t) {
+          if (t > 0) used_workers = 1;
+          std::this_thread::sleep_for(microseconds(150));
+        });
+      }
+      if (threads > 1) EXPECT_GT(used_workers.load(), 0) << "the workers never took a piece";
     }
   }
 }
