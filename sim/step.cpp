@@ -28,7 +28,10 @@ bool MaybeBad(const Actions& a) {
   const std::size_t n = a.discrete.size();
   unsigned bad = 0;
   for (std::size_t k = 0; k < n; ++k) bad |= a.discrete[k] >= kNumDiscreteActions;
-  for (std::size_t k = 0; k < n; ++k) bad |= NotFinite(a.v_mps[k]) | NotFinite(a.omega_radps[k]);
+  for (std::size_t k = 0; k < n; ++k) {
+    // Both sides always evaluated (no branch), so the loop vectorizes.
+    bad |= static_cast<unsigned>(NotFinite(a.v_mps[k])) | NotFinite(a.omega_radps[k]);
+  }
   return bad != 0;
 }
 
@@ -60,7 +63,7 @@ void ValidateCommands(const BatchState& s, const Actions& a) {
 void ValidateEpisodes(const model::Model& m, const BatchState& s) {
   bool any_bad = false;
   for (int e = 0; e < s.num_envs(); ++e) {
-    any_bad |= (s.episode[e] < 0) | (s.t[e] >= m.episode_steps);
+    any_bad |= static_cast<int>(s.episode[e] < 0) | (s.t[e] >= m.episode_steps);
   }
   if (!any_bad) return;
   for (int e = 0; e < s.num_envs(); ++e) {
