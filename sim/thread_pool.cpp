@@ -47,7 +47,9 @@ constexpr std::uint64_t Word(std::uint32_t gen, int next, int end) {
 }  // namespace
 
 ThreadPool::ThreadPool(int num_threads, std::chrono::microseconds spin)
-    : spin_(spin), ranges_(std::make_unique<Range[]>(num_threads > 0 ? num_threads : 1)) {
+    : spin_(spin),
+      ranges_(std::make_unique<Range[]>(num_threads > 0 ? num_threads : 1)),
+      done_(std::make_unique<Done[]>(num_threads > 0 ? num_threads : 1)) {
   if (num_threads < 1) throw std::invalid_argument("ThreadPool: num_threads must be >= 1");
   for (int t = 1; t < num_threads; ++t) workers_.emplace_back([this, t] { WorkerLoop(t); });
 }
@@ -62,8 +64,6 @@ ThreadPool::~ThreadPool() {
 }
 
 void ThreadPool::RunPiece(int piece, int thread) {
-  // Read the job now: once this piece is counted done, the caller may post the next job.
-  const int pieces = job_pieces_;
   const int begin = piece * job_grain_;
   const int end = std::min(job_n_, begin + job_grain_);
   try {
@@ -72,12 +72,14 @@ void ThreadPool::RunPiece(int piece, int thread) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!error_) error_ = std::current_exception();
   }
-  if (done_pieces_.fetch_add(1, std::memory_order_acq_rel) + 1 == pieces) {
-    // The caller may have given up spinning: wake it. Locking first orders this after its
-    // predicate check, so the notification cannot be lost.
-    std::lock_guard<std::mutex> lock(mutex_);
-    done_cv_.notify_one();
-  }
+  // Release: the piece's writes are visible to the caller once it has seen this count.
+  done_[thread].pieces.fetch_add(1, std::memory_order_release);
+}
+
+bool ThreadPool::AllDone() const {
+  int sum = 0;
+  for (int t = 0; t < num_threads(); ++t) sum += done_[t].pieces.load(std::memory_order_acquire);
+  return sum == job_pieces_;
 }
 
 void ThreadPool::Work(int thread, std::uint32_t gen) {
@@ -96,6 +98,13 @@ void ThreadPool::Work(int thread, std::uint32_t gen) {
       }
     }
   }
+  // Out of pieces. The caller may have given up spinning for the last of them: wake it.
+  // Locking first orders this after its predicate check, so the notification cannot be
+  // lost; every thread that ran a piece passes here after counting it.
+  if (thread != 0) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    done_cv_.notify_one();
+  }
 }
 
 void ThreadPool::ParallelFor(int n, int grain, const Job& fn) {
@@ -113,7 +122,7 @@ void ThreadPool::ParallelFor(int n, int grain, const Job& fn) {
   job_grain_ = grain;
   job_pieces_ = pieces;
   error_ = nullptr;
-  done_pieces_.store(0, std::memory_order_relaxed);
+  for (int t = 0; t < T; ++t) done_[t].pieces.store(0, std::memory_order_relaxed);
   const std::uint32_t gen = static_cast<std::uint32_t>(generation_.load() + 1);
   for (int t = 0; t < T; ++t) {
     ranges_[t].word.store(Word(gen, pieces * t / T, pieces * (t + 1) / T),
@@ -125,7 +134,7 @@ void ThreadPool::ParallelFor(int n, int grain, const Job& fn) {
     start_cv_.notify_all();
   }
   Work(0, gen);
-  auto done = [&] { return done_pieces_.load(std::memory_order_acquire) == pieces; };
+  auto done = [&] { return AllDone(); };
   if (!SpinUntil(spin_, done)) {
     std::unique_lock<std::mutex> lock(mutex_);
     done_cv_.wait(lock, done);

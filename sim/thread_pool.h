@@ -61,16 +61,23 @@ class ThreadPool {
   struct alignas(64) Range {
     std::atomic<std::uint64_t> word{0};
   };
+  // Pieces finished by one thread in the current job, on a cache line of its own: one shared
+  // counter bounced between the cores on every piece (~2 % of a step at 16 envs a piece).
+  struct alignas(64) Done {
+    std::atomic<int> pieces{0};
+  };
   static constexpr int kMaxPieces = 0xffff;
 
   void WorkerLoop(int thread);
   // Claims and runs pieces of job `gen`, own range first; returns when none are left.
   void Work(int thread, std::uint32_t gen);
   void RunPiece(int piece, int thread);
+  bool AllDone() const;
 
   std::chrono::microseconds spin_;
   std::vector<std::thread> workers_;
   std::unique_ptr<Range[]> ranges_;
+  std::unique_ptr<Done[]> done_;
   // The job: written before generation_ is published, read only by a thread holding a
   // claimed, unfinished piece (the caller does not return before every piece is done).
   const Job* job_ = nullptr;
@@ -78,7 +85,6 @@ class ThreadPool {
   int job_grain_ = 1;
   int job_pieces_ = 0;
   std::atomic<std::uint64_t> generation_{0};
-  std::atomic<int> done_pieces_{0};
   std::atomic<int> sleepers_{0};
   std::atomic<bool> stop_{false};
   std::mutex mutex_;  // guards the blocking paths and error_
