@@ -89,15 +89,16 @@ inline f8 InvMassAlong(const Scratch& sc, int b, f8 nx, f8 ny) {
 }
 
 /// Linear impulse (ix, iy) applied to body b: robots take only its component along the heading.
-inline void ApplyLinear(Scratch& sc, int b, f8 ix, f8 iy) {
+/// Only lanes in `on` change (see ApplyContactImpulse).
+inline void ApplyLinear(Scratch& sc, int b, f8 ix, f8 iy, m8 on) {
   if (b >= sc.num_robots) {
-    sc.vx[b] += sc.im[b] * ix;
-    sc.vy[b] += sc.im[b] * iy;
+    sc.vx[b] = Select(on, sc.vx[b] + sc.im[b] * ix, sc.vx[b]);
+    sc.vy[b] = Select(on, sc.vy[b] + sc.im[b] * iy, sc.vy[b]);
     return;
   }
   const f8 du = sc.im[b] * (ix * sc.c[b] + iy * sc.s[b]);
-  sc.vx[b] += du * sc.c[b];
-  sc.vy[b] += du * sc.s[b];
+  sc.vx[b] = Select(on, sc.vx[b] + du * sc.c[b], sc.vx[b]);
+  sc.vy[b] = Select(on, sc.vy[b] + du * sc.s[b], sc.vy[b]);
 }
 
 // --- Stage 1: collide. ---
@@ -141,7 +142,7 @@ void Collide(Scratch& sc, const Params& p, f8& max_pen) {
       k.mass_t = InvOrZero(kt);
       k.impulse_n = Select(active, sc.slot_n[slot], zero);
       k.impulse_t = Select(active, sc.slot_t[slot], zero);
-      max_pen = Max(max_pen, Select(active, -sep, zero));
+      max_pen = Select(active, Max(max_pen, -sep), max_pen);  // as if skipped elsewhere
       sc.contacts.push_back(k);
     }
   }
@@ -174,21 +175,26 @@ void Collide(Scratch& sc, const Params& p, f8& max_pen) {
       k.mass_t = InvOrZero(InvMassAlong(sc, a, -k.ny, k.nx) + sc.ii[a] * (k.ra * k.ra));
       k.impulse_n = Select(active, sc.slot_n[s], zero);
       k.impulse_t = Select(active, sc.slot_t[s], zero);
-      max_pen = Max(max_pen, Select(active, -sep, zero));
+      max_pen = Select(active, Max(max_pen, -sep), max_pen);  // as if skipped elsewhere
       sc.contacts.push_back(k);
     }
   }
 }
 
 // Applies impulse (jn * n + jt * t) to b and its opposite to a, at the contact points.
+// Lanes outside the contact keep their velocities exactly: adding a zero impulse is not a
+// no-op in IEEE arithmetic (-0.0f - -0.0f is +0.0f), and such a lane must come out as if the
+// pair had been skipped, which it is when no lane of the block is near it (the bits of an env
+// must not depend on its block-mates or on the block width).
 inline void ApplyContactImpulse(Scratch& sc, const Contact& k, f8 jn, f8 jt) {
   const f8 tx = -k.ny, ty = k.nx;
   const f8 ix = jn * k.nx + jt * tx;
   const f8 iy = jn * k.ny + jt * ty;
-  ApplyLinear(sc, k.a, -ix, -iy);
-  sc.w[k.a] -= sc.ii[k.a] * (k.ra * jt);
-  ApplyLinear(sc, k.b, ix, iy);
-  sc.w[k.b] -= sc.ii[k.b] * (k.rb * jt);
+  const m8 on = k.active;
+  ApplyLinear(sc, k.a, -ix, -iy, on);
+  sc.w[k.a] = Select(on, sc.w[k.a] - sc.ii[k.a] * (k.ra * jt), sc.w[k.a]);
+  ApplyLinear(sc, k.b, ix, iy, on);
+  sc.w[k.b] = Select(on, sc.w[k.b] - sc.ii[k.b] * (k.rb * jt), sc.w[k.b]);
 }
 
 // --- Stage 2: warm start. ---
@@ -597,9 +603,11 @@ bool StepBlock(const model::Model& m, BatchState& st, int block, Scratch& sc) {
     for (int it = 0; it < m.solver_iterations; ++it) Iterate(sc, m, p, /*use_bias=*/true);
     Integrate(sc, m, p);
     for (int it = 0; it < m.relax_iterations; ++it) Iterate(sc, m, p, /*use_bias=*/false);
+    // Lanes outside a contact store +0, as a skipped pair does, whatever the solver made of
+    // their unused impulses.
     for (const Contact& k : sc.contacts) {
-      sc.slot_n[k.slot] = k.impulse_n;
-      sc.slot_t[k.slot] = k.impulse_t;
+      sc.slot_n[k.slot] = Select(k.active, k.impulse_n, f8{});
+      sc.slot_t[k.slot] = Select(k.active, k.impulse_t, f8{});
     }
   }
   StoreBack(m, st, block, sc);

@@ -3,13 +3,19 @@
 #include <gtest/gtest.h>
 
 #include "sim/step.h"
+#include "tests/sim/env_hash.h"
 #include "tests/sim/sim_fixtures.h"
 
 namespace sim {
 namespace {
 
-std::uint64_t RunAndHash(const model::Model& m, int envs, int threads, int steps,
-                         std::uint64_t seed) {
+struct RunResult {
+  std::uint64_t hash;
+  int threads_used;
+};
+
+RunResult RunOnce(const model::Model& m, int envs, int threads, int steps, std::uint64_t seed,
+                  StepOptions options) {
   BatchState s(m, {.num_envs = envs, .seed = seed});
   ResetAll(m, s);
   testing::RandomActions team(envs, seed);
@@ -17,19 +23,51 @@ std::uint64_t RunAndHash(const model::Model& m, int envs, int threads, int steps
   ThreadPool pool(threads);
   for (int k = 0; k < steps; ++k) {
     team.Fill(s, a);
-    Step(m, s, a, &pool);
+    if (!options.auto_reset) ResetDone(m, s);
+    Step(m, s, a, &pool, options);
   }
-  return StateHash(s);
+  testing::EnvHasher h;
+  for (int e = 0; e < envs; ++e) h.Add(testing::EnvHash(s, e));
+  int used = 0;  // threads that stepped at least one block (each made its scratch)
+  for (const auto& sc : s.scratch) used += sc ? 1 : 0;
+  return {h.value(), used};
 }
 
-TEST(DeterminismTest, SameSeedSameBitsAtOneAndTwoThreads) {
+// The workers take blocks only when the OS runs them; on a loaded machine a short run may end
+// before a worker wakes, and proves nothing about the workers: such runs are repeated (the
+// bits must be the same either way).
+RunResult RunAndHash(const model::Model& m, int envs, int threads, int steps, std::uint64_t seed,
+                     StepOptions options = {}) {
+  RunResult r = RunOnce(m, envs, threads, steps, seed, options);
+  for (int attempt = 1; attempt < 20 && threads > 1 && r.threads_used < 2; ++attempt) {
+    const RunResult again = RunOnce(m, envs, threads, steps, seed, options);
+    EXPECT_EQ(again.hash, r.hash);
+    r = again;
+  }
+  return r;
+}
+
+TEST(DeterminismTest, SameSeedSameBitsAtOneTwoAndThreeThreads) {
   const model::Model m = testing::MakeModel(3, 2, 1, 1, /*episode_steps=*/150);
-  // 1000 steps: several episodes with auto-reset, contacts, walls.
-  const std::uint64_t h1 = RunAndHash(m, 37, 1, 1000, 7);
-  const std::uint64_t h2 = RunAndHash(m, 37, 2, 1000, 7);
-  EXPECT_EQ(h1, h2);
-  EXPECT_EQ(h1, RunAndHash(m, 37, 1, 1000, 7));
-  EXPECT_NE(h1, RunAndHash(m, 37, 1, 1000, 8)) << "the seed must matter";
+  // 450 steps: three episodes with auto-reset (done inside the parallel loop), contacts,
+  // walls. 300 envs (not a multiple of the block width): enough pieces for Step to wake the
+  // workers (small batches are left to the threads that are awake).
+  const RunResult h1 = RunAndHash(m, 300, 1, 450, 7);
+  const RunResult h2 = RunAndHash(m, 300, 2, 450, 7);
+  const RunResult h3 = RunAndHash(m, 300, 3, 450, 7);
+  EXPECT_EQ(h2.threads_used, 2) << "in 20 runs the worker never stepped a block";
+  EXPECT_GE(h3.threads_used, 2);
+  EXPECT_EQ(h1.hash, h2.hash);
+  EXPECT_EQ(h1.hash, h3.hash);
+  EXPECT_EQ(h1.hash, RunAndHash(m, 300, 1, 450, 7).hash);
+  EXPECT_NE(h1.hash, RunAndHash(m, 300, 1, 450, 8).hash) << "the seed must matter";
+  // Without auto-reset (the caller resets ended envs between steps): same bits too.
+  EXPECT_EQ(RunAndHash(m, 300, 1, 300, 7, {.auto_reset = false}).hash,
+            RunAndHash(m, 300, 2, 300, 7, {.auto_reset = false}).hash);
+  const model::Model big = testing::MakeModel(4, 3, 2, 1, 200);
+  const RunResult b4 = RunAndHash(big, 1000, 4, 150, 2);
+  EXPECT_GE(b4.threads_used, 2);
+  EXPECT_EQ(RunAndHash(big, 1000, 1, 150, 2).hash, b4.hash);
 }
 
 TEST(DeterminismTest, EnvTrajectoryDoesNotDependOnBatchSize) {
