@@ -72,7 +72,7 @@ TEST(PromisesCliTest, SeedMustBeAnUnsigned64BitInteger) {
   const std::string dir = TempDir("seed");
   for (const char* bad : {"-1", "18446744073709551616", "36893488147419103232", "1e3", "0x10",
                           "+5", "seven"}) {
-    for (const std::string cmd : {"eval -n 1 -q -s train -t greedy -o " + dir + "/eval",
+    for (const std::string& cmd : {"eval -n 1 -q -s train -t greedy -o " + dir + "/eval",
                                   "rollout -n 1 -q -o " + dir + "/r.jsonl",
                                   std::string("check -n 1 -q -t greedy --json ''")}) {
       const Result r = RunTihdp(cmd + " --seed " + bad);
@@ -208,7 +208,9 @@ TEST(PromisesCliTest, EvalWritesItsFilesAllOrNothing) {
   for (const char* f : {"report.html", "report.md", "results.json"}) {
     EXPECT_FALSE(std::filesystem::exists(out + "/" + f)) << f << "\n" << r.output;
   }
-  if (std::filesystem::exists(out)) EXPECT_EQ(Entries(out), std::vector<std::string>{});
+  if (std::filesystem::exists(out)) {
+    EXPECT_EQ(Entries(out), std::vector<std::string>{});
+  }
 }
 
 // Provenance and layout fallbacks in results.json, the Markdown report, the terminal, and the

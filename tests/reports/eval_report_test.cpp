@@ -44,7 +44,7 @@ TEST(EvalReportTest, TextTableHasThePaperShape) {
 TEST(EvalReportTest, WritesHtmlMarkdownAndJson) {
   const std::string dir = ::testing::TempDir() + "/tihdp_report_test";
   std::filesystem::remove_all(dir);
-  const auto paths = WriteEvalReport(dir, Rows(), {"tihdp eval", 1, 128, "2026-12-13T00:00:00Z"});
+  const auto paths = WriteEvalReport(dir, Rows(), {"tihdp eval", 1, 128, "2026-12-13T00:00:00Z", {}});
   ASSERT_EQ(paths.size(), 3u);
   std::ifstream html(paths[0]);
   const std::string h((std::istreambuf_iterator<char>(html)), {});
@@ -65,10 +65,10 @@ TEST(EvalReportTest, WritesHtmlMarkdownAndJson) {
 TEST(EvalReportTest, FailingFormatterLeavesNoPartialReport) {
   const std::string dir = ::testing::TempDir() + "/tihdp_report_partial";
   std::filesystem::remove_all(dir);
-  WriteEvalReport(dir, Rows(), {"first", 1, 1, "d"});
+  WriteEvalReport(dir, Rows(), {"first", 1, 1, "d", {}});
   std::vector<EvalRow> bad = Rows();
   bad[1].team = "bad\xFFname";
-  EXPECT_ANY_THROW(WriteEvalReport(dir, bad, {"SECOND-RUN", 1, 1, "d"}));
+  EXPECT_ANY_THROW(WriteEvalReport(dir, bad, {"SECOND-RUN", 1, 1, "d", {}}));
   int files = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     ++files;
@@ -80,7 +80,7 @@ TEST(EvalReportTest, FailingFormatterLeavesNoPartialReport) {
 }
 
 TEST(EvalReportTest, HtmlEscapesTheCommand) {
-  const std::string h = FormatTable3Html(Rows(), {"tihdp eval -s <x>&", 1, 1, ""});
+  const std::string h = FormatTable3Html(Rows(), {"tihdp eval -s <x>&", 1, 1, "", {}});
   EXPECT_THAT(h, HasSubstr("tihdp eval -s &lt;x&gt;&amp;"));
 }
 

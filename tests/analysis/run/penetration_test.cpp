@@ -56,7 +56,8 @@ RunExtremes ExtremesOfRun(const model::Model& m, const std::string& team, int ep
   for (int e = 0; e < episodes; ++e) {
     sim::ResetEnvWithSeed(m, state, e, analysis::EpisodeSeed(run_seed, e));
   }
-  auto policy = policy::MakeTeam({.name = team, .seed = run_seed}, m, episodes);
+  const policy::TeamSpec spec{.name = team, .seed = run_seed, .priority = {}, .policy_file = ""};
+  auto policy = policy::MakeTeam(spec, m, episodes);
   std::vector<int> all(episodes);
   std::iota(all.begin(), all.end(), 0);
   policy->OnEpisodeStart(m, state, all);
