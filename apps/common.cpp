@@ -53,15 +53,21 @@ bool ParseSeed(const std::string& text, std::uint64_t* seed) {
 }
 
 CLI::Option* AddSeedOption(CLI::App* cmd, std::uint64_t& seed, const std::string& help) {
+  // A transform, not a check: the text is rewritten to its canonical decimal form before
+  // CLI11 converts it, because CLI11 converts integers with strtoull(text, 0), which reads a
+  // leading 0 as octal ("010" would run as seed 8) and a leading 0x as hexadecimal.
   CLI::Validator seed_check(
       [](std::string& text) -> std::string {
         std::uint64_t v = 0;
-        if (ParseSeed(text, &v)) return {};
-        return "'" + text + "' is not a seed: expected a decimal integer in [0, " +
-               std::to_string(UINT64_MAX) + "]";
+        if (!ParseSeed(text, &v)) {
+          return "'" + text + "' is not a seed: expected a decimal integer in [0, " +
+                 std::to_string(UINT64_MAX) + "]";
+        }
+        text = std::to_string(v);
+        return {};
       },
       "UINT64");
-  return cmd->add_option("--seed", seed, help)->check(seed_check)->capture_default_str();
+  return cmd->add_option("--seed", seed, help)->transform(seed_check)->capture_default_str();
 }
 
 CLI::Validator FiniteTolerance(bool positive) {

@@ -38,7 +38,7 @@ class InterruptGuard {
   struct sigaction previous_[3];  // SIGINT, SIGTERM, SIGHUP before the guard.
 };
 
-/// "SIGINT", "SIGTERM", "SIGHUP" or "signal N".
+/// "SIGINT", "SIGTERM", "SIGHUP", or "a signal" for any other.
 const char* SignalName(int signal);
 
 }  // namespace apps

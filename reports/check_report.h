@@ -1,5 +1,5 @@
 #pragma once
-// Formatting the results of runtime monitors (analysis/monitors.h) for people and machines:
+// Formatting the results of runtime monitors (analysis/monitors/monitors.h) for people and machines:
 // a text summary table, a JSON document and JUnit XML (one testcase per monitor per input,
 // so CI systems show each invariant as a test).
 

@@ -111,7 +111,11 @@ std::string Errno(int err) { return std::strerror(err); }
 
 // Writes all of `text` to a new file and fsyncs it; throws naming `path` on any failure.
 void WriteAndSync(const std::string& path, std::string_view text) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  // The temporary's name is ours (it carries our pid): one left by an earlier process with the
+  // same pid (killed before it could clean up) is removed, and the file is created anew, never
+  // through a symlink planted under that name.
+  ::unlink(path.c_str());
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error(path + ": cannot create: " + Errno(errno));
   std::size_t done = 0;
   while (done < text.size()) {
@@ -175,8 +179,11 @@ std::string CheckWritable(const std::string& path) {
   }
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) return path + ": is a directory";
-  const std::string probe = TemporaryPathFor(path);
-  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  // A probe of its own, unique (mkstemp), so that no leftover file can make it fail.
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  std::string probe = ((parent.empty() ? std::filesystem::path(".") : parent) /
+                       ".tihdp-probe.XXXXXX").string();
+  const int fd = ::mkstemp(probe.data());
   if (fd < 0) return path + ": cannot create a file there: " + Errno(errno);
   ::close(fd);
   ::unlink(probe.c_str());

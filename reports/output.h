@@ -8,7 +8,9 @@
 // output files (report.md, report.html, results.json) formats all of them in memory first, then
 // commits them with OutputSet: every temporary is written and synced before the first rename,
 // so a failure while writing (a full disk, a name that cannot be created) leaves the previous
-// files untouched and no temporary behind.
+// files untouched and no temporary behind. The renames that follow are not one transaction:
+// one that fails (only if the directory itself changes under the run, e.g. is removed) leaves
+// the files renamed before it in place, and the error names the file.
 
 #include <cstdint>
 #include <fstream>
@@ -68,7 +70,8 @@ class OutputSet {
   void Add(std::string path, std::string text);
   /// Writes and syncs every temporary, then renames them all into place.
   /// @throws std::runtime_error naming the file and reason if any temporary cannot be written:
-  ///   then no final file has been touched and no temporary is left.
+  ///   then no final file has been touched and no temporary is left; or if a rename fails
+  ///   (see the top of this file), after removing the temporaries not yet renamed.
   /// @return the final paths, in the order added.
   std::vector<std::string> Commit();
 

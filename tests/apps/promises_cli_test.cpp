@@ -85,6 +85,13 @@ TEST(PromisesCliTest, SeedMustBeAnUnsigned64BitInteger) {
   const Result ok = RunTihdp("rollout -n 1 -q --seed 18446744073709551615 -o " + dir + "/max.jsonl");
   ASSERT_EQ(ok.exit_code, 0) << ok.output;
   EXPECT_EQ(sim::ReadRolloutFile(dir + "/max.jsonl").header.seed, 18446744073709551615ull);
+  // Leading zeros are decimal too (CLI11 alone would read "010" as octal 8, "08" not at all).
+  for (const auto& [text, value] : {std::pair{"010", 10ull}, std::pair{"08", 8ull}}) {
+    const std::string file = dir + "/zeros" + text + ".jsonl";
+    const Result z = RunTihdp("rollout -n 1 -q --seed " + std::string(text) + " -o " + file);
+    ASSERT_EQ(z.exit_code, 0) << text << "\n" << z.output;
+    EXPECT_EQ(sim::ReadRolloutFile(file).header.seed, value) << text;
+  }
 }
 
 // Before: every episode ran, then the report could not be written (exit 1).
@@ -102,48 +109,84 @@ TEST(PromisesCliTest, UnwritableOutputFailsBeforeAnyEpisode) {
   EXPECT_THAT(existing.output, HasSubstr("--out: /proc/1/r.jsonl: cannot create a file there"));
 }
 
+/// Starts `tihdp rollout` of many episodes into `dir` and returns once it is writing (its
+/// temporary exists and has grown), at most ~60 s. Signal dispositions the test process set to
+/// SIG_IGN are inherited by the child, as from a shell's `nohup` or `&`.
+pid_t SpawnLongRollout(const std::string& dir) {
+  const std::string binary = tihdp_testing::TihdpBinary();
+  std::vector<std::string> args = {binary, "rollout", "-n", "100000", "-q", "-o", dir + "/r.jsonl"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, binary.c_str(), nullptr, nullptr, argv.data(), environ) != 0) return 0;
+  bool writing = false;
+  for (int k = 0; k < 6000 && !writing; ++k) {
+    for (const std::string& name : Entries(dir)) {
+      std::error_code ec;
+      writing = writing || std::filesystem::file_size(dir + "/" + name, ec) > 100000;
+    }
+    if (!writing) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (!writing) {
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+    return 0;
+  }
+  return pid;
+}
+
+/// Waits for `pid` to stop by itself; one that does not within ~30 s is killed (a safety net
+/// for the test, not a timing assertion) and reported. Returns the wait status.
+int WaitOrKill(pid_t pid, const std::string& what) {
+  int status = 0;
+  pid_t done = 0;
+  for (int k = 0; k < 3000 && done == 0; ++k) {
+    done = waitpid(pid, &status, WNOHANG);
+    if (done == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (done == 0) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    ADD_FAILURE() << "the rollout did not stop after " << what;
+  }
+  return status;
+}
+
 // Before: SIGINT killed the process and left NAME.jsonl.tmp (226 MB after 3 s). Now the first
 // signal stops the run, the temporary is removed and the exit code is 128 + SIGINT.
 TEST(PromisesCliTest, InterruptedRolloutLeavesNoFile) {
   for (int sig : {SIGINT, SIGTERM}) {
     const std::string dir = TempDir("sigint" + std::to_string(sig));
-    const std::string out = dir + "/r.jsonl";
-    const std::string binary = tihdp_testing::TihdpBinary();
-    std::vector<std::string> args = {binary, "rollout", "-n", "100000", "-q", "-o", out};
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    pid_t pid = 0;
-    ASSERT_EQ(posix_spawn(&pid, binary.c_str(), nullptr, nullptr, argv.data(), environ), 0);
-    // Wait until the child is writing (its temporary exists and has grown), at most ~60 s.
-    bool writing = false;
-    for (int k = 0; k < 6000 && !writing; ++k) {
-      for (const std::string& name : Entries(dir)) {
-        std::error_code ec;
-        writing = writing || std::filesystem::file_size(dir + "/" + name, ec) > 100000;
-      }
-      if (!writing) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    ASSERT_TRUE(writing) << "the rollout never started writing";
+    const pid_t pid = SpawnLongRollout(dir);
+    ASSERT_NE(pid, 0) << "the rollout never started writing";
     ASSERT_EQ(kill(pid, sig), 0);
-    // The child must stop by itself; one that ignores the signal is killed after ~30 s (a
-    // safety net for the test, not a timing assertion) and the test fails below.
-    int status = 0;
-    pid_t done = 0;
-    for (int k = 0; k < 3000 && done == 0; ++k) {
-      done = waitpid(pid, &status, WNOHANG);
-      if (done == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    if (done == 0) {
-      kill(pid, SIGKILL);
-      done = waitpid(pid, &status, 0);
-      ADD_FAILURE() << "the rollout ignored " << sig;
-    }
-    ASSERT_EQ(done, pid);
+    const int status = WaitOrKill(pid, "signal " + std::to_string(sig));
     ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
     EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
     EXPECT_EQ(Entries(dir), std::vector<std::string>{}) << "files left behind";
   }
+}
+
+// A signal the caller ignores stays ignored (`nohup tihdp ...` must survive a hangup); the
+// ones it does not ignore still stop the run. Before: SIGHUP stopped it even under nohup.
+TEST(PromisesCliTest, SignalsTheCallerIgnoresStayIgnored) {
+  const std::string dir = TempDir("sighup");
+  struct sigaction ignore {}, previous {};
+  ignore.sa_handler = SIG_IGN;
+  sigemptyset(&ignore.sa_mask);
+  ASSERT_EQ(sigaction(SIGHUP, &ignore, &previous), 0);
+  const pid_t pid = SpawnLongRollout(dir);
+  sigaction(SIGHUP, &previous, nullptr);
+  ASSERT_NE(pid, 0) << "the rollout never started writing";
+  ASSERT_EQ(kill(pid, SIGHUP), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  int status = 0;
+  EXPECT_EQ(waitpid(pid, &status, WNOHANG), 0) << "SIGHUP stopped a run that ignores it";
+  kill(pid, SIGINT);
+  status = WaitOrKill(pid, "SIGINT");
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGINT);
 }
 
 // Before: `-m I1 r.jsonl` took r.jsonl as a second monitor ("unknown monitor or tag"), and

@@ -108,5 +108,26 @@ TEST(OutputTest, CheckWritableNamesThePathAndReason) {
   std::filesystem::remove_all(dir);
 }
 
+// A temporary left by an earlier process with our pid (killed before it cleaned up; pids repeat
+// in containers) blocks neither the check nor the write. Before: "cannot create a file there:
+// File exists" (the probe used the temporary's name with O_EXCL). A symlink planted under the
+// temporary's name is not followed.
+TEST(OutputTest, LeftoverTemporaryBlocksNothingAndSymlinksAreNotFollowed) {
+  const auto dir = Scratch("leftover");
+  const std::string path = (dir / "r.json").string();
+  { std::ofstream(TemporaryPathFor(path)) << "stale"; }
+  EXPECT_EQ(CheckWritable(path), "");
+  WriteFileAtomic(path, "fresh");
+  EXPECT_EQ(Slurp(path), "fresh");
+  const auto victim = dir / "victim.txt";
+  { std::ofstream(victim) << "keep"; }
+  std::filesystem::create_symlink(victim, TemporaryPathFor(path));
+  WriteFileAtomic(path, "again");
+  EXPECT_EQ(Slurp(path), "again");
+  EXPECT_EQ(Slurp(victim), "keep");
+  EXPECT_EQ(Names(dir), (std::vector<std::string>{"r.json", "victim.txt"}));
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace reports

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <limits>
 #include <memory>
 #include <vector>
@@ -231,6 +233,32 @@ TEST(FpEnvTest, ResetBitsDoNotDependOnTheCallersMode) {
   }
   for (std::size_t k = 1; k < hashes.size(); ++k) {
     EXPECT_EQ(hashes[k], hashes[0]) << "caller mode " << std::hex << kModes[k];
+  }
+}
+
+// Recorded headings (rollouts read robot_theta, outside any simulator entry point) must not
+// depend on the caller's mode either. They come from atan2, which glibc evaluates in
+// round-to-nearest whatever the caller's mode (it sets and restores the rounding itself), so
+// robot_theta needs no guard of its own: this checks that promise, not code of ours (a guard
+// added or removed in robot_theta does not change the result here).
+TEST(FpEnvTest, HeadingsReadBackDoNotDependOnTheCallersMode) {
+  const model::Model m = model::Compile(model::LoadScenario("train"));
+  BatchState s(m, {.num_envs = 256, .seed = 5});
+  ResetAll(m, s);
+  std::vector<std::vector<double>> thetas;
+  for (std::uint32_t mode : kModes) {
+    std::vector<double> t;
+    WithMxcsr(mode, [&] {
+      for (int e = 0; e < s.num_envs(); ++e) {
+        for (int i = 0; i < m.num_robots; ++i) t.push_back(s.robot_theta(e, i));
+      }
+    });
+    thetas.push_back(std::move(t));
+  }
+  for (std::size_t k = 1; k < thetas.size(); ++k) {
+    EXPECT_EQ(std::memcmp(thetas[k].data(), thetas[0].data(), thetas[0].size() * sizeof(double)),
+              0)
+        << "caller mode " << std::hex << kModes[k];
   }
 }
 

@@ -160,7 +160,7 @@ TEST(MonitorsLiveTest, LiveAndFileChecksOfTheSameRunAgree) {
 }
 
 TEST(MonitorsLiveTest, PrioritizedTeamKeepsTheInvariantsProjectedAndBreaksThemAsPaper) {
-  if (!HasTeam("prioritized")) GTEST_SKIP() << "no 'prioritized' team in this build";
+  ASSERT_TRUE(HasTeam("prioritized")) << "the prioritized team is always built";
   const model::Model m = Scenario("train", 120);
   RunOptions o;
   o.episodes = 4;
