@@ -161,15 +161,15 @@ void AddCheckCommand(CLI::App& app, const std::string& command_line, int* exit_c
   cmd->add_option("-s,--scenario", args->scenario,
                   "Scenario name or YAML file of the fresh rollouts (default train)");
   cmd->add_option("-n,--episodes", args->episodes, "Fresh episodes to run")
-      ->check(CLI::Range(1, 1000000))
+      ->transform(DecimalInRange(1, 1000000))
       ->capture_default_str();
   AddSeedOption(cmd, args->seed, "Random seed of the fresh rollouts");
   AddTeamOptions(cmd, args->team_args);
   cmd->add_option("-j,--threads", args->threads, "Simulator threads")
-      ->check(CLI::Range(1, 256))
+      ->transform(DecimalInRange(1, 256))
       ->capture_default_str();
   cmd->add_option("--batch", args->batch, "Environments stepped together")
-      ->check(CLI::Range(1, 65536))
+      ->transform(DecimalInRange(1, 65536))
       ->capture_default_str();
   // One value per occurrence (or a comma list): a greedy vector option would take the rollout
   // file after `-m I1` as a second monitor name.
@@ -185,7 +185,7 @@ void AddCheckCommand(CLI::App& app, const std::string& command_line, int* exit_c
   cmd->add_option("--junit", args->junit,
                   "Write JUnit XML here: one testcase per monitor per input");
   cmd->add_option("--keep", args->keep, "Violations kept (and reported) per monitor and input")
-      ->check(CLI::Range(0, 1000000))
+      ->transform(DecimalInRange(0, 1000000))
       ->capture_default_str();
   cmd->add_option("--simplex-tol", args->simplex_tol, "I1: allowed |sum phi - 1|")
       ->check(FiniteTolerance(/*positive=*/true))

@@ -122,15 +122,15 @@ void AddEvalCommand(CLI::App& app, const std::string& command_line, int* exit_co
   cmd->add_option("-t,--team", args->teams, "Teams to evaluate (repeatable)")
       ->capture_default_str();
   cmd->add_option("-n,--episodes", args->episodes, "Episodes per scenario and team")
-      ->check(CLI::Range(1, 1000000))
+      ->transform(DecimalInRange(1, 1000000))
       ->capture_default_str();
   AddSeedOption(cmd, args->seed,
                 "Random seed: episode k starts from (seed, k), whatever the batch and threads");
   cmd->add_option("-j,--threads", args->threads, "Simulator threads")
-      ->check(CLI::Range(1, 256))
+      ->transform(DecimalInRange(1, 256))
       ->capture_default_str();
   cmd->add_option("--batch", args->batch, "Environments stepped together")
-      ->check(CLI::Range(1, 65536))
+      ->transform(DecimalInRange(1, 65536))
       ->capture_default_str();
   cmd->add_option("-o,--out", args->out, "Directory for report.html, report.md, results.json")
       ->capture_default_str();

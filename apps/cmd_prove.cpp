@@ -73,14 +73,14 @@ void AddProveCommand(CLI::App& app, const std::string&, int* exit_code) {
       "(0,1) free), replayed counterexamples for the paper variant.\nExit 0 when projected is "
       "proved and every paper size has a counterexample confirmed in C++, 1 otherwise.");
   cmd->add_option("--max-objects", args->max_objects, "Check every M in 1..max")
-      ->check(CLI::Range(1, 16))
+      ->transform(DecimalInRange(1, 16))
       ->capture_default_str();
   cmd->add_option("--max-robots", args->max_robots, "Check every N in 1..max")
-      ->check(CLI::Range(1, 16))
+      ->transform(DecimalInRange(1, 16))
       ->capture_default_str();
   cmd->add_option("--timeout-ms", args->timeout_ms,
                   "Z3 timeout per query (a timeout is 'unknown', exit 1)")
-      ->check(CLI::Range(1u, 3600000u))
+      ->transform(DecimalInRange(1, 3600000))
       ->capture_default_str();
   cmd->add_option("--variant", args->variant, "Which variant(s) to check")
       ->check(CLI::IsMember({"paper", "projected", "both"}))

@@ -94,11 +94,11 @@ void AddRolloutCommand(CLI::App& app, const std::string&, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("-t,--team", args->team, "Team policy")->capture_default_str();
   cmd->add_option("-n,--episodes", args->episodes, "Episodes to record")
-      ->check(CLI::Range(1, 100000))
+      ->transform(DecimalInRange(1, 100000))
       ->capture_default_str();
   AddSeedOption(cmd, args->seed, "Random seed (episode k starts from (seed, k))");
   cmd->add_option("-j,--threads", args->threads, "Simulator threads")
-      ->check(CLI::Range(1, 256))
+      ->transform(DecimalInRange(1, 256))
       ->capture_default_str();
   cmd->add_option("-o,--out", args->out,
                   "Output file (default out/rollouts/<scenario>-<team>-seed<seed>.jsonl)");

@@ -47,6 +47,9 @@ bool ParseSeed(const std::string& text, std::uint64_t* seed);
 /// A validator for tolerances: a finite number >= 0 (> 0 if `positive`); NaN and infinities are
 /// rejected with the value in the message.
 CLI::Validator FiniteTolerance(bool positive);
+/// A decimal integer in [lo, hi], rewritten to its canonical form before CLI11 converts it
+/// (CLI11 reads a leading 0 as octal: "-n 010" would run 8 episodes). Use with transform().
+CLI::Validator DecimalInRange(int lo, int hi);
 
 /// RunOptions from the flags every episode-running command has.
 analysis::RunOptions MakeRunOptions(int episodes, std::uint64_t seed, int threads, int batch);

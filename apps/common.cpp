@@ -83,6 +83,21 @@ CLI::Validator FiniteTolerance(bool positive) {
       positive ? "POSITIVE FINITE" : "NONNEGATIVE FINITE");
 }
 
+CLI::Validator DecimalInRange(int lo, int hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        long long v = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v, 10);
+        if (ec == std::errc() && end == text.data() + text.size() && v >= lo && v <= hi) {
+          text = std::to_string(v);
+          return {};
+        }
+        return "'" + text + "' is not a decimal integer in [" + std::to_string(lo) + ", " +
+               std::to_string(hi) + "]";
+      },
+      "INT in [" + std::to_string(lo) + " - " + std::to_string(hi) + "]");
+}
+
 analysis::RunOptions MakeRunOptions(int episodes, std::uint64_t seed, int threads, int batch) {
   analysis::RunOptions o;
   o.episodes = episodes;

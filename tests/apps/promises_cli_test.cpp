@@ -94,6 +94,20 @@ TEST(PromisesCliTest, SeedMustBeAnUnsigned64BitInteger) {
   }
 }
 
+// Before: CLI11 converted counts with strtol(text, 0): "-n 010" ran 8 episodes, "-n 08" failed
+// with CLI11's own message. Counts are decimal, and anything else names the option and range.
+TEST(PromisesCliTest, CountsAreDecimalIntegersInTheirRange) {
+  const std::string dir = TempDir("counts");
+  const Result r = RunTihdp("eval -s train -t greedy -n 010 --batch 08 -q -o " + dir + "/e");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(ReadJson(dir + "/e/results.json")["meta"]["episodes"], 10);
+  for (const char* bad : {"-n 1e2", "-n 0", "-n -3", "--batch 0x10", "-j 300", "-n ten"}) {
+    const Result b = RunTihdp(std::string("eval -q -o ") + dir + "/b " + bad);
+    EXPECT_EQ(b.exit_code, 2) << bad << "\n" << b.output;
+    EXPECT_THAT(b.output, HasSubstr("is not a decimal integer in [")) << bad;
+  }
+}
+
 // Before: every episode ran, then the report could not be written (exit 1).
 TEST(PromisesCliTest, UnwritableOutputFailsBeforeAnyEpisode) {
   const Result r = RunTihdp("eval -n 64 -s train -t greedy -q -o /proc/1/xx");
