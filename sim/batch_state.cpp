@@ -1,11 +1,11 @@
 #include "sim/batch_state.h"
 
 #include <cmath>
-#include <cstring>
 #include <stdexcept>
 #include <string>
 
 #include "sim/detail/solver.h"
+#include "sim/fnv1a.h"
 
 namespace sim {
 
@@ -26,7 +26,7 @@ BatchState::BatchState(const model::Model& model, const BatchOptions& options)
   const std::size_t B = N + M;
   const std::size_t pairs = B * (B - 1) / 2;
   for (AlignedVector<float>* v : {&rx, &ry, &rc, &rs, &rvx, &rvy, &rw, &cmd_v, &cmd_w,
-                                  &imp_wheel_l, &imp_wheel_r, &imp_lateral}) {
+                                  &imp_wheel_l, &imp_wheel_r}) {
     v->assign(N * P, 0.0f);
   }
   for (AlignedVector<float>* v : {&ox, &oy, &oth, &ovx, &ovy, &ow, &o_inv_mass, &o_inv_inertia,
@@ -69,28 +69,13 @@ double BatchState::robot_theta(int env, int i) const {
   return std::atan2(static_cast<double>(rs[R(env, i)]), static_cast<double>(rc[R(env, i)]));
 }
 
-namespace {
-struct Fnv {
-  std::uint64_t h = 1469598103934665603ull;
-  template <typename T>
-  void Add(const T& v) {
-    unsigned char bytes[sizeof(T)];
-    std::memcpy(bytes, &v, sizeof(T));
-    for (unsigned char b : bytes) {
-      h ^= b;
-      h *= 1099511628211ull;
-    }
-  }
-};
-}  // namespace
-
 std::uint64_t StateHash(const BatchState& s) {
-  Fnv f;
+  Fnv1a f;
   for (int e = 0; e < s.num_envs(); ++e) {
     for (int i = 0; i < s.num_robots(); ++i) {
       const std::size_t k = s.R(e, i);
       for (const AlignedVector<float>* v : {&s.rx, &s.ry, &s.rc, &s.rs, &s.rvx, &s.rvy, &s.rw,
-                                            &s.imp_wheel_l, &s.imp_wheel_r, &s.imp_lateral}) {
+                                            &s.imp_wheel_l, &s.imp_wheel_r}) {
         f.Add((*v)[k]);
       }
     }
@@ -113,7 +98,7 @@ std::uint64_t StateHash(const BatchState& s) {
     f.Add(s.episode[e]);
     f.Add(s.ep_seed[e]);
   }
-  return f.h;
+  return f.value();
 }
 
 }  // namespace sim

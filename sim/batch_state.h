@@ -120,8 +120,9 @@ class BatchState {
   // Commands applied in the last step (after limits).
   AlignedVector<float> cmd_v, cmd_w;
   std::vector<std::int8_t> cmd_d;
-  // Warm-start impulses (N s): wheels and lateral (N), ground friction (M), contacts.
-  AlignedVector<float> imp_wheel_l, imp_wheel_r, imp_lateral;
+  // Warm-start impulses (N s): wheels (N; no lateral one: robots cannot slide sideways by
+  // construction, sim/detail/solver.cpp), ground friction (M), contacts.
+  AlignedVector<float> imp_wheel_l, imp_wheel_r;
   AlignedVector<float> imp_fric_x, imp_fric_y, imp_fric_w;
   AlignedVector<float> imp_pair_n, imp_pair_t;  ///< [pair * padded + env], pairs a < b.
   AlignedVector<float> imp_wall_n, imp_wall_t;  ///< [(body * 4 + wall) * padded + env].

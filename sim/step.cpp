@@ -111,7 +111,7 @@ void ClearEnvDynamics(BatchState& s, int env) {
     s.rvx[k] = s.rvy[k] = s.rw[k] = 0.0f;
     s.cmd_v[k] = s.cmd_w[k] = 0.0f;
     s.cmd_d[k] = -1;
-    s.imp_wheel_l[k] = s.imp_wheel_r[k] = s.imp_lateral[k] = 0.0f;
+    s.imp_wheel_l[k] = s.imp_wheel_r[k] = 0.0f;
   }
   for (int l = 0; l < M; ++l) {
     const std::size_t k = s.R(env, l);

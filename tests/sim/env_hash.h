@@ -5,28 +5,13 @@
 // penetration included, and they hash the bytes: -0.0f and +0.0f differ.
 
 #include <cstdint>
-#include <cstring>
 
 #include "sim/batch_state.h"
+#include "sim/fnv1a.h"
 
 namespace sim::testing {
 
-class EnvHasher {
- public:
-  template <typename T>
-  void Add(const T& v) {
-    unsigned char bytes[sizeof(T)];
-    std::memcpy(bytes, &v, sizeof(T));
-    for (unsigned char b : bytes) {
-      h_ ^= b;
-      h_ *= 1099511628211ull;
-    }
-  }
-  std::uint64_t value() const { return h_; }
-
- private:
-  std::uint64_t h_ = 1469598103934665603ull;
-};
+using EnvHasher = sim::Fnv1a;
 
 /// FNV-1a over every stored field of env `e` (padding envs work too).
 inline std::uint64_t EnvHash(const BatchState& s, int e) {
@@ -36,7 +21,7 @@ inline std::uint64_t EnvHash(const BatchState& s, int e) {
     const std::size_t k = s.R(e, i);
     for (const AlignedVector<float>* v :
          {&s.rx, &s.ry, &s.rc, &s.rs, &s.rvx, &s.rvy, &s.rw, &s.cmd_v, &s.cmd_w, &s.imp_wheel_l,
-          &s.imp_wheel_r, &s.imp_lateral}) {
+          &s.imp_wheel_r}) {
       f.Add((*v)[k]);
     }
     f.Add(s.cmd_d[k]);
