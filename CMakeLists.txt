@@ -62,6 +62,11 @@ find_package(Threads REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+# libtorch 1.13 (Debian's libtorch-dev): the learned policies and MAPPO (policy/learned/).
+# Not needed by the fuzz builds, which build only simulator targets.
+if(NOT TIHDP_FUZZ)
+  find_package(Torch REQUIRED)
+endif()
 
 # Build provenance (commit, build type) recorded in results, reports and rollout headers. The
 # header is regenerated at every build but rewritten only when its content changes, so a new

@@ -1,0 +1,95 @@
+#pragma once
+// Observations and rewards of the learned policies (paper, Section IV), torch-free.
+//
+// Every builder writes plain floats into a caller-owned row, so the same code feeds training
+// (rows of all robots of all environments, one batched network call) and execution.
+//
+// Frames and scales. Positions and velocities are expressed in the observing robot's own frame
+// (x forward, y left, origin at the robot): p_R = R(theta)^T (p_W - x_W), v_R = R(theta)^T v_W.
+// Positions are multiplied by ObsConfig::pos_scale (1/m), velocities by 1 / max_speed_mps, so
+// that the inputs are O(1). A "slot" that has no entity (fewer than J other robots, fewer than
+// K undelivered objects) is all zeros with its presence flag 0.
+//
+// Row layouts (sizes from the functions below):
+//   own command u_i  [v / v_max, omega / omega_max]                    (kOwnFeatures = 2)
+//   robot slot       [present, px, py, vx, vy]                          (kRobotSlot = 5)
+//   object slot      [present, px, py, goal px, goal py, vx, vy]        (kObjectSlot = 7)
+//
+//   higher, local (TIHDP and two-layered-local): [u_i, J robot slots, K object slots]
+//     the J nearest other robots and the K nearest undelivered objects, nearest first
+//     (ties: lower index first).
+//   higher, global (two-layered-global): [u_i, N-1 robot slots, M object slots]
+//     every other robot in index order and every object in id order; a delivered object's
+//     slot has present = 0 but keeps its position (the global policy sees everything).
+//   lower: [u_i, nearest other robot slot, target object slot (l*_i), nearest other object
+//     slot (position, velocity; goal fields 0)]; with no target (every object delivered) the
+//     target slot is zeros with present 0.
+//   critic (centralized state, training only): [step / episode_steps, every robot
+//     (x, y, cos, sin, vx, vy) in the world frame, every object (x, y, goal x, goal y, vx, vy,
+//     delivered)], world positions scaled by pos_scale, followed by the robot's own row of the
+//     layer the critic belongs to (MAPPO's agent-specific global state).
+#include <span>
+#include <vector>
+
+#include "model/model.h"
+#include "sim/batch_state.h"
+
+namespace policy {
+
+inline constexpr int kOwnFeatures = 2;
+inline constexpr int kRobotSlot = 5;
+inline constexpr int kObjectSlot = 7;
+inline constexpr int kCriticRobot = 6;
+inline constexpr int kCriticObject = 7;
+
+struct ObsConfig {
+  int j_robots = 2;         ///< J: other robots the higher layer sees (>= 1).
+  int k_objects = 3;        ///< K: undelivered objects the higher layer sees (>= 1).
+  float pos_scale = 0.5f;   ///< 1/m: positions are multiplied by this (arena +-4 m -> +-2).
+  /// E (m): robot-to-target distance within which the control reward's bonus e_i = 1 applies
+  /// (paper, Section IV-B). 0.4 m = robot radius 0.16 + object radius 0.15 + 9 cm: in contact
+  /// or about to be.
+  float near_m = 0.4f;
+};
+
+/// @throws std::invalid_argument naming the field if J or K < 1, pos_scale or near_m not
+///   finite and > 0.
+void ValidateObsConfig(const ObsConfig& config);
+
+int HigherLocalObsSize(const ObsConfig& config);                 ///< 2 + 5J + 7K
+int HigherGlobalObsSize(int num_robots, int num_objects);        ///< 2 + 5(N-1) + 7M
+int LowerObsSize();                                              ///< 2 + 5 + 7 + 7
+int CriticStateSize(int num_robots, int num_objects);            ///< 1 + 6N + 7M (shared part)
+
+/// Higher-layer row of robot `robot` in `env` (local variant) and the ids of the K object
+/// slots (-1 for an empty slot), nearest first.
+/// @pre row.size() == HigherLocalObsSize(config), ids.size() == config.k_objects.
+void BuildHigherLocalObs(const model::Model& model, const sim::BatchState& state,
+                         const ObsConfig& config, int env, int robot, std::span<float> row,
+                         std::span<int> ids);
+
+/// Higher-layer row of the global variant. @pre row.size() == HigherGlobalObsSize(N, M).
+void BuildHigherGlobalObs(const model::Model& model, const sim::BatchState& state,
+                          const ObsConfig& config, int env, int robot, std::span<float> row);
+
+/// Lower-layer row for robot `robot` working on object `target` (-1: none).
+/// @pre row.size() == LowerObsSize().
+void BuildLowerObs(const model::Model& model, const sim::BatchState& state,
+                   const ObsConfig& config, int env, int robot, int target,
+                   std::span<float> row);
+
+/// The shared part of the critic's input for `env`. @pre row.size() == CriticStateSize(N, M).
+void BuildCriticState(const model::Model& model, const sim::BatchState& state,
+                      const ObsConfig& config, int env, std::span<float> row);
+
+/// r_hi: sum over every object of r_l (the object's velocity toward its goal, from the last
+/// Step), the same for every robot of `env`.
+float HigherReward(const sim::BatchState& state, int env);
+
+/// r_lo_i = r_{l*_i} + min(0, r_nearest) + e_i (paper, Section IV-B): r_nearest is the reward
+/// of the object nearest to the robot other than its target; e_i = 1 if v_i . (z_{l*} - x_i) > 0
+/// or ||z_{l*} - x_i|| < near_m, else 0. With no target (-1) r_{l*} = e_i = 0.
+float LowerReward(const sim::BatchState& state, const ObsConfig& config, int env, int robot,
+                  int target);
+
+}  // namespace policy

@@ -1,0 +1,76 @@
+#pragma once
+// The one configuration of a MAPPO training run (CleanRL's Args, Drake's config structs):
+// documented defaults, validated once, saved whole into every run folder
+// (runs/NAME/train_config.json) and into every checkpoint and policy file. Torch-free.
+//
+// Defaults start from MAPPO's MPE settings (Yu et al. 2022: lr 7e-4, clip 0.2, gamma 0.99,
+// GAE lambda 0.95, value normalization, Huber value loss, gradient-norm clip 10, recurrent
+// chunks of 10); epochs and minibatches are chosen by measured learning per wall-clock second
+// on this machine (BENCHMARKS.md, "Training").
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "policy/learned/observations.h"
+
+namespace policy {
+
+/// The four methods of the paper's Table III.
+enum class Method {
+  kTihdp,        ///< TIHDP with communication: K + 2 Bernoulli outputs -> priority layer.
+  kTihdpNoCom,   ///< TIHDP without communication (sigma = 0 for every robot).
+  kLocal,        ///< Two-layered-local: the higher layer picks one of its K nearest objects.
+  kGlobal,       ///< Two-layered-global: sees all N robots and M objects, picks an object id.
+};
+std::string_view ToString(Method m);  ///< "tihdp", "tihdp-nocom", "local", "global".
+/// @throws std::invalid_argument listing the known names.
+Method ParseMethod(std::string_view s);
+
+struct TrainConfig {
+  Method method = Method::kTihdp;
+  ObsConfig obs;
+  double k_phi = 0.1;                    ///< Priority-layer time constant (Table II).
+
+  // Networks (Table II): actors [256, 128, 64]; the higher actor adds an LSTM of lstm_size.
+  std::vector<int> actor_hidden = {256, 128, 64};
+  int lstm_size = 64;
+  std::vector<int> critic_hidden = {256, 128};  ///< Centralized critics (feed-forward).
+
+  // Rollouts.
+  int num_envs = 64;            ///< Environments stepped together.
+  int rollout_steps = 100;      ///< Control steps per environment per iteration.
+  std::uint64_t seed = 1;       ///< Layouts, initial weights and action sampling.
+
+  // PPO / MAPPO.
+  double lr = 7e-4;             ///< Adam, actors and critics.
+  double adam_eps = 1e-5;
+  int epochs = 5;
+  int minibatches = 2;
+  double clip = 0.2;            ///< Policy ratio clip.
+  double value_clip = 0.2;      ///< Clip of the value change (normalized units).
+  double gamma = 0.99;
+  double gae_lambda = 0.95;
+  double entropy_coef = 0.01;
+  double value_coef = 1.0;
+  double huber_delta = 10.0;
+  double max_grad_norm = 10.0;
+  int chunk_length = 10;        ///< Recurrent training chunk (steps).
+  bool value_norm = true;       ///< Running mean/variance normalization of value targets.
+
+  // Budget and machine.
+  long long total_env_steps = 20'000'000;  ///< Stop after this many env-steps.
+  int torch_threads = 1;        ///< torch intra-op threads (set explicitly).
+  int sim_threads = 1;          ///< Simulator threads.
+  int checkpoint_every = 1;     ///< Iterations between checkpoints.
+};
+
+/// @throws std::invalid_argument naming the field and the value.
+void ValidateTrainConfig(const TrainConfig& config);
+
+/// JSON (which is YAML) text of the config, every field, and back. FromJson rejects unknown
+/// keys and wrong types, naming `source` and the field; missing keys keep their defaults.
+std::string TrainConfigToJson(const TrainConfig& config);
+TrainConfig TrainConfigFromJson(std::string_view text, std::string_view source);
+
+}  // namespace policy

@@ -1,0 +1,78 @@
+#pragma once
+// MAPPO training of the learned policies on the batched simulator (centralized training,
+// decentralized execution). Torch-free interface (pimpl): the command line and the tests see
+// no torch headers.
+//
+// One iteration: `rollout_steps` control steps of `num_envs` environments with every network
+// call batched over all robots of all environments, then GAE and `epochs` PPO epochs per layer
+// (higher and lower layers learn at the same time, each with its actor, its centralized critic
+// and its value normalizer).
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "model/model.h"
+#include "policy/learned/train_config.h"
+
+namespace policy {
+
+/// What one iteration measured (one row of the run's log.csv).
+struct IterationLog {
+  int iteration = 0;                ///< 1-based.
+  long long env_steps = 0;          ///< Total after this iteration.
+  double return_hi = 0;             ///< Mean undiscounted episode return of r_hi (per robot);
+  double return_lo = 0;             ///< of r_lo; over episodes that ended in this iteration
+  int episodes = 0;                 ///< (0 episodes: the last known value is repeated).
+  double cor = 0;                   ///< COR of those episodes (NaN-free; last known if none).
+  double tocr = 0;
+  // Per layer: [0] higher, [1] lower.
+  double policy_loss[2] = {0, 0};
+  double value_loss[2] = {0, 0};
+  double entropy[2] = {0, 0};
+  double approx_kl[2] = {0, 0};
+  double clip_fraction[2] = {0, 0};
+  double explained_variance[2] = {0, 0};
+  double env_steps_per_s = 0;       ///< Over the whole iteration.
+  double rollout_s = 0;
+  double update_s = 0;
+};
+
+/// The CSV header of log.csv and one row (same column order).
+std::string IterationLogCsvHeader();
+std::string IterationLogCsvRow(const IterationLog& log);
+
+class Trainer {
+ public:
+  /// A new run. @throws std::invalid_argument for a bad config or a model the method cannot
+  /// train on (e.g. no objects).
+  Trainer(const model::Model& model, const TrainConfig& config);
+  ~Trainer();
+  Trainer(const Trainer&) = delete;
+  Trainer& operator=(const Trainer&) = delete;
+
+  /// Continues from a checkpoint written by SaveCheckpoint: networks, optimizers, value
+  /// normalizers, counters and every random stream, so that the resumed run continues exactly
+  /// as the uninterrupted one would have. @throws std::runtime_error naming the file and what
+  /// does not match (scenario, method, sizes).
+  static std::unique_ptr<Trainer> Resume(const model::Model& model,
+                                         const std::filesystem::path& checkpoint);
+
+  /// Runs one iteration (rollout + update).
+  IterationLog RunIteration();
+
+  /// Writes the full training state atomically (temp file + rename).
+  void SaveCheckpoint(const std::filesystem::path& path) const;
+  /// Writes the policy file (actors + everything needed to run them) atomically.
+  void SavePolicy(const std::filesystem::path& path) const;
+
+  const TrainConfig& config() const;
+  int iteration() const;
+  long long env_steps() const;
+
+ private:
+  struct Impl;
+  explicit Trainer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace policy
