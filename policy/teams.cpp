@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "policy/greedy_team.h"
+#include "policy/learned/learned_team.h"
 #include "policy/prioritized_team.h"
 #include "policy/random_team.h"
 #include "policy/team_policy.h"
@@ -19,6 +20,10 @@ constexpr TeamKind kTeams[] = {
     {.name = "prioritized",
      .description = "scripted higher layer + TIHDP priority layer + push controller",
      .priority_layer = true},
+    {.name = "learned",
+     .description = "a trained policy file (tihdp train; --policy FILE)",
+     .priority_layer = true,
+     .needs_policy_file = true},
     {.name = "random",
      .description = "uniform random discrete actions",
      .stochastic = true},
@@ -83,6 +88,7 @@ std::unique_ptr<TeamPolicy> MakeTeam(const TeamSpec& spec, const model::Model& m
     return std::make_unique<PrioritizedTeam>(model, num_envs, spec.priority);
   }
   if (spec.name == "random") return std::make_unique<RandomTeam>(model, num_envs, spec.seed);
+  if (spec.name == "learned") return MakeLearnedTeam(spec, model, num_envs);
   // A name in the table without a constructor here is a programming error.
   throw std::logic_error("MakeTeam: no constructor for team '" + spec.name + "'");
 }

@@ -1,0 +1,109 @@
+#pragma once
+// The learned networks and the pieces of the PPO loss (libtorch). Included only by the torch
+// translation units of policy/learned/ (networks.cpp, trainer.cpp, learned_team.cpp): never
+// from a header that other folders include.
+//
+// Actor (both layers, MAPPO's MLP base): LayerNorm on the input, then per hidden layer
+// Linear -> ReLU -> LayerNorm (Table II: [256, 128, 64]); the higher actor adds an LSTM cell
+// (Table II "with LSTM") whose state is reset where an episode starts; a linear head gives the
+// logits. Orthogonal initialization (gain sqrt(2) for hidden layers, 0.01 for the policy head,
+// 1 for the value head), zero biases, as in MAPPO.
+// Critic: the same MLP base on the centralized state, a linear value head.
+#include <torch/torch.h>
+
+#include <string>
+#include <vector>
+
+namespace policy::nets {
+
+struct MlpImpl : torch::nn::Module {
+  MlpImpl(int in, const std::vector<int>& hidden);
+  torch::Tensor forward(torch::Tensor x);
+  torch::nn::LayerNorm input_norm{nullptr};
+  torch::nn::ModuleList layers;  // Linear, LayerNorm, Linear, LayerNorm, ...
+  int out_features = 0;
+};
+TORCH_MODULE(Mlp);
+
+/// Recurrent state of a batch of rows: h, c of shape [B, H] (H = 0: no LSTM, undefined tensors).
+struct LstmState {
+  torch::Tensor h, c;
+};
+
+struct ActorImpl : torch::nn::Module {
+  /// @param lstm_size 0 for a feed-forward actor (the lower layer).
+  ActorImpl(int in, const std::vector<int>& hidden, int lstm_size, int outputs);
+  /// One step: x [B, in]; `starts` [B] is 1 where an episode starts (state reset to 0 first).
+  /// Returns logits [B, outputs] and updates `state` (if recurrent).
+  torch::Tensor Step(torch::Tensor x, torch::Tensor starts, LstmState& state);
+  /// A chunk: x [L, B, in], starts [L, B], state at the chunk start -> logits [L, B, outputs].
+  torch::Tensor Sequence(torch::Tensor x, torch::Tensor starts, LstmState state);
+  LstmState Zero(int64_t rows) const;
+  bool recurrent() const { return lstm_size > 0; }
+
+  Mlp base{nullptr};
+  torch::nn::LSTMCell lstm{nullptr};
+  torch::nn::Linear head{nullptr};
+  int lstm_size = 0;
+};
+TORCH_MODULE(Actor);
+
+struct CriticImpl : torch::nn::Module {
+  CriticImpl(int in, const std::vector<int>& hidden);
+  torch::Tensor forward(torch::Tensor x);  ///< [B, in] -> [B]
+  Mlp base{nullptr};
+  torch::nn::Linear head{nullptr};
+};
+TORCH_MODULE(Critic);
+
+/// Log-probability and entropy of actions under masked heads.
+/// Bernoulli: logits/mask [B, A], actions [B, A] in {0, 1}; masked outputs count for nothing.
+/// Categorical: logits/mask [B, A], actions [B, 1]; masked categories have probability 0.
+struct Dist {
+  torch::Tensor log_prob;  ///< [B]
+  torch::Tensor entropy;   ///< [B]
+};
+Dist Evaluate(bool bernoulli, const torch::Tensor& logits, const torch::Tensor& mask,
+              const torch::Tensor& actions);
+/// Samples actions ([B, A] bits or [B, 1] index), or takes the mode if `deterministic`.
+torch::Tensor Sample(bool bernoulli, const torch::Tensor& logits, const torch::Tensor& mask,
+                     bool deterministic, torch::Generator& gen);
+
+/// PPO's clipped surrogate (to minimize) with its diagnostics, over entries where weight > 0.
+struct PolicyLoss {
+  torch::Tensor loss;
+  double clip_fraction = 0;
+  double approx_kl = 0;  ///< E[(r - 1) - log r] (Schulman's low-variance estimator).
+};
+PolicyLoss ClippedSurrogate(const torch::Tensor& new_log_prob, const torch::Tensor& old_log_prob,
+                            const torch::Tensor& advantages, double clip);
+/// MAPPO's value loss: Huber(delta) of the clipped and unclipped errors, the larger of the two.
+torch::Tensor ClippedValueLoss(const torch::Tensor& values, const torch::Tensor& old_values,
+                               const torch::Tensor& targets, double clip, double huber_delta);
+
+/// Orthogonal weights with `gain`, zero bias.
+void InitLinear(torch::nn::Linear& layer, double gain);
+
+}  // namespace policy::nets
+
+#include "policy/learned/policy_file.h"
+
+namespace policy::nets {
+
+struct PolicyNetworks {
+  Actor hi{nullptr};
+  Actor lo{nullptr};
+};
+/// Fresh actors with the shapes of `info` (higher: LSTM of config.lstm_size).
+PolicyNetworks BuildActors(const PolicyInfo& info);
+/// Adds "format", "info", "actor_hi", "actor_lo" to `archive`.
+void WritePolicy(torch::serialize::OutputArchive& archive, const PolicyInfo& info,
+                 const PolicyNetworks& nets);
+/// Loads a policy file: checks the format, reads the info, builds actors of the stated shapes
+/// and loads their parameters. @throws std::runtime_error naming the file and what differs.
+PolicyNetworks ReadPolicy(const std::filesystem::path& path, PolicyInfo& info);
+/// Saves `archive` to `path` through a temporary file in the same folder and a rename.
+void SaveArchiveAtomically(torch::serialize::OutputArchive& archive,
+                           const std::filesystem::path& path);
+
+}  // namespace policy::nets
