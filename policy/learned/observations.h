@@ -43,8 +43,8 @@ inline constexpr int kCriticRobot = 6;
 inline constexpr int kCriticObject = 7;
 
 struct ObsConfig {
-  int j_robots = 2;         ///< J: other robots the higher layer sees (>= 1).
-  int k_objects = 3;        ///< K: undelivered objects the higher layer sees (>= 1).
+  int j_robots = 2;         ///< J: other robots the higher layer sees, in [1, 16].
+  int k_objects = 3;        ///< K: undelivered objects the higher layer sees, in [1, 16].
   float pos_scale = 0.5f;   ///< 1/m: positions are multiplied by this (arena +-4 m -> +-2).
   /// E (m): robot-to-target distance within which the control reward's bonus e_i = 1 applies
   /// (paper, Section IV-B). 0.4 m = robot radius 0.16 + object radius 0.15 + 9 cm: in contact
@@ -52,8 +52,13 @@ struct ObsConfig {
   float near_m = 0.4f;
 };
 
-/// @throws std::invalid_argument naming the field if J or K < 1, pos_scale or near_m not
-///   finite and > 0.
+/// Upper bound of J and K: the builders select the nearest entities into fixed-size arrays on
+/// the stack (no heap allocation per call).
+inline constexpr int kMaxObsSlots = 16;
+
+/// @throws std::invalid_argument naming the field and the value if J or K is outside
+///   [1, kMaxObsSlots], or pos_scale or near_m is not finite and > 0
+///   (e.g. "obs.k_objects = 0: must be in [1, 16]").
 void ValidateObsConfig(const ObsConfig& config);
 
 int HigherLocalObsSize(const ObsConfig& config);                 ///< 2 + 5J + 7K

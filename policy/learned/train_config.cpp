@@ -1,0 +1,342 @@
+#include "policy/learned/train_config.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace policy {
+namespace {
+
+using nlohmann::json;
+
+constexpr Method kMethods[] = {Method::kTihdp, Method::kTihdpNoCom, Method::kLocal,
+                               Method::kGlobal};
+
+[[noreturn]] void Fail(const std::string& what) { throw std::invalid_argument(what); }
+
+// Shortest decimal text of a double that reads back to the same bits ("0.2", "7e-4").
+std::string Num(double v) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
+}
+
+void IntRange(const char* field, long long v, long long lo, long long hi) {
+  if (v < lo || v > hi) {
+    Fail(std::string(field) + " = " + std::to_string(v) + ": must be in [" + std::to_string(lo) +
+         ", " + std::to_string(hi) + "]");
+  }
+}
+
+void AtLeast(const char* field, long long v, long long lo) {
+  if (v < lo) {
+    Fail(std::string(field) + " = " + std::to_string(v) + ": must be >= " + std::to_string(lo));
+  }
+}
+
+void Positive(const char* field, double v) {
+  if (!std::isfinite(v) || !(v > 0.0)) Fail(std::string(field) + " = " + Num(v) + ": must be finite and > 0");
+}
+
+void NonNegative(const char* field, double v) {
+  if (!std::isfinite(v) || !(v >= 0.0)) Fail(std::string(field) + " = " + Num(v) + ": must be finite and >= 0");
+}
+
+void Open01(const char* field, double v) {
+  if (!(v > 0.0 && v < 1.0)) Fail(std::string(field) + " = " + Num(v) + ": must be in (0, 1)");
+}
+
+void Closed01(const char* field, double v) {
+  if (!(v >= 0.0 && v <= 1.0)) Fail(std::string(field) + " = " + Num(v) + ": must be in [0, 1]");
+}
+
+void Layers(const char* field, const std::vector<int>& v) {
+  if (v.empty()) Fail(std::string(field) + " = []: must have at least one layer");
+  for (std::size_t q = 0; q < v.size(); ++q) {
+    const std::string name = std::string(field) + "[" + std::to_string(q) + "]";
+    IntRange(name.c_str(), v[q], 1, 4096);
+  }
+}
+
+// A float as JSON: through its shortest decimal text, so 0.4f is written as 0.4 (not
+// 0.4000000059604645) and still reads back to the same float.
+double FloatJson(float v) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::stod(std::string(buf, res.ptr));
+}
+
+// Strict reading of one JSON object into a struct: every key must be known, every value of
+// the expected type; keys not present keep the struct's current value.
+class Reader {
+ public:
+  Reader(const json& j, std::string source, std::string prefix)
+      : j_(j), source_(std::move(source)), prefix_(std::move(prefix)) {
+    if (!j_.is_object()) Error(prefix_.empty() ? "(top level)" : Strip(prefix_), "an object");
+  }
+
+  // Throws on the first key that no Read* call asked for.
+  void Finish() const {
+    for (const auto& [key, value] : j_.items()) {
+      bool known = false;
+      for (const std::string& k : seen_) known = known || k == key;
+      if (!known) {
+        Fail(source_ + ": unknown key \"" + prefix_ + key + "\"");
+      }
+    }
+  }
+
+  const json* Find(const char* key) {
+    seen_.emplace_back(key);
+    const auto it = j_.find(key);
+    return it == j_.end() ? nullptr : &*it;
+  }
+
+  template <typename Int>
+  void ReadInt(const char* key, Int& out) {
+    const json* v = Find(key);
+    if (v == nullptr) return;
+    out = ToInt<Int>(*v, prefix_ + key);
+  }
+
+  template <typename Int>
+  Int ToInt(const json& v, const std::string& path) const {
+    if (!v.is_number_integer()) Error(path, "an integer", v);
+    if (v.is_number_unsigned()) {
+      const auto u = v.get<std::uint64_t>();
+      if (u > static_cast<std::uint64_t>(std::numeric_limits<Int>::max())) {
+        Error(path, "an integer in range", v);
+      }
+      return static_cast<Int>(u);
+    }
+    const auto s = v.get<std::int64_t>();
+    if constexpr (std::is_unsigned_v<Int>) {
+      if (s < 0) Error(path, "a non-negative integer", v);
+    } else {
+      if (s < static_cast<std::int64_t>(std::numeric_limits<Int>::min()) ||
+          s > static_cast<std::int64_t>(std::numeric_limits<Int>::max())) {
+        Error(path, "an integer in range", v);
+      }
+    }
+    return static_cast<Int>(s);
+  }
+
+  void ReadDouble(const char* key, double& out) {
+    const json* v = Find(key);
+    if (v == nullptr) return;
+    if (!v->is_number()) Error(prefix_ + key, "a number", *v);
+    out = v->get<double>();
+  }
+
+  void ReadFloat(const char* key, float& out) {
+    double d = out;
+    ReadDouble(key, d);
+    out = static_cast<float>(d);
+  }
+
+  void ReadBool(const char* key, bool& out) {
+    const json* v = Find(key);
+    if (v == nullptr) return;
+    if (!v->is_boolean()) Error(prefix_ + key, "a boolean", *v);
+    out = v->get<bool>();
+  }
+
+  void ReadIntList(const char* key, std::vector<int>& out) {
+    const json* v = Find(key);
+    if (v == nullptr) return;
+    if (!v->is_array()) Error(prefix_ + key, "an array of integers", *v);
+    std::vector<int> r;
+    for (std::size_t q = 0; q < v->size(); ++q) {
+      r.push_back(ToInt<int>((*v)[q], prefix_ + key + "[" + std::to_string(q) + "]"));
+    }
+    out = std::move(r);
+  }
+
+  void ReadMethod(const char* key, Method& out) {
+    const json* v = Find(key);
+    if (v == nullptr) return;
+    if (!v->is_string()) Error(prefix_ + key, "a string", *v);
+    try {
+      out = ParseMethod(v->get<std::string>());
+    } catch (const std::invalid_argument& e) {
+      Fail(source_ + ": " + prefix_ + key + ": " + e.what());
+    }
+  }
+
+  const std::string& source() const { return source_; }
+
+ private:
+  static std::string Strip(const std::string& prefix) {
+    return prefix.substr(0, prefix.size() - 1);  // "obs." -> "obs"
+  }
+  [[noreturn]] void Error(const std::string& path, const char* expected) const {
+    Fail(source_ + ": " + path + ": expected " + expected);
+  }
+  [[noreturn]] void Error(const std::string& path, const char* expected, const json& got) const {
+    Fail(source_ + ": " + path + ": expected " + expected + ", got " + got.type_name() + " " +
+         got.dump());
+  }
+
+  const json& j_;
+  std::string source_;
+  std::string prefix_;
+  std::vector<std::string> seen_;
+};
+
+}  // namespace
+
+std::string_view ToString(Method m) {
+  switch (m) {
+    case Method::kTihdp: return "tihdp";
+    case Method::kTihdpNoCom: return "tihdp-nocom";
+    case Method::kLocal: return "local";
+    case Method::kGlobal: return "global";
+  }
+  return "?";
+}
+
+Method ParseMethod(std::string_view s) {
+  std::string known;
+  for (const Method m : kMethods) {
+    if (s == ToString(m)) return m;
+    known += known.empty() ? "" : ", ";
+    known += ToString(m);
+  }
+  Fail("unknown method \"" + std::string(s) + "\" (known: " + known + ")");
+}
+
+void ValidateTrainConfig(const TrainConfig& c) {
+  ValidateObsConfig(c.obs);
+  Open01("k_phi", c.k_phi);
+  Layers("actor_hidden", c.actor_hidden);
+  IntRange("lstm_size", c.lstm_size, 1, 4096);
+  Layers("critic_hidden", c.critic_hidden);
+  IntRange("num_envs", c.num_envs, 1, 65536);
+  AtLeast("rollout_steps", c.rollout_steps, 1);
+  Positive("lr", c.lr);
+  Positive("adam_eps", c.adam_eps);
+  AtLeast("epochs", c.epochs, 1);
+  // The trainer splits a rollout into minibatches by environment.
+  if (c.minibatches < 1 || c.minibatches > c.num_envs) {
+    Fail("minibatches = " + std::to_string(c.minibatches) + ": must be in [1, num_envs = " +
+         std::to_string(c.num_envs) + "] (minibatches are split by environment)");
+  }
+  Open01("clip", c.clip);
+  Positive("value_clip", c.value_clip);
+  Closed01("gamma", c.gamma);
+  Closed01("gae_lambda", c.gae_lambda);
+  NonNegative("entropy_coef", c.entropy_coef);
+  Positive("value_coef", c.value_coef);
+  Positive("huber_delta", c.huber_delta);
+  Positive("max_grad_norm", c.max_grad_norm);
+  AtLeast("chunk_length", c.chunk_length, 1);
+  if (c.rollout_steps % c.chunk_length != 0) {
+    Fail("chunk_length = " + std::to_string(c.chunk_length) + ": must divide rollout_steps = " +
+         std::to_string(c.rollout_steps));
+  }
+  AtLeast("total_env_steps", c.total_env_steps, 1);
+  IntRange("torch_threads", c.torch_threads, 1, 256);
+  IntRange("sim_threads", c.sim_threads, 1, 256);
+  AtLeast("checkpoint_every", c.checkpoint_every, 1);
+}
+
+std::string TrainConfigToJson(const TrainConfig& c) {
+  // ordered_json keeps the struct's field order, so the saved file reads like the header.
+  nlohmann::ordered_json obs;
+  obs["j_robots"] = c.obs.j_robots;
+  obs["k_objects"] = c.obs.k_objects;
+  obs["pos_scale"] = FloatJson(c.obs.pos_scale);
+  obs["near_m"] = FloatJson(c.obs.near_m);
+  nlohmann::ordered_json j;
+  j["method"] = std::string(ToString(c.method));
+  j["obs"] = std::move(obs);
+  j["k_phi"] = c.k_phi;
+  j["actor_hidden"] = c.actor_hidden;
+  j["lstm_size"] = c.lstm_size;
+  j["critic_hidden"] = c.critic_hidden;
+  j["num_envs"] = c.num_envs;
+  j["rollout_steps"] = c.rollout_steps;
+  j["seed"] = c.seed;
+  j["lr"] = c.lr;
+  j["adam_eps"] = c.adam_eps;
+  j["epochs"] = c.epochs;
+  j["minibatches"] = c.minibatches;
+  j["clip"] = c.clip;
+  j["value_clip"] = c.value_clip;
+  j["gamma"] = c.gamma;
+  j["gae_lambda"] = c.gae_lambda;
+  j["entropy_coef"] = c.entropy_coef;
+  j["value_coef"] = c.value_coef;
+  j["huber_delta"] = c.huber_delta;
+  j["max_grad_norm"] = c.max_grad_norm;
+  j["chunk_length"] = c.chunk_length;
+  j["value_norm"] = c.value_norm;
+  j["total_env_steps"] = c.total_env_steps;
+  j["torch_threads"] = c.torch_threads;
+  j["sim_threads"] = c.sim_threads;
+  j["checkpoint_every"] = c.checkpoint_every;
+  return j.dump(2) + "\n";
+}
+
+TrainConfig TrainConfigFromJson(std::string_view text, std::string_view source) {
+  const std::string src(source);
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    Fail(src + ": invalid JSON: " + e.what());
+  }
+  TrainConfig c;
+  Reader r(j, src, "");
+  r.ReadMethod("method", c.method);
+  if (const json* obs = r.Find("obs")) {
+    Reader o(*obs, src, "obs.");
+    o.ReadInt("j_robots", c.obs.j_robots);
+    o.ReadInt("k_objects", c.obs.k_objects);
+    o.ReadFloat("pos_scale", c.obs.pos_scale);
+    o.ReadFloat("near_m", c.obs.near_m);
+    o.Finish();
+  }
+  r.ReadDouble("k_phi", c.k_phi);
+  r.ReadIntList("actor_hidden", c.actor_hidden);
+  r.ReadInt("lstm_size", c.lstm_size);
+  r.ReadIntList("critic_hidden", c.critic_hidden);
+  r.ReadInt("num_envs", c.num_envs);
+  r.ReadInt("rollout_steps", c.rollout_steps);
+  r.ReadInt("seed", c.seed);
+  r.ReadDouble("lr", c.lr);
+  r.ReadDouble("adam_eps", c.adam_eps);
+  r.ReadInt("epochs", c.epochs);
+  r.ReadInt("minibatches", c.minibatches);
+  r.ReadDouble("clip", c.clip);
+  r.ReadDouble("value_clip", c.value_clip);
+  r.ReadDouble("gamma", c.gamma);
+  r.ReadDouble("gae_lambda", c.gae_lambda);
+  r.ReadDouble("entropy_coef", c.entropy_coef);
+  r.ReadDouble("value_coef", c.value_coef);
+  r.ReadDouble("huber_delta", c.huber_delta);
+  r.ReadDouble("max_grad_norm", c.max_grad_norm);
+  r.ReadInt("chunk_length", c.chunk_length);
+  r.ReadBool("value_norm", c.value_norm);
+  r.ReadInt("total_env_steps", c.total_env_steps);
+  r.ReadInt("torch_threads", c.torch_threads);
+  r.ReadInt("sim_threads", c.sim_threads);
+  r.ReadInt("checkpoint_every", c.checkpoint_every);
+  r.Finish();
+  try {
+    ValidateTrainConfig(c);
+  } catch (const std::invalid_argument& e) {
+    Fail(src + ": " + e.what());
+  }
+  return c;
+}
+
+}  // namespace policy
