@@ -1,0 +1,179 @@
+// MAPPO trainer: an honest learning test on a tiny scenario, exact resume, and policy files.
+#include "policy/learned/trainer.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <cmath>
+#include <fstream>
+#include <numeric>
+#include <unistd.h>
+#include <string>
+
+#include "policy/learned/learned_team.h"
+#include "policy/learned/policy_file.h"
+#include "policy/team_policy.h"
+#include "sim/step.h"
+#include "tests/common/model_fixtures.h"
+
+namespace policy {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path TempDir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() /
+                     ("tihdp_trainer_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+TrainConfig Tiny(Method method) {
+  TrainConfig c;
+  c.method = method;
+  c.num_envs = 16;
+  c.actor_hidden = {64, 64};
+  c.lstm_size = 32;
+  c.critic_hidden = {64, 64};
+  c.epochs = 4;
+  c.minibatches = 2;
+  c.lr = 1e-3;
+  c.seed = 3;
+  return c;
+}
+
+// One robot, one light object, 100-step episodes: the lower layer's reward rewards driving
+// toward the target (e_i) and pushing it goalward. A fresh actor is near-uniform (head gain
+// 0.01), so iteration 1 measures the random policy; after 40 iterations (~15 s) the return must
+// be far above it. A sign flip in the surrogate or the advantages drives it down instead.
+TEST(TrainerTest, LowerLayerReturnRisesWellAboveTheRandomPolicy) {
+  const model::Model m = tihdp_testing::MakeModel(1, 1, 0, 0, 100);
+  Trainer trainer(m, Tiny(Method::kTihdp));
+  const IterationLog first = trainer.RunIteration();
+  std::vector<double> last;
+  for (int k = 0; k < 40; ++k) {
+    const IterationLog log = trainer.RunIteration();
+    ASSERT_TRUE(std::isfinite(log.policy_loss[0]) && std::isfinite(log.value_loss[1]));
+    if (k >= 35) last.push_back(log.return_lo);
+  }
+  const double late = std::accumulate(last.begin(), last.end(), 0.0) / last.size();
+  // Random: about half of the steps approach the target (e_i = 1) -> ~50 per 100 steps.
+  EXPECT_LT(first.return_lo, 70.0);
+  EXPECT_GT(late, first.return_lo + 20.0) << "first " << first.return_lo << ", late " << late;
+  EXPECT_EQ(trainer.iteration(), 41);
+  EXPECT_EQ(trainer.env_steps(), 41LL * 16 * 100);
+}
+
+// A run resumed from a checkpoint continues bit for bit as the uninterrupted run.
+TEST(TrainerTest, ResumeContinuesExactlyAsTheUninterruptedRun) {
+  const model::Model m = tihdp_testing::MakeModel(2, 1, 1, 0, 40);
+  const fs::path dir = TempDir("resume");
+  TrainConfig c = Tiny(Method::kTihdp);
+  c.num_envs = 4;
+  Trainer a(m, c);
+  a.RunIteration();
+  a.SaveCheckpoint(dir / "checkpoint.pt");
+  const IterationLog a2 = a.RunIteration();
+  const IterationLog a3 = a.RunIteration();
+  std::unique_ptr<Trainer> b = Trainer::Resume(m, dir / "checkpoint.pt");
+  EXPECT_EQ(b->iteration(), 1);
+  const IterationLog b2 = b->RunIteration();
+  const IterationLog b3 = b->RunIteration();
+  EXPECT_EQ(a2.return_lo, b2.return_lo);
+  EXPECT_EQ(a2.policy_loss[0], b2.policy_loss[0]);
+  EXPECT_EQ(a3.value_loss[1], b3.value_loss[1]);
+  EXPECT_EQ(a3.return_hi, b3.return_hi);
+  fs::remove_all(dir);
+}
+
+TEST(TrainerTest, ResumeRejectsAnotherScenario) {
+  const model::Model m = tihdp_testing::MakeModel(2, 1, 1, 0, 40);
+  const fs::path dir = TempDir("other");
+  TrainConfig c = Tiny(Method::kLocal);
+  c.num_envs = 2;
+  Trainer a(m, c);
+  a.SaveCheckpoint(dir / "checkpoint.pt");
+  const model::Model other = tihdp_testing::MakeModel(3, 1, 1, 0, 40);
+  try {
+    Trainer::Resume(other, dir / "checkpoint.pt");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("N = 2"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+// Save -> load gives the same actions, and the learned team runs through the TeamPolicy API.
+TEST(TrainerTest, PolicyFileRoundTripActsIdentically) {
+  const model::Model m = tihdp_testing::MakeModel(3, 2, 1, 1, 40);
+  const fs::path dir = TempDir("policy");
+  for (Method method : {Method::kTihdp, Method::kTihdpNoCom, Method::kLocal, Method::kGlobal}) {
+    TrainConfig c = Tiny(method);
+    c.num_envs = 2;
+    Trainer t(m, c);
+    t.RunIteration();
+    t.SavePolicy(dir / "policy.pt");
+    const PolicyInfo info = ReadPolicyInfo(dir / "policy.pt");
+    EXPECT_EQ(info.config.method, method);
+    EXPECT_EQ(info.iteration, 1);
+    TeamSpec spec;
+    spec.name = "learned";
+    spec.policy_file = (dir / "policy.pt").string();
+    std::vector<int> first;
+    for (int run = 0; run < 2; ++run) {
+      auto team = MakeTeam(spec, m, 4);
+      sim::BatchState s(m, {.num_envs = 4, .seed = 9});
+      sim::ResetAll(m, s);
+      const std::vector<int> envs = {0, 1, 2, 3};
+      team->OnEpisodeStart(m, s, envs);
+      sim::Actions act(s);
+      std::vector<int> seen;
+      for (int step = 0; step < 20; ++step) {
+        team->Act(m, s, act);
+        for (int e = 0; e < 4; ++e) {
+          for (int i = 0; i < 3; ++i) {
+            seen.push_back(act.discrete[s.R(e, i)]);
+            seen.push_back(team->Target(e, i));
+          }
+        }
+        sim::Step(m, s, act);
+      }
+      if (run == 0) first = seen;
+      else EXPECT_EQ(first, seen) << ToString(method);
+    }
+  }
+  fs::remove_all(dir);
+}
+
+TEST(TrainerTest, GlobalPolicyIsNotApplicableElsewhereAndBadFilesAreNamed) {
+  const model::Model m = tihdp_testing::MakeModel(3, 2, 1, 1, 40);
+  const fs::path dir = TempDir("global");
+  TrainConfig c = Tiny(Method::kGlobal);
+  c.num_envs = 2;
+  Trainer t(m, c);
+  t.SavePolicy(dir / "policy.pt");
+  TeamSpec spec;
+  spec.name = "learned";
+  spec.policy_file = (dir / "policy.pt").string();
+  const model::Model other = tihdp_testing::MakeModel(3, 3, 1, 1, 40);
+  try {
+    MakeTeam(spec, other, 1);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("not applicable"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("M = 5"), std::string::npos) << e.what();
+  }
+  { std::ofstream(dir / "junk.pt") << "not a torch file"; }
+  spec.policy_file = (dir / "junk.pt").string();
+  try {
+    MakeTeam(spec, m, 1);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("junk.pt"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace policy
