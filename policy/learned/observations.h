@@ -23,11 +23,23 @@
 //     slot has present = 0 but keeps its position (the global policy sees everything).
 //   lower: [u_i, nearest other robot slot, target object slot (l*_i), nearest other object
 //     slot (position, velocity; goal fields 0)]; with no target (every object delivered) the
-//     target slot is zeros with present 0.
+//     target slot is zeros with present 0. The nearest other object is the nearest object
+//     other than the target, delivered or not (with no target: the nearest object); none
+//     (M == 1 with a target) leaves its slot zeros with present 0. N == 1: robot slot zeros.
 //   critic (centralized state, training only): [step / episode_steps, every robot
 //     (x, y, cos, sin, vx, vy) in the world frame, every object (x, y, goal x, goal y, vx, vy,
-//     delivered)], world positions scaled by pos_scale, followed by the robot's own row of the
-//     layer the critic belongs to (MAPPO's agent-specific global state).
+//     delivered)], world positions scaled by pos_scale and velocities by 1 / max_speed_mps,
+//     followed by the robot's own row of the layer the critic belongs to (MAPPO's
+//     agent-specific global state; the caller appends it, BuildCriticState writes the shared
+//     part only).
+//
+// "Nearest" is by the Euclidean distance between centres in the world frame (squared, in
+// float), ties broken by the lower index. Speed: the builders allocate nothing; they select the
+// nearest entities into fixed-size arrays (hence J, K <= kMaxObsSlots), O((N + M) K) per row.
+// Every builder checks (always on, a few integer compares) that the state belongs to the model,
+// that env, robot and target are in range, J and K are in [1, kMaxObsSlots] and the spans
+// have the documented sizes, and throws std::invalid_argument otherwise; pos_scale and near_m
+// are the caller's to validate (ValidateObsConfig).
 #include <span>
 #include <vector>
 
@@ -92,8 +104,10 @@ void BuildCriticState(const model::Model& model, const sim::BatchState& state,
 float HigherReward(const sim::BatchState& state, int env);
 
 /// r_lo_i = r_{l*_i} + min(0, r_nearest) + e_i (paper, Section IV-B): r_nearest is the reward
-/// of the object nearest to the robot other than its target; e_i = 1 if v_i . (z_{l*} - x_i) > 0
-/// or ||z_{l*} - x_i|| < near_m, else 0. With no target (-1) r_{l*} = e_i = 0.
+/// of the object nearest to the robot other than its target (the same object as the lower
+/// row's last slot; none when M == 1 with a target: the term is 0); e_i = 1 if
+/// v_i . (z_{l*} - x_i) > 0 or ||z_{l*} - x_i|| < near_m, else 0, with v_i the robot's world
+/// velocity (robot_vx, robot_vy), not its command. With no target (-1) r_{l*} = e_i = 0.
 float LowerReward(const sim::BatchState& state, const ObsConfig& config, int env, int robot,
                   int target);
 

@@ -65,11 +65,28 @@ struct TrainConfig {
   int checkpoint_every = 1;     ///< Iterations between checkpoints.
 };
 
-/// @throws std::invalid_argument naming the field and the value.
+/// Checks every field: obs (ValidateObsConfig); k_phi, clip in (0, 1); gamma, gae_lambda in
+/// [0, 1]; actor_hidden, critic_hidden non-empty with each size in [1, 4096]; lstm_size in
+/// [1, 4096]; num_envs in [1, 65536]; minibatches in [1, num_envs] (the trainer splits by
+/// environment); rollout_steps, epochs, total_env_steps, checkpoint_every >= 1; chunk_length
+/// >= 1 and divides rollout_steps; torch_threads, sim_threads in [1, 256]; lr, adam_eps,
+/// value_clip, value_coef, huber_delta, max_grad_norm finite and > 0; entropy_coef finite and
+/// >= 0. seed and value_norm take any value.
+/// @throws std::invalid_argument naming the field and the value, e.g.
+///   "chunk_length = 30: must divide rollout_steps = 100".
 void ValidateTrainConfig(const TrainConfig& config);
 
 /// JSON (which is YAML) text of the config, every field, and back. FromJson rejects unknown
 /// keys and wrong types, naming `source` and the field; missing keys keep their defaults.
+/// ToJson: pretty (2 spaces), fields in declaration order, method by name, obs as a nested
+/// object, floats by their shortest decimal (0.4, not 0.4000000059604645). It does not
+/// validate (a non-finite number is written as null, which FromJson then rejects).
+/// FromJson: integers must be JSON integers that fit the field (5.0 is not an integer), any
+/// JSON number is accepted for a floating-point field; the result is validated.
+/// @throws std::invalid_argument starting with "<source>: ", e.g.
+///   "cfg.json: unknown key \"obs.k_objectz\"",
+///   "cfg.json: epochs: expected an integer, got string \"5\"",
+///   "cfg.json: epochs = 0: must be >= 1".
 std::string TrainConfigToJson(const TrainConfig& config);
 TrainConfig TrainConfigFromJson(std::string_view text, std::string_view source);
 
