@@ -16,34 +16,46 @@ namespace {
 constexpr int kMaxSlots = kMaxObsSlots;
 
 // Always-on demands of the builders: cheap integer compares, and they keep the fixed arrays
-// and the span writes in bounds even when a caller skipped ValidateObsConfig.
+// and the span writes in bounds even when a caller skipped ValidateObsConfig. The messages are
+// built in cold, out-of-line functions so that the checks inline to a compare and a branch.
 [[noreturn]] void Fail(const std::string& what) { throw std::invalid_argument(what); }
 
-void CheckIndex(const char* fn, const char* field, int value, int size) {
-  if (value < 0 || value >= size) {
-    Fail(std::string(fn) + ": " + field + " = " + std::to_string(value) + ": must be in [0, " +
-         std::to_string(size) + ")");
-  }
+[[noreturn, gnu::cold, gnu::noinline]] void FailIndex(const char* fn, const char* field,
+                                                      int value, int size) {
+  Fail(std::string(fn) + ": " + field + " = " + std::to_string(value) + ": must be in [0, " +
+       std::to_string(size) + ")");
 }
 
-void CheckSize(const char* fn, const char* what, std::size_t got, std::size_t want) {
-  if (got != want) {
-    Fail(std::string(fn) + ": " + what + " has size " + std::to_string(got) + ", expected " +
-         std::to_string(want));
-  }
+[[noreturn, gnu::cold, gnu::noinline]] void FailSize(const char* fn, const char* what,
+                                                     std::size_t got, std::size_t want) {
+  Fail(std::string(fn) + ": " + what + " has size " + std::to_string(got) + ", expected " +
+       std::to_string(want));
 }
 
-void CheckCommon(const char* fn, const model::Model& model, const sim::BatchState& state,
-                 int env) {
+[[noreturn, gnu::cold, gnu::noinline]] void FailSlots(const char* fn, const ObsConfig& c) {
+  Fail(std::string(fn) + ": obs.j_robots = " + std::to_string(c.j_robots) +
+       ", obs.k_objects = " + std::to_string(c.k_objects) + ": each must be in [1, " +
+       std::to_string(kMaxSlots) + "]");
+}
+
+inline void CheckIndex(const char* fn, const char* field, int value, int size) {
+  if (value < 0 || value >= size) [[unlikely]] FailIndex(fn, field, value, size);
+}
+
+inline void CheckSize(const char* fn, const char* what, std::size_t got, std::size_t want) {
+  if (got != want) [[unlikely]] FailSize(fn, what, got, want);
+}
+
+inline void CheckCommon(const char* fn, const model::Model& model, const sim::BatchState& state,
+                        int env) {
   state.CheckModel(model);
   CheckIndex(fn, "env", env, state.num_envs());
 }
 
-void CheckSlots(const char* fn, const ObsConfig& c) {
-  if (c.j_robots < 1 || c.j_robots > kMaxSlots || c.k_objects < 1 || c.k_objects > kMaxSlots) {
-    Fail(std::string(fn) + ": obs.j_robots = " + std::to_string(c.j_robots) +
-         ", obs.k_objects = " + std::to_string(c.k_objects) + ": each must be in [1, " +
-         std::to_string(kMaxSlots) + "]");
+inline void CheckSlots(const char* fn, const ObsConfig& c) {
+  if (c.j_robots < 1 || c.j_robots > kMaxSlots || c.k_objects < 1 || c.k_objects > kMaxSlots)
+      [[unlikely]] {
+    FailSlots(fn, c);
   }
 }
 
