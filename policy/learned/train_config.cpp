@@ -220,7 +220,6 @@ void ValidateTrainConfig(const TrainConfig& c) {
   IntRange("lstm_size", c.lstm_size, 1, 4096);
   Layers("critic_hidden", c.critic_hidden);
   IntRange("num_envs", c.num_envs, 1, 65536);
-  AtLeast("rollout_steps", c.rollout_steps, 1);
   Positive("lr", c.lr);
   Positive("adam_eps", c.adam_eps);
   AtLeast("epochs", c.epochs, 1);
@@ -238,10 +237,6 @@ void ValidateTrainConfig(const TrainConfig& c) {
   Positive("huber_delta", c.huber_delta);
   Positive("max_grad_norm", c.max_grad_norm);
   AtLeast("chunk_length", c.chunk_length, 1);
-  if (c.rollout_steps % c.chunk_length != 0) {
-    Fail("chunk_length = " + std::to_string(c.chunk_length) + ": must divide rollout_steps = " +
-         std::to_string(c.rollout_steps));
-  }
   AtLeast("total_env_steps", c.total_env_steps, 1);
   IntRange("torch_threads", c.torch_threads, 1, 256);
   IntRange("sim_threads", c.sim_threads, 1, 256);
@@ -263,7 +258,6 @@ std::string TrainConfigToJson(const TrainConfig& c) {
   j["lstm_size"] = c.lstm_size;
   j["critic_hidden"] = c.critic_hidden;
   j["num_envs"] = c.num_envs;
-  j["rollout_steps"] = c.rollout_steps;
   j["seed"] = c.seed;
   j["lr"] = c.lr;
   j["adam_eps"] = c.adam_eps;
@@ -310,7 +304,6 @@ TrainConfig TrainConfigFromJson(std::string_view text, std::string_view source) 
   r.ReadInt("lstm_size", c.lstm_size);
   r.ReadIntList("critic_hidden", c.critic_hidden);
   r.ReadInt("num_envs", c.num_envs);
-  r.ReadInt("rollout_steps", c.rollout_steps);
   r.ReadInt("seed", c.seed);
   r.ReadDouble("lr", c.lr);
   r.ReadDouble("adam_eps", c.adam_eps);

@@ -35,17 +35,20 @@ struct TrainConfig {
   // Networks (Table II): actors [256, 128, 64]; the higher actor adds an LSTM of lstm_size.
   std::vector<int> actor_hidden = {256, 128, 64};
   int lstm_size = 64;
-  std::vector<int> critic_hidden = {256, 128};  ///< Centralized critics (feed-forward).
+  /// Centralized critics (feed-forward). [128, 128] rather than the actors' sizes: the update
+  /// is GEMM-bound (BENCHMARKS.md) and a critic of [256, 128] cost 23 % more per sample.
+  std::vector<int> critic_hidden = {128, 128};
 
-  // Rollouts.
-  int num_envs = 64;            ///< Environments stepped together.
-  int rollout_steps = 100;      ///< Control steps per environment per iteration.
+  // Rollouts. An iteration is one whole episode (the scenario's episode_steps) of every
+  // environment, laid out from (seed, iteration, env): checkpoints between iterations then need
+  // no simulator state, and a resumed run continues exactly.
+  int num_envs = 32;            ///< Environments stepped together.
   std::uint64_t seed = 1;       ///< Layouts, initial weights and action sampling.
 
   // PPO / MAPPO.
   double lr = 7e-4;             ///< Adam, actors and critics.
   double adam_eps = 1e-5;
-  int epochs = 5;
+  int epochs = 4;
   int minibatches = 2;
   double clip = 0.2;            ///< Policy ratio clip.
   double value_clip = 0.2;      ///< Clip of the value change (normalized units).
@@ -55,12 +58,15 @@ struct TrainConfig {
   double value_coef = 1.0;
   double huber_delta = 10.0;
   double max_grad_norm = 10.0;
-  int chunk_length = 10;        ///< Recurrent training chunk (steps).
+  int chunk_length = 10;        ///< Recurrent training chunk (steps); divides episode_steps.
   bool value_norm = true;       ///< Running mean/variance normalization of value targets.
 
   // Budget and machine.
   long long total_env_steps = 20'000'000;  ///< Stop after this many env-steps.
-  int torch_threads = 1;        ///< torch intra-op threads (set explicitly).
+  /// torch intra-op threads of the update phase (set explicitly). The rollout always runs
+  /// torch on one thread: its per-step batches are small, and with two threads OpenMP's
+  /// spinning workers made it 17x slower on this 2-core machine (measured).
+  int torch_threads = 1;
   int sim_threads = 1;          ///< Simulator threads.
   int checkpoint_every = 1;     ///< Iterations between checkpoints.
 };
@@ -68,12 +74,12 @@ struct TrainConfig {
 /// Checks every field: obs (ValidateObsConfig); k_phi, clip in (0, 1); gamma, gae_lambda in
 /// [0, 1]; actor_hidden, critic_hidden non-empty with each size in [1, 4096]; lstm_size in
 /// [1, 4096]; num_envs in [1, 65536]; minibatches in [1, num_envs] (the trainer splits by
-/// environment); rollout_steps, epochs, total_env_steps, checkpoint_every >= 1; chunk_length
-/// >= 1 and divides rollout_steps; torch_threads, sim_threads in [1, 256]; lr, adam_eps,
+/// environment); epochs, total_env_steps, checkpoint_every >= 1; chunk_length >= 1 (the
+/// trainer checks that it divides the scenario's episode_steps); torch_threads, sim_threads in [1, 256]; lr, adam_eps,
 /// value_clip, value_coef, huber_delta, max_grad_norm finite and > 0; entropy_coef finite and
 /// >= 0. seed and value_norm take any value.
 /// @throws std::invalid_argument naming the field and the value, e.g.
-///   "chunk_length = 30: must divide rollout_steps = 100".
+///   "epochs = 0: must be >= 1".
 void ValidateTrainConfig(const TrainConfig& config);
 
 /// JSON (which is YAML) text of the config, every field, and back. FromJson rejects unknown

@@ -109,7 +109,6 @@ struct Trainer::Impl {
       throw std::invalid_argument("minibatches = " + std::to_string(cfg.minibatches) +
                                   " exceeds num_envs = " + std::to_string(E));
     }
-    torch::set_num_threads(cfg.torch_threads);
     if (cfg.sim_threads > 1) pool = std::make_unique<sim::ThreadPool>(cfg.sim_threads);
     // Initial weights from the run's seed (torch's module initializers draw from its default
     // generator; seeding it here makes the initial networks a function of the config).
@@ -149,6 +148,7 @@ struct Trainer::Impl {
 
   Outcome Rollout() {
     torch::NoGradGuard no_grad;
+    torch::set_num_threads(1);  // see TrainConfig::torch_threads
     sim::ResetAll(model, state);
     const std::uint64_t it_seed = sim::DeriveSeed(cfg.seed, static_cast<std::uint64_t>(iteration));
     std::vector<int> all(E);
@@ -333,6 +333,7 @@ IterationLog Trainer::RunIteration() {
   const Impl::Outcome out = m.Rollout();
   const auto t1 = Clock::now();
   IterationLog log;
+  torch::set_num_threads(m.cfg.torch_threads);
   m.Update(0, log);
   m.Update(1, log);
   const auto t2 = Clock::now();

@@ -3,8 +3,8 @@
 // decentralized execution). Torch-free interface (pimpl): the command line and the tests see
 // no torch headers.
 //
-// One iteration: `rollout_steps` control steps of `num_envs` environments with every network
-// call batched over all robots of all environments, then GAE and `epochs` PPO epochs per layer
+// One iteration: one whole episode of `num_envs` environments with every network call batched
+// over all robots of all environments, then GAE and `epochs` PPO epochs per layer
 // (higher and lower layers learn at the same time, each with its actor, its centralized critic
 // and its value normalizer).
 #include <filesystem>

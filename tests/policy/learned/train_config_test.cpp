@@ -47,7 +47,6 @@ TrainConfig NonDefault() {
   c.lstm_size = 48;
   c.critic_hidden = {128, 64, 7};
   c.num_envs = 12;
-  c.rollout_steps = 60;
   c.seed = 18'000'000'000'000'000'001ull;  // above int64's range
   c.lr = 3.3e-4;
   c.adam_eps = 2e-8;
@@ -81,7 +80,6 @@ void ExpectSameConfig(const TrainConfig& a, const TrainConfig& b) {
   EXPECT_EQ(a.lstm_size, b.lstm_size);
   EXPECT_EQ(a.critic_hidden, b.critic_hidden);
   EXPECT_EQ(a.num_envs, b.num_envs);
-  EXPECT_EQ(a.rollout_steps, b.rollout_steps);
   EXPECT_EQ(a.seed, b.seed);
   EXPECT_EQ(a.lr, b.lr);
   EXPECT_EQ(a.adam_eps, b.adam_eps);
@@ -211,7 +209,6 @@ TEST(ValidateTrainConfigTest, EveryBound) {
       {[](C c) { c.num_envs = 0; }, "num_envs = 0: must be in [1, 65536]"},
       {[](C c) { c.num_envs = 65537; }, "num_envs = 65537: must be in [1, 65536]"},
       {[](C c) { c.num_envs = 65536; }, ""},
-      {[](C c) { c.rollout_steps = 0; }, "rollout_steps = 0: must be >= 1"},
       {[](C c) { c.lr = 0; }, "lr = 0: must be finite and > 0"},
       {[](C c) { c.lr = kInf; }, "lr = inf: must be finite and > 0"},
       {[](C c) { c.lr = -0.5; }, "lr = -0.5: must be finite and > 0"},
@@ -238,8 +235,6 @@ TEST(ValidateTrainConfigTest, EveryBound) {
       {[](C c) { c.huber_delta = -1; }, "huber_delta = -1: must be finite and > 0"},
       {[](C c) { c.max_grad_norm = kNaN; }, "max_grad_norm = nan: must be finite and > 0"},
       {[](C c) { c.chunk_length = 0; }, "chunk_length = 0: must be >= 1"},
-      {[](C c) { c.chunk_length = 30; }, "chunk_length = 30: must divide rollout_steps = 100"},
-      {[](C c) { c.chunk_length = 200; }, "chunk_length = 200: must divide rollout_steps = 100"},
       {[](C c) { c.chunk_length = 100; }, ""},
       {[](C c) { c.total_env_steps = 0; }, "total_env_steps = 0: must be >= 1"},
       {[](C c) { c.torch_threads = 0; }, "torch_threads = 0: must be in [1, 256]"},
