@@ -20,6 +20,7 @@ void AddRolloutCommand(CLI::App& app, const std::string& command_line, int* exit
 void AddScenarioCommand(CLI::App& app, int* exit_code);
 void AddCheckCommand(CLI::App& app, const std::string& command_line, int* exit_code);
 void AddProveCommand(CLI::App& app, const std::string& command_line, int* exit_code);
+void AddTrainCommand(CLI::App& app, int* exit_code);
 
 /// The team-spec flags of every command that runs teams: --variant, --no-com, --k-phi (the
 /// team name and seed come from each command's own --team and --seed).

@@ -1,0 +1,424 @@
+// `tihdp train`: MAPPO training of a learned team (policy/learned/trainer.h) into a run folder
+// (apps/train_run.h), resumable after SIGINT/SIGTERM, a crash or SIGKILL.
+
+#include <nlohmann/json.hpp>
+
+#include <charconv>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include "apps/commands.h"
+#include "apps/interrupt.h"
+#include "apps/train_run.h"
+#include "model/builtin_scenarios.h"
+#include "model/error.h"
+#include "model/spec_yaml.h"
+#include "policy/learned/train_config.h"
+#include "policy/learned/trainer.h"
+#include "reports/output.h"
+
+namespace apps {
+namespace {
+
+constexpr const char* kPrefix = "tihdp train: ";
+constexpr long long kMaxEnvSteps = 1'000'000'000'000'000LL;  // 1e15
+
+struct TrainArgs {
+  std::string method = std::string(policy::ToString(policy::TrainConfig{}.method));
+  std::string scenario = "train";
+  std::string out;
+  bool resume = false;
+  std::string config_file;
+  long long env_steps = policy::TrainConfig{}.total_env_steps;
+  int envs = policy::TrainConfig{}.num_envs;
+  std::uint64_t seed = policy::TrainConfig{}.seed;
+  int threads = policy::TrainConfig{}.sim_threads;
+  int torch_threads = policy::TrainConfig{}.torch_threads;
+  bool quiet = false;
+  // Which flags the command line gave: they override the config file, and on --resume they
+  // must agree with the run (except --env-steps, which sets a new budget).
+  bool given_method = false, given_scenario = false, given_env_steps = false, given_envs = false,
+       given_seed = false, given_threads = false, given_torch_threads = false;
+};
+
+/// A run ready to train: new or resumed.
+struct Session {
+  RunFolder folder;
+  policy::TrainConfig config;  // As in train_config.json; total_env_steps is the budget.
+  std::unique_ptr<policy::Trainer> trainer;
+  std::string scenario_name;
+  CorEstimate estimate;
+  BestCor best;
+};
+
+int BadInput(const std::string& message) {
+  std::fprintf(stderr, "%s%s\n", kPrefix, message.c_str());
+  return 2;
+}
+
+/// A decimal integer in [lo, hi] (DecimalInRange for 64-bit counts).
+CLI::Validator DecimalInRange64(long long lo, long long hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        long long v = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v, 10);
+        if (ec == std::errc() && end == text.data() + text.size() && v >= lo && v <= hi) {
+          text = std::to_string(v);
+          return {};
+        }
+        return "'" + text + "' is not a decimal integer in [" + std::to_string(lo) + ", " +
+               std::to_string(hi) + "]";
+      },
+      "INT in [" + std::to_string(lo) + " - " + std::to_string(hi) + "]");
+}
+
+std::string MethodNames() {
+  std::string s;
+  for (policy::Method m : {policy::Method::kTihdp, policy::Method::kTihdpNoCom,
+                           policy::Method::kLocal, policy::Method::kGlobal}) {
+    s += (s.empty() ? "" : ", ") + std::string(policy::ToString(m));
+  }
+  return s;
+}
+
+std::string ResumeCommand(const RunFolder& f) {
+  return "tihdp train --resume --out " + ShellQuote(f.dir.string());
+}
+
+/// The config of a new run: defaults, then --config, then the flags given.
+/// @return an exit code if the input is bad.
+std::optional<int> MakeNewConfig(const TrainArgs& a, policy::TrainConfig* c) {
+  if (!a.config_file.empty()) {
+    try {
+      *c = policy::TrainConfigFromJson(ReadTextFile(a.config_file), a.config_file);
+    } catch (const std::exception& e) {
+      return BadInput(std::string("--config: ") + e.what());
+    }
+  }
+  try {
+    if (a.given_method) c->method = policy::ParseMethod(a.method);
+  } catch (const std::invalid_argument& e) {
+    return BadInput("--method '" + a.method + "': " + e.what());
+  }
+  if (a.given_env_steps) c->total_env_steps = a.env_steps;
+  if (a.given_envs) c->num_envs = a.envs;
+  if (a.given_seed) c->seed = a.seed;
+  if (a.given_threads) c->sim_threads = a.threads;
+  if (a.given_torch_threads) c->torch_threads = a.torch_threads;
+  try {
+    policy::ValidateTrainConfig(*c);
+  } catch (const std::invalid_argument& e) {
+    return BadInput(std::string("bad training configuration") +
+                    (a.config_file.empty() ? "" : " (" + a.config_file + " and flags)") + ": " +
+                    e.what());
+  }
+  return std::nullopt;
+}
+
+std::optional<int> PrepareNewRun(const TrainArgs& a, Session* s) {
+  if (const std::string why = NewRunFolderProblem(s->folder.dir); !why.empty()) {
+    return BadInput("--out " + a.out + ": " + why);
+  }
+  if (std::optional<int> rc = MakeNewConfig(a, &s->config)) return rc;
+  model::Model m;
+  try {
+    m = model::Compile(model::LoadScenario(a.scenario));
+  } catch (const model::SpecError& e) {
+    return BadInput(e.what());
+  }
+  if (const std::string why = reports::CheckWritableDirectory(a.out); !why.empty()) {
+    return BadInput("--out: " + why);
+  }
+  try {
+    s->trainer = std::make_unique<policy::Trainer>(m, s->config);
+  } catch (const std::invalid_argument& e) {
+    return BadInput("cannot train " + std::string(policy::ToString(s->config.method)) + " on " +
+                    m.spec.name + ": " + e.what());
+  }
+  s->scenario_name = m.spec.name;
+  try {
+    reports::WriteFileAtomic(s->folder.Config(), policy::TrainConfigToJson(s->config));
+    reports::WriteFileAtomic(s->folder.Scenario(), model::SaveSpecToString(m.spec));
+    reports::WriteFileAtomic(s->folder.Log(), policy::IterationLogCsvHeader() + "\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
+    return 1;
+  }
+  std::fprintf(stderr, "%snew run in %s: %s on %s, %d envs x %d steps per iteration, %lld env-steps\n",
+               kPrefix, a.out.c_str(), std::string(policy::ToString(s->config.method)).c_str(),
+               m.spec.name.c_str(), s->config.num_envs, s->config.rollout_steps,
+               s->config.total_env_steps);
+  return std::nullopt;
+}
+
+/// A flag given on --resume must agree with the run's value.
+template <typename T>
+std::optional<int> CheckSame(bool given, const char* flag, const T& flag_value, const char* field,
+                             const T& run_value, const RunFolder& f) {
+  if (!given || flag_value == run_value) return std::nullopt;
+  std::ostringstream msg;
+  msg << flag << " " << flag_value << " does not match the run's " << field << " " << run_value
+      << " (" << f.Config() << "); a resumed run keeps its configuration (start a new run in "
+      << "another --out to change it)";
+  return BadInput(msg.str());
+}
+
+/// The first field where the checkpoint's config differs from train_config.json (the budget
+/// aside), as "field: X in train_config.json, Y in checkpoint.pt", or empty.
+std::string ConfigDifference(const policy::TrainConfig& file, const policy::TrainConfig& ckpt) {
+  nlohmann::json a = nlohmann::json::parse(policy::TrainConfigToJson(file));
+  nlohmann::json b = nlohmann::json::parse(policy::TrainConfigToJson(ckpt));
+  a.erase("total_env_steps");
+  b.erase("total_env_steps");
+  for (auto it = a.begin(); it != a.end(); ++it) {
+    const auto other = b.find(it.key());
+    if (other == b.end() || *other != it.value()) {
+      return it.key() + ": " + it.value().dump() + " in train_config.json, " +
+             (other == b.end() ? std::string("missing") : other->dump()) + " in checkpoint.pt";
+    }
+  }
+  return a == b ? "" : "the checkpoint has fields train_config.json does not";
+}
+
+std::optional<int> PrepareResume(const TrainArgs& a, Session* s) {
+  const RunFolder& f = s->folder;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(f.dir, ec)) {
+    return BadInput("--resume: " + a.out + " is not a run folder (it does not exist)");
+  }
+  if (!a.config_file.empty()) {
+    return BadInput("--config cannot be combined with --resume: a resumed run keeps " +
+                    f.Config());
+  }
+  if (!std::filesystem::exists(f.Config(), ec)) {
+    return BadInput("--resume: " + a.out + " is not a run folder (no train_config.json)");
+  }
+  if (!std::filesystem::exists(f.Checkpoint(), ec)) {
+    return BadInput("--resume: " + f.Checkpoint() + " does not exist: the run stopped before its "
+                    "first checkpoint, so there is nothing to resume (remove " + a.out +
+                    " and start it again)");
+  }
+  policy::TrainConfig& c = s->config;
+  try {
+    c = policy::TrainConfigFromJson(ReadTextFile(f.Config()), f.Config());
+  } catch (const std::exception& e) {
+    return BadInput(std::string("--resume: ") + e.what());
+  }
+  const std::string run_method(policy::ToString(c.method));
+  if (auto rc = CheckSame(a.given_method, "--method", a.method, "method", run_method, f)) return rc;
+  if (auto rc = CheckSame(a.given_envs, "--envs", a.envs, "num_envs", c.num_envs, f)) return rc;
+  if (auto rc = CheckSame(a.given_seed, "--seed", a.seed, "seed", c.seed, f)) return rc;
+  if (auto rc = CheckSame(a.given_threads, "--threads", a.threads, "sim_threads", c.sim_threads, f)) {
+    return rc;
+  }
+  if (auto rc = CheckSame(a.given_torch_threads, "--torch-threads", a.torch_threads,
+                          "torch_threads", c.torch_threads, f)) {
+    return rc;
+  }
+  const long long old_budget = c.total_env_steps;
+  if (a.given_env_steps) c.total_env_steps = a.env_steps;
+  try {
+    policy::ValidateTrainConfig(c);
+  } catch (const std::invalid_argument& e) {
+    return BadInput(f.Config() + ": " + e.what());
+  }
+  model::Model m;
+  try {
+    m = model::Compile(model::LoadSpecFromFile(f.Scenario()));
+    if (a.given_scenario) {
+      const model::ScenarioSpec given = model::LoadScenario(a.scenario);
+      if (model::SaveSpecToString(given) != model::SaveSpecToString(m.spec)) {
+        return BadInput("--scenario " + a.scenario + " (scenario '" + given.name +
+                        "') does not match the run's scenario '" + m.spec.name + "' (" +
+                        f.Scenario() + ")");
+      }
+    }
+  } catch (const model::SpecError& e) {
+    return BadInput(e.what());
+  }
+  s->scenario_name = m.spec.name;
+  try {
+    s->trainer = policy::Trainer::Resume(m, f.Checkpoint());
+  } catch (const std::exception& e) {
+    return BadInput(std::string("--resume: ") + e.what());
+  }
+  if (const std::string diff = ConfigDifference(c, s->trainer->config()); !diff.empty()) {
+    return BadInput("--resume: " + f.Config() + " does not match " + f.Checkpoint() + ": " + diff);
+  }
+  try {
+    if (c.total_env_steps != old_budget) {
+      reports::WriteFileAtomic(f.Config(), policy::TrainConfigToJson(c));
+    }
+    const int at = s->trainer->iteration();
+    const LogTruncation t = TruncateLog(f.Log(), policy::IterationLogCsvHeader(), at);
+    if (t.dropped > 0) {
+      std::fprintf(stderr, "%s%s: dropped %d row(s) not covered by the checkpoint (iteration %d)\n",
+                   kPrefix, f.Log().c_str(), t.dropped, at);
+    }
+    s->best.min_episodes = c.num_envs;
+    if (!ReplayLog(policy::IterationLogCsvHeader(), t.rows, &s->estimate, &s->best)) {
+      std::fprintf(stderr, "%swarning: log.csv has no iteration/episodes/cor columns: the COR "
+                   "estimate starts afresh\n", kPrefix);
+    }
+  } catch (const std::invalid_argument& e) {
+    return BadInput(std::string("--resume: ") + e.what());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
+    return 1;
+  }
+  if (s->trainer->env_steps() >= c.total_env_steps) {
+    std::printf("%s is finished: %lld of %lld env-steps done in %d iterations; nothing to do "
+                "(raise the budget with --env-steps to train further)\n",
+                a.out.c_str(), s->trainer->env_steps(), c.total_env_steps,
+                s->trainer->iteration());
+    return 0;
+  }
+  std::fprintf(stderr, "%sresuming %s at iteration %d (%lld of %lld env-steps)\n", kPrefix,
+               a.out.c_str(), s->trainer->iteration(), s->trainer->env_steps(),
+               c.total_env_steps);
+  return std::nullopt;
+}
+
+void PrintCor(const char* label, const CorEstimate& e) {
+  if (e.episodes() > 0) {
+    std::printf("%s%.3f (%d episodes ended in the last %d iterations)\n", label, e.value(),
+                e.episodes(), e.window());
+  } else {
+    std::printf("%s- (no episode ended in the last %d iterations)\n", label, e.window());
+  }
+}
+
+/// Iterations until the budget or a signal. Each iteration appends its log row (flushed)
+/// before any file that depends on it is replaced, so log.csv never lags behind checkpoint.pt.
+int Train(const TrainArgs& a, Session& s) {
+  policy::Trainer& trainer = *s.trainer;
+  const RunFolder& f = s.folder;
+  const long long total = s.config.total_env_steps;
+  int checkpointed = trainer.iteration();
+  const int session_start = trainer.iteration();
+  const InterruptGuard interrupt;
+  try {
+    std::ofstream log(f.Log(), std::ios::app | std::ios::binary);
+    if (!log) throw std::runtime_error(f.Log() + ": cannot be opened for appending");
+    TrainProgress progress(!a.quiet, trainer.env_steps(), total);
+    while (trainer.env_steps() < total && interrupt.signal() == 0) {
+      const policy::IterationLog l = trainer.RunIteration();
+      log << policy::IterationLogCsvRow(l) << '\n';
+      log.flush();
+      if (!log) throw std::runtime_error(f.Log() + ": cannot append (disk full?)");
+      s.estimate.Add(l.episodes, l.cor);
+      trainer.SavePolicy(f.Policy());
+      if (s.best.Offer(s.estimate, l.iteration)) trainer.SavePolicy(f.BestPolicy());
+      if (l.iteration % s.config.checkpoint_every == 0) {
+        trainer.SaveCheckpoint(f.Checkpoint());
+        checkpointed = l.iteration;
+      }
+      progress.Iteration(l.iteration, l.env_steps, s.estimate);
+    }
+    progress.Finish();
+    if (checkpointed != trainer.iteration() || !std::filesystem::exists(f.Checkpoint())) {
+      trainer.SaveCheckpoint(f.Checkpoint());
+    }
+    if (trainer.iteration() == session_start) trainer.SavePolicy(f.Policy());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "\n%serror at iteration %d: %s\n", kPrefix, trainer.iteration() + 1,
+                 e.what());
+    if (std::filesystem::exists(f.Checkpoint())) {
+      std::fprintf(stderr, "%sthe last checkpoint (iteration %d) is kept; continue with: %s\n",
+                   kPrefix, checkpointed, ResumeCommand(f).c_str());
+    }
+    return 1;
+  }
+  if (const int sig = interrupt.signal(); sig != 0) {
+    std::fprintf(stderr, "%sinterrupted by %s: stopped after iteration %d (%lld of %lld "
+                 "env-steps), checkpoint and policy saved in %s\n%scontinue with: %s\n",
+                 kPrefix, SignalName(sig), trainer.iteration(), trainer.env_steps(), total,
+                 f.dir.string().c_str(), kPrefix, ResumeCommand(f).c_str());
+    return 128 + sig;
+  }
+  std::printf("run: %s (%s on %s, %d iterations, %lld env-steps)\n", f.dir.string().c_str(),
+              std::string(policy::ToString(s.config.method)).c_str(), s.scenario_name.c_str(),
+              trainer.iteration(), trainer.env_steps());
+  PrintCor("final COR estimate: ", s.estimate);
+  if (s.best.iteration > 0) {
+    std::printf("best policy: %s (after iteration %d, COR estimate %.3f)\n",
+                f.BestPolicy().c_str(), s.best.iteration, s.best.cor);
+  }
+  std::printf("policy: %s\nevaluate: tihdp eval --policy %s -o %s\n", f.Policy().c_str(),
+              ShellQuote(f.Policy()).c_str(), ShellQuote((f.dir / "eval").string()).c_str());
+  return 0;
+}
+
+int RunTrain(const TrainArgs& a) {
+  Session s;
+  s.folder.dir = a.out;
+  s.best.min_episodes = 1;
+  const std::optional<int> rc = a.resume ? PrepareResume(a, &s) : PrepareNewRun(a, &s);
+  if (rc) return *rc;
+  s.best.min_episodes = s.config.num_envs;
+  return Train(a, s);
+}
+
+}  // namespace
+
+void AddTrainCommand(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<TrainArgs>();
+  const policy::TrainConfig d;
+  CLI::App* cmd = app.add_subcommand(
+      "train",
+      "Train a learned team with MAPPO into a run folder (log.csv, checkpoint.pt, policy.pt, "
+      "best_policy.pt); resumable with --resume");
+  cmd->add_option("-m,--method", args->method, "Method: " + MethodNames())->capture_default_str();
+  cmd->add_option("-s,--scenario", args->scenario,
+                  "Scenario name or YAML file to train on (on --resume: must be the run's)")
+      ->capture_default_str();
+  cmd->add_option("-o,--out", args->out,
+                  "Run folder, e.g. runs/NAME: must not exist or be empty, unless --resume")
+      ->required();
+  cmd->add_flag("--resume", args->resume,
+                "Continue the run in --out from its checkpoint.pt and train_config.json");
+  cmd->add_option("--config", args->config_file,
+                  "TrainConfig JSON file (policy/learned/train_config.h; missing keys keep their "
+                  "defaults); the flags below override its fields. Not with --resume");
+  cmd->add_option("--env-steps", args->env_steps,
+                  "Budget: total env-steps (one environment advanced one control step); stops "
+                  "at the first iteration that reaches it. On --resume it may raise the budget")
+      ->transform(DecimalInRange64(1, kMaxEnvSteps))
+      ->capture_default_str();
+  cmd->add_option("--envs", args->envs, "Environments stepped together (num_envs)")
+      ->transform(DecimalInRange(1, 65536))
+      ->capture_default_str();
+  AddSeedOption(cmd, args->seed, "Seed of layouts, initial weights and action sampling");
+  cmd->add_option("-j,--threads", args->threads, "Simulator threads (sim_threads)")
+      ->transform(DecimalInRange(1, 256))
+      ->capture_default_str();
+  cmd->add_option("--torch-threads", args->torch_threads, "torch intra-op threads")
+      ->transform(DecimalInRange(1, 256))
+      ->capture_default_str();
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress lines");
+  cmd->footer(
+      "Defaults are TrainConfig's (policy/learned/train_config.h); rollout length, PPO and "
+      "network settings come from --config only (rollout_steps " +
+      std::to_string(d.rollout_steps) + ", checkpoint_every " +
+      std::to_string(d.checkpoint_every) +
+      "). SIGINT/SIGTERM finish the current iteration, save checkpoint.pt and policy.pt and "
+      "exit 130/143; a second signal stops at once. Exit codes: 0 ok (or a finished run "
+      "resumed), 1 failure, 2 bad input.");
+  cmd->callback([args, cmd, exit_code]() {
+    TrainArgs& a = *args;
+    a.given_method = cmd->count("--method") > 0;
+    a.given_scenario = cmd->count("--scenario") > 0;
+    a.given_env_steps = cmd->count("--env-steps") > 0;
+    a.given_envs = cmd->count("--envs") > 0;
+    a.given_seed = cmd->count("--seed") > 0;
+    a.given_threads = cmd->count("--threads") > 0;
+    a.given_torch_threads = cmd->count("--torch-threads") > 0;
+    *exit_code = RunTrain(a);
+  });
+}
+
+}  // namespace apps
