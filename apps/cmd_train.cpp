@@ -128,7 +128,7 @@ std::optional<int> PrepareNewRun(const TrainArgs& a, Session* s) {
   try {
     m = model::Compile(model::LoadScenario(a.scenario));
   } catch (const model::SpecError& e) {
-    return BadInput(e.what());
+    return BadInput(std::string("--scenario: ") + e.what());
   }
   if (const std::string why = reports::CheckWritableDirectory(a.out); !why.empty()) {
     return BadInput("--out: " + why);
@@ -232,8 +232,8 @@ std::optional<int> PrepareResume(const TrainArgs& a, Session* s) {
     if (a.given_scenario) {
       const model::ScenarioSpec given = model::LoadScenario(a.scenario);
       if (model::SaveSpecToString(given) != model::SaveSpecToString(m.spec)) {
-        return BadInput("--scenario " + a.scenario + " (scenario '" + given.name +
-                        "') does not match the run's scenario '" + m.spec.name + "' (" +
+        return BadInput("--scenario " + a.scenario + ": scenario '" + given.name +
+                        "' does not match the run's scenario '" + m.spec.name + "' (" +
                         f.Scenario() + ")");
       }
     }
@@ -347,6 +347,9 @@ int Train(const TrainArgs& a, Session& s) {
   if (s.best.iteration > 0) {
     std::printf("best policy: %s (after iteration %d, COR estimate %.3f)\n",
                 f.BestPolicy().c_str(), s.best.iteration, s.best.cor);
+  } else {
+    std::printf("best policy: none yet (no COR estimate rested on %d episodes, one per "
+                "environment)\n", s.best.min_episodes);
   }
   std::printf("policy: %s\nevaluate: tihdp eval --policy %s -o %s\n", f.Policy().c_str(),
               ShellQuote(f.Policy()).c_str(), ShellQuote((f.dir / "eval").string()).c_str());

@@ -198,8 +198,8 @@ std::string ProgressLine(int iteration, long long env_steps, long long total,
   const double eta = env_steps_per_s > 0 ? left / env_steps_per_s : std::nan("");
   char cor_text[64];
   if (cor.episodes() > 0) {
-    std::snprintf(cor_text, sizeof cor_text, "COR %.3f (%d episodes)", cor.value(),
-                  cor.episodes());
+    std::snprintf(cor_text, sizeof cor_text, "COR %.3f (%d episode%s)", cor.value(),
+                  cor.episodes(), cor.episodes() == 1 ? "" : "s");
   } else {
     std::snprintf(cor_text, sizeof cor_text, "COR - (no episode ended yet)");
   }

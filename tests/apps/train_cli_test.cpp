@@ -1,0 +1,231 @@
+// End-to-end tests of `tihdp train`: bad input is refused before any training (exit 2, the
+// flag, file or field named), and a tiny run writes its folder and resumes from its checkpoint.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "policy/learned/train_config.h"
+#include "policy/learned/trainer.h"
+#include "tests/apps/run_tihdp.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::Not;
+using tihdp_testing::Result;
+using tihdp_testing::RunTihdp;
+
+std::string TempDir(const std::string& name) { return tihdp_testing::FreshDir("train_" + name); }
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> Lines(const std::string& path) {
+  std::vector<std::string> lines;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+/// The iteration column (the first) of log.csv's rows.
+std::vector<int> LoggedIterations(const std::string& log) {
+  std::vector<int> its;
+  const std::vector<std::string> lines = Lines(log);
+  for (std::size_t i = 1; i < lines.size(); ++i) its.push_back(std::stoi(lines[i]));
+  return its;
+}
+
+/// A scenario with 1 robot and 1 light object and short episodes, and a config with small
+/// networks and 20-step rollouts: with --envs 4 an iteration is 80 env-steps.
+struct TinySetup {
+  std::string dir, scenario, config;
+};
+TinySetup MakeTiny(const std::string& name) {
+  TinySetup t;
+  t.dir = TempDir(name);
+  t.scenario = t.dir + "/tiny.yaml";
+  std::ofstream(t.scenario) << "version: 1\nname: tiny_1L_1R\nrobots: {count: 1}\n"
+                               "objects: {light: 1}\ntask: {episode_steps: 40}\n";
+  policy::TrainConfig c;
+  c.rollout_steps = 20;
+  c.actor_hidden = {32, 32};
+  c.lstm_size = 16;
+  c.critic_hidden = {32};
+  c.epochs = 2;
+  t.config = t.dir + "/tiny.json";
+  std::ofstream(t.config) << policy::TrainConfigToJson(c);
+  return t;
+}
+
+std::string TinyRun(const TinySetup& t, const std::string& out, long long env_steps) {
+  return "train -q --scenario " + t.scenario + " --config " + t.config + " --envs 4 --out " +
+         out + " --env-steps " + std::to_string(env_steps);
+}
+
+TEST(TrainCliTest, HelpDocumentsEveryOptionWithItsDefault) {
+  const Result r = RunTihdp("train --help");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* text :
+       {"--method", "tihdp, tihdp-nocom, local, global", "--scenario TEXT=train", "--out",
+        "--resume", "--config", "--env-steps", "=20000000", "--envs", "=64", "--seed",
+        "--threads", "--torch-threads", "--quiet", "rollout_steps 100", "checkpoint_every 1"}) {
+    EXPECT_THAT(r.output, HasSubstr(text));
+  }
+  EXPECT_EQ(RunTihdp("train").exit_code, 2);  // --out is required.
+}
+
+TEST(TrainCliTest, UnknownMethodIsBadInput) {
+  const std::string out = TempDir("method") + "/run";
+  const Result r = RunTihdp("train --method tihdp2 --out " + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("--method 'tihdp2'"));
+  EXPECT_FALSE(fs::exists(out));  // Nothing created before the input is checked.
+}
+
+TEST(TrainCliTest, BadEnvsIsBadInput) {
+  const std::string out = TempDir("envs") + "/run";
+  for (const char* envs : {"0", "1e2"}) {
+    const Result r = RunTihdp("train --envs " + std::string(envs) + " --out " + out);
+    EXPECT_EQ(r.exit_code, 2) << envs;
+    EXPECT_THAT(r.output, HasSubstr("--envs")) << envs;
+    EXPECT_THAT(r.output, HasSubstr(envs)) << envs;
+  }
+  EXPECT_EQ(RunTihdp("train --env-steps 0 --out " + out).exit_code, 2);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(TrainCliTest, RefusesAnOutFolderThatIsNotEmpty) {
+  const std::string out = TempDir("nonempty");
+  std::ofstream(out + "/notes.txt") << "mine\n";
+  const Result r = RunTihdp("train --out " + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("--out " + out + ": exists and is not empty"));
+  EXPECT_THAT(r.output, HasSubstr("--resume"));
+  EXPECT_EQ(Read(out + "/notes.txt"), "mine\n");
+  EXPECT_FALSE(fs::exists(out + "/train_config.json"));
+}
+
+TEST(TrainCliTest, UnknownKeyInTheConfigFileNamesTheFileAndTheKey) {
+  const std::string dir = TempDir("config");
+  const std::string config = dir + "/cfg.json";
+  std::ofstream(config) << "{\"num_envs\": 4, \"learning_rate_typo\": 0.001}\n";
+  const Result r = RunTihdp("train --config " + config + " --out " + dir + "/run");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr(config));
+  EXPECT_THAT(r.output, HasSubstr("learning_rate_typo"));
+  EXPECT_FALSE(fs::exists(dir + "/run"));
+
+  const Result missing = RunTihdp("train --config " + dir + "/none.json --out " + dir + "/run");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_THAT(missing.output, HasSubstr(dir + "/none.json"));
+}
+
+TEST(TrainCliTest, ResumeNeedsARunFolderWithACheckpoint) {
+  const std::string dir = TempDir("nockpt");
+  Result r = RunTihdp("train --resume --out " + dir + "/missing");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr(dir + "/missing"));
+
+  r = RunTihdp("train --resume --out " + dir);  // Empty folder: no train_config.json.
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("train_config.json"));
+
+  std::ofstream(dir + "/train_config.json") << policy::TrainConfigToJson(policy::TrainConfig{});
+  r = RunTihdp("train --resume --out " + dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr(dir + "/checkpoint.pt does not exist"));
+}
+
+TEST(TrainCliTest, ResumeRefusesFlagsThatChangeTheRun) {
+  // Checked against train_config.json before the checkpoint is read.
+  const std::string dir = TempDir("mismatch");
+  std::ofstream(dir + "/train_config.json") << policy::TrainConfigToJson(policy::TrainConfig{});
+  std::ofstream(dir + "/checkpoint.pt") << "";
+  Result r = RunTihdp("train --resume --method local --out " + dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("--method local does not match the run's method tihdp"));
+  r = RunTihdp("train --resume --envs 8 --out " + dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("--envs 8 does not match the run's num_envs 64"));
+  r = RunTihdp("train --resume --config " + dir + "/train_config.json --out " + dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("--config cannot be combined with --resume"));
+}
+
+// Needs the real trainer (policy/learned/trainer.cpp).
+TEST(TrainCliTest, TinyRunWritesLogConfigScenarioCheckpointAndPolicy) {
+  const TinySetup t = MakeTiny("tiny");
+  const std::string out = t.dir + "/run";
+  const Result r = RunTihdp(TinyRun(t, out, 240));  // 3 iterations of 80 env-steps.
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::vector<std::string> lines = Lines(out + "/log.csv");
+  ASSERT_EQ(lines.size(), 4u) << Read(out + "/log.csv");
+  EXPECT_EQ(lines[0], policy::IterationLogCsvHeader());
+  EXPECT_EQ(LoggedIterations(out + "/log.csv"), (std::vector<int>{1, 2, 3}));
+  for (const char* f : {"train_config.json", "scenario.yaml", "checkpoint.pt", "policy.pt"}) {
+    EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
+  }
+  // The saved config is the file's plus the flags; the saved scenario is the one trained on.
+  const policy::TrainConfig saved =
+      policy::TrainConfigFromJson(Read(out + "/train_config.json"), "train_config.json");
+  EXPECT_EQ(saved.num_envs, 4);
+  EXPECT_EQ(saved.rollout_steps, 20);
+  EXPECT_EQ(saved.total_env_steps, 240);
+  EXPECT_THAT(Read(out + "/scenario.yaml"), HasSubstr("tiny_1L_1R"));
+  EXPECT_THAT(r.output, HasSubstr("run: " + out));
+  EXPECT_THAT(r.output, HasSubstr("final COR estimate: "));
+  EXPECT_THAT(r.output, HasSubstr("tihdp eval --policy " + out + "/policy.pt"));
+  // No leftover temporaries.
+  for (const auto& e : fs::directory_iterator(out)) {
+    EXPECT_THAT(e.path().filename().string(), Not(HasSubstr(".tmp"))) << e.path();
+  }
+}
+
+// Needs the real trainer (policy/learned/trainer.cpp).
+TEST(TrainCliTest, ResumeContinuesFromTheCheckpointsIteration) {
+  const TinySetup t = MakeTiny("resume");
+  const std::string out = t.dir + "/run";
+  Result r = RunTihdp(TinyRun(t, out, 160));  // 2 iterations.
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // A row written after the last checkpoint by a run killed before its next checkpoint: the
+  // resumed run redoes iteration 3 and must not log it twice.
+  std::vector<std::string> lines = Lines(out + "/log.csv");
+  ASSERT_EQ(lines.size(), 3u);
+  std::ofstream(out + "/log.csv", std::ios::app)
+      << "3" << lines.back().substr(lines.back().find(',')) << "\n";
+
+  r = RunTihdp("train -q --resume --out " + out + " --env-steps 320");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("dropped 1 row"));
+  EXPECT_THAT(r.output, HasSubstr("resuming " + out + " at iteration 2"));
+  EXPECT_EQ(LoggedIterations(out + "/log.csv"), (std::vector<int>{1, 2, 3, 4}));
+  EXPECT_EQ(Lines(out + "/log.csv")[0], policy::IterationLogCsvHeader());
+  EXPECT_EQ(policy::TrainConfigFromJson(Read(out + "/train_config.json"), "t").total_env_steps,
+            320);
+
+  r = RunTihdp("train --resume --out " + out);  // The new budget is the run's now.
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("is finished: 320 of 320 env-steps"));
+  EXPECT_EQ(LoggedIterations(out + "/log.csv").size(), 4u);
+
+  r = RunTihdp("train --resume --out " + out + " --scenario train");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("scenario 'train' does not match the run's scenario 'tiny_1L_1R'"));
+  r = RunTihdp("train --resume --out " + out + " --method global");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("--method global does not match the run's method tihdp"));
+}
+
+}  // namespace
