@@ -130,12 +130,15 @@ std::optional<int> PrepareNewRun(const TrainArgs& a, Session* s) {
   } catch (const model::SpecError& e) {
     return BadInput(std::string("--scenario: ") + e.what());
   }
+  std::error_code ec;
+  const bool existed = std::filesystem::exists(s->folder.dir, ec);
   if (const std::string why = reports::CheckWritableDirectory(a.out); !why.empty()) {
     return BadInput("--out: " + why);
   }
   try {
     s->trainer = std::make_unique<policy::Trainer>(m, s->config);
   } catch (const std::invalid_argument& e) {
+    if (!existed) std::filesystem::remove(s->folder.dir, ec);  // The probe's empty folder.
     return BadInput("cannot train " + std::string(policy::ToString(s->config.method)) + " on " +
                     m.spec.name + ": " + e.what());
   }
@@ -167,21 +170,26 @@ std::optional<int> CheckSame(bool given, const char* flag, const T& flag_value, 
   return BadInput(msg.str());
 }
 
-/// The first field where the checkpoint's config differs from train_config.json (the budget
-/// aside), as "field: X in train_config.json, Y in checkpoint.pt", or empty.
-std::string ConfigDifference(const policy::TrainConfig& file, const policy::TrainConfig& ckpt) {
-  nlohmann::json a = nlohmann::json::parse(policy::TrainConfigToJson(file));
-  nlohmann::json b = nlohmann::json::parse(policy::TrainConfigToJson(ckpt));
-  a.erase("total_env_steps");
-  b.erase("total_env_steps");
-  for (auto it = a.begin(); it != a.end(); ++it) {
-    const auto other = b.find(it.key());
-    if (other == b.end() || *other != it.value()) {
-      return it.key() + ": " + it.value().dump() + " in train_config.json, " +
-             (other == b.end() ? std::string("missing") : other->dump()) + " in checkpoint.pt";
+/// Where the checkpoint's config differs from train_config.json (the budget aside, which
+/// --env-steps may change): "field: X in train_config.json, Y in checkpoint.pt", or empty.
+std::string ConfigDifference(const policy::TrainConfig& file, policy::TrainConfig ckpt) {
+  ckpt.total_env_steps = file.total_env_steps;
+  const std::string a_text = policy::TrainConfigToJson(file);
+  const std::string b_text = policy::TrainConfigToJson(ckpt);
+  if (a_text == b_text) return {};
+  try {
+    const nlohmann::json a = nlohmann::json::parse(a_text);
+    const nlohmann::json b = nlohmann::json::parse(b_text);
+    for (auto it = a.begin(); it != a.end(); ++it) {
+      const auto other = b.find(it.key());
+      if (other == b.end() || *other != it.value()) {
+        return it.key() + ": " + it.value().dump() + " in train_config.json, " +
+               (other == b.end() ? std::string("missing") : other->dump()) + " in checkpoint.pt";
+      }
     }
+  } catch (const nlohmann::json::exception&) {
   }
-  return a == b ? "" : "the checkpoint has fields train_config.json does not";
+  return "the two configurations differ";
 }
 
 std::optional<int> PrepareResume(const TrainArgs& a, Session* s) {
@@ -325,7 +333,7 @@ int Train(const TrainArgs& a, Session& s) {
     }
     if (trainer.iteration() == session_start) trainer.SavePolicy(f.Policy());
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "\n%serror at iteration %d: %s\n", kPrefix, trainer.iteration() + 1,
+    std::fprintf(stderr, "\n%serror after %d iterations: %s\n", kPrefix, trainer.iteration(),
                  e.what());
     if (std::filesystem::exists(f.Checkpoint())) {
       std::fprintf(stderr, "%sthe last checkpoint (iteration %d) is kept; continue with: %s\n",
