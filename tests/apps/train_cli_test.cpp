@@ -77,10 +77,14 @@ std::string TinyRun(const TinySetup& t, const std::string& out, long long env_st
 TEST(TrainCliTest, HelpDocumentsEveryOptionWithItsDefault) {
   const Result r = RunTihdp("train --help");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* text :
-       {"--method", "tihdp, tihdp-nocom, local, global", "--scenario TEXT=train", "--out",
-        "--resume", "--config", "--env-steps", "=20000000", "--envs", "=64", "--seed",
-        "--threads", "--torch-threads", "--quiet", "rollout_steps 100", "checkpoint_every 1"}) {
+  const policy::TrainConfig d;
+  const std::vector<std::string> texts = {
+      "--method", "tihdp, tihdp-nocom, local, global", "--scenario TEXT=train", "--out",
+      "--resume", "--config", "--env-steps", "=" + std::to_string(d.total_env_steps), "--envs",
+      "=" + std::to_string(d.num_envs), "--seed", "--threads", "--torch-threads", "--quiet",
+      "rollout_steps " + std::to_string(d.rollout_steps),
+      "checkpoint_every " + std::to_string(d.checkpoint_every)};
+  for (const std::string& text : texts) {
     EXPECT_THAT(r.output, HasSubstr(text));
   }
   EXPECT_EQ(RunTihdp("train").exit_code, 2);  // --out is required.
@@ -158,7 +162,9 @@ TEST(TrainCliTest, ResumeRefusesFlagsThatChangeTheRun) {
   EXPECT_THAT(r.output, HasSubstr("--method local does not match the run's method tihdp"));
   r = RunTihdp("train --resume --envs 8 --out " + dir);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.output, HasSubstr("--envs 8 does not match the run's num_envs 64"));
+  ASSERT_NE(policy::TrainConfig{}.num_envs, 8);
+  EXPECT_THAT(r.output, HasSubstr("--envs 8 does not match the run's num_envs " +
+                                  std::to_string(policy::TrainConfig{}.num_envs)));
   r = RunTihdp("train --resume --config " + dir + "/train_config.json --out " + dir);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr("--config cannot be combined with --resume"));
