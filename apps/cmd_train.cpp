@@ -1,13 +1,12 @@
 // `tihdp train`: MAPPO training of a learned team (policy/learned/trainer.h) into a run folder
 // (apps/train_run.h), resumable after SIGINT/SIGTERM, a crash or SIGKILL.
 
-#include <nlohmann/json.hpp>
-
 #include <charconv>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 
@@ -151,10 +150,10 @@ std::optional<int> PrepareNewRun(const TrainArgs& a, Session* s) {
     std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
     return 1;
   }
-  std::fprintf(stderr, "%snew run in %s: %s on %s, %d envs x %d steps per iteration, %lld env-steps\n",
-               kPrefix, a.out.c_str(), std::string(policy::ToString(s->config.method)).c_str(),
-               m.spec.name.c_str(), s->config.num_envs, s->config.rollout_steps,
-               s->config.total_env_steps);
+  std::fprintf(
+      stderr, "%snew run in %s: %s on %s, %d envs x %d steps per iteration, %lld env-steps\n",
+      kPrefix, a.out.c_str(), std::string(policy::ToString(s->config.method)).c_str(),
+      m.spec.name.c_str(), s->config.num_envs, s->config.rollout_steps, s->config.total_env_steps);
   return std::nullopt;
 }
 
@@ -199,16 +198,16 @@ std::optional<int> PrepareResume(const TrainArgs& a, Session* s) {
     return BadInput("--resume: " + a.out + " is not a run folder (it does not exist)");
   }
   if (!a.config_file.empty()) {
-    return BadInput("--config cannot be combined with --resume: a resumed run keeps " +
-                    f.Config());
+    return BadInput("--config cannot be combined with --resume: a resumed run keeps " + f.Config());
   }
   if (!std::filesystem::exists(f.Config(), ec)) {
     return BadInput("--resume: " + a.out + " is not a run folder (no train_config.json)");
   }
   if (!std::filesystem::exists(f.Checkpoint(), ec)) {
-    return BadInput("--resume: " + f.Checkpoint() + " does not exist: the run stopped before its "
-                    "first checkpoint, so there is nothing to resume (remove " + a.out +
-                    " and start it again)");
+    return BadInput("--resume: " + f.Checkpoint() +
+                    " does not exist: the run stopped before its "
+                    "first checkpoint, so there is nothing to resume (remove " +
+                    a.out + " and start it again)");
   }
   policy::TrainConfig& c = s->config;
   try {
@@ -220,7 +219,8 @@ std::optional<int> PrepareResume(const TrainArgs& a, Session* s) {
   if (auto rc = CheckSame(a.given_method, "--method", a.method, "method", run_method, f)) return rc;
   if (auto rc = CheckSame(a.given_envs, "--envs", a.envs, "num_envs", c.num_envs, f)) return rc;
   if (auto rc = CheckSame(a.given_seed, "--seed", a.seed, "seed", c.seed, f)) return rc;
-  if (auto rc = CheckSame(a.given_threads, "--threads", a.threads, "sim_threads", c.sim_threads, f)) {
+  if (auto rc =
+          CheckSame(a.given_threads, "--threads", a.threads, "sim_threads", c.sim_threads, f)) {
     return rc;
   }
   if (auto rc = CheckSame(a.given_torch_threads, "--torch-threads", a.torch_threads,
@@ -269,8 +269,10 @@ std::optional<int> PrepareResume(const TrainArgs& a, Session* s) {
     }
     s->best.min_episodes = c.num_envs;
     if (!ReplayLog(policy::IterationLogCsvHeader(), t.rows, &s->estimate, &s->best)) {
-      std::fprintf(stderr, "%swarning: log.csv has no iteration/episodes/cor columns: the COR "
-                   "estimate starts afresh\n", kPrefix);
+      std::fprintf(stderr,
+                   "%swarning: log.csv has no iteration/episodes/cor columns: the COR "
+                   "estimate starts afresh\n",
+                   kPrefix);
     }
   } catch (const std::invalid_argument& e) {
     return BadInput(std::string("--resume: ") + e.what());
@@ -279,15 +281,14 @@ std::optional<int> PrepareResume(const TrainArgs& a, Session* s) {
     return 1;
   }
   if (s->trainer->env_steps() >= c.total_env_steps) {
-    std::printf("%s is finished: %lld of %lld env-steps done in %d iterations; nothing to do "
-                "(raise the budget with --env-steps to train further)\n",
-                a.out.c_str(), s->trainer->env_steps(), c.total_env_steps,
-                s->trainer->iteration());
+    std::printf(
+        "%s is finished: %lld of %lld env-steps done in %d iterations; nothing to do "
+        "(raise the budget with --env-steps to train further)\n",
+        a.out.c_str(), s->trainer->env_steps(), c.total_env_steps, s->trainer->iteration());
     return 0;
   }
   std::fprintf(stderr, "%sresuming %s at iteration %d (%lld of %lld env-steps)\n", kPrefix,
-               a.out.c_str(), s->trainer->iteration(), s->trainer->env_steps(),
-               c.total_env_steps);
+               a.out.c_str(), s->trainer->iteration(), s->trainer->env_steps(), c.total_env_steps);
   return std::nullopt;
 }
 
@@ -342,7 +343,8 @@ int Train(const TrainArgs& a, Session& s) {
     return 1;
   }
   if (const int sig = interrupt.signal(); sig != 0) {
-    std::fprintf(stderr, "%sinterrupted by %s: stopped after iteration %d (%lld of %lld "
+    std::fprintf(stderr,
+                 "%sinterrupted by %s: stopped after iteration %d (%lld of %lld "
                  "env-steps), checkpoint and policy saved in %s\n%scontinue with: %s\n",
                  kPrefix, SignalName(sig), trainer.iteration(), trainer.env_steps(), total,
                  f.dir.string().c_str(), kPrefix, ResumeCommand(f).c_str());
@@ -353,11 +355,13 @@ int Train(const TrainArgs& a, Session& s) {
               trainer.iteration(), trainer.env_steps());
   PrintCor("final COR estimate: ", s.estimate);
   if (s.best.iteration > 0) {
-    std::printf("best policy: %s (after iteration %d, COR estimate %.3f)\n",
-                f.BestPolicy().c_str(), s.best.iteration, s.best.cor);
+    std::printf("best policy: %s (after iteration %d, COR estimate %.3f)\n", f.BestPolicy().c_str(),
+                s.best.iteration, s.best.cor);
   } else {
-    std::printf("best policy: none yet (no COR estimate rested on %d episodes, one per "
-                "environment)\n", s.best.min_episodes);
+    std::printf(
+        "best policy: none yet (no COR estimate rested on %d episodes, one per "
+        "environment)\n",
+        s.best.min_episodes);
   }
   std::printf("policy: %s\nevaluate: tihdp eval --policy %s -o %s\n", f.Policy().c_str(),
               ShellQuote(f.Policy()).c_str(), ShellQuote((f.dir / "eval").string()).c_str());
@@ -414,8 +418,7 @@ void AddTrainCommand(CLI::App& app, int* exit_code) {
   cmd->footer(
       "Defaults are TrainConfig's (policy/learned/train_config.h); rollout length, PPO and "
       "network settings come from --config only (rollout_steps " +
-      std::to_string(d.rollout_steps) + ", checkpoint_every " +
-      std::to_string(d.checkpoint_every) +
+      std::to_string(d.rollout_steps) + ", checkpoint_every " + std::to_string(d.checkpoint_every) +
       "). SIGINT/SIGTERM finish the current iteration, save checkpoint.pt and policy.pt and "
       "exit 130/143; a second signal stops at once. Exit codes: 0 ok (or a finished run "
       "resumed), 1 failure, 2 bad input.");

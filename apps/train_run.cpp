@@ -18,8 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 
 double NowSeconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 std::vector<std::string> SplitCsv(const std::string& line) {
@@ -75,8 +74,7 @@ std::string ReadTextFile(const std::string& path) {
   return s.str();
 }
 
-LogTruncation TruncateLog(const std::string& path, const std::string& header,
-                          int last_iteration) {
+LogTruncation TruncateLog(const std::string& path, const std::string& header, int last_iteration) {
   LogTruncation t;
   std::error_code ec;
   if (!fs::exists(path, ec)) {
@@ -87,7 +85,8 @@ LogTruncation TruncateLog(const std::string& path, const std::string& header,
   std::istringstream in(ReadTextFile(path));
   std::string line;
   if (!std::getline(in, line) || line != header) {
-    throw std::invalid_argument(path + ": its header is not this build's log header (a log of "
+    throw std::invalid_argument(path +
+                                ": its header is not this build's log header (a log of "
                                 "another version?); move it aside to resume");
   }
   const std::vector<std::string> columns = SplitCsv(header);
@@ -198,8 +197,8 @@ std::string ProgressLine(int iteration, long long env_steps, long long total,
   const double eta = env_steps_per_s > 0 ? left / env_steps_per_s : std::nan("");
   char cor_text[64];
   if (cor.episodes() > 0) {
-    std::snprintf(cor_text, sizeof cor_text, "COR %.3f (%d episode%s)", cor.value(),
-                  cor.episodes(), cor.episodes() == 1 ? "" : "s");
+    std::snprintf(cor_text, sizeof cor_text, "COR %.3f (%d episode%s)", cor.value(), cor.episodes(),
+                  cor.episodes() == 1 ? "" : "s");
   } else {
     std::snprintf(cor_text, sizeof cor_text, "COR - (no episode ended yet)");
   }

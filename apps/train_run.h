@@ -53,8 +53,7 @@ struct LogTruncation {
 /// creates it with `header` if it does not exist.
 /// @throws std::invalid_argument if the file's first line is not `header` (a log of another
 ///   version: the rows could not be continued); std::runtime_error on I/O errors.
-LogTruncation TruncateLog(const std::string& path, const std::string& header,
-                          int last_iteration);
+LogTruncation TruncateLog(const std::string& path, const std::string& header, int last_iteration);
 
 /// The COR estimate of `tihdp train`: the mean COR of the episodes that ended in the last
 /// `window` iterations, each iteration weighted by its number of ended episodes (an iteration
@@ -82,8 +81,8 @@ class CorEstimate {
 /// at least `min_episodes` episodes and strictly exceeds the best so far.
 struct BestCor {
   int min_episodes = 1;
-  double cor = -1;     ///< -1: none yet.
-  int iteration = 0;   ///< 0: none yet.
+  double cor = -1;    ///< -1: none yet.
+  int iteration = 0;  ///< 0: none yet.
   /// Records the estimate after `iteration`. @return true if it is the new best (the caller
   /// saves best_policy.pt).
   bool Offer(const CorEstimate& estimate, int iteration);

@@ -70,20 +70,30 @@ TinySetup MakeTiny(const std::string& name) {
 }
 
 std::string TinyRun(const TinySetup& t, const std::string& out, long long env_steps) {
-  return "train -q --scenario " + t.scenario + " --config " + t.config + " --envs 4 --out " +
-         out + " --env-steps " + std::to_string(env_steps);
+  return "train -q --scenario " + t.scenario + " --config " + t.config + " --envs 4 --out " + out +
+         " --env-steps " + std::to_string(env_steps);
 }
 
 TEST(TrainCliTest, HelpDocumentsEveryOptionWithItsDefault) {
   const Result r = RunTihdp("train --help");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const policy::TrainConfig d;
-  const std::vector<std::string> texts = {
-      "--method", "tihdp, tihdp-nocom, local, global", "--scenario TEXT=train", "--out",
-      "--resume", "--config", "--env-steps", "=" + std::to_string(d.total_env_steps), "--envs",
-      "=" + std::to_string(d.num_envs), "--seed", "--threads", "--torch-threads", "--quiet",
-      "rollout_steps " + std::to_string(d.rollout_steps),
-      "checkpoint_every " + std::to_string(d.checkpoint_every)};
+  const std::vector<std::string> texts = {"--method",
+                                          "tihdp, tihdp-nocom, local, global",
+                                          "--scenario TEXT=train",
+                                          "--out",
+                                          "--resume",
+                                          "--config",
+                                          "--env-steps",
+                                          "=" + std::to_string(d.total_env_steps),
+                                          "--envs",
+                                          "=" + std::to_string(d.num_envs),
+                                          "--seed",
+                                          "--threads",
+                                          "--torch-threads",
+                                          "--quiet",
+                                          "rollout_steps " + std::to_string(d.rollout_steps),
+                                          "checkpoint_every " + std::to_string(d.checkpoint_every)};
   for (const std::string& text : texts) {
     EXPECT_THAT(r.output, HasSubstr(text));
   }
@@ -228,7 +238,8 @@ TEST(TrainCliTest, ResumeContinuesFromTheCheckpointsIteration) {
 
   r = RunTihdp("train --resume --out " + out + " --scenario train");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.output, HasSubstr("scenario 'train' does not match the run's scenario 'tiny_1L_1R'"));
+  EXPECT_THAT(r.output,
+              HasSubstr("scenario 'train' does not match the run's scenario 'tiny_1L_1R'"));
   r = RunTihdp("train --resume --out " + out + " --method global");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr("--method global does not match the run's method tihdp"));

@@ -39,7 +39,8 @@ TEST(TruncateLogTest, KeepsTheRowsUpToTheCheckpointAndDropsTheRest) {
 TEST(TruncateLogTest, DropsRepeatedIterationsAndMalformedRows) {
   const std::string dir = tihdp_testing::FreshDir("train_run_repeat");
   const std::string log = dir + "/log.csv";
-  Write(log, std::string(kHeader) + "\n1,10,0,0\n2,20,1,0.5\n2,20,1,0.5\nx,1,1,1\n3,30\n3,30,2,1\n");
+  Write(log,
+        std::string(kHeader) + "\n1,10,0,0\n2,20,1,0.5\n2,20,1,0.5\nx,1,1,1\n3,30\n3,30,2,1\n");
   const LogTruncation t = TruncateLog(log, kHeader, 10);
   EXPECT_THAT(t.rows, ElementsAre("1,10,0,0", "2,20,1,0.5", "3,30,2,1"));
   EXPECT_EQ(t.dropped, 3);
