@@ -35,6 +35,13 @@ if(TIHDP_LANES EQUAL 16 AND TIHDP_MARCH STREQUAL "x86-64-v3")
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# Every library is position-independent: the static ones are also linked into the shared torch
+# backend (policy/CMakeLists.txt). Without semantic interposition GCC still inlines and calls
+# directly within a library, as for non-PIC code.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-fno-semantic-interposition)
+endif()
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   # GCC 12 false positive on std::string concatenation at -O3 (GCC bug 105329).
   add_compile_options(-Wno-restrict)

@@ -135,7 +135,7 @@ std::optional<int> PrepareNewRun(const TrainArgs& a, Session* s) {
     return BadInput("--out: " + why);
   }
   try {
-    s->trainer = std::make_unique<policy::Trainer>(m, s->config);
+    s->trainer = policy::MakeTrainer(m, s->config);
   } catch (const std::invalid_argument& e) {
     if (!existed) std::filesystem::remove(s->folder.dir, ec);  // The probe's empty folder.
     return BadInput("cannot train " + std::string(policy::ToString(s->config.method)) + " on " +
@@ -153,7 +153,7 @@ std::optional<int> PrepareNewRun(const TrainArgs& a, Session* s) {
   std::fprintf(
       stderr, "%snew run in %s: %s on %s, %d envs x %d steps per iteration, %lld env-steps\n",
       kPrefix, a.out.c_str(), std::string(policy::ToString(s->config.method)).c_str(),
-      m.spec.name.c_str(), s->config.num_envs, s->config.rollout_steps, s->config.total_env_steps);
+      m.spec.name.c_str(), s->config.num_envs, m.episode_steps, s->config.total_env_steps);
   return std::nullopt;
 }
 
@@ -250,7 +250,7 @@ std::optional<int> PrepareResume(const TrainArgs& a, Session* s) {
   }
   s->scenario_name = m.spec.name;
   try {
-    s->trainer = policy::Trainer::Resume(m, f.Checkpoint());
+    s->trainer = policy::ResumeTrainer(m, f.Checkpoint());
   } catch (const std::exception& e) {
     return BadInput(std::string("--resume: ") + e.what());
   }
@@ -416,9 +416,9 @@ void AddTrainCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "No progress lines");
   cmd->footer(
-      "Defaults are TrainConfig's (policy/learned/train_config.h); rollout length, PPO and "
-      "network settings come from --config only (rollout_steps " +
-      std::to_string(d.rollout_steps) + ", checkpoint_every " + std::to_string(d.checkpoint_every) +
+      "Defaults are TrainConfig's (policy/learned/train_config.h); an iteration is one episode "
+      "of every environment; PPO and network settings come from --config only (epochs " +
+      std::to_string(d.epochs) + ", checkpoint_every " + std::to_string(d.checkpoint_every) +
       "). SIGINT/SIGTERM finish the current iteration, save checkpoint.pt and policy.pt and "
       "exit 130/143; a second signal stops at once. Exit codes: 0 ok (or a finished run "
       "resumed), 1 failure, 2 bad input.");

@@ -41,38 +41,35 @@ struct IterationLog {
 std::string IterationLogCsvHeader();
 std::string IterationLogCsvRow(const IterationLog& log);
 
+/// A training run. Made by MakeTrainer / ResumeTrainer; implemented in the torch backend
+/// (policy/learned/backend.h), so this header and its callers need no torch.
 class Trainer {
  public:
-  /// A new run. @throws std::invalid_argument for a bad config or a model the method cannot
-  /// train on (e.g. no objects).
-  Trainer(const model::Model& model, const TrainConfig& config);
-  ~Trainer();
-  Trainer(const Trainer&) = delete;
-  Trainer& operator=(const Trainer&) = delete;
-
-  /// Continues from a checkpoint written by SaveCheckpoint: networks, optimizers, value
-  /// normalizers, counters and every random stream, so that the resumed run continues exactly
-  /// as the uninterrupted one would have. @throws std::runtime_error naming the file and what
-  /// does not match (scenario, method, sizes).
-  static std::unique_ptr<Trainer> Resume(const model::Model& model,
-                                         const std::filesystem::path& checkpoint);
+  virtual ~Trainer() = default;
 
   /// Runs one iteration (rollout + update).
-  IterationLog RunIteration();
+  virtual IterationLog RunIteration() = 0;
 
-  /// Writes the full training state atomically (temp file + rename).
-  void SaveCheckpoint(const std::filesystem::path& path) const;
+  /// Writes the full training state atomically (temp file + rename): networks, optimizers,
+  /// value normalizers, counters and every random stream.
+  virtual void SaveCheckpoint(const std::filesystem::path& path) const = 0;
   /// Writes the policy file (actors + everything needed to run them) atomically.
-  void SavePolicy(const std::filesystem::path& path) const;
+  virtual void SavePolicy(const std::filesystem::path& path) const = 0;
 
-  const TrainConfig& config() const;
-  int iteration() const;
-  long long env_steps() const;
-
- private:
-  struct Impl;
-  explicit Trainer(std::unique_ptr<Impl> impl);
-  std::unique_ptr<Impl> impl_;
+  virtual const TrainConfig& config() const = 0;
+  virtual int iteration() const = 0;
+  virtual long long env_steps() const = 0;
 };
+
+/// A new run. @throws std::invalid_argument for a bad config or a model the method cannot
+/// train on (e.g. chunk_length not dividing episode_steps); std::runtime_error if the torch
+/// backend cannot be loaded.
+std::unique_ptr<Trainer> MakeTrainer(const model::Model& model, const TrainConfig& config);
+
+/// Continues from a checkpoint written by SaveCheckpoint, so that the resumed run continues
+/// exactly as the uninterrupted one would have. @throws std::runtime_error naming the file and
+/// what does not match (scenario, method, sizes).
+std::unique_ptr<Trainer> ResumeTrainer(const model::Model& model,
+                                       const std::filesystem::path& checkpoint);
 
 }  // namespace policy

@@ -48,7 +48,7 @@ std::vector<int> LoggedIterations(const std::string& log) {
 }
 
 /// A scenario with 1 robot and 1 light object and short episodes, and a config with small
-/// networks and 20-step rollouts: with --envs 4 an iteration is 80 env-steps.
+/// networks and 20-step episodes: with --envs 4 an iteration (one episode) is 80 env-steps.
 struct TinySetup {
   std::string dir, scenario, config;
 };
@@ -57,9 +57,8 @@ TinySetup MakeTiny(const std::string& name) {
   t.dir = TempDir(name);
   t.scenario = t.dir + "/tiny.yaml";
   std::ofstream(t.scenario) << "version: 1\nname: tiny_1L_1R\nrobots: {count: 1}\n"
-                               "objects: {light: 1}\ntask: {episode_steps: 40}\n";
+                               "objects: {light: 1}\ntask: {episode_steps: 20}\n";
   policy::TrainConfig c;
-  c.rollout_steps = 20;
   c.actor_hidden = {32, 32};
   c.lstm_size = 16;
   c.critic_hidden = {32};
@@ -92,7 +91,7 @@ TEST(TrainCliTest, HelpDocumentsEveryOptionWithItsDefault) {
                                           "--threads",
                                           "--torch-threads",
                                           "--quiet",
-                                          "rollout_steps " + std::to_string(d.rollout_steps),
+                                          "epochs " + std::to_string(d.epochs),
                                           "checkpoint_every " + std::to_string(d.checkpoint_every)};
   for (const std::string& text : texts) {
     EXPECT_THAT(r.output, HasSubstr(text));
@@ -197,7 +196,7 @@ TEST(TrainCliTest, TinyRunWritesLogConfigScenarioCheckpointAndPolicy) {
   const policy::TrainConfig saved =
       policy::TrainConfigFromJson(Read(out + "/train_config.json"), "train_config.json");
   EXPECT_EQ(saved.num_envs, 4);
-  EXPECT_EQ(saved.rollout_steps, 20);
+  EXPECT_EQ(saved.epochs, 2);
   EXPECT_EQ(saved.total_env_steps, 240);
   EXPECT_THAT(Read(out + "/scenario.yaml"), HasSubstr("tiny_1L_1R"));
   EXPECT_THAT(r.output, HasSubstr("run: " + out));

@@ -27,8 +27,10 @@ TeamSpec Spec(const std::string& name) {
 
 TEST(TeamSpecTest, EveryKnownNameBuildsItsTeam) {
   const model::Model m = MakeModel(1, 1, 0, 0);
-  ASSERT_EQ(TeamNames(), (std::vector<std::string>{"greedy", "prioritized", "random"}));
+  ASSERT_EQ(TeamNames(),
+            (std::vector<std::string>{"greedy", "prioritized", "learned", "random"}));
   for (const std::string& n : TeamNames()) {
+    if (FindTeamKind(n)->needs_policy_file) continue;  // tests/policy/learned/trainer_test.cpp
     EXPECT_EQ(MakeTeam(Spec(n), m, 2)->name(), n);
     ASSERT_NE(FindTeamKind(n), nullptr);
     EXPECT_EQ(MakeTeam(Spec(n), m, 2)->HasInternals(), FindTeamKind(n)->priority_layer) << n;
@@ -40,7 +42,7 @@ TEST(TeamSpecTest, UnknownNameIsRejectedListingTheKnownOnes) {
   const model::Model m = MakeModel(1, 1, 0, 0);
   EXPECT_THAT([&] { MakeTeam(Spec("oracle"), m, 1); },
               ThrowsMessage<std::invalid_argument>(
-                  HasSubstr("team 'oracle': unknown team (known: greedy, prioritized, random)")));
+                  HasSubstr("team 'oracle': unknown team (known: greedy, prioritized, learned, random)")));
   EXPECT_THAT([&] { ValidateTeamSpec(Spec("")); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("team '': unknown team")));
 }

@@ -120,6 +120,8 @@ TEST(MonitorsLiveTest, EveryTeamOnEveryKindOfScenarioKeepsThePhysicsInvariants) 
   for (const char* scenario : {"train", "eval_3L2M1H_4R", "vmas_transport_like"}) {
     const model::Model m = Scenario(scenario, 100);
     for (const std::string& team : policy::TeamNames()) {
+      // Learned teams need a policy file: the shipped one is checked in shipped_policy_test.
+      if (policy::FindTeamKind(team)->needs_policy_file) continue;
       RunOptions o;
       o.episodes = 3;
       o.seed = 11;

@@ -122,7 +122,7 @@ TEST(TrainConfigJsonTest, RoundTripsEveryField) {
 TEST(TrainConfigJsonTest, WritesEveryFieldReadably) {
   const std::string text = TrainConfigToJson(NonDefault());
   const nlohmann::json j = nlohmann::json::parse(text);
-  EXPECT_EQ(j.size(), 27u);
+  EXPECT_EQ(j.size(), 26u);
   EXPECT_EQ(j.at("method"), "global");
   ASSERT_TRUE(j.at("obs").is_object());
   EXPECT_EQ(j.at("obs").size(), 4u);
@@ -216,10 +216,10 @@ TEST(ValidateTrainConfigTest, EveryBound) {
       {[](C c) { c.adam_eps = 0; }, "adam_eps = 0: must be finite and > 0"},
       {[](C c) { c.epochs = 0; }, "epochs = 0: must be >= 1"},
       {[](C c) { c.minibatches = 0; },
-       "minibatches = 0: must be in [1, num_envs = 64] (minibatches are split by environment)"},
-      {[](C c) { c.minibatches = 65; },
-       "minibatches = 65: must be in [1, num_envs = 64] (minibatches are split by environment)"},
-      {[](C c) { c.minibatches = 64; }, ""},
+       "minibatches = 0: must be in [1, num_envs = 32] (minibatches are split by environment)"},
+      {[](C c) { c.minibatches = 33; },
+       "minibatches = 33: must be in [1, num_envs = 32] (minibatches are split by environment)"},
+      {[](C c) { c.minibatches = 32; }, ""},
       {[](C c) { c.clip = 0; }, "clip = 0: must be in (0, 1)"},
       {[](C c) { c.clip = 1; }, "clip = 1: must be in (0, 1)"},
       {[](C c) { c.value_clip = 0; }, "value_clip = 0: must be finite and > 0"},

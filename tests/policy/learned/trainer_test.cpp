@@ -49,11 +49,11 @@ TrainConfig Tiny(Method method) {
 // be far above it. A sign flip in the surrogate or the advantages drives it down instead.
 TEST(TrainerTest, LowerLayerReturnRisesWellAboveTheRandomPolicy) {
   const model::Model m = tihdp_testing::MakeModel(1, 1, 0, 0, 100);
-  Trainer trainer(m, Tiny(Method::kTihdp));
-  const IterationLog first = trainer.RunIteration();
+  std::unique_ptr<Trainer> trainer = MakeTrainer(m, Tiny(Method::kTihdp));
+  const IterationLog first = trainer->RunIteration();
   std::vector<double> last;
   for (int k = 0; k < 40; ++k) {
-    const IterationLog log = trainer.RunIteration();
+    const IterationLog log = trainer->RunIteration();
     ASSERT_TRUE(std::isfinite(log.policy_loss[0]) && std::isfinite(log.value_loss[1]));
     if (k >= 35) last.push_back(log.return_lo);
   }
@@ -61,8 +61,8 @@ TEST(TrainerTest, LowerLayerReturnRisesWellAboveTheRandomPolicy) {
   // Random: about half of the steps approach the target (e_i = 1) -> ~50 per 100 steps.
   EXPECT_LT(first.return_lo, 70.0);
   EXPECT_GT(late, first.return_lo + 20.0) << "first " << first.return_lo << ", late " << late;
-  EXPECT_EQ(trainer.iteration(), 41);
-  EXPECT_EQ(trainer.env_steps(), 41LL * 16 * 100);
+  EXPECT_EQ(trainer->iteration(), 41);
+  EXPECT_EQ(trainer->env_steps(), 41LL * 16 * 100);
 }
 
 // A run resumed from a checkpoint continues bit for bit as the uninterrupted run.
@@ -71,12 +71,12 @@ TEST(TrainerTest, ResumeContinuesExactlyAsTheUninterruptedRun) {
   const fs::path dir = TempDir("resume");
   TrainConfig c = Tiny(Method::kTihdp);
   c.num_envs = 4;
-  Trainer a(m, c);
-  a.RunIteration();
-  a.SaveCheckpoint(dir / "checkpoint.pt");
-  const IterationLog a2 = a.RunIteration();
-  const IterationLog a3 = a.RunIteration();
-  std::unique_ptr<Trainer> b = Trainer::Resume(m, dir / "checkpoint.pt");
+  std::unique_ptr<Trainer> a = MakeTrainer(m, c);
+  a->RunIteration();
+  a->SaveCheckpoint(dir / "checkpoint.pt");
+  const IterationLog a2 = a->RunIteration();
+  const IterationLog a3 = a->RunIteration();
+  std::unique_ptr<Trainer> b = ResumeTrainer(m, dir / "checkpoint.pt");
   EXPECT_EQ(b->iteration(), 1);
   const IterationLog b2 = b->RunIteration();
   const IterationLog b3 = b->RunIteration();
@@ -92,11 +92,11 @@ TEST(TrainerTest, ResumeRejectsAnotherScenario) {
   const fs::path dir = TempDir("other");
   TrainConfig c = Tiny(Method::kLocal);
   c.num_envs = 2;
-  Trainer a(m, c);
-  a.SaveCheckpoint(dir / "checkpoint.pt");
+  std::unique_ptr<Trainer> a = MakeTrainer(m, c);
+  a->SaveCheckpoint(dir / "checkpoint.pt");
   const model::Model other = tihdp_testing::MakeModel(3, 1, 1, 0, 40);
   try {
-    Trainer::Resume(other, dir / "checkpoint.pt");
+    ResumeTrainer(other, dir / "checkpoint.pt");
     FAIL();
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("N = 2"), std::string::npos) << e.what();
@@ -111,9 +111,9 @@ TEST(TrainerTest, PolicyFileRoundTripActsIdentically) {
   for (Method method : {Method::kTihdp, Method::kTihdpNoCom, Method::kLocal, Method::kGlobal}) {
     TrainConfig c = Tiny(method);
     c.num_envs = 2;
-    Trainer t(m, c);
-    t.RunIteration();
-    t.SavePolicy(dir / "policy.pt");
+    std::unique_ptr<Trainer> t = MakeTrainer(m, c);
+    t->RunIteration();
+    t->SavePolicy(dir / "policy.pt");
     const PolicyInfo info = ReadPolicyInfo(dir / "policy.pt");
     EXPECT_EQ(info.config.method, method);
     EXPECT_EQ(info.iteration, 1);
@@ -151,8 +151,8 @@ TEST(TrainerTest, GlobalPolicyIsNotApplicableElsewhereAndBadFilesAreNamed) {
   const fs::path dir = TempDir("global");
   TrainConfig c = Tiny(Method::kGlobal);
   c.num_envs = 2;
-  Trainer t(m, c);
-  t.SavePolicy(dir / "policy.pt");
+  std::unique_ptr<Trainer> t = MakeTrainer(m, c);
+  t->SavePolicy(dir / "policy.pt");
   TeamSpec spec;
   spec.name = "learned";
   spec.policy_file = (dir / "policy.pt").string();

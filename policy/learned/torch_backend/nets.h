@@ -87,6 +87,7 @@ void InitLinear(torch::nn::Linear& layer, double gain);
 }  // namespace policy::nets
 
 #include "policy/learned/policy_file.h"
+#include "policy/learned/torch_backend/entry_points.h"
 
 namespace policy::nets {
 

@@ -3,7 +3,7 @@
 #include <stdexcept>
 
 #include "policy/learned/hierarchy.h"
-#include "policy/learned/nets.h"
+#include "policy/learned/torch_backend/nets.h"
 #include "policy/learned/policy_file.h"
 
 namespace policy {
@@ -29,7 +29,7 @@ class LearnedTeam final : public TeamPolicy {
     lstm_ = nets_.hi->Zero(std::int64_t(num_envs) * N_);
   }
 
-  std::string name() const override { return "learned-" + std::string(ToString(info_.config.method)); }
+  std::string name() const override { return "learned"; }  // the method: PolicyInfo
 
   void OnEpisodeStart(const model::Model&, const sim::BatchState& state,
                       std::span<const int> envs) override {
@@ -95,8 +95,9 @@ class LearnedTeam final : public TeamPolicy {
 
 }  // namespace
 
-std::unique_ptr<TeamPolicy> MakeLearnedTeam(const TeamSpec& spec, const model::Model& model,
-                                            int num_envs) {
+std::unique_ptr<TeamPolicy> torch_backend::MakeLearnedTeam(const TeamSpec& spec,
+                                                           const model::Model& model,
+                                                           int num_envs) {
   PolicyInfo info;
   nets::PolicyNetworks nets;
   try {

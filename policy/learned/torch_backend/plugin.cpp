@@ -1,0 +1,14 @@
+// The entry table of libtihdp_learned.so (policy/learned/backend.h).
+#include "policy/learned/backend.h"
+#include "policy/learned/torch_backend/entry_points.h"
+
+extern "C" const policy::detail::BackendApi* tihdp_learned_backend() {
+  static const policy::detail::BackendApi api{
+      .abi = policy::detail::kBackendAbi,
+      .make_trainer = &policy::torch_backend::MakeTrainer,
+      .resume_trainer = &policy::torch_backend::ResumeTrainer,
+      .read_policy_info = &policy::torch_backend::ReadPolicyInfo,
+      .make_learned_team = &policy::torch_backend::MakeLearnedTeam,
+  };
+  return &api;
+}

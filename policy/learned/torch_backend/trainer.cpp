@@ -1,0 +1,462 @@
+// MAPPO for the learned TIHDP policies and baselines (trainer.h).
+//
+// An iteration is one full episode of every environment (episode_steps control steps), its
+// layouts drawn from (seed, iteration, env): a checkpoint between iterations holds no
+// simulator state, and a resumed run replays exactly what the uninterrupted run would have.
+// Recurrent training runs on chunks of chunk_length steps (MAPPO: 10) whose LSTM state at the
+// chunk start is stored during the rollout; the lower (feed-forward) layer uses the same chunk
+// layout, so both layers share one update routine.
+#include "policy/learned/trainer.h"
+
+#include <ATen/CPUGeneratorImpl.h>
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "policy/learned/gae.h"
+#include "policy/learned/hierarchy.h"
+#include "policy/learned/torch_backend/nets.h"
+#include "policy/learned/value_norm.h"
+#include "sim/rng.h"
+#include "sim/rollout_producer.h"
+#include "sim/step.h"
+#include "sim/thread_pool.h"
+
+namespace policy {
+namespace {
+
+constexpr const char* kCheckpointFormat = "tihdp-checkpoint-v1";
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+template <typename T>
+std::span<T> Span(torch::Tensor& t) {
+  return {t.data_ptr<T>(), static_cast<std::size_t>(t.numel())};
+}
+
+// [T, B, ...] -> [L, C * B, ...] with C = T / L chunks: sequence s = c * B + b.
+torch::Tensor ToChunks(const torch::Tensor& x, int L) {
+  const int64_t T = x.size(0), B = x.size(1), C = T / L;
+  std::vector<int64_t> shape = {C, L, B};
+  for (int64_t d = 2; d < x.dim(); ++d) shape.push_back(x.size(d));
+  torch::Tensor y = x.reshape(shape).transpose(0, 1);
+  std::vector<int64_t> out = {L, C * B};
+  for (int64_t d = 2; d < x.dim(); ++d) out.push_back(x.size(d));
+  return y.reshape(out);
+}
+
+double ExplainedVariance(const torch::Tensor& pred, const torch::Tensor& target) {
+  const double var = target.var().item<double>();
+  if (!(var > 0)) return 0;
+  return 1.0 - (target - pred).var().item<double>() / var;
+}
+
+}  // namespace
+
+struct TrainerState {
+  model::Model model;
+  TrainConfig cfg;
+  int E, N, M, T, B, L;
+  PolicyInfo shapes;
+  int d_crit;
+  sim::BatchState state;
+  std::unique_ptr<sim::ThreadPool> pool;
+  sim::Actions actions;
+  Hierarchy hier;
+  nets::PolicyNetworks actors;
+  nets::Critic critic[2] = {nullptr, nullptr};
+  std::unique_ptr<torch::optim::Adam> actor_opt[2], critic_opt[2];
+  ValueNorm value_norm[2];
+  torch::Generator gen;
+  int iteration = 0;
+  long long env_steps = 0;
+  double last_cor = 0, last_tocr = 0;
+
+  // Rollout buffers, [T, B, ...] (rows b = env * N + robot).
+  torch::Tensor obs[2], mask[2], act[2], logp[2], reward[2];
+  torch::Tensor crit;    // [T, E, d_crit]
+  torch::Tensor h0, c0;  // [T / L, B, H] higher LSTM state at chunk starts
+  torch::Tensor starts;  // [T, B]
+  torch::Tensor env_of_row;
+
+  TrainerState(const model::Model& m, const TrainConfig& c)
+      : model(m),
+        cfg(c),
+        E(c.num_envs),
+        N(m.num_robots),
+        M(m.num_objects),
+        T(m.episode_steps),
+        B(c.num_envs * m.num_robots),
+        L(c.chunk_length),
+        shapes(ExpectedShapes(c, m.num_robots, m.num_objects)),
+        d_crit(CriticStateSize(m.num_robots, m.num_objects)),
+        state(m, {.num_envs = c.num_envs, .seed = c.seed}),
+        actions(state),
+        hier(c.method, c.obs, PriorityConfig{.k_phi = c.k_phi}, c.num_envs, m.num_robots,
+             m.num_objects),
+        gen(at::make_generator<at::CPUGeneratorImpl>(c.seed)) {
+    ValidateTrainConfig(cfg);
+    if (T % L != 0) {
+      throw std::invalid_argument("chunk_length = " + std::to_string(L) +
+                                  " must divide the scenario's episode_steps = " +
+                                  std::to_string(T));
+    }
+    if (cfg.minibatches > E) {
+      throw std::invalid_argument("minibatches = " + std::to_string(cfg.minibatches) +
+                                  " exceeds num_envs = " + std::to_string(E));
+    }
+    if (cfg.sim_threads > 1) pool = std::make_unique<sim::ThreadPool>(cfg.sim_threads);
+    // Initial weights from the run's seed (torch's module initializers draw from its default
+    // generator; seeding it here makes the initial networks a function of the config).
+    torch::manual_seed(cfg.seed);
+    actors = nets::BuildActors(shapes);
+    critic[0] = nets::Critic(d_crit + shapes.higher_obs, cfg.critic_hidden);
+    critic[1] = nets::Critic(d_crit + shapes.lower_obs, cfg.critic_hidden);
+    const auto opts = torch::optim::AdamOptions(cfg.lr).eps(cfg.adam_eps);
+    actor_opt[0] = std::make_unique<torch::optim::Adam>(actors.hi->parameters(), opts);
+    actor_opt[1] = std::make_unique<torch::optim::Adam>(actors.lo->parameters(), opts);
+    for (int k = 0; k < 2; ++k) {
+      critic_opt[k] = std::make_unique<torch::optim::Adam>(critic[k]->parameters(), opts);
+    }
+    const int dims[2] = {shapes.higher_obs, shapes.lower_obs};
+    const int outs[2] = {shapes.higher_outputs, shapes.lower_outputs};
+    const int widths[2] = {HigherActionWidth(cfg.method, cfg.obs), 1};
+    for (int k = 0; k < 2; ++k) {
+      obs[k] = torch::zeros({T, B, dims[k]});
+      mask[k] = torch::ones({T, B, outs[k]});
+      act[k] = torch::zeros({T, B, widths[k]}, torch::kInt);
+      logp[k] = torch::zeros({T, B});
+      reward[k] = torch::zeros({T, B});
+    }
+    crit = torch::zeros({T, E, d_crit});
+    h0 = torch::zeros({T / L, B, cfg.lstm_size});
+    c0 = torch::zeros({T / L, B, cfg.lstm_size});
+    starts = torch::zeros({T, B});
+    starts[0].fill_(1.0f);
+    env_of_row = torch::arange(B, torch::kLong).div(N, "floor");
+  }
+
+  nets::Actor& actor(int k) { return k == 0 ? actors.hi : actors.lo; }
+
+  struct Outcome {
+    double return_hi = 0, return_lo = 0, cor = 0, tocr = 0;
+  };
+
+  Outcome Rollout() {
+    torch::NoGradGuard no_grad;
+    torch::set_num_threads(1);  // see TrainConfig::torch_threads
+    sim::ResetAll(model, state);
+    const std::uint64_t it_seed = sim::DeriveSeed(cfg.seed, static_cast<std::uint64_t>(iteration));
+    std::vector<int> all(E);
+    for (int e = 0; e < E; ++e) {
+      all[e] = e;
+      sim::ResetEnvWithSeed(model, state, e, sim::DeriveSeed(it_seed, e));
+    }
+    hier.Reset(state, all);
+    nets::LstmState hs = actors.hi->Zero(B);
+    const torch::Tensor lo_mask = torch::ones({B, sim::kNumDiscreteActions});
+    const bool bern = HigherIsBernoulli(cfg.method);
+    for (int t = 0; t < T; ++t) {
+      if (t % L == 0) {
+        h0[t / L].copy_(hs.h);
+        c0[t / L].copy_(hs.c);
+      }
+      torch::Tensor crit_t = crit[t];
+      std::span<float> cs = Span<float>(crit_t);
+      for (int e = 0; e < E; ++e) {
+        BuildCriticState(model, state, cfg.obs, e, cs.subspan(std::size_t(e) * d_crit, d_crit));
+      }
+      torch::Tensor o_hi = obs[0][t], m_hi = mask[0][t];
+      hier.BuildHigher(model, state, Span<float>(o_hi), Span<float>(m_hi));
+      const torch::Tensor lg_hi = actors.hi->Step(o_hi, starts[t], hs);
+      torch::Tensor a_hi = nets::Sample(bern, lg_hi, m_hi, false, gen).contiguous();
+      logp[0][t].copy_(nets::Evaluate(bern, lg_hi, m_hi, a_hi).log_prob);
+      act[0][t].copy_(a_hi);
+      hier.Apply(state, Span<int>(a_hi));
+
+      torch::Tensor o_lo = obs[1][t];
+      hier.BuildLower(model, state, Span<float>(o_lo));
+      nets::LstmState none;
+      const torch::Tensor lg_lo = actors.lo->Step(o_lo, starts[t], none);
+      torch::Tensor a_lo = nets::Sample(false, lg_lo, lo_mask, false, gen).contiguous();
+      logp[1][t].copy_(nets::Evaluate(false, lg_lo, lo_mask, a_lo).log_prob);
+      act[1][t].copy_(a_lo);
+      const int* a = a_lo.data_ptr<int>();
+      for (int e = 0; e < E; ++e) {
+        for (int i = 0; i < N; ++i) actions.SetDiscrete(e, i, a[e * N + i]);
+      }
+      sim::Step(model, state, actions, pool.get(), {.auto_reset = false});
+      float* r_hi = reward[0][t].data_ptr<float>();
+      float* r_lo = reward[1][t].data_ptr<float>();
+      for (int e = 0; e < E; ++e) {
+        const float team = HigherReward(state, e);
+        for (int i = 0; i < N; ++i) {
+          r_hi[e * N + i] = team;
+          r_lo[e * N + i] = LowerReward(state, cfg.obs, e, i, hier.target(e, i));
+        }
+      }
+    }
+    Outcome out;
+    out.return_hi = reward[0].sum(0).mean().item<double>();
+    out.return_lo = reward[1].sum(0).mean().item<double>();
+    for (int e = 0; e < E; ++e) {
+      int movable = 0, done = 0;
+      for (int l = 0; l < M; ++l) {
+        if (!model.class_transportable[static_cast<int>(state.true_class(e, l))]) continue;
+        ++movable;
+        done += state.delivered(e, l) ? 1 : 0;
+      }
+      out.cor += movable > 0 ? double(done) / movable : 0.0;
+      out.tocr += movable > 0 && done == movable ? 1.0 : 0.0;
+    }
+    out.cor /= E;
+    out.tocr /= E;
+    return out;
+  }
+
+  torch::Tensor CriticInput(int k) const {
+    return torch::cat({crit.index_select(1, env_of_row), obs[k]}, 2);  // [T, B, d]
+  }
+
+  // PPO on layer k (0 higher, 1 lower); fills the layer's diagnostics in `log`.
+  void Update(int k, IterationLog& log) {
+    const bool bern = k == 0 && HigherIsBernoulli(cfg.method);
+    const torch::Tensor cin = CriticInput(k);
+    torch::Tensor old_v_norm, adv, targets;
+    {
+      torch::NoGradGuard no_grad;
+      old_v_norm = critic[k]->forward(cin.reshape({T * B, -1})).reshape({T, B});
+      const double mu = value_norm[k].mean(), sd = std::sqrt(value_norm[k].variance());
+      torch::Tensor values = torch::zeros({T + 1, B});
+      values.slice(0, 0, T).copy_(cfg.value_norm ? old_v_norm * sd + mu : old_v_norm);
+      torch::Tensor dones = torch::zeros({T, B});
+      dones[T - 1].fill_(1.0f);
+      torch::Tensor r = reward[k].contiguous();
+      const GaeResult g = ComputeGae(Span<float>(r), Span<float>(values), Span<float>(dones), B,
+                                     cfg.gamma, cfg.gae_lambda);
+      adv = torch::from_blob(const_cast<float*>(g.advantages.data()), {T, B}).clone();
+      torch::Tensor ret = torch::from_blob(const_cast<float*>(g.returns.data()), {T, B}).clone();
+      log.explained_variance[k] = ExplainedVariance(values.slice(0, 0, T), ret);
+      if (cfg.value_norm) {
+        value_norm[k].Update(g.returns);
+        const double mu2 = value_norm[k].mean(), sd2 = std::sqrt(value_norm[k].variance());
+        targets = (ret - mu2) / sd2;
+      } else {
+        targets = ret;
+      }
+      adv = (adv - adv.mean()) / (adv.std() + 1e-5);
+    }
+    // Chunk layout [L, S] with S = (T / L) * B sequences.
+    const torch::Tensor x = ToChunks(obs[k], L), mk = ToChunks(mask[k], L);
+    const torch::Tensor ac = ToChunks(act[k], L), lp = ToChunks(logp[k], L);
+    const torch::Tensor st = ToChunks(starts, L), cx = ToChunks(cin, L);
+    const torch::Tensor av = ToChunks(adv, L), tg = ToChunks(targets, L);
+    const torch::Tensor ov = ToChunks(old_v_norm, L);
+    const torch::Tensor hh = h0.reshape({-1, cfg.lstm_size}), cc = c0.reshape({-1, cfg.lstm_size});
+    const int64_t S = x.size(1);
+    nets::Actor& a = actor(k);
+    double sums[5] = {0, 0, 0, 0, 0};  // policy, value, entropy, kl, clip
+    int updates = 0;
+    for (int epoch = 0; epoch < cfg.epochs; ++epoch) {
+      const torch::Tensor perm = torch::randperm(S, gen, torch::kLong);
+      const int64_t per = (S + cfg.minibatches - 1) / cfg.minibatches;
+      for (int64_t lo = 0; lo < S; lo += per) {
+        const torch::Tensor idx = perm.slice(0, lo, std::min(S, lo + per));
+        nets::LstmState s0;
+        if (a->recurrent()) s0 = {hh.index_select(0, idx), cc.index_select(0, idx)};
+        const torch::Tensor logits = a->Sequence(x.index_select(1, idx), st.index_select(1, idx), s0);
+        const int64_t rows = logits.size(0) * logits.size(1);
+        const nets::Dist d =
+            nets::Evaluate(bern, logits.reshape({rows, -1}),
+                           mk.index_select(1, idx).reshape({rows, -1}),
+                           ac.index_select(1, idx).reshape({rows, -1}));
+        const nets::PolicyLoss pl = nets::ClippedSurrogate(
+            d.log_prob, lp.index_select(1, idx).reshape({rows}),
+            av.index_select(1, idx).reshape({rows}), cfg.clip);
+        const torch::Tensor entropy = d.entropy.mean();
+        const torch::Tensor actor_loss = pl.loss - cfg.entropy_coef * entropy;
+        actor_opt[k]->zero_grad();
+        actor_loss.backward();
+        torch::nn::utils::clip_grad_norm_(a->parameters(), cfg.max_grad_norm);
+        actor_opt[k]->step();
+
+        const torch::Tensor v = critic[k]->forward(cx.index_select(1, idx).reshape({rows, -1}));
+        const torch::Tensor vl = nets::ClippedValueLoss(
+            v, ov.index_select(1, idx).reshape({rows}), tg.index_select(1, idx).reshape({rows}),
+            cfg.value_clip, cfg.huber_delta);
+        critic_opt[k]->zero_grad();
+        (cfg.value_coef * vl).backward();
+        torch::nn::utils::clip_grad_norm_(critic[k]->parameters(), cfg.max_grad_norm);
+        critic_opt[k]->step();
+
+        sums[0] += pl.loss.item<double>();
+        sums[1] += vl.item<double>();
+        sums[2] += entropy.item<double>();
+        sums[3] += pl.approx_kl;
+        sums[4] += pl.clip_fraction;
+        ++updates;
+      }
+    }
+    log.policy_loss[k] = sums[0] / updates;
+    log.value_loss[k] = sums[1] / updates;
+    log.entropy[k] = sums[2] / updates;
+    log.approx_kl[k] = sums[3] / updates;
+    log.clip_fraction[k] = sums[4] / updates;
+  }
+
+  PolicyInfo Info() const {
+    PolicyInfo info = shapes;
+    info.scenario = model.spec.name;
+    info.code_version = sim::ThisProducer().commit;
+    info.iteration = iteration;
+    info.env_steps = env_steps;
+    return info;
+  }
+};
+
+namespace {
+
+class TorchTrainer final : public Trainer {
+ public:
+  explicit TorchTrainer(std::unique_ptr<TrainerState> state) : impl_(std::move(state)) {}
+  IterationLog RunIteration() override;
+  void SaveCheckpoint(const std::filesystem::path& path) const override;
+  void SavePolicy(const std::filesystem::path& path) const override;
+  const TrainConfig& config() const override { return impl_->cfg; }
+  int iteration() const override { return impl_->iteration; }
+  long long env_steps() const override { return impl_->env_steps; }
+
+ private:
+  std::unique_ptr<TrainerState> impl_;
+};
+
+}  // namespace
+
+std::unique_ptr<Trainer> torch_backend::MakeTrainer(const model::Model& model,
+                                                    const TrainConfig& config) {
+  return std::make_unique<TorchTrainer>(std::make_unique<TrainerState>(model, config));
+}
+
+IterationLog TorchTrainer::RunIteration() {
+  TrainerState& m = *impl_;
+  const auto t0 = Clock::now();
+  const TrainerState::Outcome out = m.Rollout();
+  const auto t1 = Clock::now();
+  IterationLog log;
+  torch::set_num_threads(m.cfg.torch_threads);
+  m.Update(0, log);
+  m.Update(1, log);
+  const auto t2 = Clock::now();
+  ++m.iteration;
+  m.env_steps += static_cast<long long>(m.E) * m.T;
+  m.last_cor = out.cor;
+  m.last_tocr = out.tocr;
+  log.iteration = m.iteration;
+  log.env_steps = m.env_steps;
+  log.return_hi = out.return_hi;
+  log.return_lo = out.return_lo;
+  log.episodes = m.E;
+  log.cor = out.cor;
+  log.tocr = out.tocr;
+  log.rollout_s = Seconds(t0, t1);
+  log.update_s = Seconds(t1, t2);
+  log.env_steps_per_s = static_cast<double>(m.E) * m.T / std::max(1e-9, Seconds(t0, t2));
+  return log;
+}
+
+void TorchTrainer::SavePolicy(const std::filesystem::path& path) const {
+  torch::serialize::OutputArchive archive;
+  nets::WritePolicy(archive, impl_->Info(), impl_->actors);
+  nets::SaveArchiveAtomically(archive, path);
+}
+
+void TorchTrainer::SaveCheckpoint(const std::filesystem::path& path) const {
+  const TrainerState& m = *impl_;
+  torch::serialize::OutputArchive archive;
+  nets::WritePolicy(archive, m.Info(), m.actors);
+  archive.write("checkpoint_format", c10::IValue(std::string(kCheckpointFormat)));
+  archive.write("model_fingerprint", c10::IValue(static_cast<int64_t>(m.model.fingerprint)));
+  const char* names[2] = {"hi", "lo"};
+  for (int k = 0; k < 2; ++k) {
+    torch::serialize::OutputArchive c, ao, co;
+    m.critic[k]->save(c);
+    m.actor_opt[k]->save(ao);
+    m.critic_opt[k]->save(co);
+    archive.write(std::string("critic_") + names[k], c);
+    archive.write(std::string("actor_opt_") + names[k], ao);
+    archive.write(std::string("critic_opt_") + names[k], co);
+    const auto s = m.value_norm[k].state();
+    archive.write(std::string("value_norm_") + names[k],
+                  torch::tensor({s[0], s[1], s[2]}, torch::kDouble));
+  }
+  archive.write("generator", m.gen.get_state());
+  archive.write("last_cor", torch::tensor({m.last_cor, m.last_tocr}, torch::kDouble));
+  nets::SaveArchiveAtomically(archive, path);
+}
+
+std::unique_ptr<Trainer> torch_backend::ResumeTrainer(const model::Model& model,
+                                                      const std::filesystem::path& checkpoint) {
+  const std::string what = "checkpoint '" + checkpoint.string() + "'";
+  PolicyInfo info;
+  nets::PolicyNetworks actors = nets::ReadPolicy(checkpoint, info);
+  if (info.scenario != model.spec.name || info.num_robots != model.num_robots ||
+      info.num_objects != model.num_objects) {
+    throw std::runtime_error(what + ": trained on scenario '" + info.scenario + "' (N = " +
+                             std::to_string(info.num_robots) + ", M = " +
+                             std::to_string(info.num_objects) + "), not on '" + model.spec.name +
+                             "' (N = " + std::to_string(model.num_robots) + ", M = " +
+                             std::to_string(model.num_objects) + ")");
+  }
+  auto impl = std::make_unique<TrainerState>(model, info.config);
+  torch::serialize::InputArchive archive;
+  archive.load_from(checkpoint.string());
+  c10::IValue v;
+  if (!archive.try_read("checkpoint_format", v) || !v.isString() ||
+      v.toStringRef() != kCheckpointFormat) {
+    throw std::runtime_error(what + ": a policy file, not a training checkpoint");
+  }
+  archive.read("model_fingerprint", v);
+  if (static_cast<std::uint64_t>(v.toInt()) != model.fingerprint) {
+    throw std::runtime_error(what + ": scenario '" + model.spec.name +
+                             "' differs from the one the run was trained on (another file " +
+                             "with the same name and sizes)");
+  }
+  impl->actors = actors;
+  impl->actor_opt[0] =
+      std::make_unique<torch::optim::Adam>(impl->actors.hi->parameters(),
+                                           torch::optim::AdamOptions(info.config.lr)
+                                               .eps(info.config.adam_eps));
+  impl->actor_opt[1] =
+      std::make_unique<torch::optim::Adam>(impl->actors.lo->parameters(),
+                                           torch::optim::AdamOptions(info.config.lr)
+                                               .eps(info.config.adam_eps));
+  const char* names[2] = {"hi", "lo"};
+  for (int k = 0; k < 2; ++k) {
+    torch::serialize::InputArchive c, ao, co;
+    archive.read(std::string("critic_") + names[k], c);
+    archive.read(std::string("actor_opt_") + names[k], ao);
+    archive.read(std::string("critic_opt_") + names[k], co);
+    impl->critic[k]->load(c);
+    impl->actor_opt[k]->load(ao);
+    impl->critic_opt[k]->load(co);
+    torch::Tensor s;
+    archive.read(std::string("value_norm_") + names[k], s);
+    impl->value_norm[k].set_state({s[0].item<double>(), s[1].item<double>(), s[2].item<double>()});
+  }
+  torch::Tensor g;
+  archive.read("generator", g);
+  impl->gen.set_state(g);
+  torch::Tensor last;
+  archive.read("last_cor", last);
+  impl->last_cor = last[0].item<double>();
+  impl->last_tocr = last[1].item<double>();
+  impl->iteration = info.iteration;
+  impl->env_steps = info.env_steps;
+  return std::make_unique<TorchTrainer>(std::move(impl));
+}
+
+}  // namespace policy
