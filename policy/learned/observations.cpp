@@ -181,6 +181,11 @@ void ValidateObsConfig(const ObsConfig& config) {
   slots("k_objects", config.k_objects);
   positive("pos_scale", config.pos_scale);
   positive("near_m", config.near_m);
+  if (!(std::isfinite(config.approach_bonus) && config.approach_bonus >= 0.0f)) {
+    char buf[32];
+    const auto res = std::to_chars(buf, buf + sizeof buf, config.approach_bonus);
+    Fail("obs.approach_bonus = " + std::string(buf, res.ptr) + ": must be finite and >= 0");
+  }
 }
 
 int HigherLocalObsSize(const ObsConfig& config) {
@@ -327,7 +332,7 @@ float LowerReward(const sim::BatchState& state, const ObsConfig& config, int env
     const float dy = state.object_y(env, target) - state.robot_y(env, robot);
     const float toward = state.robot_vx(env, robot) * dx + state.robot_vy(env, robot) * dy;
     const bool near = dx * dx + dy * dy < config.near_m * config.near_m;
-    if (toward > 0.0f || near) r += 1.0f;
+    if (toward > 0.0f || near) r += config.approach_bonus;
   }
   const int other = NearestObjectExcept(state, env, robot, target);
   if (other >= 0) r += std::fmin(0.0f, state.reward(env, other));

@@ -62,6 +62,13 @@ struct ObsConfig {
   /// (paper, Section IV-B). 0.4 m = robot radius 0.16 + object radius 0.15 + 9 cm: in contact
   /// or about to be.
   float near_m = 0.4f;
+  /// Weight w of the bonus in r_lo = r_{l*} + min(0, r_nearest) + w e_i. The paper's reward is
+  /// w = 1; 0.1 here, a measured deviation: with w = 1 the bonus (1 per step for approaching
+  /// or being near the target) dwarfs r_l (at most 0.26 per step at the robot's top speed),
+  /// and in the first 27 minutes (1.6 M env-steps) of a TIHDP run on `train` the control
+  /// return saturated at 390 of 400 while COR stayed at 0.02: the robots learned to stay near
+  /// their target, not to push it. With w = 0.1 pushing at full speed earns 2.6 times the bonus.
+  float approach_bonus = 0.1f;
 };
 
 /// Upper bound of J and K: the builders select the nearest entities into fixed-size arrays on
@@ -69,7 +76,8 @@ struct ObsConfig {
 inline constexpr int kMaxObsSlots = 16;
 
 /// @throws std::invalid_argument naming the field and the value if J or K is outside
-///   [1, kMaxObsSlots], or pos_scale or near_m is not finite and > 0
+///   [1, kMaxObsSlots], pos_scale or near_m is not finite and > 0, or approach_bonus is not
+///   finite and >= 0
 ///   (e.g. "obs.k_objects = 0: must be in [1, 16]").
 void ValidateObsConfig(const ObsConfig& config);
 

@@ -250,6 +250,7 @@ std::string TrainConfigToJson(const TrainConfig& c) {
   obs["k_objects"] = c.obs.k_objects;
   obs["pos_scale"] = FloatJson(c.obs.pos_scale);
   obs["near_m"] = FloatJson(c.obs.near_m);
+  obs["approach_bonus"] = FloatJson(c.obs.approach_bonus);
   nlohmann::ordered_json j;
   j["method"] = std::string(ToString(c.method));
   j["obs"] = std::move(obs);
@@ -297,6 +298,7 @@ TrainConfig TrainConfigFromJson(std::string_view text, std::string_view source) 
     o.ReadInt("k_objects", c.obs.k_objects);
     o.ReadFloat("pos_scale", c.obs.pos_scale);
     o.ReadFloat("near_m", c.obs.near_m);
+    o.ReadFloat("approach_bonus", c.obs.approach_bonus);
     o.Finish();
   }
   r.ReadDouble("k_phi", c.k_phi);

@@ -96,6 +96,7 @@ TEST(ValidateObsConfigTest, MessagesNameFieldAndValue) {
   EXPECT_EQ(message({.near_m = std::numeric_limits<float>::quiet_NaN()}),
             "obs.near_m = nan: must be finite and > 0");
   EXPECT_EQ(message({.near_m = 0.0f}), "obs.near_m = 0: must be finite and > 0");
+  EXPECT_EQ(message({.approach_bonus = -0.5f}), "obs.approach_bonus = -0.5: must be finite and >= 0");
 }
 
 TEST(HigherLocalObsTest, RotatesIntoTheRobotFrameAndScales) {
@@ -340,7 +341,7 @@ TEST_F(RewardTest, HigherIsTheSumOfObjectRewardsAfterARealPush) {
 
 TEST_F(RewardTest, LowerTermsOneByOne) {
   const model::Model m = MakeModel(1, 3, 0, 0);
-  const ObsConfig c;  // near_m = 0.4
+  const ObsConfig c{.approach_bonus = 1.0f};  // near_m = 0.4, the paper's weight of e_i
   // Robot at the origin; target 0 at (1, 0); object 1 at (0, 1.5) is the nearest other
   // object; object 2 at (-2, 0) is farther.
   sim::BatchState s = MakeState(m, {{0, 0, 0}}, {{1, 0, 3, 0}, {0, 1.5, 3, 3}, {-2, 0, -3, 3}});
@@ -373,7 +374,7 @@ TEST_F(RewardTest, LowerTermsOneByOne) {
 
 TEST_F(RewardTest, LowerBonusByDistance) {
   const model::Model m = MakeModel(1, 1, 0, 0);
-  const ObsConfig c{.near_m = 0.4f};
+  const ObsConfig c{.near_m = 0.4f, .approach_bonus = 1.0f};
   // Robot moving away from the target (e by velocity is 0); distance decides.
   sim::BatchState near = MakeState(m, {{0, 0, 0}}, {{0.35, 0, 3, 0}});
   SetV(near, 0, -0.1f, 0.0f);
@@ -383,11 +384,14 @@ TEST_F(RewardTest, LowerBonusByDistance) {
   SetV(far, 0, -0.1f, 0.0f);
   SetR(far, 0, 0.1f);
   EXPECT_FLOAT_EQ(LowerReward(far, c, 0, 0, 0), 0.1f);
-  EXPECT_FLOAT_EQ(LowerReward(far, {.near_m = 0.5f}, 0, 0, 0), 1.1f);
+  EXPECT_FLOAT_EQ(LowerReward(far, {.near_m = 0.5f, .approach_bonus = 1.0f}, 0, 0, 0), 1.1f);
   // No target: no bonus even when close, and M == 1 leaves min(0, r_nearest) of object 0.
   SetR(near, 0, -0.3f);
   EXPECT_FLOAT_EQ(LowerReward(near, c, 0, 0, -1), -0.3f);
   EXPECT_FLOAT_EQ(LowerReward(near, c, 0, 0, 0), 0.7f);
+  // The shipped weight of the bonus (ObsConfig::approach_bonus = 0.1) scales e_i only.
+  EXPECT_FLOAT_EQ(LowerReward(near, ObsConfig{}, 0, 0, 0), -0.3f + 0.1f);
+  EXPECT_FLOAT_EQ(LowerReward(near, {.approach_bonus = 0.0f}, 0, 0, 0), -0.3f);
 }
 
 }  // namespace

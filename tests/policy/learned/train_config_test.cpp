@@ -41,7 +41,8 @@ std::string ParseMessage(const std::string& text) {
 TrainConfig NonDefault() {
   TrainConfig c;
   c.method = Method::kGlobal;
-  c.obs = {.j_robots = 4, .k_objects = 5, .pos_scale = 0.3f, .near_m = 0.35f};
+  c.obs = {.j_robots = 4, .k_objects = 5, .pos_scale = 0.3f, .near_m = 0.35f,
+           .approach_bonus = 0.25f};
   c.k_phi = 0.37;
   c.actor_hidden = {32, 16};
   c.lstm_size = 48;
@@ -75,6 +76,7 @@ void ExpectSameConfig(const TrainConfig& a, const TrainConfig& b) {
   EXPECT_EQ(a.obs.k_objects, b.obs.k_objects);
   EXPECT_EQ(a.obs.pos_scale, b.obs.pos_scale);
   EXPECT_EQ(a.obs.near_m, b.obs.near_m);
+  EXPECT_EQ(a.obs.approach_bonus, b.obs.approach_bonus);
   EXPECT_EQ(a.k_phi, b.k_phi);
   EXPECT_EQ(a.actor_hidden, b.actor_hidden);
   EXPECT_EQ(a.lstm_size, b.lstm_size);
@@ -129,7 +131,7 @@ TEST(TrainConfigJsonTest, WritesEveryFieldReadably) {
   EXPECT_EQ(j.at("obs").at("k_objects"), 5);
   EXPECT_EQ(j.at("seed").get<std::uint64_t>(), 18'000'000'000'000'000'001ull);
   // Floats are written as their shortest decimal, pretty-printed.
-  EXPECT_THAT(text, HasSubstr("\"pos_scale\": 0.3,\n    \"near_m\": 0.35\n"));
+  EXPECT_THAT(text, HasSubstr("\"pos_scale\": 0.3,\n    \"near_m\": 0.35,\n    \"approach_bonus\": 0.25\n"));
   EXPECT_THAT(text, HasSubstr("\n  \"lr\": 0.00033,\n"));
   EXPECT_THAT(text, HasSubstr("\"actor_hidden\": [\n    32,\n    16\n  ]"));
 }
