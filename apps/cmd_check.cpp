@@ -23,6 +23,7 @@ namespace {
 struct CheckArgs {
   std::vector<std::string> files;
   std::string team;
+  std::vector<std::string> policies;
   std::string scenario;
   int episodes = 8;
   std::uint64_t seed = 1;
@@ -72,11 +73,11 @@ int RunCheck(const CheckArgs& a) {
     ListMonitors(config);
     return 0;
   }
-  const bool fresh = !a.team.empty() || !a.scenario.empty();
+  const bool fresh = !a.team.empty() || !a.scenario.empty() || !a.policies.empty();
   if (a.files.empty() && !fresh) {
     std::fprintf(stderr,
-                 "%snothing to check: give rollout files, or --team/--scenario for fresh "
-                 "rollouts (see --help)\n",
+                 "%snothing to check: give rollout files, or --team/--policy/--scenario for "
+                 "fresh rollouts (see --help)\n",
                  kPrefix);
     return 2;
   }
@@ -88,9 +89,9 @@ int RunCheck(const CheckArgs& a) {
     return 2;
   }
   // Validate the fresh run's inputs before reading any file, so a typo fails fast.
+  // The fresh teams: --team (greedy when only --scenario is given), then each --policy.
   model::Model model;
-  const std::string team = a.team.empty() ? "greedy" : a.team;
-  std::optional<policy::TeamSpec> spec;
+  std::vector<std::pair<policy::TeamSpec, std::string>> teams;  // spec, label
   if (fresh) {
     try {
       model = model::Compile(model::LoadScenario(a.scenario.empty() ? "train" : a.scenario));
@@ -98,8 +99,24 @@ int RunCheck(const CheckArgs& a) {
       std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
       return 2;
     }
-    spec = MakeTeamSpec(a.team_args, team, a.seed, kPrefix);
-    if (!spec) return 2;
+    if (!a.team.empty() || a.policies.empty()) {
+      const std::string team = a.team.empty() ? "greedy" : a.team;
+      std::optional<policy::TeamSpec> spec = MakeTeamSpec(a.team_args, team, a.seed, kPrefix);
+      if (!spec) return 2;
+      teams.emplace_back(*spec, team);
+    }
+    for (const std::string& file : a.policies) {
+      const std::optional<PolicyTeam> t = MakePolicyTeam(a.team_args, file, a.seed, kPrefix);
+      if (!t) return 2;
+      const std::optional<std::string> why = PolicyApplicability(*t, model, kPrefix);
+      if (!why) return 2;
+      if (!why->empty()) {
+        std::fprintf(stderr, "%spolicy file '%s': not applicable: %s\n", kPrefix, file.c_str(),
+                     why->c_str());
+        return 2;
+      }
+      teams.emplace_back(t->spec, t->label);
+    }
   }
 
   std::vector<analysis::RolloutCheck> checks;
@@ -110,12 +127,12 @@ int RunCheck(const CheckArgs& a) {
     if (!checks.back().error.empty())
       std::fprintf(stderr, "%s%s\n", kPrefix, checks.back().error.c_str());
   }
-  if (fresh) {
+  for (const auto& [spec, label] : teams) {
     analysis::RunOptions o =
         MakeRunOptions(a.episodes, a.seed, a.threads, a.batch);
-    Progress bar("check " + team + " on " + model.spec.name, !a.quiet);
+    Progress bar("check " + label + " on " + model.spec.name, !a.quiet);
     o.progress = [&bar](double f) { bar.Update(f); };
-    checks.push_back(analysis::CheckFreshRollouts(model, *spec, o, *suite));
+    checks.push_back(analysis::CheckFreshRollouts(model, spec, o, *suite));
     bar.Finish();
     if (!checks.back().error.empty())
       std::fprintf(stderr, "%s%s\n", kPrefix, checks.back().error.c_str());
@@ -154,10 +171,15 @@ void AddCheckCommand(CLI::App& app, const std::string& command_line, int* exit_c
       "  tihdp check --team prioritized --scenario train -n 16 --variant paper --junit "
       "out/check/junit.xml\n"
       "  tihdp check run.jsonl --monitor I1 --monitor physics\n"
+      "  tihdp check --policy runs/tihdp-1/policy.pt -s eval_3L2M1H_4R -n 4\n"
       "Exit codes: 0 every invariant held, 1 a violation, 2 bad input.");
   cmd->add_option("files", args->files, "Rollout files (JSON Lines, sim/rollout_format.md)");
   cmd->add_option("-t,--team", args->team,
-                  "Check fresh rollouts of this team (default greedy when --scenario is given)");
+                  "Check fresh rollouts of this team (default greedy when --scenario is given "
+                  "without --policy)");
+  AddPolicyOption(cmd, args->policies,
+                  "Check fresh rollouts of this trained policy file too (repeatable or a comma "
+                  "list); a policy that cannot run on the scenario is bad input");
   cmd->add_option("-s,--scenario", args->scenario,
                   "Scenario name or YAML file of the fresh rollouts (default train)");
   cmd->add_option("-n,--episodes", args->episodes, "Fresh episodes to run")

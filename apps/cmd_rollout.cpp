@@ -22,6 +22,8 @@ constexpr const char* kPrefix = "tihdp rollout: ";
 struct RolloutArgs {
   std::string scenario = "train";
   std::string team = "greedy";
+  bool team_given = false;
+  std::vector<std::string> policies;
   int episodes = 1;
   std::uint64_t seed = 1;
   int threads = 1;
@@ -38,9 +40,31 @@ int RunRollout(const RolloutArgs& a) {
     std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
     return 2;
   }
-  const std::optional<policy::TeamSpec> spec = MakeTeamSpec(a.team_args, a.team, a.seed, kPrefix);
-  if (!spec) return 2;
-  const std::string path = a.out.empty() ? "out/rollouts/" + m.spec.name + "-" + a.team +
+  // The team: -t, or the learned team of --policy (one: a rollout file records one team).
+  if (a.policies.size() > 1 || (a.team_given && !a.policies.empty())) {
+    std::fprintf(stderr, "%sa rollout records one team: give -t TEAM or one --policy FILE\n",
+                 kPrefix);
+    return 2;
+  }
+  std::optional<policy::TeamSpec> spec;
+  std::string name = a.team;  // for the default file name and the progress bar
+  if (a.policies.empty()) {
+    spec = MakeTeamSpec(a.team_args, a.team, a.seed, kPrefix);
+    if (!spec) return 2;
+  } else {
+    const std::optional<PolicyTeam> t = MakePolicyTeam(a.team_args, a.policies[0], a.seed, kPrefix);
+    if (!t) return 2;
+    const std::optional<std::string> why = PolicyApplicability(*t, m, kPrefix);
+    if (!why) return 2;
+    if (!why->empty()) {
+      std::fprintf(stderr, "%spolicy file '%s': not applicable: %s\n", kPrefix,
+                   a.policies[0].c_str(), why->c_str());
+      return 2;
+    }
+    spec = t->spec;
+    name = "learned-" + std::string(policy::ToString(t->info.config.method));
+  }
+  const std::string path = a.out.empty() ? "out/rollouts/" + m.spec.name + "-" + name +
                                                "-seed" + std::to_string(a.seed) + ".jsonl"
                                          : a.out;
   if (const std::string why = reports::CheckWritable(path); !why.empty()) {
@@ -56,7 +80,7 @@ int RunRollout(const RolloutArgs& a) {
     header.team = policy::ToRolloutTeam(*spec);
     header.seed = a.seed;
     sim::RolloutWriter writer(file.stream(), header);
-    Progress bar("rollout " + m.spec.name + " / " + a.team, !a.quiet);
+    Progress bar("rollout " + m.spec.name + " / " + name, !a.quiet);
     analysis::RunOptions o =
         MakeRunOptions(a.episodes, a.seed, a.threads, analysis::RunOptions{}.max_batch);
     o.writer = &writer;
@@ -92,7 +116,11 @@ void AddRolloutCommand(CLI::App& app, const std::string&, int* exit_code) {
       "rollout", "Run episodes of a team on a scenario and record every step to a JSONL file");
   cmd->add_option("-s,--scenario", args->scenario, "Scenario name or YAML file")
       ->capture_default_str();
-  cmd->add_option("-t,--team", args->team, "Team policy")->capture_default_str();
+  CLI::Option* team =
+      cmd->add_option("-t,--team", args->team, "Team policy")->capture_default_str();
+  AddPolicyOption(cmd, args->policies,
+                  "Record the learned team of this trained policy file instead of -t (the "
+                  "header records team 'learned' and the file)");
   cmd->add_option("-n,--episodes", args->episodes, "Episodes to record")
       ->transform(DecimalInRange(1, 100000))
       ->capture_default_str();
@@ -101,10 +129,14 @@ void AddRolloutCommand(CLI::App& app, const std::string&, int* exit_code) {
       ->transform(DecimalInRange(1, 256))
       ->capture_default_str();
   cmd->add_option("-o,--out", args->out,
-                  "Output file (default out/rollouts/<scenario>-<team>-seed<seed>.jsonl)");
+                  "Output file (default out/rollouts/<scenario>-<team>-seed<seed>.jsonl; "
+                  "<team> is learned-<method> for --policy)");
   AddTeamOptions(cmd, args->team_args);
   cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
-  cmd->callback([args, exit_code]() { *exit_code = RunRollout(*args); });
+  cmd->callback([args, exit_code, team]() {
+    args->team_given = team->count() > 0;
+    *exit_code = RunRollout(*args);
+  });
 }
 
 }  // namespace apps

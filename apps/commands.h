@@ -8,8 +8,11 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "analysis/run/runner.h"
+#include "model/model.h"
+#include "policy/learned/policy_file.h"
 #include "policy/team_spec.h"
 
 namespace apps {
@@ -28,6 +31,9 @@ struct TeamArgs {
   std::string variant = "projected";
   bool no_com = false;
   double k_phi = policy::PriorityConfig{}.k_phi;
+  /// The --k-phi option once AddTeamOptions ran: a learned team takes the k_phi it was trained
+  /// with unless --k-phi is given.
+  const CLI::Option* k_phi_option = nullptr;
   /// The spec of team `name`, unvalidated (see MakeTeamSpec).
   policy::TeamSpec Spec(const std::string& name, std::uint64_t seed) const;
 };
@@ -37,6 +43,30 @@ void AddTeamOptions(CLI::App* cmd, TeamArgs& args);
 /// (the caller exits 2). The one place the command line checks team names and k_phi.
 std::optional<policy::TeamSpec> MakeTeamSpec(const TeamArgs& args, const std::string& name,
                                              std::uint64_t seed, const char* prefix);
+
+/// --policy FILE: a trained policy file, repeatable or a comma list (--policy a.pt,b.pt); one
+/// value per occurrence, so a positional argument after it is not taken as a second file.
+void AddPolicyOption(CLI::App* cmd, std::vector<std::string>& files, const std::string& help);
+
+/// A learned team given by --policy: its spec {name: learned, policy_file: file, the priority
+/// flags of `args`, k_phi the policy's own unless --k-phi is given}, the policy's description and the column label "METHOD (FILE)" (with
+/// " --no-com" after the method when a TIHDP policy runs with communication off).
+struct PolicyTeam {
+  policy::TeamSpec spec;
+  policy::PolicyInfo info;
+  std::string label;
+};
+/// The label of a learned team in tables and progress bars (see PolicyTeam).
+std::string PolicyLabel(const policy::PolicyInfo& info, const policy::TeamSpec& spec);
+/// The validated learned team of `file`, or nullopt after printing "<prefix><reason>" naming the
+/// file (an unreadable or corrupt file, a bad k_phi); the caller exits 2.
+std::optional<PolicyTeam> MakePolicyTeam(const TeamArgs& args, const std::string& file,
+                                         std::uint64_t seed, const char* prefix);
+/// Builds the team of `team` on `model` once, before any episode: "" if it runs there, the
+/// reason (NotApplicable) if it does not, or nullopt after printing "<prefix>policy file 'F':
+/// <reason>" for any other failure (the caller exits 2).
+std::optional<std::string> PolicyApplicability(const PolicyTeam& team, const model::Model& model,
+                                               const char* prefix);
 
 /// --seed: exactly a decimal 64-bit unsigned integer ("-1", "2^64" and beyond, "1e3", "+1" and
 /// " 1" are rejected, exit 2), instead of CLI11's conversion, which wraps negatives and

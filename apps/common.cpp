@@ -2,9 +2,11 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <stdexcept>
 #include <thread>
 
 #include "apps/commands.h"
+#include "policy/team_policy.h"
 
 namespace apps {
 
@@ -24,9 +26,10 @@ void AddTeamOptions(CLI::App* cmd, TeamArgs& args) {
       ->check(CLI::IsMember({"paper", "projected"}))
       ->capture_default_str();
   cmd->add_flag("--no-com", args.no_com, "Switch the priority layer's communication off");
-  cmd->add_option("--k-phi", args.k_phi,
-                  "Priority layer time constant k_phi, in (0, 1) (Table II: 0.1)")
-      ->capture_default_str();
+  args.k_phi_option = cmd->add_option("--k-phi", args.k_phi,
+                                      "Priority layer time constant k_phi, in (0, 1) (Table II: "
+                                      "0.1; a --policy file: the k_phi it was trained with)")
+                          ->capture_default_str();
 }
 
 std::optional<policy::TeamSpec> MakeTeamSpec(const TeamArgs& args, const std::string& name,
@@ -39,6 +42,55 @@ std::optional<policy::TeamSpec> MakeTeamSpec(const TeamArgs& args, const std::st
     std::fprintf(stderr, "%s%s\n", prefix, e.what());
     return std::nullopt;
   }
+}
+
+void AddPolicyOption(CLI::App* cmd, std::vector<std::string>& files, const std::string& help) {
+  cmd->add_option("--policy", files, help)->allow_extra_args(false)->delimiter(',');
+}
+
+std::string PolicyLabel(const policy::PolicyInfo& info, const policy::TeamSpec& spec) {
+  std::string label(policy::ToString(info.config.method));
+  if (info.config.method == policy::Method::kTihdp && !spec.priority.communication) {
+    label += " --no-com";
+  }
+  return label + " (" + spec.policy_file + ")";
+}
+
+std::optional<PolicyTeam> MakePolicyTeam(const TeamArgs& args, const std::string& file,
+                                         std::uint64_t seed, const char* prefix) {
+  PolicyTeam team;
+  team.spec = args.Spec("learned", seed);
+  team.spec.policy_file = file;
+  try {
+    team.info = policy::ReadPolicyInfo(file);  // "policy file 'F': ..."
+    if (args.k_phi_option == nullptr || args.k_phi_option->count() == 0) {
+      team.spec.priority.k_phi = team.info.config.k_phi;
+    }
+    policy::ValidateTeamSpec(team.spec);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s%s\n", prefix, e.what());
+    return std::nullopt;
+  }
+  team.label = PolicyLabel(team.info, team.spec);
+  return team;
+}
+
+std::optional<std::string> PolicyApplicability(const PolicyTeam& team, const model::Model& model,
+                                               const char* prefix) {
+  const std::string why = policy::NotApplicable(team.info, model);
+  if (!why.empty()) return why;
+  // Building the team reads the whole file (the actors, not only the description) and checks
+  // the priority settings against it, so a file that would fail inside a run fails here.
+  try {
+    policy::MakeTeam(team.spec, model, 1);
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    const std::string file = "policy file '" + team.spec.policy_file + "'";
+    std::fprintf(stderr, "%s%s%s\n", prefix, what.rfind(file, 0) == 0 ? "" : (file + ": ").c_str(),
+                 what.c_str());
+    return std::nullopt;
+  }
+  return std::string();
 }
 
 bool ParseSeed(const std::string& text, std::uint64_t* seed) {

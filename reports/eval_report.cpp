@@ -28,8 +28,9 @@ Grid MakeGrid(const std::vector<EvalRow>& rows) {
       g.scenarios.push_back(r.scenario);
       g.first_of_scenario[r.scenario] = &r;
     }
-    if (std::find(g.teams.begin(), g.teams.end(), r.team) == g.teams.end()) g.teams.push_back(r.team);
-    g.cell[{r.scenario, r.team}] = &r;
+    const std::string& t = r.Column();
+    if (std::find(g.teams.begin(), g.teams.end(), t) == g.teams.end()) g.teams.push_back(t);
+    g.cell[{r.scenario, t}] = &r;
   }
   return g;
 }
@@ -42,18 +43,53 @@ std::string Fmt(const char* f, double a, double b = 0, double c = 0) {
 
 std::string Cell(const EvalRow* r, bool cor) {
   if (!r) return "-";
+  if (!r->not_applicable.empty()) return kNotApplicableCell;
   const analysis::Interval& i = cor ? r->metrics.cor : r->metrics.tocr;
   return Fmt("%.3f [%.3f, %.3f]", i.value, i.lo, i.hi);
+}
+
+const EvalRow* Find(const Grid& g, const std::string& scenario, const std::string& team) {
+  auto it = g.cell.find({scenario, team});
+  return it == g.cell.end() ? nullptr : it->second;
+}
+
+// Terminal columns of UTF-8 text (the en dash is 3 bytes, 1 column).
+std::size_t Columns(std::string_view s) {
+  std::size_t n = 0;
+  for (const char c : s) n += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+  return n;
+}
+
+std::string PadColumns(const std::string& s, std::size_t width) {
+  const std::size_t n = Columns(s);
+  return n >= width ? s : s + std::string(width - n, ' ');
+}
+
+// "COLUMN on SCENARIO: reason" of every not-applicable row, in row order.
+std::vector<std::string> NotApplicableNotes(const std::vector<EvalRow>& rows) {
+  std::vector<std::string> notes;
+  for (const EvalRow& r : rows) {
+    if (!r.not_applicable.empty()) {
+      notes.push_back(r.Column() + " on " + r.scenario + ": " + r.not_applicable);
+    }
+  }
+  return notes;
 }
 
 }  // namespace
 
 std::string FormatTable3Text(const std::vector<EvalRow>& rows) {
   const Grid g = MakeGrid(rows);
-  const std::size_t w = 24;
+  // A column is 24 wide, or its heading and two spaces if longer ("tihdp (runs/a/policy.pt)").
+  std::vector<std::size_t> w;
+  std::size_t total = 29;
+  for (const std::string& t : g.teams) {
+    w.push_back(std::max<std::size_t>(24, Columns(t) + 2));
+    total += w.back();
+  }
   std::string out = Pad("#L  #M  #H", 12) + Pad("#Robots", 9) + Pad("Metric", 8);
-  for (const std::string& t : g.teams) out += Pad(t, w);
-  out += "\n" + std::string(29 + w * g.teams.size(), '-') + "\n";
+  for (std::size_t i = 0; i < g.teams.size(); ++i) out += PadColumns(g.teams[i], w[i]);
+  out += "\n" + std::string(total, '-') + "\n";
   for (const std::string& s : g.scenarios) {
     const EvalRow* f = g.first_of_scenario.at(s);
     for (int k = 0; k < 2; ++k) {
@@ -63,12 +99,16 @@ std::string FormatTable3Text(const std::vector<EvalRow>& rows) {
                        Pad(std::to_string(f->robots), 9)
                  : std::string(21, ' ');
       line += Pad(k == 0 ? "COR" : "TOCR", 8);
-      for (const std::string& t : g.teams) {
-        auto it = g.cell.find({s, t});
-        line += Pad(Cell(it == g.cell.end() ? nullptr : it->second, k == 0), w);
+      for (std::size_t i = 0; i < g.teams.size(); ++i) {
+        line += PadColumns(Cell(Find(g, s, g.teams[i]), k == 0), w[i]);
       }
       out += line + "\n";
     }
+  }
+  const std::vector<std::string> notes = NotApplicableNotes(rows);
+  if (!notes.empty()) {
+    out += std::string("\n") + kNotApplicableCell + " not applicable:\n";
+    for (const std::string& n : notes) out += "  " + n + "\n";
   }
   return out;
 }
@@ -98,12 +138,14 @@ std::string FormatTable3Markdown(const std::vector<EvalRow>& rows, const EvalMet
                           " | " + std::to_string(f->heavy) + " | " + std::to_string(f->robots) +
                           " | COR |"
                     : "| | | | | TOCR |";
-      for (const std::string& t : g.teams) {
-        auto it = g.cell.find({s, t});
-        out += " " + Cell(it == g.cell.end() ? nullptr : it->second, k == 0) + " |";
-      }
+      for (const std::string& t : g.teams) out += " " + Cell(Find(g, s, t), k == 0) + " |";
       out += "\n";
     }
+  }
+  const std::vector<std::string> notes = NotApplicableNotes(rows);
+  if (!notes.empty()) {
+    out += std::string("\n") + kNotApplicableCell + " not applicable:\n\n";
+    for (const std::string& n : notes) out += "- " + n + "\n";
   }
   return out;
 }
@@ -135,13 +177,23 @@ std::string FormatTable3Html(const std::vector<EvalRow>& rows, const EvalMeta& m
       }
       out += k == 0 ? "<td>COR</td>" : "<td>TOCR</td>";
       for (const std::string& t : g.teams) {
-        auto it = g.cell.find({s, t});
-        out += "<td>" + Cell(it == g.cell.end() ? nullptr : it->second, k == 0) + "</td>";
+        const EvalRow* r = Find(g, s, t);
+        const bool na = r != nullptr && !r->not_applicable.empty();
+        out += (na ? "<td title=\"not applicable: " + HtmlEscape(r->not_applicable) + "\">"
+                   : std::string("<td>")) +
+               Cell(r, k == 0) + "</td>";
       }
       out += "</tr>\n";
     }
   }
-  out += "</table>\n</body></html>\n";
+  out += "</table>\n";
+  const std::vector<std::string> notes = NotApplicableNotes(rows);
+  if (!notes.empty()) {
+    out += std::string("<p>") + kNotApplicableCell + " not applicable:</p>\n<ul>\n";
+    for (const std::string& n : notes) out += "<li>" + HtmlEscape(n) + "</li>\n";
+    out += "</ul>\n";
+  }
+  out += "</body></html>\n";
   return out;
 }
 
@@ -156,13 +208,26 @@ std::string FormatTable3Json(const std::vector<EvalRow>& rows, const EvalMeta& m
     return nlohmann::json{{"value", i.value}, {"lo", i.lo}, {"hi", i.hi}};
   };
   for (const EvalRow& r : rows) {
-    j["rows"].push_back({{"scenario", r.scenario}, {"light", r.light}, {"medium", r.medium},
-                         {"heavy", r.heavy}, {"robots", r.robots}, {"team", r.team},
-                         {"episodes", r.metrics.episodes}, {"cor", iv(r.metrics.cor)},
-                         {"tocr", iv(r.metrics.tocr)}, {"mean_return", r.metrics.mean_return},
-                         {"wall_seconds", r.wall_seconds},
-                         {"team_spec", r.team_description},
-                         {"layout_fallbacks", r.layout_fallbacks}});
+    nlohmann::json row = {{"scenario", r.scenario}, {"light", r.light}, {"medium", r.medium},
+                          {"heavy", r.heavy}, {"robots", r.robots}, {"team", r.team},
+                          {"episodes", r.metrics.episodes}, {"cor", iv(r.metrics.cor)},
+                          {"tocr", iv(r.metrics.tocr)}, {"mean_return", r.metrics.mean_return},
+                          {"wall_seconds", r.wall_seconds},
+                          {"team_spec", r.team_description},
+                          {"layout_fallbacks", r.layout_fallbacks}};
+    // Keys only learned rows have, so that scripted rows read as before.
+    if (!r.label.empty()) row["label"] = r.label;
+    if (!r.policy_file.empty()) row["policy_file"] = r.policy_file;
+    if (!r.method.empty()) row["method"] = r.method;
+    if (!r.not_applicable.empty()) {
+      row["applicable"] = false;
+      row["not_applicable"] = r.not_applicable;
+      row["episodes"] = 0;
+      row["cor"] = nullptr;
+      row["tocr"] = nullptr;
+      row["mean_return"] = nullptr;
+    }
+    j["rows"].push_back(std::move(row));
   }
   return j.dump(2) + "\n";
 }

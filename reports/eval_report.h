@@ -9,15 +9,29 @@
 
 namespace reports {
 
+/// The cell of a team that cannot run on a scenario (the paper's dash), U+2013.
+inline constexpr const char* kNotApplicableCell = "\u2013";
+
 /// One (scenario, team) cell pair of Table III.
 struct EvalRow {
   std::string scenario;
   int light = 0, medium = 0, heavy = 0, robots = 0;
-  std::string team;
+  std::string team;              ///< The team's name ("greedy", "learned").
+  /// The column heading; empty means `team`. Learned teams: "METHOD (FILE)", so that two
+  /// policy files are two columns.
+  std::string label;
   std::string team_description;  ///< policy::Describe of the spec ("prioritized (projected, ...)").
+  std::string policy_file;       ///< Learned teams: the policy file; empty for scripted teams.
+  std::string method;            ///< Learned teams: the policy's method ("tihdp", "global").
+  /// Non-empty: the team cannot run on this scenario, and why (policy::NotApplicable). Such a
+  /// row has no metrics: its cells are kNotApplicableCell and the reason is listed under the
+  /// table.
+  std::string not_applicable;
   analysis::TransportMetrics metrics;
   double wall_seconds = 0;
   long long layout_fallbacks = 0;  ///< Episodes that fell back to the reference layout.
+
+  const std::string& Column() const { return label.empty() ? team : label; }
 };
 
 struct EvalMeta {
@@ -29,17 +43,22 @@ struct EvalMeta {
 };
 
 /// Fixed-width table for a terminal: one block of two rows (COR, TOCR) per scenario, one
-/// column per team, each cell "value [lo, hi]".
+/// column per team (EvalRow::Column), each cell "value [lo, hi]", "-" for a pair not run and
+/// kNotApplicableCell for a team that cannot run there; then, if any, the not-applicable
+/// reasons, one line per cell.
 std::string FormatTable3Text(const std::vector<EvalRow>& rows);
 
-/// The same table in GitHub Markdown, with a header describing the run.
+/// The same table in GitHub Markdown, with a header describing the run and the
+/// not-applicable reasons under the table.
 std::string FormatTable3Markdown(const std::vector<EvalRow>& rows, const EvalMeta& meta);
 
 /// A self-contained HTML page with the table (no scripts, no external resources).
 std::string FormatTable3Html(const std::vector<EvalRow>& rows, const EvalMeta& meta);
 
 /// Machine-readable results: {"meta": {...}, "rows": [{scenario, counts, team, cor: {value,
-/// lo, hi}, tocr: {...}, episodes, mean_return}]}.
+/// lo, hi}, tocr: {...}, episodes, mean_return}]}. Learned rows add label, policy_file and
+/// method; a not-applicable row has "applicable": false, "not_applicable": the reason, 0
+/// episodes and null cor, tocr and mean_return.
 std::string FormatTable3Json(const std::vector<EvalRow>& rows, const EvalMeta& meta);
 
 /// Writes report.html, report.md and results.json into `dir` (created if needed), all or

@@ -84,5 +84,79 @@ TEST(EvalReportTest, HtmlEscapesTheCommand) {
   EXPECT_THAT(h, HasSubstr("tihdp eval -s &lt;x&gt;&amp;"));
 }
 
+// A learned column beside a scripted one: its heading is its label (wider than 24: the column
+// widens), and a not-applicable cell is the en dash, aligned by columns, not bytes.
+std::vector<EvalRow> RowsWithPolicy() {
+  std::vector<EvalRow> rows = Rows();
+  EvalRow l = rows[0];
+  l.team = "learned";
+  l.label = "global (runs/global-1/policy.pt)";
+  l.policy_file = "runs/global-1/policy.pt";
+  l.method = "global";
+  l.metrics.cor = {0.638, 0.6, 0.7};
+  rows.insert(rows.begin() + 2, l);  // s1: greedy, random, learned
+  EvalRow na = l;
+  na.scenario = "s2";
+  na.robots = 4;
+  na.metrics = {};
+  na.not_applicable = "two-layered-global policy trained on N = 3 robots and M = 4 objects";
+  rows.push_back(na);  // s2: greedy, learned (n/a)
+  return rows;
+}
+
+TEST(EvalReportTest, TextTableShowsLearnedColumnsAndNotApplicableCells) {
+  const std::string t = FormatTable3Text(RowsWithPolicy());
+  const std::string label = "global (runs/global-1/policy.pt)";  // 32 columns: width 34
+  EXPECT_THAT(t, HasSubstr("Metric  greedy                  random                  " + label +
+                           "  \n"));
+  EXPECT_THAT(t, HasSubstr("\n" + std::string(29 + 24 + 24 + 34, '-') + "\n"));
+  EXPECT_THAT(t, HasSubstr("0.100 [0.050, 0.150]    0.638 [0.600, 0.700]"));
+  // s2: random was not run there ("-"), the policy cannot run there (the dash, padded as one
+  // column: 33 spaces follow it).
+  EXPECT_THAT(t, HasSubstr("4        COR     0.815 [0.780, 0.850]    -                       "
+                           "\u2013" + std::string(33, ' ') + "\n"));
+  EXPECT_THAT(t, HasSubstr("TOCR    0.500 [0.410, 0.590]    -                       \u2013"));
+  EXPECT_THAT(t, HasSubstr("\n\u2013 not applicable:\n  " + label +
+                           " on s2: two-layered-global policy trained on N = 3 robots and M = 4 "
+                           "objects\n"));
+  // Without such a cell there is no note.
+  EXPECT_THAT(FormatTable3Text(Rows()), Not(HasSubstr("not applicable")));
+}
+
+TEST(EvalReportTest, MarkdownHtmlAndJsonRecordNotApplicableWithTheReason) {
+  const std::vector<EvalRow> rows = RowsWithPolicy();
+  const EvalMeta meta{"tihdp eval --policy runs/global-1/policy.pt", 1, 128, "d", {}};
+  const std::string md = FormatTable3Markdown(rows, meta);
+  EXPECT_THAT(md, HasSubstr("| greedy | random | global (runs/global-1/policy.pt) |"));
+  EXPECT_THAT(md, HasSubstr("| 0.815 [0.780, 0.850] | - | \u2013 |"));
+  EXPECT_THAT(md, HasSubstr("\u2013 not applicable:\n\n- global (runs/global-1/policy.pt) on s2: "
+                            "two-layered-global policy"));
+  const std::string html = FormatTable3Html(rows, meta);
+  EXPECT_THAT(html, HasSubstr("<td title=\"not applicable: two-layered-global policy trained on "
+                              "N = 3 robots and M = 4 objects\">\u2013</td>"));
+  EXPECT_THAT(html, HasSubstr("<li>global (runs/global-1/policy.pt) on s2: two-layered"));
+
+  const nlohmann::json j = nlohmann::json::parse(FormatTable3Json(rows, meta));
+  ASSERT_EQ(j["rows"].size(), 5u);
+  const nlohmann::json& ran = j["rows"][2];
+  EXPECT_EQ(ran["team"], "learned");
+  EXPECT_EQ(ran["label"], "global (runs/global-1/policy.pt)");
+  EXPECT_EQ(ran["policy_file"], "runs/global-1/policy.pt");
+  EXPECT_EQ(ran["method"], "global");
+  EXPECT_DOUBLE_EQ(ran["cor"]["value"].get<double>(), 0.638);
+  EXPECT_FALSE(ran.contains("applicable"));
+  const nlohmann::json& na = j["rows"][4];
+  EXPECT_EQ(na["applicable"], false);
+  EXPECT_EQ(na["not_applicable"],
+            "two-layered-global policy trained on N = 3 robots and M = 4 objects");
+  EXPECT_TRUE(na["cor"].is_null());
+  EXPECT_TRUE(na["tocr"].is_null());
+  EXPECT_EQ(na["episodes"], 0);
+  // Scripted rows carry none of the learned keys: their JSON reads as before.
+  for (const char* key : {"label", "policy_file", "method", "applicable", "not_applicable"}) {
+    EXPECT_FALSE(j["rows"][0].contains(key)) << key;
+  }
+}
+
 }  // namespace
 }  // namespace reports
