@@ -119,11 +119,9 @@ TEST_F(PolicyCliTest, GlobalPolicyOnAnotherNOrMIsADashWithItsReason) {
       "two-layered-global policy trained on N = 3 robots and M = 4 objects; scenario "
       "'eval_3L1M1H_3R' has N = 3, M = 5";
   // The second scenario's block: greedy ran, the global column is the dash, in both rows.
-  EXPECT_THAT(r.output, testing::ContainsRegex("3   1   1       3        COR     [01]\\.[0-9]{3} "
-                                               "\\[[^]]*\\] +" +
-                                               std::string(kDash) + "\n"));
-  EXPECT_THAT(r.output, testing::ContainsRegex("TOCR    [01]\\.[0-9]{3} \\[[^]]*\\] +" +
-                                               std::string(kDash) + "\n"));
+  const std::string cell = "[01]\\.[0-9]{3} \\[[^]]*\\] +";
+  EXPECT_THAT(r.output, testing::ContainsRegex("\n3   1   1   3        COR     " + cell + kDash +
+                                               " +\n +TOCR    " + cell + kDash + " +\n"));
   EXPECT_THAT(r.output, HasSubstr(std::string(kDash) + " not applicable:\n  " + label +
                                   " on eval_3L1M1H_3R: " + reason + "\n"));
   EXPECT_THAT(r.output, HasSubstr("layout fallbacks: 0 of 6 episodes"));  // 3 cells ran, not 4
