@@ -22,7 +22,8 @@ policy::TeamSpec TeamArgs::Spec(const std::string& name, std::uint64_t seed) con
 
 void AddTeamOptions(CLI::App* cmd, TeamArgs& args) {
   cmd->add_option("--variant", args.variant,
-                  "Priority layer variant of teams that have one (prioritized)")
+                  "Priority layer variant of teams that have one (prioritized; learned "
+                  "policies run projected only)")
       ->check(CLI::IsMember({"paper", "projected"}))
       ->capture_default_str();
   cmd->add_flag("--no-com", args.no_com, "Switch the priority layer's communication off");
