@@ -27,6 +27,11 @@ foreach(rel IN LISTS test_dirs)
   if(TARGET tihdp_learned)
     add_dependencies(${name}_tests tihdp_learned)  # loaded at run time (policy/learned/backend.h)
   endif()
+  if(name STREQUAL "policy_learned_torch_backend")
+    # The networks are tested directly: the test links the torch backend library (its nets::
+    # symbols), the torch-free half it was built against, and torch's headers and libraries.
+    target_link_libraries(${name}_tests PRIVATE tihdp_policy ${TORCH_LIBRARIES})
+  endif()
   if(name STREQUAL "apps")
     target_compile_definitions(${name}_tests PRIVATE TIHDP_BINARY="$<TARGET_FILE:tihdp>")
     add_dependencies(${name}_tests tihdp)

@@ -2,3 +2,11 @@
 find_package(benchmark REQUIRED)
 add_executable(sim_bench sim_bench.cpp)
 target_link_libraries(sim_bench PRIVATE tihdp_sim benchmark::benchmark)
+
+# Training throughput: a MAPPO iteration on `train` plus GEMM/MLP references (BENCHMARKS.md).
+# MakeTrainer loads tihdp_learned at run time; the references call torch directly.
+if(TARGET tihdp_learned)
+  add_executable(train_bench train_bench.cpp)
+  target_link_libraries(train_bench PRIVATE tihdp_policy ${TORCH_LIBRARIES} benchmark::benchmark)
+  add_dependencies(train_bench tihdp_learned)
+endif()
