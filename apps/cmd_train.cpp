@@ -363,7 +363,7 @@ int Train(const TrainArgs& a, Session& s) {
         "environment)\n",
         s.best.min_episodes);
   }
-  std::printf("policy: %s\nevaluate: tihdp eval --policy %s -o %s\n", f.Policy().c_str(),
+  std::printf("policy: %s\nevaluate: tihdp eval -t greedy,prioritized --policy %s -o %s\n", f.Policy().c_str(),
               ShellQuote(f.Policy()).c_str(), ShellQuote((f.dir / "eval").string()).c_str());
   return 0;
 }

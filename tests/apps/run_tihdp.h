@@ -6,6 +6,8 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <unistd.h>
+
 #include <filesystem>
 #include <string>
 
@@ -36,8 +38,12 @@ inline Result RunTihdp(const std::string& args) {
 }
 
 /// A fresh, empty directory under the test temp dir.
+/// A new empty folder for one test process: ctest runs the tests of one suite in parallel
+/// processes, so the name carries the process id (a suite's shared fixture files, e.g. the
+/// policies PolicyCliTest trains once, must not be rewritten under another process).
 inline std::string FreshDir(const std::string& name) {
-  const std::string d = ::testing::TempDir() + "/tihdp_" + name;
+  const std::string d =
+      ::testing::TempDir() + "/tihdp_" + name + "_" + std::to_string(::getpid());
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;

@@ -201,7 +201,7 @@ TEST(TrainCliTest, TinyRunWritesLogConfigScenarioCheckpointAndPolicy) {
   EXPECT_THAT(Read(out + "/scenario.yaml"), HasSubstr("tiny_1L_1R"));
   EXPECT_THAT(r.output, HasSubstr("run: " + out));
   EXPECT_THAT(r.output, HasSubstr("final COR estimate: "));
-  EXPECT_THAT(r.output, HasSubstr("tihdp eval --policy " + out + "/policy.pt"));
+  EXPECT_THAT(r.output, HasSubstr("tihdp eval -t greedy,prioritized --policy " + out + "/policy.pt"));
   // No leftover temporaries.
   for (const auto& e : fs::directory_iterator(out)) {
     EXPECT_THAT(e.path().filename().string(), Not(HasSubstr(".tmp"))) << e.path();

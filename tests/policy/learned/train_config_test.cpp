@@ -127,7 +127,7 @@ TEST(TrainConfigJsonTest, WritesEveryFieldReadably) {
   EXPECT_EQ(j.size(), 26u);
   EXPECT_EQ(j.at("method"), "global");
   ASSERT_TRUE(j.at("obs").is_object());
-  EXPECT_EQ(j.at("obs").size(), 4u);
+  EXPECT_EQ(j.at("obs").size(), 5u);
   EXPECT_EQ(j.at("obs").at("k_objects"), 5);
   EXPECT_EQ(j.at("seed").get<std::uint64_t>(), 18'000'000'000'000'000'001ull);
   // Floats are written as their shortest decimal, pretty-printed.

@@ -49,7 +49,9 @@ TrainConfig Tiny(Method method) {
 // be far above it. A sign flip in the surrogate or the advantages drives it down instead.
 TEST(TrainerTest, LowerLayerReturnRisesWellAboveTheRandomPolicy) {
   const model::Model m = tihdp_testing::MakeModel(1, 1, 0, 0, 100);
-  std::unique_ptr<Trainer> trainer = MakeTrainer(m, Tiny(Method::kTihdp));
+  TrainConfig c = Tiny(Method::kTihdp);
+  c.obs.approach_bonus = 1.0f;  // the paper's weight: the margins below were measured with it
+  std::unique_ptr<Trainer> trainer = MakeTrainer(m, c);
   const IterationLog first = trainer->RunIteration();
   std::vector<double> last;
   for (int k = 0; k < 40; ++k) {
