@@ -7,7 +7,9 @@ target_include_directories(tihdp_apps PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tihdp_apps PUBLIC tihdp_reports CLI11::CLI11)
 add_executable(tihdp main.cpp)
 target_link_libraries(tihdp PRIVATE tihdp_apps)
-add_dependencies(tihdp tihdp_learned)  # loaded at run time by learned teams and `train`
+if(TARGET tihdp_learned)  # not in fuzz builds
+  add_dependencies(tihdp tihdp_learned)  # loaded at run time by learned teams and `train`
+endif()
 
 # tihdp-props: the priority-layer property suite for users (Catch2 runner: tags pick checks,
 # reporters give console/JUnit/XML output), built on RapidCheck's Catch2 integration.

@@ -140,6 +140,10 @@ std::optional<int> PrepareNewRun(const TrainArgs& a, Session* s) {
     if (!existed) std::filesystem::remove(s->folder.dir, ec);  // The probe's empty folder.
     return BadInput("cannot train " + std::string(policy::ToString(s->config.method)) + " on " +
                     m.spec.name + ": " + e.what());
+  } catch (const std::runtime_error& e) {  // e.g. the torch backend cannot be loaded
+    if (!existed) std::filesystem::remove(s->folder.dir, ec);
+    std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
+    return 1;
   }
   s->scenario_name = m.spec.name;
   try {

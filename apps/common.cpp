@@ -67,6 +67,8 @@ std::optional<PolicyTeam> MakePolicyTeam(const TeamArgs& args, const std::string
     if (args.k_phi_option == nullptr || args.k_phi_option->count() == 0) {
       team.spec.priority.k_phi = team.info.config.k_phi;
     }
+    // Only TIHDP with communication communicates (policy/learned/hierarchy.h): record what runs.
+    if (team.info.config.method != policy::Method::kTihdp) team.spec.priority.communication = false;
     policy::ValidateTeamSpec(team.spec);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s%s\n", prefix, e.what());

@@ -33,7 +33,7 @@ const BackendApi* Load() {
                              "' has no tihdp_learned_backend()");
   }
   const BackendApi* api = entry();
-  if (api == nullptr || api->abi != kBackendAbi) {
+  if (api == nullptr || api->abi != kBackendAbi || api->layout != kBackendLayout) {
     throw std::runtime_error("learned-policy backend '" + path + "' was built for ABI " +
                              std::to_string(api ? api->abi : -1) + ", this program needs " +
                              std::to_string(kBackendAbi) + " (rebuild)");

@@ -21,9 +21,15 @@
 namespace policy::detail {
 
 inline constexpr int kBackendAbi = 1;
+/// The layouts of the types that cross the dlopen boundary, compiled into both sides: a
+/// backend from another build whose structs differ is refused instead of misread.
+inline constexpr std::size_t kBackendLayout = sizeof(model::Model) * 1000003u +
+                                              sizeof(TrainConfig) * 10007u +
+                                              sizeof(TeamSpec) * 101u + sizeof(PolicyInfo);
 
 struct BackendApi {
   int abi = 0;
+  std::size_t layout = 0;
   std::unique_ptr<Trainer> (*make_trainer)(const model::Model&, const TrainConfig&) = nullptr;
   std::unique_ptr<Trainer> (*resume_trainer)(const model::Model&,
                                              const std::filesystem::path&) = nullptr;

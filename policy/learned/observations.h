@@ -111,7 +111,8 @@ void BuildCriticState(const model::Model& model, const sim::BatchState& state,
 /// Step), the same for every robot of `env`.
 float HigherReward(const sim::BatchState& state, int env);
 
-/// r_lo_i = r_{l*_i} + min(0, r_nearest) + e_i (paper, Section IV-B): r_nearest is the reward
+/// r_lo_i = r_{l*_i} + min(0, r_nearest) + approach_bonus * e_i (paper, Section IV-B, with
+/// approach_bonus = 1): r_nearest is the reward
 /// of the object nearest to the robot other than its target (the same object as the lower
 /// row's last slot; none when M == 1 with a target: the term is 0); e_i = 1 if
 /// v_i . (z_{l*} - x_i) > 0 or ||z_{l*} - x_i|| < near_m, else 0, with v_i the robot's world

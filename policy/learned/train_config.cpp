@@ -226,7 +226,7 @@ void ValidateTrainConfig(const TrainConfig& c) {
   // The trainer splits a rollout into minibatches by environment.
   if (c.minibatches < 1 || c.minibatches > c.num_envs) {
     Fail("minibatches = " + std::to_string(c.minibatches) + ": must be in [1, num_envs = " +
-         std::to_string(c.num_envs) + "] (minibatches are split by environment)");
+         std::to_string(c.num_envs) + "] (at least one episode's chunks of every robot per minibatch)");
   }
   Open01("clip", c.clip);
   Positive("value_clip", c.value_clip);

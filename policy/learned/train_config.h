@@ -73,8 +73,8 @@ struct TrainConfig {
 
 /// Checks every field: obs (ValidateObsConfig); k_phi, clip in (0, 1); gamma, gae_lambda in
 /// [0, 1]; actor_hidden, critic_hidden non-empty with each size in [1, 4096]; lstm_size in
-/// [1, 4096]; num_envs in [1, 65536]; minibatches in [1, num_envs] (the trainer splits by
-/// environment); epochs, total_env_steps, checkpoint_every >= 1; chunk_length >= 1 (the
+/// [1, 4096]; num_envs in [1, 65536]; minibatches in [1, num_envs] (the trainer splits
+/// all (chunk, robot) sequences of an iteration at random); epochs, total_env_steps, checkpoint_every >= 1; chunk_length >= 1 (the
 /// trainer checks that it divides the scenario's episode_steps); torch_threads, sim_threads in [1, 256]; lr, adam_eps,
 /// value_clip, value_coef, huber_delta, max_grad_norm finite and > 0; entropy_coef finite and
 /// >= 0. seed and value_norm take any value.

@@ -104,7 +104,13 @@ std::unique_ptr<TeamPolicy> torch_backend::MakeLearnedTeam(const TeamSpec& spec,
     nets = nets::ReadPolicy(spec.policy_file, info);
   } catch (const std::runtime_error& e) {
     throw std::invalid_argument(e.what());
+  } catch (const c10::Error& e) {
+    throw std::invalid_argument("policy file '" + spec.policy_file + "': malformed (" +
+                                std::string(e.what_without_backtrace()) + ")");
   }
+  // The per-step batches of a team are small: OpenMP's threads beside the simulator's made
+  // them many times slower on this 2-core machine (TrainConfig::torch_threads). Process-wide.
+  torch::set_num_threads(1);
   const std::string why = NotApplicable(info, model);
   if (!why.empty()) throw std::invalid_argument("not applicable: " + why);
   return std::make_unique<LearnedTeam>(spec, model, num_envs, std::move(nets), info);

@@ -69,7 +69,7 @@ Dist Evaluate(bool bernoulli, const torch::Tensor& logits, const torch::Tensor& 
 torch::Tensor Sample(bool bernoulli, const torch::Tensor& logits, const torch::Tensor& mask,
                      bool deterministic, torch::Generator& gen);
 
-/// PPO's clipped surrogate (to minimize) with its diagnostics, over entries where weight > 0.
+/// PPO's clipped surrogate (to minimize), the mean over all rows, with its diagnostics.
 struct PolicyLoss {
   torch::Tensor loss;
   double clip_fraction = 0;
@@ -103,6 +103,11 @@ void WritePolicy(torch::serialize::OutputArchive& archive, const PolicyInfo& inf
 /// Loads a policy file: checks the format, reads the info, builds actors of the stated shapes
 /// and loads their parameters. @throws std::runtime_error naming the file and what differs.
 PolicyNetworks ReadPolicy(const std::filesystem::path& path, PolicyInfo& info);
+/// module.load(archive), then a check that every parameter kept the shape the module was built
+/// with (torch's load silently takes the file's). @throws std::runtime_error "WHAT: KEY does
+/// not match the architecture ...: parameter P is [..], expected [..]".
+void LoadChecked(torch::nn::Module& module, torch::serialize::InputArchive& archive,
+                 const std::string& what, const std::string& key);
 /// Saves `archive` to `path` through a temporary file in the same folder and a rename.
 void SaveArchiveAtomically(torch::serialize::OutputArchive& archive,
                            const std::filesystem::path& path);

@@ -227,6 +227,35 @@ void WritePolicy(torch::serialize::OutputArchive& archive, const PolicyInfo& inf
   archive.write("actor_lo", lo);
 }
 
+void LoadChecked(torch::nn::Module& module, torch::serialize::InputArchive& archive,
+                 const std::string& what, const std::string& key) {
+  // Module::load replaces a parameter's tensor with the file's whatever its shape
+  // (Tensor::set_), so shapes are compared against the architecture built from the description.
+  std::vector<std::pair<std::string, std::vector<int64_t>>> want;
+  for (const auto& p : module.named_parameters()) want.emplace_back(p.key(), p.value().sizes().vec());
+  try {
+    module.load(archive);
+  } catch (const c10::Error& e) {
+    throw std::runtime_error(what + ": " + key + " does not match the architecture in its " +
+                             "description (" + std::string(e.what_without_backtrace()) + ")");
+  }
+  const auto got = module.named_parameters();
+  auto str = [](const std::vector<int64_t>& v) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + std::to_string(v[i]);
+    return out + "]";
+  };
+  for (const auto& [name, shape] : want) {
+    const torch::Tensor* t = got.find(name);
+    if (t == nullptr || t->sizes().vec() != shape) {
+      throw std::runtime_error(what + ": " + key + " does not match the architecture in its " +
+                               "description: parameter " + name + " is " +
+                               (t ? str(t->sizes().vec()) : "missing") + ", expected " +
+                               str(shape));
+    }
+  }
+}
+
 PolicyNetworks ReadPolicy(const std::filesystem::path& path, PolicyInfo& info) {
   const std::string what = "policy file '" + path.string() + "'";
   std::error_code ec;
@@ -251,33 +280,7 @@ PolicyNetworks ReadPolicy(const std::filesystem::path& path, PolicyInfo& info) {
   for (const auto& [key, actor] : parts) {
     torch::serialize::InputArchive sub;
     if (!archive.try_read(key, sub)) throw std::runtime_error(what + ": no '" + key + "' entry");
-    // Module::load replaces a parameter's tensor with the file's whatever its shape
-    // (Tensor::set_), so shapes are compared against the architecture of the description.
-    std::vector<std::pair<std::string, std::vector<int64_t>>> want;
-    for (const auto& p : (*actor)->named_parameters()) {
-      want.emplace_back(p.key(), p.value().sizes().vec());
-    }
-    try {
-      (*actor)->load(sub);
-    } catch (const c10::Error& e) {
-      throw std::runtime_error(what + ": " + key + " does not match the architecture in its " +
-                               "description (" + std::string(e.what_without_backtrace()) + ")");
-    }
-    const auto got = (*actor)->named_parameters();
-    for (const auto& [name, shape] : want) {
-      const torch::Tensor* t = got.find(name);
-      if (t == nullptr || t->sizes().vec() != shape) {
-        auto str = [](const std::vector<int64_t>& v) {
-          std::string out = "[";
-          for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + std::to_string(v[i]);
-          return out + "]";
-        };
-        throw std::runtime_error(what + ": " + key + " does not match the architecture in its " +
-                                 "description: parameter " + name + " is " +
-                                 (t ? str(t->sizes().vec()) : "missing") + ", expected " +
-                                 str(shape));
-      }
-    }
+    LoadChecked(**actor, sub, what, key);
   }
   return n;
 }

@@ -5,6 +5,7 @@
 extern "C" const policy::detail::BackendApi* tihdp_learned_backend() {
   static const policy::detail::BackendApi api{
       .abi = policy::detail::kBackendAbi,
+      .layout = policy::detail::kBackendLayout,
       .make_trainer = &policy::torch_backend::MakeTrainer,
       .resume_trainer = &policy::torch_backend::ResumeTrainer,
       .read_policy_info = &policy::torch_backend::ReadPolicyInfo,

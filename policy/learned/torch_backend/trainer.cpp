@@ -248,7 +248,8 @@ struct TrainerState {
       } else {
         targets = ret;
       }
-      adv = (adv - adv.mean()) / (adv.std() + 1e-5);
+      // Population std: defined for a single row too (T * B = 1), where the unbiased one is NaN.
+      adv = (adv - adv.mean()) / (adv.std(/*unbiased=*/false) + 1e-5);
     }
     // Chunk layout [L, S] with S = (T / L) * B sequences.
     const torch::Tensor x = ToChunks(obs[k], L), mk = ToChunks(mask[k], L);
@@ -398,6 +399,10 @@ void TorchTrainer::SaveCheckpoint(const std::filesystem::path& path) const {
   nets::SaveArchiveAtomically(archive, path);
 }
 
+void ResumeInto(TrainerState& st, const std::filesystem::path& checkpoint,
+                const std::string& what, const nets::PolicyNetworks& actors,
+                const PolicyInfo& info);
+
 std::unique_ptr<Trainer> torch_backend::ResumeTrainer(const model::Model& model,
                                                       const std::filesystem::path& checkpoint) {
   const std::string what = "checkpoint '" + checkpoint.string() + "'";
@@ -412,6 +417,19 @@ std::unique_ptr<Trainer> torch_backend::ResumeTrainer(const model::Model& model,
                              std::to_string(model.num_objects) + ")");
   }
   auto impl = std::make_unique<TrainerState>(model, info.config);
+  try {
+    ResumeInto(*impl, checkpoint, what, actors, info);
+  } catch (const c10::Error& e) {
+    throw std::runtime_error(what + ": an entry is missing or malformed (written by another "
+                             "version?): " + std::string(e.what_without_backtrace()));
+  }
+  return std::make_unique<TorchTrainer>(std::move(impl));
+}
+
+void ResumeInto(TrainerState& st, const std::filesystem::path& checkpoint,
+                const std::string& what, const nets::PolicyNetworks& actors,
+                const PolicyInfo& info) {
+  TrainerState* impl = &st;
   torch::serialize::InputArchive archive;
   archive.load_from(checkpoint.string());
   c10::IValue v;
@@ -420,8 +438,8 @@ std::unique_ptr<Trainer> torch_backend::ResumeTrainer(const model::Model& model,
     throw std::runtime_error(what + ": a policy file, not a training checkpoint");
   }
   archive.read("model_fingerprint", v);
-  if (static_cast<std::uint64_t>(v.toInt()) != model.fingerprint) {
-    throw std::runtime_error(what + ": scenario '" + model.spec.name +
+  if (static_cast<std::uint64_t>(v.toInt()) != st.model.fingerprint) {
+    throw std::runtime_error(what + ": scenario '" + st.model.spec.name +
                              "' differs from the one the run was trained on (another file " +
                              "with the same name and sizes)");
   }
@@ -440,11 +458,14 @@ std::unique_ptr<Trainer> torch_backend::ResumeTrainer(const model::Model& model,
     archive.read(std::string("critic_") + names[k], c);
     archive.read(std::string("actor_opt_") + names[k], ao);
     archive.read(std::string("critic_opt_") + names[k], co);
-    impl->critic[k]->load(c);
+    nets::LoadChecked(*impl->critic[k], c, what, std::string("critic_") + names[k]);
     impl->actor_opt[k]->load(ao);
     impl->critic_opt[k]->load(co);
     torch::Tensor s;
     archive.read(std::string("value_norm_") + names[k], s);
+    if (s.numel() != 3 || s.scalar_type() != torch::kDouble) {
+      throw std::runtime_error(what + ": value_norm_" + names[k] + " is malformed");
+    }
     impl->value_norm[k].set_state({s[0].item<double>(), s[1].item<double>(), s[2].item<double>()});
   }
   torch::Tensor g;
@@ -456,7 +477,6 @@ std::unique_ptr<Trainer> torch_backend::ResumeTrainer(const model::Model& model,
   impl->last_tocr = last[1].item<double>();
   impl->iteration = info.iteration;
   impl->env_steps = info.env_steps;
-  return std::make_unique<TorchTrainer>(std::move(impl));
 }
 
 }  // namespace policy
