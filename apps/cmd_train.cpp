@@ -1,7 +1,6 @@
 // `tihdp train`: MAPPO training of a learned team (policy/learned/trainer.h) into a run folder
 // (apps/train_run.h), resumable after SIGINT/SIGTERM, a crash or SIGKILL.
 
-#include <charconv>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -57,22 +56,6 @@ struct Session {
 int BadInput(const std::string& message) {
   std::fprintf(stderr, "%s%s\n", kPrefix, message.c_str());
   return 2;
-}
-
-/// A decimal integer in [lo, hi] (DecimalInRange for 64-bit counts).
-CLI::Validator DecimalInRange64(long long lo, long long hi) {
-  return CLI::Validator(
-      [lo, hi](std::string& text) -> std::string {
-        long long v = 0;
-        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v, 10);
-        if (ec == std::errc() && end == text.data() + text.size() && v >= lo && v <= hi) {
-          text = std::to_string(v);
-          return {};
-        }
-        return "'" + text + "' is not a decimal integer in [" + std::to_string(lo) + ", " +
-               std::to_string(hi) + "]";
-      },
-      "INT in [" + std::to_string(lo) + " - " + std::to_string(hi) + "]");
 }
 
 std::string MethodNames() {
@@ -406,7 +389,7 @@ void AddTrainCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--env-steps", args->env_steps,
                   "Budget: total env-steps (one environment advanced one control step); stops "
                   "at the first iteration that reaches it. On --resume it may raise the budget")
-      ->transform(DecimalInRange64(1, kMaxEnvSteps))
+      ->transform(DecimalInRange(1, kMaxEnvSteps))
       ->capture_default_str();
   cmd->add_option("--envs", args->envs, "Environments stepped together (num_envs)")
       ->transform(DecimalInRange(1, 65536))

@@ -80,7 +80,7 @@ bool ParseSeed(const std::string& text, std::uint64_t* seed);
 CLI::Validator FiniteTolerance(bool positive);
 /// A decimal integer in [lo, hi], rewritten to its canonical form before CLI11 converts it
 /// (CLI11 reads a leading 0 as octal: "-n 010" would run 8 episodes). Use with transform().
-CLI::Validator DecimalInRange(int lo, int hi);
+CLI::Validator DecimalInRange(long long lo, long long hi);
 
 /// RunOptions from the flags every episode-running command has.
 analysis::RunOptions MakeRunOptions(int episodes, std::uint64_t seed, int threads, int batch);

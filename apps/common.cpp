@@ -138,7 +138,7 @@ CLI::Validator FiniteTolerance(bool positive) {
       positive ? "POSITIVE FINITE" : "NONNEGATIVE FINITE");
 }
 
-CLI::Validator DecimalInRange(int lo, int hi) {
+CLI::Validator DecimalInRange(long long lo, long long hi) {
   return CLI::Validator(
       [lo, hi](std::string& text) -> std::string {
         long long v = 0;
