@@ -3,7 +3,8 @@
 #   monitors   (runtime monitors, feeding)    <- run (its public RunEpisodes, for live checks)
 #   proofs     (Z3 proofs of the priority layer) <- policy
 #   properties (RapidCheck property suite)    <- policy
-# Rooms to come (optimality, collisions, specifications/falsification) join the same way.
+#   optimality (assignment, coalition ILP, time-extended plan, team sizes, oracle, gap) <- run
+# Rooms to come (collisions, specifications/falsification) join the same way.
 function(tihdp_analysis_room name)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
   add_library(tihdp_analysis_${name} ${srcs})
@@ -20,6 +21,16 @@ tihdp_analysis_room(proofs)
 # Z3 ships no CMake config on Debian 12: link it by name (kept private to the room).
 target_link_libraries(tihdp_analysis_proofs PUBLIC tihdp_policy PRIVATE z3)
 
+# COIN-OR Cbc (coalition ILP) and Ipopt (team sizes from contact mechanics), private to the
+# room; Ipopt's pkg-config flags carry -DHAVE_CSTDDEF, which its headers need.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+tihdp_analysis_room(optimality)
+target_link_libraries(tihdp_analysis_optimality PUBLIC tihdp_analysis_run Eigen3::Eigen
+                      PRIVATE PkgConfig::CBC PkgConfig::IPOPT)
+
 # RapidCheck generators and properties of the priority layer, shared by the GoogleTest suite
 # and the user-facing Catch2 runner `tihdp-props`.
 add_subdirectory(properties)
@@ -27,4 +38,4 @@ add_subdirectory(properties)
 # Everything above, for the layers that use all of analysis (reports, apps).
 add_library(tihdp_analysis INTERFACE)
 target_link_libraries(tihdp_analysis INTERFACE tihdp_analysis_run tihdp_analysis_monitors
-                      tihdp_analysis_proofs)
+                      tihdp_analysis_proofs tihdp_analysis_optimality)

@@ -11,6 +11,8 @@ PACKAGES=(
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev googletest librapidcheck-dev libbenchmark-dev
   libz3-dev catch2                  # SMT proofs of the priority layer; user-facing property suite
+  coinor-libcbc-dev coinor-libipopt-dev  # coalition ILP; team sizes from contact mechanics
+  python3-scipy                     # side-by-side assignment benchmark (BENCHMARKS.md)
   libtorch-dev libopenblas0-openmp  # learned policies + MAPPO; OpenBLAS: ~20x faster GEMM than
                                     # Debian's default reference BLAS (GUIDE.md)
 )
