@@ -12,6 +12,15 @@
 // (W makes one more served object worth more than any distance saving, so the single
 // objective is exactly the lexicographic one). Objects with k_l > N, k_l < 1 or no feasible
 // coalition are never served. Cross-checked by exhaustive enumeration on small cases.
+//
+// W and precision: W exceeds sum_i max_l d_il over usable pairs (robot i's largest finite
+// distance to a servable object), which bounds the total distance of any assignment since a
+// robot serves at most one object; the proof and the choice of W (a power of two, at least
+// twice that sum plus one, on distances scaled by a power of two so the solver sees
+// coefficients of order 1) are in coalition.cpp. The number served is therefore exact; the
+// total distance is optimal up to the solver's tolerances, about 1e-8 of the largest usable
+// distance (near-ties closer than that may be decided either way). num_served and
+// total_distance are always recomputed from the returned assignment, never from the objective.
 
 #include <vector>
 
@@ -30,6 +39,9 @@ struct CoalitionProblem {
 };
 
 struct CoalitionResult {
+  /// How the solve ended. objective = total_distance - W num_served (m, W as above, the same
+  /// in both solvers); bound <= objective; for kNoSolution and kError no solution is returned:
+  /// every robot is idle and objective and gap are +infinity.
   SolveInfo info;
   std::vector<int> robot_object;  ///< Object of each robot (size N), -1 if idle.
   std::vector<bool> served;       ///< Size M: exactly k_l robots have this object.
@@ -38,15 +50,31 @@ struct CoalitionResult {
 };
 
 struct CoalitionOptions {
-  double time_limit_s = 1.0;  ///< Cbc's limit; hitting it gives kFeasible / kNoSolution.
+  /// Cbc's limit on wall time (s), > 0 (may be +inf); hitting it gives kFeasible /
+  /// kNoSolution.
+  double time_limit_s = 1.0;
+  /// Cbc's limit on branch-and-bound nodes, in [0, INT_MAX]. Unlike the time limit it stops
+  /// at the same point on every machine (reproducible reports); hitting it gives kFeasible /
+  /// kNoSolution as well.
+  long long max_nodes = 2147483647;
 };
 
+/// Solves the coalition program with Cbc (CbcModel over OsiClpSolverInterface, all solver
+/// output silenced). Forbidden pairs and unservable objects get no column. If no object can
+/// be served (including N = 0 or M = 0) the result is kOptimal with every robot idle. A time
+/// limit is a result (kFeasible with bound and gap, or kNoSolution), never an exception; so is
+/// a solver failure (kError with a message). info.nodes is Cbc's node count.
 /// @throws std::invalid_argument if sizes disagree, or a distance is NaN or negative (naming
-/// the robot, the object and the value).
+/// the robot, the object and the value), or options.time_limit_s is not > 0, or
+/// options.max_nodes is outside [0, INT_MAX].
 CoalitionResult SolveCoalitionIlp(const CoalitionProblem& problem, const CoalitionOptions& options = {});
 
 /// The same problem by enumerating every robot -> {none, object} map ((M+1)^N of them), for
-/// cross-checks and tiny instances.
+/// cross-checks and tiny instances. Always kOptimal, solver "enumeration", info.nodes = the
+/// complete maps evaluated (choices of a forbidden pair or a full object are pruned). Ties
+/// (same number served, bit-equal total distance, summed over robots in index order) go to
+/// the first map in lexicographic order of (robot_object[0], robot_object[1], ...) with idle
+/// before object 0: low-index robots prefer idling, then low-index objects.
 /// @throws std::invalid_argument as SolveCoalitionIlp, or if (M+1)^N exceeds 2e7.
 CoalitionResult SolveCoalitionExhaustive(const CoalitionProblem& problem);
 
