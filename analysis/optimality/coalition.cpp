@@ -158,6 +158,12 @@ CoalitionResult IdleResult(const CoalitionProblem& p) {
   return r;
 }
 
+// D - W S in the caller's units (W * 0 is not evaluated: W overflows to +inf only when
+// distances approach DBL_MAX, and the all-idle objective must stay 0 then).
+double Objective(const Usable& u, const CoalitionResult& r) {
+  return r.num_served == 0 ? r.total_distance : r.total_distance - u.Weight() * r.num_served;
+}
+
 // Shortest text that reads back as v ("0.1", "-inf", "nan").
 std::string Str(double v) {
   char buf[64];
@@ -187,7 +193,8 @@ void ValidateCoalitionProblem(const CoalitionProblem& problem) {
   }
 }
 
-CoalitionResult SolveCoalitionIlp(const CoalitionProblem& problem, const CoalitionOptions& options) {
+CoalitionResult SolveCoalitionIlp(const CoalitionProblem& problem,
+                                  const CoalitionOptions& options) {
   ValidateCoalitionProblem(problem);
   if (!(options.time_limit_s > 0)) {
     throw std::invalid_argument("CoalitionOptions: time_limit_s is " + Str(options.time_limit_s) +
@@ -326,7 +333,7 @@ CoalitionResult SolveCoalitionIlp(const CoalitionProblem& problem, const Coaliti
   }
 
   if (r.info.status == SolveStatus::kOptimal || r.info.status == SolveStatus::kFeasible) {
-    r.info.objective = r.total_distance - u.Weight() * r.num_served;
+    r.info.objective = Objective(u, r);
     if (r.info.status == SolveStatus::kOptimal) {
       r.info.bound = r.info.objective;
       r.info.gap = 0;
@@ -418,7 +425,7 @@ CoalitionResult SolveCoalitionExhaustive(const CoalitionProblem& problem) {
   if (!bad.empty()) throw std::logic_error("SolveCoalitionExhaustive: " + bad);
   r.info.solver = "enumeration";
   r.info.status = SolveStatus::kOptimal;
-  r.info.objective = r.total_distance - u.Weight() * r.num_served;
+  r.info.objective = Objective(u, r);
   r.info.bound = r.info.objective;
   r.info.nodes = e.maps;
   r.info.seconds = SecondsSince(t0);

@@ -41,7 +41,8 @@ struct CoalitionProblem {
 struct CoalitionResult {
   /// How the solve ended. objective = total_distance - W num_served (m, W as above, the same
   /// in both solvers); bound <= objective; for kNoSolution and kError no solution is returned:
-  /// every robot is idle and objective and gap are +infinity.
+  /// every robot is idle and objective and gap are +infinity. (objective is -infinity if W
+  /// overflows, which needs distances near DBL_MAX; the assignment is unaffected.)
   SolveInfo info;
   std::vector<int> robot_object;  ///< Object of each robot (size N), -1 if idle.
   std::vector<bool> served;       ///< Size M: exactly k_l robots have this object.

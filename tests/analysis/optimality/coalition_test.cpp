@@ -177,6 +177,11 @@ TEST(CoalitionTest, LargeDistancesKeepTheLexicographicOrderExact) {
   EXPECT_EQ(far.num_served, 2);
   EXPECT_EQ(far.robot_object, (std::vector<int>{0, 1}));
   EXPECT_DOUBLE_EQ(far.total_distance, 1e9 + 1);
+  // Near DBL_MAX the solver still sees coefficients of order 1 (distances scaled by 2^1023).
+  const CoalitionResult huge = SolveBoth(Problem({{1.7e308, 1}, {1.7e308, 2}}, {1, 1}));
+  EXPECT_EQ(huge.num_served, 2);
+  EXPECT_EQ(huge.robot_object, (std::vector<int>{1, 0}));
+  EXPECT_EQ(huge.info.objective, -kInf);  // W overflows in metres; documented
 }
 
 TEST(CoalitionTest, IlpMatchesEnumerationOnRandomSmallInstances) {
@@ -198,7 +203,9 @@ TEST(CoalitionTest, IlpMatchesEnumerationOnRandomSmallInstances) {
                                   : std::uniform_real_distribution<double>(0, 10)(rng);
       }
     }
-    for (int l = 0; l < m; ++l) p.robots_needed.push_back(ks[std::uniform_int_distribution<int>(0, 3)(rng)]);
+    for (int l = 0; l < m; ++l) {
+      p.robots_needed.push_back(ks[std::uniform_int_distribution<int>(0, 3)(rng)]);
+    }
     SCOPED_TRACE("trial " + std::to_string(trial) + " N=" + std::to_string(n) +
                  " M=" + std::to_string(m));
     const CoalitionResult ilp = SolveBoth(p);
@@ -221,7 +228,9 @@ CoalitionProblem LargeProblem(int n, int m, unsigned seed) {
   CoalitionProblem p;
   p.distance.resize(n, m);
   for (int i = 0; i < n; ++i) {
-    for (int l = 0; l < m; ++l) p.distance(i, l) = std::uniform_real_distribution<double>(0, 50)(rng);
+    for (int l = 0; l < m; ++l) {
+      p.distance(i, l) = std::uniform_real_distribution<double>(0, 50)(rng);
+    }
   }
   for (int l = 0; l < m; ++l) p.robots_needed.push_back(2 + l % 2);
   return p;
@@ -254,7 +263,8 @@ TEST(CoalitionTest, NodeLimitGivesAFeasibleAssignmentWithBoundAndGap) {
   EXPECT_EQ(CheckAssignment(p, full), "");
   EXPECT_GT(full.info.nodes, 5);  // so a limit of 5 nodes stops it
 
-  const CoalitionResult r = SolveCoalitionIlp(p, CoalitionOptions{.time_limit_s = 60, .max_nodes = 5});
+  const CoalitionResult r =
+      SolveCoalitionIlp(p, CoalitionOptions{.time_limit_s = 60, .max_nodes = 5});
   ASSERT_EQ(r.info.status, SolveStatus::kFeasible) << r.info.message;
   EXPECT_EQ(CheckAssignment(p, r), "");
   EXPECT_EQ(r.info.message, "");
@@ -265,7 +275,8 @@ TEST(CoalitionTest, NodeLimitGivesAFeasibleAssignmentWithBoundAndGap) {
   EXPECT_GT(r.info.gap, 0.0);
   EXPECT_LE(r.num_served, full.num_served);
 
-  const CoalitionResult none = SolveCoalitionIlp(p, CoalitionOptions{.time_limit_s = 60, .max_nodes = 0});
+  const CoalitionResult none =
+      SolveCoalitionIlp(p, CoalitionOptions{.time_limit_s = 60, .max_nodes = 0});
   ASSERT_TRUE(none.info.status == SolveStatus::kFeasible ||
               none.info.status == SolveStatus::kNoSolution) << ToString(none.info.status);
   EXPECT_EQ(CheckAssignment(p, none), "");
