@@ -222,6 +222,28 @@ TEST(CoalitionTest, IlpMatchesEnumerationOnRandomSmallInstances) {
   EXPECT_EQ(with_ties, 500);
 }
 
+TEST(CoalitionTest, NearTiesAreResolvedLikeEnumeration) {
+  // Small integers plus perturbations of up to 1e-5 m: many assignments tie on the integer
+  // part and differ by ~1e-6 m, which Cbc's default cutoff increment (1e-5) would not see.
+  std::mt19937_64 rng(77);
+  for (int trial = 0; trial < 300; ++trial) {
+    const int n = std::uniform_int_distribution<int>(2, 4)(rng);
+    const int m = std::uniform_int_distribution<int>(2, 6)(rng);
+    CoalitionProblem p;
+    p.distance.resize(n, m);
+    for (int i = 0; i < n; ++i) {
+      for (int l = 0; l < m; ++l) {
+        p.distance(i, l) = std::uniform_int_distribution<int>(0, 3)(rng) +
+                           1e-5 * std::uniform_real_distribution<double>(0, 1)(rng);
+      }
+    }
+    for (int l = 0; l < m; ++l) p.robots_needed.push_back(1 + (l % 3 == 2 ? 1 : 0));
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    SolveBoth(p);
+    if (HasFailure()) break;
+  }
+}
+
 // A larger instance whose LP relaxation is fractional (objects need 2 or 3 robots).
 CoalitionProblem LargeProblem(int n, int m, unsigned seed) {
   std::mt19937_64 rng(seed);
