@@ -263,7 +263,9 @@ CoalitionResult SolveCoalitionIlp(const CoalitionProblem& problem,
 
   try {
     OsiClpSolverInterface lp;
-    // Cbc's log level does not reach Clp: silence the Osi handler and Clp's own as well.
+    // Cbc's log level does not reach Clp: an lp.initialSolve() here would print Clp0006I...
+    // lines even with CbcModel::setLogLevel(0) (checked). branchAndBound alone happens to
+    // quieten its clone, but silence the Osi handler and Clp's own explicitly anyway.
     lp.messageHandler()->setLogLevel(0);
     lp.setLogLevel(0);
     lp.loadProblem(matrix, col_lb.data(), col_ub.data(), obj.data(), row_lb.data(),

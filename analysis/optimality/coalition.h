@@ -52,7 +52,8 @@ struct CoalitionResult {
 
 struct CoalitionOptions {
   /// Cbc's limit on wall time (s), > 0 (may be +inf); hitting it gives kFeasible /
-  /// kNoSolution.
+  /// kNoSolution. Cbc checks it between nodes, so the root LP is always solved (about 20 ms
+  /// for N = 60, M = 80 on the project machine): a tiny limit is not an exact deadline.
   double time_limit_s = 1.0;
   /// Cbc's limit on branch-and-bound nodes, in [0, INT_MAX]. Unlike the time limit it stops
   /// at the same point on every machine (reproducible reports); hitting it gives kFeasible /
