@@ -25,7 +25,8 @@ constexpr double kMaxExhaustiveMaps = 2e7;
 // The scaled objective (see LexWeight): when a better solution is found Cbc only looks for
 // solutions better by this much (its default, 1e-5, would hide near-ties of distances), and
 // Clp's dual tolerance (default 1e-7) bounds how far a node's LP value may be off. Together
-// they set the resolution of the distance part: about 1e-8 of the largest usable distance.
+// they set the resolution of the distance part: about 1e-7 of the largest usable distance
+// (measured; with Clp's default dual tolerance the near-tie test fails).
 constexpr double kCutoffIncrement = 1e-9;
 constexpr double kDualTolerance = 1e-9;
 

@@ -18,8 +18,9 @@
 // robot serves at most one object; the proof and the choice of W (a power of two, at least
 // twice that sum plus one, on distances scaled by a power of two so the solver sees
 // coefficients of order 1) are in coalition.cpp. The number served is therefore exact; the
-// total distance is optimal up to the solver's tolerances, about 1e-8 of the largest usable
-// distance (near-ties closer than that may be decided either way). num_served and
+// total distance is optimal up to the solver's tolerances: alternatives closer than about
+// 1e-7 of the largest usable distance may be decided either way (measured on random small
+// instances: none missed at perturbations of 3e-7 of it, 1 % at 3e-8). num_served and
 // total_distance are always recomputed from the returned assignment, never from the objective.
 
 #include <vector>
