@@ -39,11 +39,25 @@ void Validate(const ArrangementParams& p) {
   RequirePositive("object_radius_m", p.object_radius_m);
   RequirePositive("robot_radius_m", p.robot_radius_m);
   RequirePositive("max_force_n", p.max_force_n);
+  if (!std::isfinite(p.robot_clearance_m) || p.robot_clearance_m < 0) {
+    throw std::invalid_argument("ArrangementParams.robot_clearance_m must be >= 0 and finite, got " +
+                                Num(p.robot_clearance_m));
+  }
+  if (p.max_ipopt_iterations < 1) {
+    throw std::invalid_argument("ArrangementParams.max_ipopt_iterations must be >= 1, got " +
+                                std::to_string(p.max_ipopt_iterations));
+  }
+}
+
+/// sin of half the minimum angular separation: chord 2 R sin(d / 2) >= 2 r_r + clearance.
+/// At 1 or more, two robots cannot both touch the object.
+double HalfSeparationSin(const ArrangementParams& p) {
+  return (p.robot_radius_m + 0.5 * p.robot_clearance_m) / (p.object_radius_m + p.robot_radius_m);
 }
 
 /// Minimum angular separation s of two robot centres on the contact circle.
 double MinSeparation(const ArrangementParams& p) {
-  return 2 * std::asin(p.robot_radius_m / (p.object_radius_m + p.robot_radius_m));
+  return 2 * std::asin(std::min(HalfSeparationSin(p), 1.0));
 }
 
 std::string_view StatusName(int s) {
@@ -277,7 +291,7 @@ bool Accept(const ArrangementParams& p, int k, const std::vector<double>& x,
     for (int j = i + 1; j < k; ++j) {
       const double dx = R * (std::cos(x[i]) - std::cos(x[j]));
       const double dy = R * (std::sin(x[i]) - std::sin(x[j]));
-      if (std::hypot(dx, dy) < 2 * p.robot_radius_m - tol) return false;
+      if (std::hypot(dx, dy) < 2 * p.robot_radius_m + p.robot_clearance_m - tol) return false;
     }
   }
   std::vector<std::pair<double, double>> robots(k);
@@ -301,7 +315,9 @@ bool Accept(const ArrangementParams& p, int k, const std::vector<double>& x,
 
 int MaxRobotsAround(const ArrangementParams& p) {
   Validate(p);
-  const double half = std::asin(p.robot_radius_m / (p.object_radius_m + p.robot_radius_m));
+  const double ratio = HalfSeparationSin(p);
+  if (ratio >= 1) return 1;
+  const double half = std::asin(ratio);
   return static_cast<int>(std::floor(kPi / half * (1 + 1e-9)));
 }
 
@@ -324,7 +340,7 @@ ContactArrangement BestArrangement(const ArrangementParams& p, int k) {
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetNumericValue("tol", 1e-10);
-  app->Options()->SetIntegerValue("max_iter", 500);
+  app->Options()->SetIntegerValue("max_iter", p.max_ipopt_iterations);
   std::istringstream no_options_file;  // never read a stray ipopt.opt from the working dir
   const Ipopt::ApplicationReturnStatus init = app->Initialize(no_options_file);
   if (init != Ipopt::Solve_Succeeded) {
@@ -364,8 +380,9 @@ ContactArrangement BestArrangement(const ArrangementParams& p, int k) {
   return best;
 }
 
-TeamSize DeriveTeamSize(const ArrangementParams& p, double friction_force_n, int max_team) {
-  Validate(p);
+namespace {
+
+void ValidateSearch(double friction_force_n, int max_team) {
   if (!std::isfinite(friction_force_n) || friction_force_n < 0) {
     throw std::invalid_argument("DeriveTeamSize: friction_force_n must be >= 0 and finite, got " +
                                 Num(friction_force_n));
@@ -374,22 +391,56 @@ TeamSize DeriveTeamSize(const ArrangementParams& p, double friction_force_n, int
     throw std::invalid_argument("DeriveTeamSize: max_team must be >= 1, got " +
                                 std::to_string(max_team));
   }
+}
+
+/// Best arrangements for k = 1.. (index k - 1), solved on demand and shared between the
+/// weight classes of one model (they differ only in friction).
+class ArrangementCache {
+ public:
+  explicit ArrangementCache(const ArrangementParams& p) : p_(p) {}
+  const ContactArrangement& Get(int k) {
+    while (static_cast<int>(cache_.size()) < k) {
+      cache_.push_back(BestArrangement(p_, static_cast<int>(cache_.size()) + 1));
+    }
+    return cache_[k - 1];
+  }
+
+ private:
+  ArrangementParams p_;
+  std::vector<ContactArrangement> cache_;
+};
+
+TeamSize Search(const ArrangementParams& p, ArrangementCache& cache, double friction_force_n,
+                int max_team) {
   TeamSize out;
   out.friction_n = friction_force_n;
   out.k_max = MaxRobotsAround(p);
   out.k_searched = std::min(out.k_max, max_team);
+  // Index, not pointer: the cache grows (and moves its entries) as k grows.
+  int strongest = 0;
   for (int k = 1; k <= out.k_searched; ++k) {
-    ContactArrangement a = BestArrangement(p, k);
-    const bool stronger = a.feasible && (!out.arrangement.feasible ||
-                                         a.goal_force_n > out.arrangement.goal_force_n);
-    if (stronger || k == 1) out.arrangement = a;
+    const ContactArrangement& a = cache.Get(k);
     if (a.feasible && a.goal_force_n > friction_force_n) {
       out.robots_needed = k;
-      out.arrangement = std::move(a);
+      out.arrangement = a;
       return out;
     }
+    const ContactArrangement* s = strongest > 0 ? &cache.Get(strongest) : nullptr;
+    if (s == nullptr || (a.feasible && (!s->feasible || a.goal_force_n > s->goal_force_n))) {
+      strongest = k;
+    }
   }
+  if (strongest > 0) out.arrangement = cache.Get(strongest);
   return out;
+}
+
+}  // namespace
+
+TeamSize DeriveTeamSize(const ArrangementParams& p, double friction_force_n, int max_team) {
+  Validate(p);
+  ValidateSearch(friction_force_n, max_team);
+  ArrangementCache cache(p);
+  return Search(p, cache, friction_force_n, max_team);
 }
 
 std::array<TeamSize, model::kNumWeightClasses> DeriveTeamSizesDetailed(const model::Model& m) {
@@ -397,9 +448,12 @@ std::array<TeamSize, model::kNumWeightClasses> DeriveTeamSizesDetailed(const mod
   p.object_radius_m = m.object_radius_m;
   p.robot_radius_m = m.robot_radius_m;
   p.max_force_n = m.spec.robots.max_push_force_n;
+  Validate(p);
+  ArrangementCache cache(p);
   std::array<TeamSize, model::kNumWeightClasses> out;
   for (int c = 0; c < model::kNumWeightClasses; ++c) {
-    out[c] = DeriveTeamSize(p, m.class_friction_force_n[c]);
+    ValidateSearch(m.class_friction_force_n[c], 32);
+    out[c] = Search(p, cache, m.class_friction_force_n[c], 32);
   }
   return out;
 }
@@ -410,5 +464,79 @@ std::array<int, model::kNumWeightClasses> DeriveTeamSizes(const model::Model& m)
   for (int c = 0; c < model::kNumWeightClasses; ++c) out[c] = detailed[c].robots_needed;
   return out;
 }
+
+namespace detail {
+
+int NumConstraints(const ArrangementParams& p, int k) {
+  Validate(p);
+  if (k < 1) throw std::invalid_argument("NumConstraints: k must be >= 1, got " + std::to_string(k));
+  return (k >= 2 ? k : 0) + (p.balance_lateral ? 1 : 0);
+}
+
+double MaxDerivativeError(const ArrangementParams& p, int k, const std::vector<double>& x,
+                          double sigma, const std::vector<double>& lambda) {
+  const int m = NumConstraints(p, k);
+  const int n = 2 * k;
+  if (static_cast<int>(x.size()) != n || static_cast<int>(lambda.size()) != m) {
+    throw std::invalid_argument("MaxDerivativeError: x must have " + std::to_string(n) +
+                                " entries and lambda " + std::to_string(m) + ", got " +
+                                std::to_string(x.size()) + " and " +
+                                std::to_string(lambda.size()));
+  }
+  ArrangementNlp nlp(k, MinSeparation(p), p.balance_lateral, x);
+  Index nn, mm, nnz_j, nnz_h;
+  Ipopt::TNLP::IndexStyleEnum style;
+  nlp.get_nlp_info(nn, mm, nnz_j, nnz_h, style);
+  std::vector<Index> jr(nnz_j), jc(nnz_j), hr(nnz_h), hc(nnz_h);
+  std::vector<Number> jv(nnz_j), hv(nnz_h);
+  nlp.eval_jac_g(n, x.data(), true, m, nnz_j, jr.data(), jc.data(), nullptr);
+  nlp.eval_jac_g(n, x.data(), true, m, nnz_j, nullptr, nullptr, jv.data());
+  nlp.eval_h(n, x.data(), true, sigma, m, lambda.data(), true, nnz_h, hr.data(), hc.data(),
+             nullptr);
+  nlp.eval_h(n, x.data(), true, sigma, m, lambda.data(), true, nnz_h, nullptr, nullptr,
+             hv.data());
+  // Dense analytic Jacobian and (symmetric) Hessian.
+  std::vector<double> jac(static_cast<std::size_t>(m) * n, 0.0), hess(n * n, 0.0);
+  for (int e = 0; e < nnz_j; ++e) jac[jr[e] * n + jc[e]] += jv[e];
+  for (int e = 0; e < nnz_h; ++e) {
+    hess[hr[e] * n + hc[e]] += hv[e];
+    if (hr[e] != hc[e]) hess[hc[e] * n + hr[e]] += hv[e];
+  }
+  std::vector<double> grad(n);
+  nlp.eval_grad_f(n, x.data(), true, grad.data());
+  // Gradient of the Lagrangian sigma f + lambda . g at a point, analytically.
+  auto lagrangian_grad = [&](const std::vector<double>& at) {
+    std::vector<double> gf(n), jvals(nnz_j), out(n);
+    nlp.eval_grad_f(n, at.data(), true, gf.data());
+    nlp.eval_jac_g(n, at.data(), true, m, nnz_j, nullptr, nullptr, jvals.data());
+    for (int i = 0; i < n; ++i) out[i] = sigma * gf[i];
+    for (int e = 0; e < nnz_j; ++e) out[jc[e]] += lambda[jr[e]] * jvals[e];
+    return out;
+  };
+  const double h = 1e-6;
+  double err = 0;
+  for (int i = 0; i < n; ++i) {
+    std::vector<double> xp = x, xm = x;
+    xp[i] += h;
+    xm[i] -= h;
+    double fp, fm;
+    nlp.eval_f(n, xp.data(), true, fp);
+    nlp.eval_f(n, xm.data(), true, fm);
+    err = std::max(err, std::abs((fp - fm) / (2 * h) - grad[i]));
+    std::vector<double> gp(m), gm(m);
+    nlp.eval_g(n, xp.data(), true, m, gp.data());
+    nlp.eval_g(n, xm.data(), true, m, gm.data());
+    for (int r = 0; r < m; ++r) {
+      err = std::max(err, std::abs((gp[r] - gm[r]) / (2 * h) - jac[r * n + i]));
+    }
+    const std::vector<double> lp = lagrangian_grad(xp), lm = lagrangian_grad(xm);
+    for (int r = 0; r < n; ++r) {
+      err = std::max(err, std::abs((lp[r] - lm[r]) / (2 * h) - hess[r * n + i]));
+    }
+  }
+  return err;
+}
+
+}  // namespace detail
 
 }  // namespace analysis::optimality

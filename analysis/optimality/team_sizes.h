@@ -46,10 +46,32 @@
 // shipped light / medium / heavy): light (3.92 N) needs 1 either way; medium (13.73 N) needs 2
 // either way, since two robots side by side still deliver 17.13 N; heavy (78.48 N) is not
 // movable by any team here (G never exceeds 19.34 N), where ceil says 8 robots. The counting
-// rule also misses objects between 17.13 N and 19.34 N of friction (3.5 kg to 4.93 kg at
+// rule also misses objects between 17.13 N and 19.34 N of friction (4.37 kg to 4.93 kg at
 // mu = 0.4), which need 3 robots, not 2, and objects above 19.34 N, which need no finite
 // team. Thresholds in mass at mu = 0.4, g = 9.81: 1 -> 2 robots at 2.548 kg, 2 -> 3 at
-// 4.365 kg, 3 -> none at 4.928 kg.
+// 4.366 kg, 3 -> none at 4.930 kg.
+//
+// What the simulator says (tests/analysis/optimality/team_sizes_test.cpp, measured): robots
+// placed as the NLP says, touching the object and heading at its centre at full speed, break
+// it loose exactly when the NLP says: for k = 1, 2, 3 the object moves at 0.99 of the
+// threshold mass and not at 1.01. Two limits of the model, both findings:
+//  - Radial pushers (k >= 2) only break the object loose: they drive along fixed headings that
+//    converge, so after the object has moved about 1.1 to 1.3 times their clearance they jam
+//    against each other (5.7 mm and 6.6 mm of travel for k = 2, 3 with 5 mm clearance). Robots
+//    placed exactly at the NLP's touching geometry (clearance 0) do not move it at all: the
+//    pushing contacts settle up to contact_slop_m (2 mm) into the object, which presses the
+//    neighbours into each other. The simulator tests therefore solve with
+//    robot_clearance_m = 5 mm (G lower by 0.6 % for k = 2, 1.7 % for k = 3).
+//  - The model is conservative for differential-drive robots that push along the goal
+//    direction instead of the contact normal: their wheels do not slip sideways, so the
+//    lateral part of the contact force is taken by the ground and each robot delivers its
+//    full F along the goal wherever it touches the rear half of the object (measured: two
+//    robots at the NLP's +-31 degree contacts, heading +x, move 5.0 kg (19.6 N) and not
+//    5.2 kg (20.4 N), i.e. 2 F, not 17.13 N; three move 7.5 kg and not 7.8 kg, i.e. 3 F), and
+//    such a team keeps pushing (over 1 m in 5 s). With these robots k_l is then
+//    ceil(mu m g / F) as long as that many fit within 90 degrees of the rear. For the
+//    shipped classes both rules give 1 / 2 / immovable (at most 3 robots fit within 90
+//    degrees of the rear of a 0.15 m object, 30 N < 78.48 N).
 
 #include <array>
 #include <string>
@@ -65,8 +87,13 @@ struct ArrangementParams {
   double object_radius_m = 0.15;
   double robot_radius_m = 0.16;
   double max_force_n = 10.0;      ///< F: the most one robot pushes (its traction limit).
+  /// Extra gap required between neighbouring robots, >= 0: |p_i - p_j| >= 2 r_r + clearance.
+  /// 0 is the ideal rigid geometry; see the file comment for why a simulator needs a few mm.
+  double robot_clearance_m = 0.0;
   /// Require sum_j f_j sin t_j = 0 (net force exactly along the goal); see the file comment.
   bool balance_lateral = true;
+  /// Ipopt's max_iter per start, >= 1 (the solves here take 10 to 40 iterations).
+  int max_ipopt_iterations = 500;
 };
 
 /// The best arrangement of k robots found by the NLP.
@@ -134,5 +161,16 @@ std::array<int, model::kNumWeightClasses> DeriveTeamSizes(const model::Model& m)
 
 /// The same, with the arrangements (for reports).
 std::array<TeamSize, model::kNumWeightClasses> DeriveTeamSizesDetailed(const model::Model& m);
+
+namespace detail {
+/// Largest absolute difference between the NLP's analytic derivatives (objective gradient,
+/// constraint Jacobian, Hessian of the Lagrangian with multipliers `sigma`, `lambda`) and
+/// central finite differences at x = [t, phi] (size 2k), for tests.
+/// @throws std::invalid_argument as BestArrangement, or if x or lambda have the wrong size.
+double MaxDerivativeError(const ArrangementParams& p, int k, const std::vector<double>& x,
+                          double sigma, const std::vector<double>& lambda);
+/// Number of constraints of the NLP for k robots (the size lambda must have).
+int NumConstraints(const ArrangementParams& p, int k);
+}  // namespace detail
 
 }  // namespace analysis::optimality
