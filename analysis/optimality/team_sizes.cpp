@@ -243,30 +243,36 @@ class ArrangementNlp : public Ipopt::TNLP {
   bool finalized_ = false;
 };
 
-/// Deterministic starts: arcs centred behind the object (t = pi) with gaps from just above s to
-/// the even spread 2 pi / k, arcs off-centre by half a gap, all at full and at half force.
+/// Deterministic starts: arcs centred behind the object (t = pi) or half a gap off centre, with
+/// gaps just above s, 1.6 s and the even spread 2 pi / k, alternately at full and half force
+/// (six starts, two for k = 1). Each Ipopt solve costs ~10 ms here, nearly all of it fixed
+/// overhead, so the starts are few; the tests check the result against the closed form on
+/// five geometries for every k that fits (up to 8) and against random arrangements.
 std::vector<std::vector<double>> Starts(int k, double s) {
   std::vector<std::vector<double>> starts;
   const double even = kTwoPi / k;
   std::vector<double> gaps;
-  for (double g : {1.02 * s, 1.25 * s, 1.6 * s}) {
-    if (g < even) gaps.push_back(g);
+  if (k == 1) {
+    gaps = {0.0};
+  } else {
+    for (double g : {1.02 * s, 1.6 * s}) {
+      if (g < even) gaps.push_back(g);
+    }
+    gaps.push_back(std::max(s, 0.999 * even));
   }
-  gaps.push_back(k >= 2 ? std::max(s, 0.999 * even) : 0.0);
+  bool full = true;
   for (double gap : gaps) {
     for (double shift : {0.0, 0.5 * s}) {
-      if (k == 1 && gap != 0.0) continue;
       const double span = gap * (k - 1);
       const double first = kPi + shift - span / 2;
       if (first < 0 || first + span > kTwoPi) continue;
-      for (double phi : {1.0, 0.5}) {
-        std::vector<double> x(2 * k);
-        for (int j = 0; j < k; ++j) {
-          x[j] = first + gap * j;
-          x[k + j] = phi;
-        }
-        starts.push_back(std::move(x));
+      std::vector<double> x(2 * k);
+      for (int j = 0; j < k; ++j) {
+        x[j] = first + gap * j;
+        x[k + j] = full ? 1.0 : 0.5;
       }
+      full = !full;
+      starts.push_back(std::move(x));
     }
   }
   return starts;
