@@ -86,7 +86,7 @@ TEST(TeamSizesTest, RobotsThatFitAround) {
 
 TEST(TeamSizesTest, OneRobotPushesStraightWithItsFullForce) {
   const ContactArrangement a = BestArrangement({}, 1);
-  ExpectValid({}, a);
+  ASSERT_NO_FATAL_FAILURE(ExpectValid({}, a));
   EXPECT_EQ(a.ipopt_status, 0) << a.ipopt_message;
   EXPECT_NEAR(a.goal_force_n, 10.0, 1e-7);
   EXPECT_NEAR(std::abs(a.contact_angle_rad[0]), kPi, 1e-6);
@@ -98,7 +98,7 @@ TEST(TeamSizesTest, TwoRobotsSitSideBySideBehind) {
   // asin(r_r / R) off the goal: G = 2 F cos(asin(r_r / R)) = 2 F sqrt(1 - (r_r / R)^2).
   const ArrangementParams p;
   const ContactArrangement a = BestArrangement(p, 2);
-  ExpectValid(p, a);
+  ASSERT_NO_FATAL_FAILURE(ExpectValid(p, a));
   const double half = std::asin(0.16 / 0.31);
   EXPECT_NEAR(a.goal_force_n, 2 * 10 * std::sqrt(1 - (0.16 / 0.31) * (0.16 / 0.31)), 1e-6);
   EXPECT_NEAR(a.goal_force_n, 17.1302, 1e-4);
@@ -121,7 +121,7 @@ TEST(TeamSizesTest, MatchesTheClosedFormForEveryTeamThatFits) {
     for (int k = 1; k <= std::min(k_max, 8); ++k) {
       SCOPED_TRACE("r_o " + std::to_string(p.object_radius_m) + ", k " + std::to_string(k));
       const ContactArrangement a = BestArrangement(p, k);
-      ExpectValid(p, a);
+      ASSERT_NO_FATAL_FAILURE(ExpectValid(p, a));
       EXPECT_EQ(a.k_max, k_max);
       EXPECT_NEAR(a.goal_force_n, ReferenceGoalForce(p, k), 1e-6 * p.max_force_n);
       EXPECT_NEAR(a.lateral_force_n, 0.0, 1e-6 * p.max_force_n);
@@ -142,6 +142,7 @@ TEST(TeamSizesTest, PushersAreSymmetricAboutTheRear) {
   for (const ArrangementParams& p : {ArrangementParams{}, Vmas()}) {
     for (int k = 2; k <= 5; ++k) {
       const ContactArrangement a = BestArrangement(p, k);
+      ASSERT_TRUE(a.feasible) << a.ipopt_message;
       std::vector<double> offsets;  // pushers' angles from straight behind
       for (int j = 0; j < k; ++j) {
         if (a.force_n[j] > 1e-6) offsets.push_back(std::remainder(a.contact_angle_rad[j] - kPi, 2 * kPi));
@@ -162,7 +163,7 @@ TEST(TeamSizesTest, LateralBalanceCostsNothingHere) {
     free.balance_lateral = false;
     for (int k = 1; k <= 5; ++k) {
       const ContactArrangement a = BestArrangement(free, k);
-      ExpectValid(free, a);
+      ASSERT_NO_FATAL_FAILURE(ExpectValid(free, a));
       EXPECT_NEAR(a.goal_force_n, BestArrangement(base, k).goal_force_n, 1e-6) << k;
     }
   }
@@ -339,7 +340,8 @@ struct Push {
 Push SimulatePush(model::ScenarioSpec spec, model::WeightClass cls, double mass_kg,
                   const ContactArrangement& a, Drive drive, int steps) {
   std::vector<double> angles;
-  for (int j = 0; j < a.k; ++j) {
+  EXPECT_TRUE(a.feasible) << a.ipopt_message;
+  for (std::size_t j = 0; j < a.contact_angle_rad.size(); ++j) {
     const double t = a.contact_angle_rad[j];
     if (drive == Drive::kAlongNormal ? a.force_n[j] > 1e-6 : std::cos(t) < 0) angles.push_back(t);
   }
