@@ -8,7 +8,8 @@
 // and pushes along the contact normal, -(cos t_j, sin t_j), with a force f_j in [0, F] (F: the
 // robot's traction limit). The normal passes through the object's centre, so no contact
 // creates a torque. Robots must not overlap: |p_i - p_j| >= 2 r_r, i.e. on the circle of
-// radius R the angular separation of any two robots is at least s = 2 asin(r_r / R). At most
+// radius R the angular separation of any two robots is at least s = 2 asin(r_r / R) (with a
+// required clearance c between robots, s = 2 asin((r_r + c / 2) / R)). At most
 //     k_max = floor(2 pi / s) = floor(pi / asin(r_r / R))
 // robots fit around the object (5 for the shipped 0.16 m robots and 0.15 m objects; 12 for the
 // 0.5 m package of vmas_transport_like).
@@ -53,8 +54,10 @@
 //
 // What the simulator says (tests/analysis/optimality/team_sizes_test.cpp, measured): robots
 // placed as the NLP says, touching the object and heading at its centre at full speed, break
-// it loose exactly when the NLP says: for k = 1, 2, 3 the object moves at 0.99 of the
-// threshold mass and not at 1.01. Two limits of the model, both findings:
+// it loose when the NLP says: for k = 1, 2, 3 the object moves at 0.99 of the threshold mass
+// of the arrangement simulated (G / (mu g)) and not at 1.01; at masses 5 % either side of each
+// threshold of DeriveTeamSize, k_l robots move it and k_l - 1 do not. Two limits of the
+// model, both findings:
 //  - Radial pushers (k >= 2) only break the object loose: they drive along fixed headings that
 //    converge, so after the object has moved about 1.1 to 1.3 times their clearance they jam
 //    against each other (5.7 mm and 6.6 mm of travel for k = 2, 3 with 5 mm clearance). Robots
@@ -81,8 +84,8 @@
 
 namespace analysis::optimality {
 
-/// The geometry and force limit of one robot-object pairing. All fields must be positive and
-/// finite.
+/// The geometry and force limit of one robot-object pairing: radii and force positive and
+/// finite, clearance >= 0 and finite, max_ipopt_iterations >= 1.
 struct ArrangementParams {
   double object_radius_m = 0.15;
   double robot_radius_m = 0.16;
