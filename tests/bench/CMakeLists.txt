@@ -10,3 +10,7 @@ if(TARGET tihdp_learned)
   target_link_libraries(train_bench PRIVATE tihdp_policy ${TORCH_LIBRARIES} benchmark::benchmark)
   add_dependencies(train_bench tihdp_learned)
 endif()
+
+# Rectangular linear assignment against SciPy (tests/bench/assignment_side_by_side.py).
+add_executable(assignment_bench assignment_bench.cpp)
+target_link_libraries(assignment_bench PRIVATE tihdp_analysis_optimality benchmark::benchmark)
