@@ -8,6 +8,10 @@
 #include <stdexcept>
 #include <utility>
 
+#ifdef __AVX2__
+#include <immintrin.h>
+#endif
+
 // Shortest augmenting paths with dual potentials (Crouse 2016, section IV; the same scheme as
 // SciPy's linear_sum_assignment). The solver works on a row-major n x m matrix with n <= m:
 // rows are added one at a time; for each, a Dijkstra search over reduced costs
@@ -62,27 +66,104 @@ struct Workspace {
   }
 };
 
+// The three scans of a search step, each over all m columns. With AVX2 (the project's
+// x86-64-v3 baseline) they are written with intrinsics: GCC does not vectorize a min
+// reduction over doubles without -ffast-math. The scalar versions compute the same bits
+// (the same operations per element; min is exact), so results do not depend on the path.
+
+// First step from row `cur` (u == 0, nothing reached): dist = c - v, path = cur.
+double FirstStep(const double* __restrict row, const double* __restrict v,
+                 double* __restrict dist, int* __restrict path, int cur, int m) {
+  int k = 0;
+  double lowest = kInf;
+#ifdef __AVX2__
+  __m256d low4 = _mm256_set1_pd(kInf);
+  const __m128i cur4 = _mm_set1_epi32(cur);
+  for (; k + 4 <= m; k += 4) {
+    const __m256d d = _mm256_sub_pd(_mm256_loadu_pd(row + k), _mm256_loadu_pd(v + k));
+    _mm256_storeu_pd(dist + k, d);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(path + k), cur4);
+    low4 = _mm256_min_pd(low4, d);
+  }
+  alignas(32) double l[4];
+  _mm256_store_pd(l, low4);
+  lowest = std::min(std::min(l[0], l[1]), std::min(l[2], l[3]));
+#endif
+  for (; k < m; ++k) {
+    const double d = row[k] - v[k];
+    dist[k] = d;
+    path[k] = cur;
+    lowest = std::min(lowest, d);
+  }
+  return lowest;
+}
+
+// Relaxes the edges of row i (dual ui) reached at distance min_val: dist = min(dist, r) with
+// r = min_val + (c - ui - v), path = i where it got shorter. Returns the new minimum of dist.
+double Relax(const double* __restrict row, double ui, double min_val,
+             const double* __restrict v, double* __restrict dist, int* __restrict path, int i,
+             int m) {
+  int k = 0;
+  double lowest = kInf;
+#ifdef __AVX2__
+  __m256d low4 = _mm256_set1_pd(kInf);
+  const __m256d ui4 = _mm256_set1_pd(ui);
+  const __m256d min4 = _mm256_set1_pd(min_val);
+  const __m128 i4 = _mm_castsi128_ps(_mm_set1_epi32(i));
+  for (; k + 4 <= m; k += 4) {
+    const __m256d r = _mm256_add_pd(
+        min4, _mm256_sub_pd(_mm256_sub_pd(_mm256_loadu_pd(row + k), ui4), _mm256_loadu_pd(v + k)));
+    const __m256d old = _mm256_loadu_pd(dist + k);
+    const __m256d closer = _mm256_cmp_pd(r, old, _CMP_LT_OQ);
+    const __m256d d = _mm256_blendv_pd(old, r, closer);
+    _mm256_storeu_pd(dist + k, d);
+    // The 4 x 64-bit mask as 4 x 32-bit, for the int path.
+    const __m128 lo = _mm_castpd_ps(_mm256_castpd256_pd128(closer));
+    const __m128 hi = _mm_castpd_ps(_mm256_extractf128_pd(closer, 1));
+    const __m128 closer32 = _mm_shuffle_ps(lo, hi, _MM_SHUFFLE(2, 0, 2, 0));
+    __m128i* p = reinterpret_cast<__m128i*>(path + k);
+    const __m128 old_path = _mm_castsi128_ps(_mm_loadu_si128(p));
+    _mm_storeu_si128(p, _mm_castps_si128(_mm_blendv_ps(old_path, i4, closer32)));
+    low4 = _mm256_min_pd(low4, d);
+  }
+  alignas(32) double l[4];
+  _mm256_store_pd(l, low4);
+  lowest = std::min(std::min(l[0], l[1]), std::min(l[2], l[3]));
+#endif
+  for (; k < m; ++k) {
+    const double r = min_val + ((row[k] - ui) - v[k]);
+    const bool closer = r < dist[k];
+    const double d = closer ? r : dist[k];
+    dist[k] = d;
+    path[k] = closer ? i : path[k];
+    lowest = std::min(lowest, d);
+  }
+  return lowest;
+}
+
 // Index of the column of minimum `dist` (== lowest), preferring an unmatched column, then the
-// lowest index. Scans 16 columns at a time with a branch-free test, so that the common case
-// (one column at the minimum) costs a compare per column.
+// lowest index. Tests 8 columns at a time without a branch, so that the common case (one
+// column at the minimum) costs about a compare per column.
 int ArgLowest(const double* dist, const int* row4col, int m, double lowest) {
   int first = -1;
-  constexpr int kBlock = 16;
-  int j0 = 0;
-  for (; j0 + kBlock <= m; j0 += kBlock) {
-    int hit = 0;
-    for (int k = 0; k < kBlock; ++k) hit |= dist[j0 + k] == lowest;
-    if (!hit) continue;
-    for (int j = j0; j < j0 + kBlock; ++j) {
-      if (dist[j] != lowest) continue;
+  int k = 0;
+#ifdef __AVX2__
+  const __m256d low4 = _mm256_set1_pd(lowest);
+  for (; k + 8 <= m; k += 8) {
+    const int hit =
+        _mm256_movemask_pd(_mm256_cmp_pd(_mm256_loadu_pd(dist + k), low4, _CMP_EQ_OQ)) |
+        _mm256_movemask_pd(_mm256_cmp_pd(_mm256_loadu_pd(dist + k + 4), low4, _CMP_EQ_OQ)) << 4;
+    for (int bits = hit; bits != 0; bits &= bits - 1) {
+      const int j = k + __builtin_ctz(bits);
       if (row4col[j] < 0) return j;
       if (first < 0) first = j;
     }
   }
-  for (int j = j0; j < m; ++j) {
-    if (dist[j] != lowest) continue;
-    if (row4col[j] < 0) return j;
-    if (first < 0) first = j;
+#endif
+  for (; k < m; ++k) {
+    if (dist[k] != lowest) continue;
+    if (row4col[k] < 0) return k;
+    if (first < 0) first = k;
   }
   return first;
 }
@@ -100,13 +181,7 @@ bool Augment(const double* c, int m, int cur, Workspace& w) {
 
   // First step, from row cur (u[cur] == 0, no column reached yet): dist = c - v.
   const double* row = c + static_cast<std::ptrdiff_t>(cur) * m;
-  double lowest = kInf;
-  for (int j = 0; j < m; ++j) {
-    const double d = row[j] - v[j];
-    dist[j] = d;
-    path[j] = cur;
-    lowest = std::min(lowest, d);
-  }
+  double lowest = FirstStep(row, v, dist, path, cur, m);
   double min_val = 0;
   int sink = -1;
   while (true) {
@@ -126,19 +201,9 @@ bool Augment(const double* c, int m, int cur, Workspace& w) {
       sink = j;
       break;
     }
-    // Relax the edges of the row matched to j. Branch-free so that it vectorizes.
+    // Relax the edges of the row matched to j.
     const int i = w.row4col[j];
-    row = c + static_cast<std::ptrdiff_t>(i) * m;
-    const double ui = w.u[i];
-    lowest = kInf;
-    for (int k = 0; k < m; ++k) {
-      const double r = min_val + ((row[k] - ui) - v[k]);
-      const bool closer = r < dist[k];
-      const double d = closer ? r : dist[k];
-      dist[k] = d;
-      path[k] = closer ? i : path[k];
-      lowest = std::min(lowest, d);
-    }
+    lowest = Relax(c + static_cast<std::ptrdiff_t>(i) * m, w.u[i], min_val, v, dist, path, i, m);
   }
 
   // Duals: u[cur] gets the path length; every other reached row i (matched to a reached
