@@ -118,6 +118,13 @@ std::string CheckAgainstBruteForce(const MatrixXd& c) {
   const AssignmentResult r = SolveLinearAssignment(c);
   const std::string cert = CheckAssignmentCertificate(c, r);
   if (!cert.empty()) return "certificate: " + cert;
+  // The row-major overload (its own transpose path) must give the very same result.
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rm = c;
+  const AssignmentResult raw = SolveLinearAssignment(rm.data(), int(c.rows()), int(c.cols()));
+  if (raw.status != r.status || raw.row_to_col != r.row_to_col || raw.col_to_row != r.col_to_row ||
+      !(raw.cost == r.cost || (std::isnan(raw.cost) && std::isnan(r.cost)))) {
+    return "row-major overload differs";
+  }
   const std::optional<double> best = BruteForce(c).Min();
   if (!best) {
     return r.status == AssignmentStatus::kInfeasible ? "" : "brute force finds it infeasible";
@@ -137,7 +144,7 @@ TEST(AssignmentTest, EveryShapeUpTo8x8AgainstBruteForce) {
   for (int rows = 0; rows <= 8; ++rows) {
     for (int cols = 0; cols <= 8; ++cols) {
       for (Kind kind : kAllKinds) {
-        for (int rep = 0; rep < 4; ++rep) {
+        for (int rep = 0; rep < 12; ++rep) {
           const MatrixXd c = Make(kind, rows, cols, rng);
           const std::string why = CheckAgainstBruteForce(c);
           ASSERT_EQ(why, "") << rows << " x " << cols << " kind " << static_cast<int>(kind)
@@ -205,6 +212,22 @@ TEST(AssignmentTest, CertificateOnLargeRandomInstances) {
     EXPECT_EQ(r2.u, r.u);
     EXPECT_EQ(r2.cost, r.cost);
   }
+}
+
+TEST(AssignmentTest, LargeInfeasibleIsConfirmedByTheChecker) {
+  std::mt19937_64 rng(11);
+  MatrixXd c = Make(Kind::kUniform, 300, 200, rng);
+  // Columns 0..9 are reachable only from rows 0..8: ten columns, nine rows.
+  c.leftCols(10).setConstant(kInf);
+  c.block(0, 0, 9, 10) = Make(Kind::kUniform, 9, 10, rng);
+  const AssignmentResult r = SolveLinearAssignment(c);
+  EXPECT_EQ(r.status, AssignmentStatus::kInfeasible);
+  EXPECT_EQ(CheckAssignmentCertificate(c, r), "");
+  c(299, 0) = 1;  // a tenth row for those columns
+  const AssignmentResult f = SolveLinearAssignment(c);
+  EXPECT_EQ(f.status, AssignmentStatus::kOptimal);
+  EXPECT_EQ(f.col_to_row[0], 299);
+  EXPECT_EQ(CheckAssignmentCertificate(c, f), "");
 }
 
 TEST(AssignmentTest, KnownSmallExample) {
