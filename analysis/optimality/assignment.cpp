@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -218,8 +220,17 @@ bool Augment(const double* c, int m, int cur, Workspace& w) {
     if (i >= 0) w.u[i] += delta;
   }
 
-  // Flip the matching along the path from the sink back to cur.
+  // Flip the matching along the path from the sink back to cur. The path has at most as
+  // many columns as were reached; more means a corrupted search tree (a bug, not bad input):
+  // stop loudly instead of looping forever.
+  const std::size_t max_len = w.reached.size();
+  std::size_t len = 0;
   for (int j = sink;;) {
+    if (++len > max_len) {
+      std::fprintf(stderr, "SolveLinearAssignment: augmenting path from row %d longer than the "
+                   "%zu columns reached (corrupted search tree)\n", cur, max_len);
+      std::abort();
+    }
     const int i = path[j];
     w.row4col[j] = i;
     std::swap(w.col4row[i], j);
