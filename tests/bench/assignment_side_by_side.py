@@ -55,11 +55,14 @@ def cpp_times(bench, files, min_time):
 
 
 def cpu_model():
+    """'model name' of /proc/cpuinfo, with family and model numbers (a VM may say little)."""
+    info = {}
     with open("/proc/cpuinfo") as f:
         for line in f:
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    return "unknown"
+            key, _, value = line.partition(":")
+            info.setdefault(key.strip(), value.strip())
+    return (f"{info.get('model name', 'unknown')} (family {info.get('cpu family', '?')}, "
+            f"model {info.get('model', '?')})")
 
 
 def main():
@@ -103,10 +106,13 @@ def main():
           f"{' '.join(f'{x:.2f}' for x in os.getloadavg())} at the end")
     print(f"date: {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}; SciPy {scipy.__version__}, "
           f"NumPy {np.__version__}; {args.rounds} rounds, median per solve (wall clock)")
+    floor, _ = scipy_time(np.zeros((1, 1)), args.min_time)
+    print(f"SciPy's call overhead (a 1 x 1 matrix): {floor * 1e6:.2f} us per call")
     print(f"command: /usr/bin/python3 {' '.join(sys.argv)}")
     print()
-    print("| n | SciPy (ms) | ours (ms) | SciPy / ours | optimal cost (SciPy) | |ours - SciPy| |")
-    print("|---:|---:|---:|---:|---:|---:|")
+    print("| n | SciPy (ms) | ours (ms) | SciPy / ours | SciPy range (ms) | ours range (ms) "
+          "| optimal cost (SciPy) | \\|ours - SciPy\\| |")
+    print("|---:|---:|---:|---:|---:|---:|---:|---:|")
     ok = True
     for n in sizes:
         s, c = statistics.median(sp[n]), statistics.median(cc[n])
@@ -114,7 +120,9 @@ def main():
         # The benchmark's JSON counter carries the cost to ~1e-12 relative; costs are O(1).
         same = diff <= 1e-9 * max(1.0, abs(sp_cost[n]))
         ok &= same
-        print(f"| {n} | {s * 1e3:.4g} | {c * 1e3:.4g} | {s / c:.2f} | {sp_cost[n]:.12f} | "
+        print(f"| {n} | {s * 1e3:.4g} | {c * 1e3:.4g} | {s / c:.2f} | "
+              f"{min(sp[n]) * 1e3:.4g}-{max(sp[n]) * 1e3:.4g} | "
+              f"{min(cc[n]) * 1e3:.4g}-{max(cc[n]) * 1e3:.4g} | {sp_cost[n]:.12f} | "
               f"{diff:.1e}{'' if same else ' **DIFFERENT**'} |")
     if not ok:
         print("optimal costs differ", file=sys.stderr)
