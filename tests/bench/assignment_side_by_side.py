@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Linear assignment: our solver (tests/bench/assignment_bench) against SciPy's
-linear_sum_assignment on the SAME n x n U(0, 1) matrices, one table (BENCHMARKS.md,
+linear_sum_assignment on the SAME n x n matrices (U(0, 1) costs by default), one table (BENCHMARKS.md,
 "Linear assignment vs SciPy").
 
 The matrices come from NumPy (default_rng(seed).random((n, n)), one generator per n) and are
@@ -71,6 +71,9 @@ def main():
     ap.add_argument("--sizes", default=",".join(map(str, SIZES)))
     ap.add_argument("--rounds", type=int, default=7)
     ap.add_argument("--seed", type=int, default=2026)
+    ap.add_argument("--kind", choices=["uniform", "ints", "product"], default="uniform",
+                    help="uniform: U(0, 1); ints: integers 0..9 (many ties); "
+                         "product: (i + 1) * (j + 1) (every search long)")
     ap.add_argument("--min-time", type=float, default=0.3,
                     help="seconds per size and side in each round (at least one solve)")
     args = ap.parse_args()
@@ -79,8 +82,15 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         mats, files = {}, {}
         for n in sizes:
-            mats[n] = np.random.default_rng([args.seed, n]).random((n, n))
-            files[n] = os.path.join(tmp, f"uniform_{n}.f64")
+            rng = np.random.default_rng([args.seed, n])
+            if args.kind == "uniform":
+                mats[n] = rng.random((n, n))
+            elif args.kind == "ints":
+                mats[n] = rng.integers(0, 10, (n, n)).astype(np.float64)
+            else:
+                k = np.arange(1, n + 1, dtype=np.float64)
+                mats[n] = np.outer(k, k)
+            files[n] = os.path.join(tmp, f"{args.kind}_{n}.f64")
             mats[n].tofile(files[n])  # C order, native float64
 
         sp = {n: [] for n in sizes}
@@ -105,7 +115,7 @@ def main():
     print(f"CPU: {cpu_model()} ({os.cpu_count()} logical cores), load average "
           f"{' '.join(f'{x:.2f}' for x in os.getloadavg())} at the end")
     print(f"date: {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}; SciPy {scipy.__version__}, "
-          f"NumPy {np.__version__}; {args.rounds} rounds, median per solve (wall clock)")
+          f"NumPy {np.__version__}; {args.kind} costs; {args.rounds} rounds, median per solve (wall clock)")
     floor, _ = scipy_time(np.zeros((1, 1)), args.min_time)
     print(f"SciPy's call overhead (a 1 x 1 matrix): {floor * 1e6:.2f} us per call")
     print(f"command: /usr/bin/python3 {' '.join(sys.argv)}")
