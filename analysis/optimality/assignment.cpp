@@ -23,12 +23,14 @@
 // Speed (BENCHMARKS.md, "Linear assignment vs SciPy"): SciPy scans a list of the not yet
 // reached columns through an index (a gather per entry) and picks the minimum in the same
 // loop, which does not vectorize. Here one Dijkstra step scans all m columns contiguously with
-// no branch, so that the compiler vectorizes it (AVX2: 4 columns per instruction); reached
-// columns drop out because their working potential is set to -infinity for the duration of
-// the search, which makes their candidate distance +infinity (costs are never -infinity, so
-// no NaN can arise). A second, read-only pass finds the column of the minimum with the
-// tie-break. Extra work on reached columns is the price; with few reached columns per search
-// (random matrices) it is small, and even for the worst case the asymptotics are SciPy's.
+// no branch (AVX2 intrinsics, 4 columns per instruction); reached columns drop out because
+// their working potential is set to -infinity for the duration of the search, which makes
+// their candidate distance +infinity (costs are never -infinity, so no NaN can arise). A
+// second, read-only pass finds the column of the minimum with the tie-break. Duals are updated
+// on the reached rows and columns only. Rescanning reached columns is the price: with few of
+// them per search (random matrices) it is small, and at worst it doubles the entries scanned
+// (all m per step against SciPy's shrinking list); the asymptotics are SciPy's. Measured 2.5-4x
+// faster than SciPy from n = 50 to 2000, and 4-6x faster than the same loops in plain C++.
 
 namespace analysis::optimality {
 namespace {
