@@ -51,11 +51,19 @@ struct Plan {
 };
 
 struct PlanOptions {
+  /// Wall-time limit of the search (s), >= 0 (infinity: none). At the limit the result is the
+  /// incumbent with status kFeasible, its bound and gap (kOptimal if the bound meets it).
   double time_limit_s = 2.0;
+  /// Search nodes after which the search stops as at the time limit; 0: no limit. A
+  /// deterministic limit (same result on any machine), e.g. for tests.
+  long long node_limit = 0;
 };
 
-/// @throws std::invalid_argument if sizes disagree or a time is NaN or negative (naming the
-/// field, the index and the value).
+/// Tie-break among equal makespans (within 1e-9 relative): the smaller sum of finish times,
+/// then the first plan in the search's deterministic order (plan.cpp). Tasks are ordered by
+/// start time; a robot ends each task at the object's goal.
+/// @throws std::invalid_argument if sizes disagree, a time is NaN, infinite or negative
+/// (naming the field, the index and the value), N > 30, or an option is out of range.
 Plan SolveTimeExtendedPlan(const PlanProblem& problem, const PlanOptions& options = {});
 
 /// Makespan of a given schedule: per-robot object orders executed with earliest starts (the
