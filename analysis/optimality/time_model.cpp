@@ -31,19 +31,35 @@ void RequirePositive(double v, const char* field) {
 }  // namespace
 
 // Calibration (tests/analysis/optimality/time_model_test.cpp, DISABLED_FitCalibration; rerun
-// with --gtest_also_run_disabled_tests --gtest_filter='*Fit*'): PushObject from explicit
-// configurations, default scenario parameters (TurtleBot3: 0.26 m/s, 1.82 rad/s; objects
-// r = 0.15 m, light 1 kg, medium 3.5 kg; goal radius 0.1 m), 10 Hz control, delivery time =
-// first control step after which the object is within the goal radius.
-//  (1) one robot + one light object: FIT_LIGHT_TEXT
-//  (2) two robots side by side (offsets -+1.025 R) + one medium object: FIT_PAIR_TEXT
+// with --gtest_also_run_disabled_tests --gtest_filter='*FitCalibration'): PushObject drives
+// every robot from explicit configurations, with the default scenario parameters (TurtleBot3:
+// 0.26 m/s, 1.82 rad/s, R = 0.16 m; objects r = 0.15 m, light 1 kg, medium 3.5 kg, ground
+// friction 0.4; goal radius 0.1 m; 10 Hz control); delivery time = end of the first control
+// step after which the object is within the goal radius. Configurations: object uniform in
+// [-2.4, 2.4]^2, goal 0.6 to 2.6 m away in a uniform direction (inside [-3, 3]^2), robots
+// uniform in [-3, 3]^2 with uniform headings, >= 0.5 m from the object, >= 0.45 m apart.
+//  (1) One robot + one light object, 400 configurations (seed 11), all delivered. Least
+//      squares of the delivery time on (path length, turning angle, 1, push distance):
+//      travel 0.2654 m/s (1.0207 v_max: the controller cuts the detour's corner), turning
+//      1.633 rad/s (0.8975 w_max), overhead 3.51 s (slowing down at the standoff point, lining
+//      up, closing the 8 cm standoff), push 0.2202 m/s (0.8469 v_max: steering back onto the
+//      line); rms residual 1.23 s over deliveries of 8 to 40 s.
+//  (2) Two robots side by side (offsets -+1.025 R by rank, as policy/prioritized_team.cpp) +
+//      one medium object, 800 configurations (seed 12), travel constants from (1). Only 135
+//      were delivered within 200 s: the pair often ends up pushing against each other across
+//      the object and stalls (robots started lined up behind it: 61 of 200 delivered), a
+//      limitation of the scripted controller, not of this model. Least squares of (delivery -
+//      last member's arrival) on the push distance: 0.070 m/s over all 135, dominated by 32
+//      that stalled and recovered (slower than 1.5 x that fit's prediction); without them
+//      (103 cases) 0.1571 m/s = 0.6041 v_max, the constant used: the model predicts pushes
+//      that succeed, and a plan's makespan assumes every planned object is delivered.
 // Constants scale with the robot's top speed and yaw rate (the fit is for the defaults).
 TimeModel CalibratedTimeModel(const model::Model& m) {
-  constexpr double kTravelSpeedFactor = 1.0;  // x max_speed_mps
-  constexpr double kTurnSpeedFactor = 1.0;    // x max_yaw_rate_radps
-  constexpr double kApproachOverheadS = 0.0;
-  constexpr double kPushSpeedFactorAlone = 1.0;  // x max_speed_mps, class needing 1 robot
-  constexpr double kPushSpeedFactorPair = 1.0;   // x max_speed_mps, class needing 2 robots
+  constexpr double kTravelSpeedFactor = 1.0207;    // x max_speed_mps
+  constexpr double kTurnSpeedFactor = 0.8975;      // x max_yaw_rate_radps
+  constexpr double kApproachOverheadS = 3.51;
+  constexpr double kPushSpeedFactorAlone = 0.8469;  // x max_speed_mps, class needing 1 robot
+  constexpr double kPushSpeedFactorPair = 0.6041;   // x max_speed_mps, class needing 2 robots
   const policy::PushParams push;
   TimeModel tm;
   const double contact = static_cast<double>(m.robot_radius_m) + m.object_radius_m;

@@ -19,6 +19,7 @@
 
 #include <Eigen/Dense>
 
+#include "model/builtin_scenarios.h"
 #include "model/model.h"
 #include "policy/push_controller.h"
 #include "sim/step.h"
@@ -77,7 +78,8 @@ std::vector<sim::Configuration> RandomConfigurations(const model::Model& m, int 
 // prioritized team lays them out) and returns each case's delivery time (s), NaN if it was not
 // delivered within the episode.
 std::vector<double> SimulateDeliveries(const model::Model& m,
-                                       const std::vector<sim::Configuration>& configs) {
+                                       const std::vector<sim::Configuration>& configs,
+                                       std::vector<double>* all_pushing_s = nullptr) {
   const int E = static_cast<int>(configs.size());
   sim::BatchState s(m, {.num_envs = E, .seed = 1});
   for (int e = 0; e < E; ++e) sim::SetConfiguration(m, s, e, configs[e]);
@@ -99,6 +101,12 @@ std::vector<double> SimulateDeliveries(const model::Model& m,
     }
     sim::Step(m, s, actions, nullptr, {.auto_reset = false});
     for (int e = 0; e < E; ++e) {
+      if (all_pushing_s) {
+        all_pushing_s->resize(E, kNaN);
+        bool all = true;
+        for (int i = 0; i < m.num_robots; ++i) all = all && ps[e * m.num_robots + i].pushing;
+        if (all && std::isnan((*all_pushing_s)[e])) (*all_pushing_s)[e] = step * static_cast<double>(m.control_dt_s);
+      }
       if (std::isnan(t[e]) && s.delivered(e, 0)) {
         t[e] = (step + 1) * static_cast<double>(m.control_dt_s);
         --open;
@@ -164,60 +172,175 @@ TEST(TimeModelTest, DISABLED_FitCalibration) {
   tm2.travel_speed_mps = 1 / x(0);
   tm2.turn_speed_radps = 1 / x(1);
   tm2.approach_overhead_s = x(2);
-  const auto c2 = RandomConfigurations(m2, 400, 12);
+  const auto c2 = RandomConfigurations(m2, 800, 12);
   const auto t2 = SimulateDeliveries(m2, c2);
-  std::vector<int> ok2;
-  for (int e = 0; e < static_cast<int>(c2.size()); ++e) {
-    if (!std::isnan(t2[e])) ok2.push_back(e);
-  }
-  std::printf("medium: %zu of %zu delivered\n", ok2.size(), c2.size());
-  Eigen::MatrixXd A2(ok2.size(), 2);
-  Eigen::VectorXd b2(ok2.size());
-  for (std::size_t r = 0; r < ok2.size(); ++r) {
-    const sim::Configuration& c = c2[ok2[r]];
+  // Pair push speed: least squares of (delivery - last arrival) on the push distance over the
+  // delivered cases, then again without the cases that stalled and recovered (slower than
+  // 1.5 x the first fit's prediction).
+  std::vector<double> dist, rest;
+  for (std::size_t e = 0; e < c2.size(); ++e) {
+    if (std::isnan(t2[e])) continue;
+    const sim::Configuration& c = c2[e];
     double arrive = 0;
     for (int i = 0; i < 2; ++i) {
       arrive = std::max(arrive, TravelTime(tm2, ApproachPathOf(tm2, {c.robot_x[i], c.robot_y[i], c.robot_theta[i]},
                                                                c.object_x[0], c.object_y[0], c.goal_x[0],
                                                                c.goal_y[0], 2)));
     }
-    const double d = std::hypot(c.goal_x[0] - c.object_x[0], c.goal_y[0] - c.object_y[0]) -
-                     m2.goal_radius_m;
-    A2.row(r) << d, 1.0;
-    b2(r) = t2[ok2[r]] - arrive;
+    dist.push_back(std::hypot(c.goal_x[0] - c.object_x[0], c.goal_y[0] - c.object_y[0]) - m2.goal_radius_m);
+    rest.push_back(t2[e] - arrive);
   }
-  const Eigen::VectorXd x2 = A2.colPivHouseholderQr().solve(b2);
-  std::printf("pair fit: push %.4f m/s (%.4f v_max), extra overhead %.3f s; rms residual %.3f s\n",
-              1 / x2(0), 1 / x2(0) / m2.max_speed_mps, x2(1),
-              std::sqrt((A2 * x2 - b2).squaredNorm() / b2.size()));
-  // Without the intercept:
-  const double only = A2.col(0).dot(b2) / A2.col(0).squaredNorm();
-  std::printf("pair fit without intercept: push %.4f m/s (%.4f v_max)\n", 1 / only,
-              1 / only / m2.max_speed_mps);
+  auto fit = [&](const std::vector<int>& use) {
+    double num = 0, den = 0;
+    for (int j : use) num += dist[j] * rest[j], den += dist[j] * dist[j];
+    return num / den;  // 1 / v_push
+  };
+  std::vector<int> all(dist.size());
+  for (std::size_t j = 0; j < all.size(); ++j) all[j] = static_cast<int>(j);
+  const double inv_all = fit(all);
+  std::vector<int> kept;
+  for (int j : all) {
+    if (rest[j] <= 1.5 * inv_all * dist[j]) kept.push_back(j);
+  }
+  const double inv = fit(kept);
+  std::printf("medium: %zu of %zu delivered, %zu without stall-and-recover\n", dist.size(), c2.size(),
+              kept.size());
+  std::printf("pair fit: all delivered %.4f m/s (%.4f v_max); kept %.4f m/s (%.4f v_max)\n", 1 / inv_all,
+              1 / inv_all / m2.max_speed_mps, 1 / inv, 1 / inv / m2.max_speed_mps);
 }
 
-}  // namespace
-}  // namespace analysis::optimality
-namespace analysis::optimality {
-namespace {
-TEST(TimeModelTest, DISABLED_Diag) {
-  const model::Model m = CalibrationModel(2);
-  auto c2 = RandomConfigurations(m, 200, 12);
-  for (auto& c : c2) {
-    const double ux0 = c.goal_x[0] - c.object_x[0], uy0 = c.goal_y[0] - c.object_y[0];
-    const double d = std::hypot(ux0, uy0), ux = ux0 / d, uy = uy0 / d;
-    const double o = 1.025 * m.robot_radius_m, back = std::sqrt(0.31 * 0.31 - o * o) + 0.08;
-    for (int i = 0; i < 2; ++i) {
-      const double side = i == 0 ? -1 : 1;
-      c.robot_x[i] = c.object_x[0] - back * ux - side * o * uy;
-      c.robot_y[i] = c.object_y[0] - back * uy + side * o * ux;
-      c.robot_theta[i] = std::atan2(uy, ux);
-    }
+// Predictions against the simulator on configurations other than the fitting ones.
+struct Agreement {
+  int cases = 0, delivered = 0;
+  double median = 0, q90 = 0, max = 0;  // relative errors |pred - sim| / sim, delivered cases
+};
+
+Agreement Compare(int robots, int count, std::uint64_t seed) {
+  const model::Model m = CalibrationModel(robots);
+  const TimeModel tm = CalibratedTimeModel(m);
+  const auto c = RandomConfigurations(m, count, seed);
+  const auto t = SimulateDeliveries(m, c);
+  std::vector<double> rel;
+  for (std::size_t e = 0; e < c.size(); ++e) {
+    if (!std::isnan(t[e])) rel.push_back(std::abs(PredictedDelivery(tm, m, c[e]) - t[e]) / t[e]);
   }
-  const auto t = SimulateDeliveries(m, c2);
-  int ok = 0;
-  for (double x : t) ok += !std::isnan(x);
-  std::printf("lined-up pairs: %d of %zu delivered\n", ok, t.size());
+  Agreement a;
+  a.cases = count;
+  a.delivered = static_cast<int>(rel.size());
+  if (!rel.empty()) {
+    a.median = Median(rel);
+    a.q90 = Quantile(rel, 0.9);
+    a.max = Quantile(rel, 1.0);
+  }
+  std::printf("%d robot(s): %d of %d delivered; relative error median %.3f, 90%% %.3f, max %.3f\n",
+              robots, a.delivered, a.cases, a.median, a.q90, a.max);
+  return a;
 }
+
+// Measured (seed 31): 300 of 300 delivered, median 0.045, 90 % 0.098, max 0.164.
+TEST(TimeModelTest, PredictsLightDeliveriesByOneRobot) {
+  const Agreement a = Compare(1, 300, 31);
+  EXPECT_GE(a.delivered, 297);
+  EXPECT_LE(a.median, 0.10);
+  EXPECT_LE(a.q90, 0.15);
+  EXPECT_LE(a.max, 0.30);
+}
+
+// The scripted pair push succeeds in a minority of configurations and sometimes stalls
+// before it recovers (see CalibratedTimeModel): the model is compared on the delivered ones.
+// Measured (seed 32): 90 of 600 delivered, median 0.209, 90 % 0.528, max 0.863 (stalls); so
+// only the median is bounded, by 0.30.
+TEST(TimeModelTest, PredictsMediumDeliveriesByTwoRobots) {
+  const Agreement a = Compare(2, 600, 32);
+  EXPECT_GE(a.delivered, 60);
+  EXPECT_LE(a.median, 0.30);
+}
+
+// A heavy object (not transportable by 4 robots) gets push speed 0 and k = 0; delivered
+// objects get k = 0; the others their class's coalition and a positive push time.
+TEST(TimeModelTest, HeavyAndDeliveredObjectsAreNotPlanned) {
+  const model::Model m = model::Compile(model::LoadScenario("eval_3L2M1H_4R"));
+  const TimeModel tm = CalibratedTimeModel(m);
+  EXPECT_EQ(tm.push_speed_mps[2], 0.0);
+  EXPECT_GT(tm.push_speed_mps[0], tm.push_speed_mps[1]);
+  EXPECT_GT(tm.push_speed_mps[1], 0.0);
+  sim::BatchState s(m, {.num_envs = 3, .seed = 4});
+  sim::ResetAll(m, s);
+  sim::Configuration c = sim::GetConfiguration(s, 2);
+  int light = -1;
+  for (int l = 0; l < m.num_objects; ++l)
+    if (c.classes[l] == model::WeightClass::kLight) light = l;
+  c.object_x[light] = c.goal_x[light] + 0.05;  // already delivered
+  c.object_y[light] = c.goal_y[light];
+  sim::SetConfiguration(m, s, 2, c);
+  const PlanProblem p = BuildPlanProblem(tm, m, s, 2, m.class_robots_needed);
+  ASSERT_EQ(p.start_travel_s.rows(), 4);
+  ASSERT_EQ(p.start_travel_s.cols(), 6);
+  for (int l = 0; l < m.num_objects; ++l) {
+    const int cls = static_cast<int>(c.classes[l]);
+    if (l == light || cls == 2) {
+      EXPECT_EQ(p.robots_needed[l], 0) << l;
+      EXPECT_EQ(p.push_s[l], 0.0) << l;
+    } else {
+      EXPECT_EQ(p.robots_needed[l], cls + 1) << l;
+      const double d = std::hypot(c.goal_x[l] - c.object_x[l], c.goal_y[l] - c.object_y[l]);
+      EXPECT_NEAR(p.push_s[l], (d - m.goal_radius_m) / tm.push_speed_mps[cls], 1e-4) << l;
+    }
+    EXPECT_EQ(p.between_travel_s(l, l), 0.0);
+  }
+  EXPECT_TRUE((p.start_travel_s.array() >= tm.approach_overhead_s).all());
+  const Plan plan = SolveTimeExtendedPlan(p);
+  EXPECT_EQ(plan.num_planned, 4);  // 3 light + 2 medium, one light delivered
+  EXPECT_EQ(plan.info.status, SolveStatus::kOptimal);
+
+  // A heavy class that 8 robots could move: coalitions above two are not calibrated.
+  model::ScenarioSpec big = model::LoadScenario("eval_3L2M1H_4R");
+  big.robots.count = 8;
+  const model::Model m8 = model::Compile(big);
+  ASSERT_TRUE(m8.class_transportable[2]);
+  EXPECT_EQ(CalibratedTimeModel(m8).push_speed_mps[2], 0.0);
+}
+
+// The path follows PushObject's waypoints: straight from behind, around the object from the
+// front.
+TEST(TimeModelTest, ApproachPathGeometry) {
+  const model::Model m = CalibrationModel(1);
+  const TimeModel tm = CalibratedTimeModel(m);
+  // Object at the origin, goal 2 m along +x; pushing position at x = -0.39.
+  const ApproachPath behind = ApproachPathOf(tm, {-2.0, 0.0, 0.0}, 0, 0, 2, 0, 1);
+  EXPECT_FALSE(behind.detour);
+  EXPECT_NEAR(behind.length_m, 2.0 - tm.pushing_distance_m, 1e-12);
+  EXPECT_NEAR(behind.turn_rad, 0.0, 1e-12);
+  EXPECT_NEAR(TravelTime(tm, behind), behind.length_m / tm.travel_speed_mps + tm.approach_overhead_s, 1e-12);
+  const ApproachPath turned = ApproachPathOf(tm, {-2.0, 0.0, std::numbers::pi}, 0, 0, 2, 0, 1);
+  EXPECT_NEAR(turned.turn_rad, std::numbers::pi, 1e-12);
+  // In front, slightly left: detour on the left, (0.46, -0.31) from the object.
+  const ApproachPath front = ApproachPathOf(tm, {1.0, 0.1, 0.0}, 0, 0, 2, 0, 1);
+  EXPECT_TRUE(front.detour);
+  const double wx = -tm.detour_back_m, wy = tm.detour_lateral_m;
+  EXPECT_NEAR(front.length_m,
+              std::hypot(wx - 1.0, wy - 0.1) + std::hypot(-tm.pushing_distance_m - wx, -wy), 1e-12);
+  EXPECT_NEAR(tm.pushing_distance_m, 0.16 + 0.15 + 0.08, 1e-6);
+  EXPECT_NEAR(tm.pair_pushing_distance_m, std::sqrt(0.31 * 0.31 - 0.164 * 0.164) + 0.08, 1e-6);
+}
+
+TEST(TimeModelTest, BadInputIsNamed) {
+  const model::Model m = CalibrationModel(1);
+  sim::BatchState s(m, {.num_envs = 2, .seed = 1});
+  sim::ResetAll(m, s);
+  TimeModel tm = CalibratedTimeModel(m);
+  EXPECT_THAT([&] { BuildPlanProblem(tm, m, s, 2, m.class_robots_needed); },
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("env 2 out of range [0, 2)")));
+  tm.travel_speed_mps = 0;
+  EXPECT_THAT([&] { BuildPlanProblem(tm, m, s, 0, m.class_robots_needed); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  ::testing::HasSubstr("TimeModel::travel_speed_mps must be finite and > 0, got 0")));
+  tm = CalibratedTimeModel(m);
+  tm.push_speed_mps[1] = kNaN;
+  EXPECT_THAT([&] { BuildPlanProblem(tm, m, s, 0, m.class_robots_needed); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  ::testing::HasSubstr("TimeModel::push_speed_mps[1] must be finite and >= 0, got nan")));
+}
+
 }  // namespace
 }  // namespace analysis::optimality
