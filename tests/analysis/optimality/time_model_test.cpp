@@ -301,6 +301,32 @@ TEST(TimeModelTest, HeavyAndDeliveredObjectsAreNotPlanned) {
   EXPECT_EQ(CalibratedTimeModel(m8).push_speed_mps[2], 0.0);
 }
 
+// Plans of the paper's evaluation layouts (and one with six transportable objects) from the
+// time model: every one proven optimal; solve times printed (no assertion on wall time).
+TEST(TimeModelTest, PlansOfPaperLayoutsAreProvenOptimal) {
+  model::ScenarioSpec six = model::LoadScenario("eval_3L2M1H_4R");
+  six.name = "six_4L2M_4R";
+  six.objects.light = 4;
+  six.objects.heavy = 0;
+  for (const model::ScenarioSpec& spec :
+       {model::LoadScenario("eval_3L2M1H_3R"), model::LoadScenario("eval_3L2M1H_4R"), six}) {
+    const model::Model m = model::Compile(spec);
+    const TimeModel tm = CalibratedTimeModel(m);
+    sim::BatchState s(m, {.num_envs = 64, .seed = 9});
+    sim::ResetAll(m, s);
+    std::vector<double> secs;
+    for (int e = 0; e < s.num_envs(); ++e) {
+      const Plan plan = SolveTimeExtendedPlan(BuildPlanProblem(tm, m, s, e, m.class_robots_needed));
+      EXPECT_EQ(plan.info.status, SolveStatus::kOptimal) << spec.name << " env " << e;
+      EXPECT_EQ(plan.num_planned, m.num_transportable);
+      EXPECT_GT(plan.makespan_s, 0);
+      secs.push_back(plan.info.seconds);
+    }
+    std::printf("%s: 64 layouts, solve time median %.4f s, max %.4f s\n", spec.name.c_str(),
+                Median(secs), Quantile(secs, 1.0));
+  }
+}
+
 // The path follows PushObject's waypoints: straight from behind, around the object from the
 // front.
 TEST(TimeModelTest, ApproachPathGeometry) {
