@@ -392,3 +392,24 @@ TEST(PlanTest, EvaluateScheduleRejectsBadSchedules) {
 
 }  // namespace
 }  // namespace analysis::optimality
+
+namespace analysis::optimality {
+namespace {
+// Beyond the paper's sizes (on demand: --gtest_also_run_disabled_tests): how often the
+// default 2 s prove optimality.
+TEST(PlanTest, DISABLED_Scaling) {
+  std::mt19937_64 rng(13);
+  for (const auto& [N, M] : {std::pair{4, 7}, std::pair{4, 8}, std::pair{5, 8}, std::pair{6, 10}}) {
+    int optimal = 0;
+    double worst_gap = 0, max_s = 0;
+    for (int rep = 0; rep < 10; ++rep) {
+      const Plan plan = SolveTimeExtendedPlan(RandomProblem(N, M, {1, 2}, true, rng));
+      optimal += plan.info.status == SolveStatus::kOptimal;
+      worst_gap = std::max(worst_gap, plan.info.gap);
+      max_s = std::max(max_s, plan.info.seconds);
+    }
+    std::printf("N=%d M=%d: %d of 10 optimal, worst gap %.3f, max %.2f s\n", N, M, optimal, worst_gap, max_s);
+  }
+}
+}  // namespace
+}  // namespace analysis::optimality
