@@ -21,8 +21,9 @@
 //    push_l. Arrivals use travel times closed under detours through other objects (shortest
 //    paths over travel + push), so the bound stays valid for travel matrices that violate the
 //    triangle inequality;
-//  - workload: every remaining object occupies k_l robots for push_l plus at least its
-//    cheapest incoming travel, and every robot has (makespan - f_i) of time left: makespan >=
+//  - workload: every remaining object occupies k_l robots for push_l plus their incoming
+//    travels (the k_l cheapest of: each robot's travel from its location, once per robot, and
+//    the travel from each other remaining object's goal, at most k_o times), and every robot has (makespan - f_i) of time left: makespan >=
 //    (sum_i f_i + work) / N;
 //  - pairs of remaining objects with k_a + k_b > N share a robot, so one follows the other.
 // Incumbent: the better of two greedy list schedules (earliest finish first, earliest start
@@ -221,18 +222,23 @@ class Solver {
     for (int i = 0; i < N_; ++i) free_sum += f_[i];
     for (int l = 0; l < P_; ++l) {
       if (done_[l]) continue;
-      double min_in = kInf;
+      // The k_l members' incoming travels: each from its own robot's location (once per
+      // robot) or from the goal of a remaining object o (at most k_o members follow o).
+      in_.clear();
       for (int i = 0; i < N_; ++i) {
         arr_[i] = f_[i] + Closed(i, l);
-        min_in = std::min(min_in, Travel(i, l));
+        in_.push_back(Travel(i, l));
       }
       for (int o = 0; o < P_; ++o)
-        if (!done_[o] && o != l) min_in = std::min(min_in, B_[o * P_ + l]);
+        if (!done_[o] && o != l)
+          for (int r = 0; r < std::min(k_[o], k_[l]); ++r) in_.push_back(B_[o * P_ + l]);
       std::nth_element(arr_.begin(), arr_.begin() + (k_[l] - 1), arr_.end());
       lf_[l] = arr_[k_[l] - 1] + push_[l];
       mk = std::max(mk, lf_[l]);
       sum += lf_[l];
-      work += k_[l] * (push_[l] + min_in);
+      std::partial_sort(in_.begin(), in_.begin() + k_[l], in_.end());
+      work += k_[l] * push_[l];
+      for (int r = 0; r < k_[l]; ++r) work += in_[r];
     }
     mk = std::max(mk, (free_sum + work) / N_);
     for (int a = 0; a < P_; ++a) {
@@ -424,7 +430,7 @@ class Solver {
   double cur_mk_ = 0, cur_sum_ = 0;
   std::vector<Task> path_;
   // Scratch.
-  std::vector<double> arr_, lf_;
+  std::vector<double> arr_, lf_, in_;
   // Incumbent and search bookkeeping.
   bool have_best_ = false;
   double best_mk_ = kInf, best_sum_ = kInf;
