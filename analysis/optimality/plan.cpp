@@ -25,7 +25,9 @@
 //    travels (the k_l cheapest of: each robot's travel from its location, once per robot, and
 //    the travel from each other remaining object's goal, at most k_o times), and every robot has (makespan - f_i) of time left: makespan >=
 //    (sum_i f_i + work) / N;
-//  - pairs of remaining objects with k_a + k_b > N share a robot, so one follows the other.
+//  - pairs of remaining objects with k_a + k_b > N share a robot, so one follows the other;
+//  - at the root also the workload with all incoming travels chosen together (a min-cost
+//    flow, FlowWorkloadBound), which counts that each robot starts only one chain.
 // Incumbent: the better of two greedy list schedules (earliest finish first, earliest start
 // first, each with the k earliest-arriving robots), then every improvement of the search.
 // Children are searched in order of their bound.
@@ -143,7 +145,7 @@ class Solver {
       Greedy(false);
       double sum_lb;
       const double root = Bound(&sum_lb);
-      root_bound_ = root;
+      root_bound_ = std::max(root, FlowWorkloadBound());
       Explore(root);
     }
     const double secs =
@@ -251,6 +253,73 @@ class Solver {
     }
     *sum_lb = sum;
     return mk;
+  }
+
+  // Root only (too slow for every node): the workload bound with the incoming travels of all
+  // objects chosen together, as a min-cost flow. Every member of every coalition arrives from
+  // its robot's start (each robot starts one chain: capacity 1) or from the goal of an object
+  // o it pushed (o's k_o members leave o once each: capacity k_o, at most min(k_o, k_l) of
+  // them to l), so the schedule's total travel is a feasible flow of value sum k_l; its
+  // minimum bounds the travel. Successive shortest paths (Bellman-Ford on the residual graph).
+  double FlowWorkloadBound() const {
+    const int V = 2 + N_ + 2 * P_, src = 0, snk = V - 1;
+    struct Edge {
+      int to, cap;
+      double cost;
+    };
+    std::vector<Edge> e;
+    std::vector<std::vector<int>> adj(V);
+    auto add = [&](int a, int b, int cap, double cost) {
+      adj[a].push_back(static_cast<int>(e.size()));
+      e.push_back({b, cap, cost});
+      adj[b].push_back(static_cast<int>(e.size()));
+      e.push_back({a, 0, -cost});
+    };
+    const auto robot = [&](int i) { return 1 + i; };
+    const auto out = [&](int o) { return 1 + N_ + o; };
+    const auto in = [&](int l) { return 1 + N_ + P_ + l; };
+    int need = 0;
+    double work = 0;
+    for (int i = 0; i < N_; ++i) {
+      add(src, robot(i), 1, 0);
+      for (int l = 0; l < P_; ++l) add(robot(i), in(l), 1, S_[i * P_ + l]);
+    }
+    for (int o = 0; o < P_; ++o) {
+      add(src, out(o), k_[o], 0);
+      for (int l = 0; l < P_; ++l)
+        if (l != o) add(out(o), in(l), std::min(k_[o], k_[l]), B_[o * P_ + l]);
+    }
+    for (int l = 0; l < P_; ++l) {
+      add(in(l), snk, k_[l], 0);
+      need += k_[l];
+      work += k_[l] * push_[l];
+    }
+    double cost = 0;
+    for (int flow = 0; flow < need; ++flow) {
+      std::vector<double> dist(V, kInf);
+      std::vector<int> via(V, -1);
+      dist[src] = 0;
+      for (bool changed = true; changed;) {
+        changed = false;
+        for (int a = 0; a < V; ++a) {
+          if (dist[a] == kInf) continue;
+          for (int id : adj[a]) {
+            if (e[id].cap > 0 && dist[a] + e[id].cost < dist[e[id].to] - 1e-12) {
+              dist[e[id].to] = dist[a] + e[id].cost;
+              via[e[id].to] = id;
+              changed = true;
+            }
+          }
+        }
+      }
+      if (dist[snk] == kInf) return 0;  // cannot happen (k_l <= N); no bound then
+      for (int v = snk; v != src; v = e[via[v] ^ 1].to) {
+        --e[via[v]].cap;
+        ++e[via[v] ^ 1].cap;
+      }
+      cost += dist[snk];
+    }
+    return (work + cost) / N_;
   }
 
   double Tol(double v) const { return 1e-9 * std::max(1.0, std::abs(v)); }

@@ -206,6 +206,10 @@ TEST(PlanTest, MatchesBruteForceOnTinyInstances) {
         const auto [mk, sum] = BruteForce(p);
         EXPECT_NEAR(plan.makespan_s, mk, 1e-9) << "N " << N << " M " << M << " rep " << rep;
         EXPECT_NEAR(SumOfFinishes(plan), sum, 1e-7) << "tie-break, N " << N << " M " << M;
+        // The root's bounds (a search stopped at once) are below the optimum.
+        const Plan root = SolveTimeExtendedPlan(p, {.node_limit = 1});
+        EXPECT_LE(root.info.bound, mk + 1e-9) << "N " << N << " M " << M << " rep " << rep;
+        EXPECT_GE(root.makespan_s, mk - 1e-9);
         ++cases;
       }
     }
