@@ -29,41 +29,51 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// One robot + one light object, or two robots + one medium object; default parameters, long
-// episodes so that every delivery fits.
-model::Model CalibrationModel(int robots) {
+// One robot + `objects` light objects, or two robots + one medium object; default
+// parameters, long episodes so that every delivery fits.
+model::Model CalibrationModel(int robots, int objects = 1) {
   model::ScenarioSpec spec;
   spec.name = robots == 1 ? "calib_1R1L" : "calib_2R1M";
   spec.robots.count = robots;
-  spec.objects.light = robots == 1 ? 1 : 0;
+  spec.objects.light = robots == 1 ? objects : 0;
   spec.objects.medium = robots == 1 ? 0 : 1;
   spec.task.episode_steps = 2000;
   spec.layout.shuffle_classes = false;
   return model::Compile(spec);
 }
 
-// Random configurations inside the arena (walls at +-4 m): object in [-2.4, 2.4]^2, goal 0.6 to
-// 2.6 m away in a uniform direction and within [-3, 3]^2, robots in [-3, 3]^2 with uniform
-// headings, clear of the object (0.5 m) and of each other (0.45 m).
+// Random configurations inside the arena (walls at +-4 m): objects in [-2.4, 2.4]^2 (0.8 m
+// apart), each goal 0.6 to 2.6 m away in a uniform direction, within [-3, 3]^2 and 0.5 m from
+// the other objects; robots in [-3, 3]^2 with uniform headings, clear of the objects (0.5 m)
+// and of each other (0.45 m).
 std::vector<sim::Configuration> RandomConfigurations(const model::Model& m, int count,
                                                      std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> uo(-2.4, 2.4), ur(-3.0, 3.0), ud(0.6, 2.6),
       ua(-std::numbers::pi, std::numbers::pi);
+  const int M = m.num_objects;
   std::vector<sim::Configuration> out;
   while (static_cast<int>(out.size()) < count) {
     sim::Configuration c;
-    c.object_x = {uo(rng)};
-    c.object_y = {uo(rng)};
-    const double d = ud(rng), a = ua(rng);
-    c.goal_x = {c.object_x[0] + d * std::cos(a)};
-    c.goal_y = {c.object_y[0] + d * std::sin(a)};
-    if (std::abs(c.goal_x[0]) > 3.0 || std::abs(c.goal_y[0]) > 3.0) continue;
-    c.classes = {m.base_classes[0]};
     bool ok = true;
+    for (int l = 0; l < M && ok; ++l) {
+      c.object_x.push_back(uo(rng));
+      c.object_y.push_back(uo(rng));
+      const double d = ud(rng), a = ua(rng);
+      c.goal_x.push_back(c.object_x[l] + d * std::cos(a));
+      c.goal_y.push_back(c.object_y[l] + d * std::sin(a));
+      ok = std::abs(c.goal_x[l]) <= 3.0 && std::abs(c.goal_y[l]) <= 3.0;
+      for (int o = 0; o < l && ok; ++o) {
+        ok = std::hypot(c.object_x[l] - c.object_x[o], c.object_y[l] - c.object_y[o]) > 0.8 &&
+             std::hypot(c.goal_x[l] - c.object_x[o], c.goal_y[l] - c.object_y[o]) > 0.5 &&
+             std::hypot(c.goal_x[o] - c.object_x[l], c.goal_y[o] - c.object_y[l]) > 0.5;
+      }
+      c.classes.push_back(m.base_classes[l]);
+    }
+    if (!ok) continue;
     for (int i = 0; i < m.num_robots && ok; ++i) {
       const double x = ur(rng), y = ur(rng);
-      ok = std::hypot(x - c.object_x[0], y - c.object_y[0]) > 0.5;
+      for (int l = 0; l < M && ok; ++l) ok = std::hypot(x - c.object_x[l], y - c.object_y[l]) > 0.5;
       for (int j = 0; j < i && ok; ++j) ok = std::hypot(x - c.robot_x[j], y - c.robot_y[j]) > 0.45;
       c.robot_x.push_back(x);
       c.robot_y.push_back(y);
@@ -74,12 +84,12 @@ std::vector<sim::Configuration> RandomConfigurations(const model::Model& m, int 
   return out;
 }
 
-// Runs PushObject for every robot on object 0 (two robots: offsets -+1.025 R by rank, as the
-// prioritized team lays them out) and returns each case's delivery time (s), NaN if it was not
-// delivered within the episode.
+// Runs PushObject for every robot on object 0, then (once 0 has been delivered) on object 1,
+// and so on (two robots: offsets -+1.025 R by rank, as the prioritized team lays them out),
+// and returns each case's time (s) at which the last object was first delivered, NaN if not
+// within the episode.
 std::vector<double> SimulateDeliveries(const model::Model& m,
-                                       const std::vector<sim::Configuration>& configs,
-                                       std::vector<double>* all_pushing_s = nullptr) {
+                                       const std::vector<sim::Configuration>& configs) {
   const int E = static_cast<int>(configs.size());
   sim::BatchState s(m, {.num_envs = E, .seed = 1});
   for (int e = 0; e < E; ++e) sim::SetConfiguration(m, s, e, configs[e]);
@@ -87,6 +97,7 @@ std::vector<double> SimulateDeliveries(const model::Model& m,
   std::vector<policy::PushState> ps(static_cast<std::size_t>(E) * m.num_robots);
   const policy::PushParams params;
   std::vector<double> t(E, kNaN);
+  std::vector<int> target(E, 0);
   int open = E;
   for (int step = 0; step < m.episode_steps && open > 0; ++step) {
     actions.Clear();
@@ -95,19 +106,15 @@ std::vector<double> SimulateDeliveries(const model::Model& m,
       for (int i = 0; i < m.num_robots; ++i) {
         const float offset = (i - 0.5f * (m.num_robots - 1)) * 2.05f * m.robot_radius_m;
         const sim::Command c =
-            policy::PushObject(m, s, e, i, 0, params, ps[e * m.num_robots + i], offset);
+            policy::PushObject(m, s, e, i, target[e], params, ps[e * m.num_robots + i], offset);
         actions.SetContinuous(e, i, c.v_mps, c.omega_radps);
       }
     }
     sim::Step(m, s, actions, nullptr, {.auto_reset = false});
     for (int e = 0; e < E; ++e) {
-      if (all_pushing_s) {
-        all_pushing_s->resize(E, kNaN);
-        bool all = true;
-        for (int i = 0; i < m.num_robots; ++i) all = all && ps[e * m.num_robots + i].pushing;
-        if (all && std::isnan((*all_pushing_s)[e])) (*all_pushing_s)[e] = step * static_cast<double>(m.control_dt_s);
-      }
-      if (std::isnan(t[e]) && s.delivered(e, 0)) {
+      if (!std::isnan(t[e]) || !s.delivered(e, target[e])) continue;
+      for (int i = 0; i < m.num_robots; ++i) ps[e * m.num_robots + i] = {};
+      if (++target[e] == m.num_objects) {
         t[e] = (step + 1) * static_cast<double>(m.control_dt_s);
         --open;
       }
@@ -116,13 +123,16 @@ std::vector<double> SimulateDeliveries(const model::Model& m,
   return t;
 }
 
-// The model's delivery time of a configuration: the coalition starts when its last member
-// has arrived (BuildPlanProblem from the configuration), then pushes.
+// The model's delivery time of a configuration (objects in id order, all robots together):
+// each coalition starts when its last member has arrived (BuildPlanProblem), then pushes.
 double PredictedDelivery(const TimeModel& tm, const model::Model& m, const sim::Configuration& c) {
   sim::BatchState s(m, {.num_envs = 1, .seed = 1});
   sim::SetConfiguration(m, s, 0, c);
   const PlanProblem p = BuildPlanProblem(tm, m, s, 0, m.class_robots_needed);
-  return p.start_travel_s.col(0).maxCoeff() + p.push_s[0];
+  std::vector<std::vector<int>> seq(m.num_robots);
+  for (auto& v : seq)
+    for (int l = 0; l < m.num_objects; ++l) v.push_back(l);
+  return EvaluateSchedule(p, seq);
 }
 
 double Median(std::vector<double> v) {
@@ -215,8 +225,8 @@ struct Agreement {
   double median = 0, q90 = 0, max = 0;  // relative errors |pred - sim| / sim, delivered cases
 };
 
-Agreement Compare(int robots, int count, std::uint64_t seed) {
-  const model::Model m = CalibrationModel(robots);
+Agreement Compare(int robots, int count, std::uint64_t seed, int objects = 1) {
+  const model::Model m = CalibrationModel(robots, objects);
   const TimeModel tm = CalibratedTimeModel(m);
   const auto c = RandomConfigurations(m, count, seed);
   const auto t = SimulateDeliveries(m, c);
@@ -232,8 +242,8 @@ Agreement Compare(int robots, int count, std::uint64_t seed) {
     a.q90 = Quantile(rel, 0.9);
     a.max = Quantile(rel, 1.0);
   }
-  std::printf("%d robot(s): %d of %d delivered; relative error median %.3f, 90%% %.3f, max %.3f\n",
-              robots, a.delivered, a.cases, a.median, a.q90, a.max);
+  std::printf("%d robot(s), %d object(s): %d of %d delivered; relative error median %.3f, 90%% "
+              "%.3f, max %.3f\n", robots, objects, a.delivered, a.cases, a.median, a.q90, a.max);
   return a;
 }
 
@@ -241,6 +251,17 @@ Agreement Compare(int robots, int count, std::uint64_t seed) {
 TEST(TimeModelTest, PredictsLightDeliveriesByOneRobot) {
   const Agreement a = Compare(1, 300, 31);
   EXPECT_GE(a.delivered, 297);
+  EXPECT_LE(a.median, 0.10);
+  EXPECT_LE(a.q90, 0.15);
+  EXPECT_LE(a.max, 0.30);
+}
+
+// Two light objects one after the other: the second leg starts where the model puts a robot
+// after a delivery (between_travel_s). Measured (seed 33): 200 of 200 delivered,
+// median 0.031, 90 % 0.065, max 0.161.
+TEST(TimeModelTest, PredictsTwoLightDeliveriesInSequence) {
+  const Agreement a = Compare(1, 200, 33, 2);
+  EXPECT_GE(a.delivered, 198);
   EXPECT_LE(a.median, 0.10);
   EXPECT_LE(a.q90, 0.15);
   EXPECT_LE(a.max, 0.30);
