@@ -251,9 +251,9 @@ Agreement Compare(int robots, int count, std::uint64_t seed, int objects = 1) {
 TEST(TimeModelTest, PredictsLightDeliveriesByOneRobot) {
   const Agreement a = Compare(1, 300, 31);
   EXPECT_GE(a.delivered, 297);
-  EXPECT_LE(a.median, 0.10);
-  EXPECT_LE(a.q90, 0.15);
-  EXPECT_LE(a.max, 0.30);
+  EXPECT_LE(a.median, 0.07);
+  EXPECT_LE(a.q90, 0.13);
+  EXPECT_LE(a.max, 0.25);
 }
 
 // Two light objects one after the other: the second leg starts where the model puts a robot
@@ -262,9 +262,11 @@ TEST(TimeModelTest, PredictsLightDeliveriesByOneRobot) {
 TEST(TimeModelTest, PredictsTwoLightDeliveriesInSequence) {
   const Agreement a = Compare(1, 200, 33, 2);
   EXPECT_GE(a.delivered, 198);
-  EXPECT_LE(a.median, 0.10);
-  EXPECT_LE(a.q90, 0.15);
-  EXPECT_LE(a.max, 0.30);
+  // Starting the second leg at the first object's start instead of its goal gives median
+  // 0.062, 90 % 0.143, max 0.269: the bounds tell the two apart.
+  EXPECT_LE(a.median, 0.05);
+  EXPECT_LE(a.q90, 0.10);
+  EXPECT_LE(a.max, 0.25);
 }
 
 // The scripted pair push succeeds in a minority of configurations and sometimes stalls
