@@ -435,6 +435,24 @@ class Solver {
     // A copy: Apply below grows path_.
     const bool has_last = !path_.empty();
     const Task last = has_last ? path_.back() : Task{-1, 0, 0, 0};
+    // A child's per-object earliest finishes are at least this node's (its robots are free
+    // later, and the closed travel times obey the triangle inequality): a quick bound that
+    // skips most children's full bound.
+    double node_sum;
+    Bound(&node_sum);
+    const std::vector<double> node_lf = lf_;
+    int top = -1;
+    double first = -kInf, second = -kInf;
+    for (int o = 0; o < P_; ++o) {
+      if (done_[o]) continue;
+      if (node_lf[o] > first) {
+        second = first;
+        first = node_lf[o];
+        top = o;
+      } else {
+        second = std::max(second, node_lf[o]);
+      }
+    }
     std::vector<Child> kids;
     std::vector<double> fs;
     std::vector<int> ls;
@@ -442,6 +460,7 @@ class Solver {
     for (int l = 0; l < P_; ++l) {
       if (done_[l]) continue;
       const int k = k_[l];
+      const double others = l == top ? second : first;
       // All k-subsets of N robots (Gosper's hack), ascending.
       for (std::uint32_t c = (1u << k) - 1; c < (1u << N_);) {
         bool ok = true;
@@ -456,6 +475,10 @@ class Solver {
         if (ok && has_last) {
           if (s < last.s) ok = false;
           else if (s == last.s && (c & last.c) == 0 && l < last.l) ok = false;
+        }
+        if (ok) {
+          const Task t{l, c, s, s + push_[l]};
+          ok = !Prunable(std::max({cur_mk_, t.f, others}), node_sum - node_lf[l] + t.f);
         }
         if (ok) {
           const Task t{l, c, s, s + push_[l]};
