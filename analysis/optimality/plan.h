@@ -13,8 +13,8 @@
 // the default 2 s (measured, Release, 2 shared cores: 60 random N = 4, M = 6 instances, median
 // 1.2 ms, max 4.4 ms; also all of 10 random N = 5, M = 8, max 1.1 s); larger instances stop at
 // the time limit with the incumbent, its bound and gap (SolveInfo; e.g. N = 6, M = 10: gaps up
-// to 0.29 after 2 s, mostly the bound's weakness: such instances proved optimal after 20 s had
-// the 2 s incumbent).
+// to 0.29 after 2 s; both the bound, which stays near the root's, and the incumbent, up to 10 %
+// above the optimum proven by a 20 s run, contribute).
 //
 // Times come from a PlanProblem, which analysis/optimality/time_model.h builds from a state.
 
