@@ -409,7 +409,7 @@ class Solver {
   bool TimeUp() {
     if (stopped_) return true;
     if (opt_.node_limit > 0 && nodes_ >= opt_.node_limit) stopped_ = true;
-    if ((nodes_ & 255) == 1) {
+    {  // every node: a clock read (~25 ns) is small against a node's children's bounds
       const double el =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
       if (el >= opt_.time_limit_s) stopped_ = true;
@@ -454,6 +454,7 @@ class Solver {
       }
     }
     std::vector<Child> kids;
+    long long generated = 0;
     std::vector<double> fs;
     std::vector<int> ls;
     double ms, ss;
@@ -463,6 +464,11 @@ class Solver {
       const double others = l == top ? second : first;
       // All k-subsets of N robots (Gosper's hack), ascending.
       for (std::uint32_t c = (1u << k) - 1; c < (1u << N_);) {
+        // Many robots make many coalitions: watch the clock within a node too.
+        if ((++generated & 1023) == 0 && TimeUp()) {
+          frontier_ = std::min(frontier_, node_lb);
+          return;
+        }
         bool ok = true;
         double s = 0;
         for (int i = 0; i < N_ && ok; ++i) {

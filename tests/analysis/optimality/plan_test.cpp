@@ -317,10 +317,19 @@ TEST(PlanTest, LargeInstanceStopsWithBoundAndGap) {
     EXPECT_GT(plan.info.gap, 0);
     EXPECT_LT(plan.info.gap, 1);
     EXPECT_NEAR(plan.info.gap, (plan.info.objective - plan.info.bound) / plan.info.objective, 1e-12);
-    std::printf("N=8, M=14 (%s): objective %.2f s, bound %.2f s, gap %.3f, %lld nodes\n",
+    std::printf("N=8, M=14 (%s): objective %.2f s, bound %.2f s, gap %.3f, %lld nodes, %.3f s\n",
                 o.node_limit ? "3000 nodes" : "0.02 s", plan.info.objective, plan.info.bound,
-                plan.info.gap, plan.info.nodes);
+                plan.info.gap, plan.info.nodes, plan.info.seconds);
   }
+  // Many robots and wide coalitions (C(16, 8) = 12870 per object): the clock is watched
+  // within a node, so the search still stops near its limit (printed, not asserted).
+  const PlanProblem wide = RandomProblem(16, 24, {1, 4, 8}, true, rng);
+  const Plan plan = SolveTimeExtendedPlan(wide, {.time_limit_s = 0.05});
+  ExpectValid(wide, plan);
+  EXPECT_EQ(plan.info.status, SolveStatus::kFeasible);
+  EXPECT_LT(plan.info.bound, plan.info.objective);
+  std::printf("N=16, M=24 (0.05 s): objective %.2f s, bound %.2f s, gap %.3f, %lld nodes, %.3f s\n",
+              plan.info.objective, plan.info.bound, plan.info.gap, plan.info.nodes, plan.info.seconds);
 }
 
 // The bound of a stopped search is a valid lower bound: compare with the proven optimum of
