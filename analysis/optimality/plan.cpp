@@ -29,7 +29,8 @@
 //  - at the root also the workload with all incoming travels chosen together (a min-cost
 //    flow, FlowWorkloadBound), which counts that each robot starts only one chain.
 // Incumbent: the better of two greedy list schedules (earliest finish first, earliest start
-// first, each with the k earliest-arriving robots), then every improvement of the search.
+// first, each with the k earliest-arriving robots), improved by a local search over the
+// robots' orders (LocalSearch), then every improvement of the search.
 // Children are searched in order of their bound.
 //
 // Tie-break: among plans whose makespans agree within 1e-9 (relative, at least 1e-9 s), the
@@ -143,6 +144,7 @@ class Solver {
     if (P_ > 0) {
       Greedy(true);
       Greedy(false);
+      LocalSearch();
       double sum_lb;
       const double root = Bound(&sum_lb);
       root_bound_ = std::max(root, FlowWorkloadBound());
@@ -404,6 +406,100 @@ class Solver {
     done_.assign(P_, 0);
     cur_mk_ = cur_sum_ = 0;
     path_.clear();
+  }
+
+  // Earliest-start evaluation of per-robot orders (compact indices); false on a deadlock.
+  // `tasks` gets the objects in an order that respects every robot's order.
+  bool Evaluate(const std::vector<std::vector<int>>& seq, std::vector<Task>& tasks, double& mk,
+                double& sum) const {
+    std::vector<std::uint32_t> members(P_, 0);
+    for (int i = 0; i < N_; ++i)
+      for (int l : seq[i]) members[l] |= 1u << i;
+    std::vector<std::size_t> pos(N_, 0);
+    std::vector<double> f(N_, 0);
+    std::vector<int> loc(N_, -1);
+    std::vector<char> done(P_, 0);
+    tasks.clear();
+    mk = sum = 0;
+    for (int left = P_; left > 0;) {
+      bool progress = false;
+      for (int l = 0; l < P_; ++l) {
+        if (done[l]) continue;
+        bool ready = true;
+        double st = 0;
+        for (int i = 0; i < N_ && ready; ++i) {
+          if (!(members[l] >> i & 1u)) continue;
+          ready = pos[i] < seq[i].size() && seq[i][pos[i]] == l;
+          if (ready) st = std::max(st, f[i] + (loc[i] < 0 ? S_[i * P_ + l] : B_[loc[i] * P_ + l]));
+        }
+        if (!ready) continue;
+        const Task t{l, members[l], st, st + push_[l]};
+        for (int i = 0; i < N_; ++i)
+          if (members[l] >> i & 1u) {
+            f[i] = t.f;
+            loc[i] = l;
+            ++pos[i];
+          }
+        done[l] = 1;
+        tasks.push_back(t);
+        mk = std::max(mk, t.f);
+        sum += t.f;
+        --left;
+        progress = true;
+      }
+      if (!progress) return false;
+    }
+    return true;
+  }
+
+  // Improves the incumbent before the search: moves one object within a robot's order, or
+  // hands one member's place in a coalition to another robot (at every position of its
+  // order), first improvement, until no move improves or a tenth of the time limit is used.
+  void LocalSearch() {
+    std::vector<std::vector<int>> seq(N_);
+    for (const Task& t : best_)
+      for (int i = 0; i < N_; ++i)
+        if (t.c >> i & 1u) seq[i].push_back(t.l);
+    std::vector<Task> tasks;
+    double mk, sum;
+    const auto budget_over = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() >=
+             0.1 * opt_.time_limit_s;
+    };
+    const auto try_seq = [&](const std::vector<std::vector<int>>& cand) {
+      if (!Evaluate(cand, tasks, mk, sum) || !Better(mk, sum)) return false;
+      best_mk_ = mk;
+      best_sum_ = sum;
+      best_ = tasks;
+      seq = cand;
+      return true;
+    };
+    for (bool improved = true; improved && !budget_over();) {
+      improved = false;
+      for (int i = 0; i < N_ && !improved; ++i) {
+        for (std::size_t a = 0; a < seq[i].size() && !improved; ++a) {
+          const int l = seq[i][a];
+          // Within robot i's order.
+          for (std::size_t b = 0; b < seq[i].size() && !improved; ++b) {
+            if (b == a) continue;
+            std::vector<std::vector<int>> cand = seq;
+            cand[i].erase(cand[i].begin() + a);
+            cand[i].insert(cand[i].begin() + b, l);
+            improved = try_seq(cand);
+          }
+          // To another robot j not in l's coalition.
+          for (int j = 0; j < N_ && !improved; ++j) {
+            if (j == i || std::find(seq[j].begin(), seq[j].end(), l) != seq[j].end()) continue;
+            for (std::size_t b = 0; b <= seq[j].size() && !improved; ++b) {
+              std::vector<std::vector<int>> cand = seq;
+              cand[i].erase(cand[i].begin() + a);
+              cand[j].insert(cand[j].begin() + b, l);
+              improved = try_seq(cand);
+            }
+          }
+        }
+      }
+    }
   }
 
   bool TimeUp() {
