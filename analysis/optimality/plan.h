@@ -8,9 +8,13 @@
 // Exact by branch and bound over "next object and its coalition" decisions with earliest
 // starts (every schedule with given per-robot orders is dominated by the one that starts each
 // coalition as early as its members allow, and those schedules are exactly what the search
-// enumerates), with a lower bound from the remaining objects. Proven optimal for the paper's
-// sizes (N <= 4, M <= 6) well within the default 2 s; larger instances stop at the time limit
-// with the incumbent, its bound and gap (SolveInfo).
+// enumerates), with a lower bound from the remaining objects (plan.cpp describes the search,
+// its pruning and bounds). Proven optimal for the paper's sizes (N <= 4, M <= 6) well within
+// the default 2 s (measured, Release, 2 shared cores: 60 random N = 4, M = 6 instances, median
+// 1.2 ms, max 4.4 ms; also all of 10 random N = 5, M = 8, max 1.1 s); larger instances stop at
+// the time limit with the incumbent, its bound and gap (SolveInfo; e.g. N = 6, M = 10: gaps up
+// to 0.29 after 2 s; both the bound, which stays near the root's, and the incumbent, up to 10 %
+// above the optimum proven by a 20 s run, contribute).
 //
 // Times come from a PlanProblem, which analysis/optimality/time_model.h builds from a state.
 
@@ -51,11 +55,19 @@ struct Plan {
 };
 
 struct PlanOptions {
+  /// Wall-time limit of the search (s), >= 0 (infinity: none). At the limit the result is the
+  /// incumbent with status kFeasible, its bound and gap (kOptimal if the bound meets it).
   double time_limit_s = 2.0;
+  /// Search nodes after which the search stops as at the time limit; 0: no limit. A
+  /// deterministic limit (same result on any machine), e.g. for tests.
+  long long node_limit = 0;
 };
 
-/// @throws std::invalid_argument if sizes disagree or a time is NaN or negative (naming the
-/// field, the index and the value).
+/// Tie-break among equal makespans (within 1e-9 relative): the smaller sum of finish times,
+/// then the first plan in the search's deterministic order (plan.cpp). Tasks are ordered by
+/// start time; a robot ends each task at the object's goal.
+/// @throws std::invalid_argument if sizes disagree, a time is NaN, infinite or negative
+/// (naming the field, the index and the value), N > 30, or an option is out of range.
 Plan SolveTimeExtendedPlan(const PlanProblem& problem, const PlanOptions& options = {});
 
 /// Makespan of a given schedule: per-robot object orders executed with earliest starts (the
