@@ -23,11 +23,11 @@
 //    triangle inequality;
 //  - workload: every remaining object occupies k_l robots for push_l plus their incoming
 //    travels (the k_l cheapest of: each robot's travel from its location, once per robot, and
-//    the travel from each other remaining object's goal, at most k_o times), and every robot has (makespan - f_i) of time left: makespan >=
-//    (sum_i f_i + work) / N;
-//  - pairs of remaining objects with k_a + k_b > N share a robot, so one follows the other;
-//  - at the root also the workload with all incoming travels chosen together (a min-cost
-//    flow, FlowWorkloadBound), which counts that each robot starts only one chain.
+//    the travel from each other remaining object's goal, at most k_o times), and every robot has
+//    (makespan - f_i) of time left: makespan >= (sum_i f_i + work) / N;
+//  - pairs of remaining objects with k_a + k_b > N share a robot, so one follows the other.
+// (A root-only min-cost-flow workload bound, each robot starting one chain, raised a stopped
+// N = 8, M = 14 bound by 4.6 %; left out for the file's size.)
 // Incumbent: the better of two greedy list schedules (earliest finish first, earliest start
 // first, each with the k earliest-arriving robots), improved by a local search over the
 // robots' orders (LocalSearch), then every improvement of the search.
@@ -61,38 +61,32 @@ std::string Num(double v) {
 
 void CheckTime(double v, const char* field, int a, int b) {
   if (!(v >= 0) || !std::isfinite(v)) {
-    std::string where = std::string(field) + "(" + std::to_string(a);
-    if (b >= 0) where += ", " + std::to_string(b);
-    throw std::invalid_argument("PlanProblem: " + where + (b >= 0 ? ")" : ")") + " = " + Num(v) +
+    throw std::invalid_argument("PlanProblem: " + std::string(field) + "(" + std::to_string(a) +
+                                (b >= 0 ? ", " + std::to_string(b) : "") + ") = " + Num(v) +
                                 ", must be finite and >= 0");
   }
 }
 
-// Sizes and values; returns N.
-int Validate(const PlanProblem& p) {
+[[noreturn]] void Fail(const std::string& what) { throw std::invalid_argument(what); }
+std::string Str(long long v) { return std::to_string(v); }
+
+int ValidatedRobotCount(const PlanProblem& p) {  // checks sizes and values
   const int M = static_cast<int>(p.push_s.size());
   const int N = static_cast<int>(p.start_travel_s.rows());
+  const std::string m = Str(M) + " (M = push_s.size())";
   if (p.start_travel_s.cols() != M) {
-    throw std::invalid_argument("PlanProblem: start_travel_s is " + std::to_string(N) + " x " +
-                                std::to_string(p.start_travel_s.cols()) + ", expected N x " +
-                                std::to_string(M) + " (M = push_s.size())");
+    Fail("PlanProblem: start_travel_s is " + Str(N) + " x " + Str(p.start_travel_s.cols()) +
+         ", expected N x " + m);
   }
   if (p.between_travel_s.rows() != M || p.between_travel_s.cols() != M) {
-    throw std::invalid_argument("PlanProblem: between_travel_s is " +
-                                std::to_string(p.between_travel_s.rows()) + " x " +
-                                std::to_string(p.between_travel_s.cols()) + ", expected " +
-                                std::to_string(M) + " x " + std::to_string(M) +
-                                " (M = push_s.size())");
+    Fail("PlanProblem: between_travel_s is " + Str(p.between_travel_s.rows()) + " x " +
+         Str(p.between_travel_s.cols()) + ", expected " + Str(M) + " x " + m);
   }
   if (static_cast<int>(p.robots_needed.size()) != M) {
-    throw std::invalid_argument("PlanProblem: robots_needed has " +
-                                std::to_string(p.robots_needed.size()) + " entries, expected " +
-                                std::to_string(M) + " (M = push_s.size())");
+    Fail("PlanProblem: robots_needed has " + Str(p.robots_needed.size()) + " entries, expected " +
+         m);
   }
-  if (N > 30) {
-    throw std::invalid_argument("PlanProblem: " + std::to_string(N) +
-                                " robots, at most 30 are supported");
-  }
+  if (N > 30) Fail("PlanProblem: " + Str(N) + " robots, at most 30 are supported");
   for (int i = 0; i < N; ++i)
     for (int l = 0; l < M; ++l) CheckTime(p.start_travel_s(i, l), "start_travel_s", i, l);
   for (int a = 0; a < M; ++a)
@@ -110,6 +104,49 @@ struct Task {
   std::uint32_t c;  // coalition bitmask
   double s, f;
 };
+
+// Earliest starts of per-robot orders over P objects (times row-major: S is N x P, B is P x P):
+// an object starts once it is next in every member's order (objects nobody lists are
+// skipped). `tasks` gets them in an order that respects every robot's order; false if the
+// orders deadlock.
+bool EarliestStarts(int N, int P, const std::vector<double>& S, const std::vector<double>& B,
+                    const std::vector<double>& push, const std::vector<std::vector<int>>& seq,
+                    std::vector<Task>& tasks, double& mk, double& sum) {
+  std::vector<std::uint32_t> members(P, 0);
+  for (int i = 0; i < N; ++i)
+    for (int l : seq[i]) members[l] |= 1u << i;
+  std::vector<std::size_t> pos(N, 0);
+  std::vector<double> f(N, 0);
+  std::vector<int> loc(N, -1);
+  int left = 0;
+  for (int l = 0; l < P; ++l) left += members[l] != 0;
+  tasks.clear();
+  mk = sum = 0;
+  while (left > 0) {
+    bool progress = false;
+    for (int l = 0; l < P; ++l) {
+      bool ready = members[l] != 0;
+      double st = 0;
+      for (int i = 0; i < N && ready; ++i) {
+        if (!(members[l] >> i & 1u)) continue;
+        ready = pos[i] < seq[i].size() && seq[i][pos[i]] == l;
+        if (ready) st = std::max(st, f[i] + (loc[i] < 0 ? S[i * P + l] : B[loc[i] * P + l]));
+      }
+      if (!ready) continue;
+      const Task t{l, members[l], st, st + push[l]};
+      for (int i = 0; i < N; ++i)
+        if (members[l] >> i & 1u) f[i] = t.f, loc[i] = l, ++pos[i];
+      members[l] = 0;
+      tasks.push_back(t);
+      mk = std::max(mk, t.f);
+      sum += t.f;
+      --left;
+      progress = true;
+    }
+    if (!progress) return false;
+  }
+  return true;
+}
 
 class Solver {
  public:
@@ -136,7 +173,7 @@ class Solver {
     lf_.resize(P_);
   }
 
-  Plan Run(const PlanProblem& p) {
+  Plan Run() {
     const auto t0 = std::chrono::steady_clock::now();
     start_ = t0;
     Plan plan;
@@ -146,9 +183,8 @@ class Solver {
       Greedy(false);
       LocalSearch();
       double sum_lb;
-      const double root = Bound(&sum_lb);
-      root_bound_ = std::max(root, FlowWorkloadBound());
-      Explore(root);
+      root_bound_ = Bound(&sum_lb);
+      Explore(root_bound_);
     }
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -172,27 +208,20 @@ class Solver {
     std::stable_sort(tasks.begin(), tasks.end(),
                      [](const Task& a, const Task& b) { return a.s < b.s; });
     for (const Task& t : tasks) {
-      PlannedTask pt;
+      PlannedTask& pt = plan.tasks.emplace_back();
       pt.object = obj_[t.l];
-      for (int i = 0; i < N_; ++i)
-        if (t.c >> i & 1u) {
-          pt.robots.push_back(i);
-          plan.robot_sequence[i].push_back(pt.object);
-        }
       pt.start_s = t.s;
       pt.finish_s = t.f;
-      plan.tasks.push_back(pt);
+      for (int i = 0; i < N_; ++i)
+        if (t.c >> i & 1u) pt.robots.push_back(i), plan.robot_sequence[i].push_back(pt.object);
     }
     plan.makespan_s = info.objective;
     plan.num_planned = P_;
-    (void)p;
     return plan;
   }
 
  private:
-  double Travel(int i, int l) const {
-    return loc_[i] < 0 ? S_[i * P_ + l] : B_[loc_[i] * P_ + l];
-  }
+  double Travel(int i, int l) const { return loc_[i] < 0 ? S_[i * P_ + l] : B_[loc_[i] * P_ + l]; }
   double Closed(int i, int l) const {
     return loc_[i] < 0 ? DS_[i * P_ + l] : DB_[loc_[i] * P_ + l];
   }
@@ -205,7 +234,8 @@ class Solver {
       for (int b = 0; b < P_; ++b) Z[a * P_ + b] = B_[a * P_ + b] + push_[b];
     for (int c = 0; c < P_; ++c)
       for (int a = 0; a < P_; ++a)
-        for (int b = 0; b < P_; ++b) Z[a * P_ + b] = std::min(Z[a * P_ + b], Z[a * P_ + c] + Z[c * P_ + b]);
+        for (int b = 0; b < P_; ++b)
+          Z[a * P_ + b] = std::min(Z[a * P_ + b], Z[a * P_ + c] + Z[c * P_ + b]);
     DB_ = B_;
     for (int a = 0; a < P_; ++a)
       for (int l = 0; l < P_; ++l)
@@ -249,79 +279,12 @@ class Solver {
       if (done_[a]) continue;
       for (int b = a + 1; b < P_; ++b) {
         if (done_[b] || k_[a] + k_[b] <= N_) continue;
-        mk = std::max(mk, std::min(lf_[a] + DB_[a * P_ + b] + push_[b],
-                                   lf_[b] + DB_[b * P_ + a] + push_[a]));
+        mk = std::max(
+            mk, std::min(lf_[a] + DB_[a * P_ + b] + push_[b], lf_[b] + DB_[b * P_ + a] + push_[a]));
       }
     }
     *sum_lb = sum;
     return mk;
-  }
-
-  // Root only (too slow for every node): the workload bound with the incoming travels of all
-  // objects chosen together, as a min-cost flow. Every member of every coalition arrives from
-  // its robot's start (each robot starts one chain: capacity 1) or from the goal of an object
-  // o it pushed (o's k_o members leave o once each: capacity k_o, at most min(k_o, k_l) of
-  // them to l), so the schedule's total travel is a feasible flow of value sum k_l; its
-  // minimum bounds the travel. Successive shortest paths (Bellman-Ford on the residual graph).
-  double FlowWorkloadBound() const {
-    const int V = 2 + N_ + 2 * P_, src = 0, snk = V - 1;
-    struct Edge {
-      int to, cap;
-      double cost;
-    };
-    std::vector<Edge> e;
-    std::vector<std::vector<int>> adj(V);
-    auto add = [&](int a, int b, int cap, double cost) {
-      adj[a].push_back(static_cast<int>(e.size()));
-      e.push_back({b, cap, cost});
-      adj[b].push_back(static_cast<int>(e.size()));
-      e.push_back({a, 0, -cost});
-    };
-    const auto robot = [&](int i) { return 1 + i; };
-    const auto out = [&](int o) { return 1 + N_ + o; };
-    const auto in = [&](int l) { return 1 + N_ + P_ + l; };
-    int need = 0;
-    double work = 0;
-    for (int i = 0; i < N_; ++i) {
-      add(src, robot(i), 1, 0);
-      for (int l = 0; l < P_; ++l) add(robot(i), in(l), 1, S_[i * P_ + l]);
-    }
-    for (int o = 0; o < P_; ++o) {
-      add(src, out(o), k_[o], 0);
-      for (int l = 0; l < P_; ++l)
-        if (l != o) add(out(o), in(l), std::min(k_[o], k_[l]), B_[o * P_ + l]);
-    }
-    for (int l = 0; l < P_; ++l) {
-      add(in(l), snk, k_[l], 0);
-      need += k_[l];
-      work += k_[l] * push_[l];
-    }
-    double cost = 0;
-    for (int flow = 0; flow < need; ++flow) {
-      std::vector<double> dist(V, kInf);
-      std::vector<int> via(V, -1);
-      dist[src] = 0;
-      for (bool changed = true; changed;) {
-        changed = false;
-        for (int a = 0; a < V; ++a) {
-          if (dist[a] == kInf) continue;
-          for (int id : adj[a]) {
-            if (e[id].cap > 0 && dist[a] + e[id].cost < dist[e[id].to] - 1e-12) {
-              dist[e[id].to] = dist[a] + e[id].cost;
-              via[e[id].to] = id;
-              changed = true;
-            }
-          }
-        }
-      }
-      if (dist[snk] == kInf) return 0;  // cannot happen (k_l <= N); no bound then
-      for (int v = snk; v != src; v = e[via[v] ^ 1].to) {
-        --e[via[v]].cap;
-        ++e[via[v] ^ 1].cap;
-      }
-      cost += dist[snk];
-    }
-    return (work + cost) / N_;
   }
 
   double Tol(double v) const { return 1e-9 * std::max(1.0, std::abs(v)); }
@@ -337,28 +300,22 @@ class Solver {
     return lb >= best_mk_ - Tol(best_mk_) && sum_lb >= best_sum_ - Tol(best_sum_);
   }
 
-  void Apply(const Task& t, std::vector<double>& f_saved, std::vector<int>& loc_saved,
-             double& mk_saved, double& sum_saved) {
-    f_saved = f_;
-    loc_saved = loc_;
-    mk_saved = cur_mk_;
-    sum_saved = cur_sum_;
+  struct Saved {
+    std::vector<double> f;
+    std::vector<int> loc;
+    double mk = 0, sum = 0;
+  };
+  void Apply(const Task& t, Saved& sv) {
+    sv.f = f_, sv.loc = loc_, sv.mk = cur_mk_, sv.sum = cur_sum_;
     for (int i = 0; i < N_; ++i)
-      if (t.c >> i & 1u) {
-        f_[i] = t.f;
-        loc_[i] = t.l;
-      }
+      if (t.c >> i & 1u) f_[i] = t.f, loc_[i] = t.l;
     done_[t.l] = 1;
     cur_mk_ = std::max(cur_mk_, t.f);
     cur_sum_ += t.f;
     path_.push_back(t);
   }
-  void Undo(const Task& t, const std::vector<double>& f_saved, const std::vector<int>& loc_saved,
-            double mk_saved, double sum_saved) {
-    f_ = f_saved;
-    loc_ = loc_saved;
-    cur_mk_ = mk_saved;
-    cur_sum_ = sum_saved;
+  void Undo(const Task& t, const Saved& sv) {
+    f_ = sv.f, loc_ = sv.loc, cur_mk_ = sv.mk, cur_sum_ = sv.sum;
     done_[t.l] = 0;
     path_.pop_back();
   }
@@ -374,19 +331,16 @@ class Solver {
 
   // List scheduling: the object with the earliest finish (or start), its k earliest robots.
   void Greedy(bool by_finish) {
-    std::vector<double> fs;
-    std::vector<int> ls;
-    double ms, ss;
-    std::vector<Task> applied;
+    Saved sv, root;
+    root.f = f_, root.loc = loc_;
     std::vector<int> order(N_);
     for (int step = 0; step < P_; ++step) {
       Task best{-1, 0, kInf, kInf};
       for (int l = 0; l < P_; ++l) {
         if (done_[l]) continue;
         std::iota(order.begin(), order.end(), 0);
-        std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-          return f_[a] + Travel(a, l) < f_[b] + Travel(b, l);
-        });
+        std::stable_sort(order.begin(), order.end(),
+                         [&](int a, int b) { return f_[a] + Travel(a, l) < f_[b] + Travel(b, l); });
         std::uint32_t c = 0;
         double s = 0;
         for (int j = 0; j < k_[l]; ++j) {
@@ -396,60 +350,10 @@ class Solver {
         const Task t{l, c, s, s + push_[l]};
         if ((by_finish ? t.f < best.f : t.s < best.s) || best.l < 0) best = t;
       }
-      Apply(best, fs, ls, ms, ss);
-      applied.push_back(best);
+      Apply(best, sv);
     }
     Offer();
-    // Back to the root.
-    f_.assign(N_, 0);
-    loc_.assign(N_, -1);
-    done_.assign(P_, 0);
-    cur_mk_ = cur_sum_ = 0;
-    path_.clear();
-  }
-
-  // Earliest-start evaluation of per-robot orders (compact indices); false on a deadlock.
-  // `tasks` gets the objects in an order that respects every robot's order.
-  bool Evaluate(const std::vector<std::vector<int>>& seq, std::vector<Task>& tasks, double& mk,
-                double& sum) const {
-    std::vector<std::uint32_t> members(P_, 0);
-    for (int i = 0; i < N_; ++i)
-      for (int l : seq[i]) members[l] |= 1u << i;
-    std::vector<std::size_t> pos(N_, 0);
-    std::vector<double> f(N_, 0);
-    std::vector<int> loc(N_, -1);
-    std::vector<char> done(P_, 0);
-    tasks.clear();
-    mk = sum = 0;
-    for (int left = P_; left > 0;) {
-      bool progress = false;
-      for (int l = 0; l < P_; ++l) {
-        if (done[l]) continue;
-        bool ready = true;
-        double st = 0;
-        for (int i = 0; i < N_ && ready; ++i) {
-          if (!(members[l] >> i & 1u)) continue;
-          ready = pos[i] < seq[i].size() && seq[i][pos[i]] == l;
-          if (ready) st = std::max(st, f[i] + (loc[i] < 0 ? S_[i * P_ + l] : B_[loc[i] * P_ + l]));
-        }
-        if (!ready) continue;
-        const Task t{l, members[l], st, st + push_[l]};
-        for (int i = 0; i < N_; ++i)
-          if (members[l] >> i & 1u) {
-            f[i] = t.f;
-            loc[i] = l;
-            ++pos[i];
-          }
-        done[l] = 1;
-        tasks.push_back(t);
-        mk = std::max(mk, t.f);
-        sum += t.f;
-        --left;
-        progress = true;
-      }
-      if (!progress) return false;
-    }
-    return true;
+    for (int j = P_ - 1; j >= 0; --j) Undo(path_[j], root);  // back to the root
   }
 
   // Improves the incumbent before the search: moves one object within a robot's order, or
@@ -467,7 +371,9 @@ class Solver {
              0.1 * opt_.time_limit_s;
     };
     const auto try_seq = [&](const std::vector<std::vector<int>>& cand) {
-      if (!Evaluate(cand, tasks, mk, sum) || !Better(mk, sum)) return false;
+      if (!EarliestStarts(N_, P_, S_, B_, push_, cand, tasks, mk, sum) || !Better(mk, sum)) {
+        return false;
+      }
       best_mk_ = mk;
       best_sum_ = sum;
       best_ = tasks;
@@ -551,9 +457,7 @@ class Solver {
     }
     std::vector<Child> kids;
     long long generated = 0;
-    std::vector<double> fs;
-    std::vector<int> ls;
-    double ms, ss;
+    Saved sv;
     for (int l = 0; l < P_; ++l) {
       if (done_[l]) continue;
       const int k = k_[l];
@@ -575,8 +479,10 @@ class Solver {
             if (!(c >> j & 1u) && loc_[j] >= 0 && loc_[j] == loc_[i] && f_[j] == f_[i]) ok = false;
         }
         if (ok && has_last) {
-          if (s < last.s) ok = false;
-          else if (s == last.s && (c & last.c) == 0 && l < last.l) ok = false;
+          if (s < last.s)
+            ok = false;
+          else if (s == last.s && (c & last.c) == 0 && l < last.l)
+            ok = false;
         }
         if (ok) {
           const Task t{l, c, s, s + push_[l]};
@@ -584,10 +490,10 @@ class Solver {
         }
         if (ok) {
           const Task t{l, c, s, s + push_[l]};
-          Apply(t, fs, ls, ms, ss);
+          Apply(t, sv);
           double sum_lb;
           const double lb = Bound(&sum_lb);
-          Undo(t, fs, ls, ms, ss);
+          Undo(t, sv);
           if (!Prunable(lb, sum_lb)) kids.push_back({lb, sum_lb, t});
         }
         const std::uint32_t u = c & (~c + 1u), v = c + u;
@@ -607,9 +513,9 @@ class Solver {
         continue;
       }
       if (Prunable(ch.lb, ch.sum_lb)) continue;
-      Apply(ch.t, fs, ls, ms, ss);
+      Apply(ch.t, sv);
       Explore(ch.lb);
-      Undo(ch.t, fs, ls, ms, ss);
+      Undo(ch.t, sv);
     }
   }
 
@@ -638,38 +544,29 @@ class Solver {
 }  // namespace
 
 Plan SolveTimeExtendedPlan(const PlanProblem& problem, const PlanOptions& options) {
-  const int N = Validate(problem);
-  if (!(options.time_limit_s >= 0)) {
-    throw std::invalid_argument("PlanOptions: time_limit_s = " + Num(options.time_limit_s) +
-                                ", must be >= 0");
-  }
-  if (options.node_limit < 0) {
-    throw std::invalid_argument("PlanOptions: node_limit = " + std::to_string(options.node_limit) +
-                                ", must be >= 0");
-  }
-  Solver solver(problem, N, options);
-  return solver.Run(problem);
+  const int N = ValidatedRobotCount(problem);
+  const std::string o = "PlanOptions: ";
+  if (!(options.time_limit_s >= 0))
+    Fail(o + "time_limit_s = " + Num(options.time_limit_s) + ", must be >= 0");
+  if (options.node_limit < 0)
+    Fail(o + "node_limit = " + Str(options.node_limit) + ", must be >= 0");
+  return Solver(problem, N, options).Run();
 }
 
 double EvaluateSchedule(const PlanProblem& p, const std::vector<std::vector<int>>& seq) {
-  const int N = Validate(p);
+  const int N = ValidatedRobotCount(p);
   const int M = static_cast<int>(p.push_s.size());
+  const std::string me = "EvaluateSchedule: ";
   if (static_cast<int>(seq.size()) != N) {
-    throw std::invalid_argument("EvaluateSchedule: robot_sequence has " + std::to_string(seq.size()) +
-                                " entries, expected N = " + std::to_string(N));
+    Fail(me + "robot_sequence has " + Str(seq.size()) + " entries, expected N = " + Str(N));
   }
   std::vector<int> count(M, 0);
   for (int i = 0; i < N; ++i) {
     std::vector<char> seen(M, 0);
     for (int l : seq[i]) {
-      if (l < 0 || l >= M) {
-        throw std::invalid_argument("EvaluateSchedule: robot " + std::to_string(i) + " lists object " +
-                                    std::to_string(l) + ", out of range [0, " + std::to_string(M) + ")");
-      }
-      if (seen[l]) {
-        throw std::invalid_argument("EvaluateSchedule: robot " + std::to_string(i) + " lists object " +
-                                    std::to_string(l) + " twice");
-      }
+      const std::string lists = me + "robot " + Str(i) + " lists object " + Str(l);
+      if (l < 0 || l >= M) Fail(lists + ", out of range [0, " + Str(M) + ")");
+      if (seen[l]) Fail(lists + " twice");
       seen[l] = 1;
       ++count[l];
     }
@@ -677,48 +574,24 @@ double EvaluateSchedule(const PlanProblem& p, const std::vector<std::vector<int>
   for (int l = 0; l < M; ++l) {
     const int want = Planned(p, l, N) ? p.robots_needed[l] : 0;
     if (count[l] != want) {
-      throw std::invalid_argument(
-          "EvaluateSchedule: object " + std::to_string(l) + " has a coalition of " +
-          std::to_string(count[l]) + " robots, expected " + std::to_string(want) +
-          (want == 0 ? " (not planned: k = " + std::to_string(p.robots_needed[l]) + ", N = " +
-                           std::to_string(N) + ")"
-                     : ""));
+      Fail(me + "object " + Str(l) + " has a coalition of " + Str(count[l]) + " robots, expected " +
+           Str(want) +
+           (want == 0 ? " (not planned: k = " + Str(p.robots_needed[l]) + ", N = " + Str(N) + ")"
+                      : ""));
     }
   }
-  // Earliest starts: an object starts once it is next on every member's list.
-  std::vector<std::size_t> pos(N, 0);
-  std::vector<double> f(N, 0);
-  std::vector<int> loc(N, -1);
-  int left = 0;
-  for (int l = 0; l < M; ++l) left += count[l] > 0;
-  double makespan = 0;
-  while (left > 0) {
-    bool progress = false;
-    for (int l = 0; l < M; ++l) {
-      if (count[l] == 0) continue;
-      int heads = 0;
-      for (int i = 0; i < N; ++i) heads += pos[i] < seq[i].size() && seq[i][pos[i]] == l;
-      if (heads != count[l]) continue;
-      double s = 0;
-      for (int i = 0; i < N; ++i)
-        if (pos[i] < seq[i].size() && seq[i][pos[i]] == l)
-          s = std::max(s, f[i] + (loc[i] < 0 ? p.start_travel_s(i, l) : p.between_travel_s(loc[i], l)));
-      const double fin = s + p.push_s[l];
-      for (int i = 0; i < N; ++i)
-        if (pos[i] < seq[i].size() && seq[i][pos[i]] == l) {
-          f[i] = fin;
-          loc[i] = l;
-          ++pos[i];
-        }
-      makespan = std::max(makespan, fin);
-      count[l] = 0;
-      --left;
-      progress = true;
-    }
-    if (!progress) {
-      throw std::invalid_argument("EvaluateSchedule: the robots' orders deadlock (" +
-                                  std::to_string(left) + " objects can never start)");
-    }
+  std::vector<double> S(static_cast<std::size_t>(N) * M), B(static_cast<std::size_t>(M) * M);
+  for (int i = 0; i < N; ++i)
+    for (int l = 0; l < M; ++l) S[i * M + l] = p.start_travel_s(i, l);
+  for (int a = 0; a < M; ++a)
+    for (int b = 0; b < M; ++b) B[a * M + b] = p.between_travel_s(a, b);
+  std::vector<Task> tasks;
+  double makespan, sum;
+  if (!EarliestStarts(N, M, S, B, p.push_s, seq, tasks, makespan, sum)) {
+    int listed = 0;
+    for (int l = 0; l < M; ++l) listed += count[l] > 0;
+    Fail(me + "the robots' orders deadlock (" + Str(listed - static_cast<int>(tasks.size())) +
+         " objects can never start)");
   }
   return makespan;
 }

@@ -47,11 +47,11 @@ struct PlannedTask {
 };
 
 struct Plan {
-  SolveInfo info;                          ///< objective = makespan (s).
-  std::vector<PlannedTask> tasks;          ///< Ordered by start time.
+  SolveInfo info;                                ///< objective = makespan (s).
+  std::vector<PlannedTask> tasks;                ///< Ordered by start time.
   std::vector<std::vector<int>> robot_sequence;  ///< Size N: each robot's objects in order.
-  double makespan_s = 0;                   ///< 0 when nothing is planned.
-  int num_planned = 0;                     ///< Objects in the plan.
+  double makespan_s = 0;                         ///< 0 when nothing is planned.
+  int num_planned = 0;                           ///< Objects in the plan.
 };
 
 struct PlanOptions {
@@ -74,6 +74,7 @@ Plan SolveTimeExtendedPlan(const PlanProblem& problem, const PlanOptions& option
 /// coalition of an object is the set of robots that list it). For tests and for evaluating a
 /// team's implied plan. @throws std::invalid_argument if the orders deadlock, an object has
 /// a coalition of the wrong size, or sizes disagree.
-double EvaluateSchedule(const PlanProblem& problem, const std::vector<std::vector<int>>& robot_sequence);
+double EvaluateSchedule(const PlanProblem& problem,
+                        const std::vector<std::vector<int>>& robot_sequence);
 
 }  // namespace analysis::optimality

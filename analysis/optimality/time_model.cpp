@@ -55,8 +55,8 @@ void RequirePositive(double v, const char* field) {
 //      that succeed, and a plan's makespan assumes every planned object is delivered.
 // Constants scale with the robot's top speed and yaw rate (the fit is for the defaults).
 TimeModel CalibratedTimeModel(const model::Model& m) {
-  constexpr double kTravelSpeedFactor = 1.0207;    // x max_speed_mps
-  constexpr double kTurnSpeedFactor = 0.8975;      // x max_yaw_rate_radps
+  constexpr double kTravelSpeedFactor = 1.0207;  // x max_speed_mps
+  constexpr double kTurnSpeedFactor = 0.8975;    // x max_yaw_rate_radps
   constexpr double kApproachOverheadS = 3.51;
   constexpr double kPushSpeedFactorAlone = 0.8469;  // x max_speed_mps, class needing 1 robot
   constexpr double kPushSpeedFactorPair = 0.6041;   // x max_speed_mps, class needing 2 robots
@@ -89,8 +89,8 @@ TimeModel CalibratedTimeModel(const model::Model& m) {
   return tm;
 }
 
-ApproachPath ApproachPathOf(const TimeModel& tm, const Pose2& X_WR, double zx, double zy,
-                            double gx, double gy, int coalition) {
+ApproachPath ApproachPathOf(const TimeModel& tm, const Pose2& X_WR, double zx, double zy, double gx,
+                            double gy, int coalition) {
   double ux = gx - zx, uy = gy - zy;
   const double d = std::hypot(ux, uy);
   if (d > 1e-9) {
@@ -134,7 +134,8 @@ double TravelTime(const TimeModel& tm, const ApproachPath& path) {
 }
 
 PlanProblem BuildPlanProblem(const TimeModel& tm, const model::Model& m, const sim::BatchState& s,
-                             int env, const std::array<int, model::kNumWeightClasses>& robots_needed) {
+                             int env,
+                             const std::array<int, model::kNumWeightClasses>& robots_needed) {
   s.CheckModel(m);
   if (env < 0 || env >= s.num_envs()) {
     throw std::invalid_argument("BuildPlanProblem: env " + std::to_string(env) +
@@ -165,7 +166,8 @@ PlanProblem BuildPlanProblem(const TimeModel& tm, const model::Model& m, const s
     const double speed = tm.push_speed_mps[c];
     if (s.delivered(env, l) || speed <= 0) continue;
     p.robots_needed[l] = robots_needed[c];
-    p.push_s[l] = std::max(0.0, std::hypot(gx[l] - zx[l], gy[l] - zy[l]) - tm.goal_radius_m) / speed;
+    p.push_s[l] =
+        std::max(0.0, std::hypot(gx[l] - zx[l], gy[l] - zy[l]) - tm.goal_radius_m) / speed;
   }
   const auto coalition = [&](int l) { return std::max(p.robots_needed[l], 1); };
   for (int i = 0; i < N; ++i) {
@@ -192,8 +194,9 @@ PlanProblem BuildPlanProblem(const TimeModel& tm, const model::Model& m, const s
     const Pose2 X_WR{gx[a] - back * ux, gy[a] - back * uy, std::atan2(uy, ux)};
     for (int b = 0; b < M; ++b) {
       p.between_travel_s(a, b) =
-          a == b ? 0.0
-                 : TravelTime(tm, ApproachPathOf(tm, X_WR, zx[b], zy[b], gx[b], gy[b], coalition(b)));
+          a == b
+              ? 0.0
+              : TravelTime(tm, ApproachPathOf(tm, X_WR, zx[b], zy[b], gx[b], gy[b], coalition(b)));
     }
   }
   return p;

@@ -65,12 +65,12 @@ struct Pose2 {
 /// (zx, zy) whose goal is (gx, gy), pushed by `coalition` robots (1: alone; >= 2: the centre
 /// of the side-by-side pair).
 struct ApproachPath {
-  double length_m = 0;   ///< Polyline length through the detour point, if any.
-  double turn_rad = 0;   ///< Sum of absolute heading changes, incl. lining up at the end.
-  bool detour = false;   ///< The robot started beside or in front of the object.
+  double length_m = 0;  ///< Polyline length through the detour point, if any.
+  double turn_rad = 0;  ///< Sum of absolute heading changes, incl. lining up at the end.
+  bool detour = false;  ///< The robot started beside or in front of the object.
 };
-ApproachPath ApproachPathOf(const TimeModel& tm, const Pose2& X_WR, double zx, double zy,
-                            double gx, double gy, int coalition);
+ApproachPath ApproachPathOf(const TimeModel& tm, const Pose2& X_WR, double zx, double zy, double gx,
+                            double gy, int coalition);
 
 /// Travel time of a path: length / travel speed + turn / turn speed + approach overhead.
 double TravelTime(const TimeModel& tm, const ApproachPath& path);
@@ -84,7 +84,8 @@ double TravelTime(const TimeModel& tm, const ApproachPath& path);
 /// @pre 0 <= env < state.num_envs().
 /// @throws std::invalid_argument if env is out of range, a speed of `tm` is not positive
 /// (push speeds: negative or NaN), or the state does not belong to `m` (std::logic_error).
-PlanProblem BuildPlanProblem(const TimeModel& tm, const model::Model& m, const sim::BatchState& state,
-                             int env, const std::array<int, model::kNumWeightClasses>& robots_needed);
+PlanProblem BuildPlanProblem(const TimeModel& tm, const model::Model& m,
+                             const sim::BatchState& state, int env,
+                             const std::array<int, model::kNumWeightClasses>& robots_needed);
 
 }  // namespace analysis::optimality

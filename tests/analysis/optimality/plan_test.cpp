@@ -26,7 +26,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Geometric instances (robots and objects in a 5 m square, goals near the objects, 0.25 m/s
 // travel plus 2 s overhead, 0.2 m/s push) or, with metric = false, independent uniform times
 // in [0, 10] s (no triangle inequality). k_l drawn from `ks`.
-PlanProblem RandomProblem(int N, int M, const std::vector<int>& ks, bool metric, std::mt19937_64& rng) {
+PlanProblem RandomProblem(int N, int M, const std::vector<int>& ks, bool metric,
+                          std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0, 5), t(0, 10);
   std::uniform_int_distribution<std::size_t> pick(0, ks.size() - 1);
   PlanProblem p;
@@ -44,9 +45,11 @@ PlanProblem RandomProblem(int N, int M, const std::vector<int>& ks, bool metric,
     p.robots_needed[l] = ks[pick(rng)];
     p.push_s[l] = metric ? std::hypot(gx[l] - ox[l], gy[l] - oy[l]) / 0.2 : t(rng);
     for (int i = 0; i < N; ++i)
-      p.start_travel_s(i, l) = metric ? std::hypot(ox[l] - rx[i], oy[l] - ry[i]) / 0.25 + 2 : t(rng);
+      p.start_travel_s(i, l) =
+          metric ? std::hypot(ox[l] - rx[i], oy[l] - ry[i]) / 0.25 + 2 : t(rng);
     for (int a = 0; a < M; ++a)
-      p.between_travel_s(a, l) = metric ? std::hypot(ox[l] - gx[a], oy[l] - gy[a]) / 0.25 + 2 : t(rng);
+      p.between_travel_s(a, l) =
+          metric ? std::hypot(ox[l] - gx[a], oy[l] - gy[a]) / 0.25 + 2 : t(rng);
   }
   return p;
 }
@@ -58,7 +61,8 @@ bool IsPlanned(const PlanProblem& p, int l) {
 // Independent of EvaluateSchedule: earliest starts by repeated relaxation (longest paths over
 // the precedence graph); nullopt-like NaN if the orders deadlock. Also returns the sum of
 // finishes.
-std::pair<double, double> Relaxation(const PlanProblem& p, const std::vector<std::vector<int>>& seq) {
+std::pair<double, double> Relaxation(const PlanProblem& p,
+                                     const std::vector<std::vector<int>>& seq) {
   const int N = static_cast<int>(seq.size()), M = static_cast<int>(p.push_s.size());
   std::vector<double> start(M, 0), prev(M, -1);
   for (int it = 0; it <= M + 1; ++it) {
@@ -157,8 +161,8 @@ void ExpectValid(const PlanProblem& p, const Plan& plan) {
     prev_start = t.start_s;
     double last = 0;
     for (int i : t.robots) {
-      const double arrive =
-          free[i] + (loc[i] < 0 ? p.start_travel_s(i, t.object) : p.between_travel_s(loc[i], t.object));
+      const double arrive = free[i] + (loc[i] < 0 ? p.start_travel_s(i, t.object)
+                                                  : p.between_travel_s(loc[i], t.object));
       EXPECT_GE(t.start_s, arrive - 1e-9) << "object " << t.object << " robot " << i;
       last = std::max(last, arrive);
     }
@@ -240,12 +244,14 @@ TEST(PlanTest, MatchesBruteForceWithTies) {
 // A coalition waits for its last member: robot 1 is 10 s away, robot 0 only 1 s.
 TEST(PlanTest, CoalitionWaitsForItsLastMember) {
   PlanProblem p;
+  // clang-format off
   p.start_travel_s.resize(2, 2);
   p.start_travel_s << 1, 3,
                       10, 50;
   p.between_travel_s.resize(2, 2);
   p.between_travel_s << 0, 4,
                         4, 0;
+  // clang-format on
   p.push_s = {5, 2};
   p.robots_needed = {2, 1};
   const Plan plan = SolveTimeExtendedPlan(p);
@@ -307,8 +313,8 @@ TEST(PlanTest, LargeInstanceStopsWithBoundAndGap) {
   std::mt19937_64 rng(5);
   const PlanProblem p = RandomProblem(8, 14, {1, 2, 3}, true, rng);
   // Deterministic stop (node limit) and a wall-time stop.
-  for (const PlanOptions o : {PlanOptions{.time_limit_s = 60, .node_limit = 3000},
-                              PlanOptions{.time_limit_s = 0.02}}) {
+  for (const PlanOptions o :
+       {PlanOptions{.time_limit_s = 60, .node_limit = 3000}, PlanOptions{.time_limit_s = 0.02}}) {
     const Plan plan = SolveTimeExtendedPlan(p, o);
     ExpectValid(p, plan);
     EXPECT_EQ(plan.info.status, SolveStatus::kFeasible);
@@ -316,7 +322,8 @@ TEST(PlanTest, LargeInstanceStopsWithBoundAndGap) {
     EXPECT_LT(plan.info.bound, plan.info.objective);
     EXPECT_GT(plan.info.gap, 0);
     EXPECT_LT(plan.info.gap, 1);
-    EXPECT_NEAR(plan.info.gap, (plan.info.objective - plan.info.bound) / plan.info.objective, 1e-12);
+    EXPECT_NEAR(plan.info.gap, (plan.info.objective - plan.info.bound) / plan.info.objective,
+                1e-12);
     std::printf("N=8, M=14 (%s): objective %.2f s, bound %.2f s, gap %.3f, %lld nodes, %.3f s\n",
                 o.node_limit ? "3000 nodes" : "0.02 s", plan.info.objective, plan.info.bound,
                 plan.info.gap, plan.info.nodes, plan.info.seconds);
@@ -329,7 +336,8 @@ TEST(PlanTest, LargeInstanceStopsWithBoundAndGap) {
   EXPECT_EQ(plan.info.status, SolveStatus::kFeasible);
   EXPECT_LT(plan.info.bound, plan.info.objective);
   std::printf("N=16, M=24 (0.05 s): objective %.2f s, bound %.2f s, gap %.3f, %lld nodes, %.3f s\n",
-              plan.info.objective, plan.info.bound, plan.info.gap, plan.info.nodes, plan.info.seconds);
+              plan.info.objective, plan.info.bound, plan.info.gap, plan.info.nodes,
+              plan.info.seconds);
 }
 
 // The bound of a stopped search is a valid lower bound: compare with the proven optimum of
@@ -354,9 +362,13 @@ TEST(PlanTest, BadInputIsNamed) {
   std::mt19937_64 rng(1);
   const PlanProblem good = RandomProblem(2, 3, {1}, true, rng);
   auto expect = [](const PlanProblem& p, const char* msg) {
-    EXPECT_THAT([&] { SolveTimeExtendedPlan(p); }, ThrowsMessage<std::invalid_argument>(HasSubstr(msg)));
-    EXPECT_THAT([&] { EvaluateSchedule(p, {{}, {}}); },
+    EXPECT_THAT([&] { SolveTimeExtendedPlan(p); },
                 ThrowsMessage<std::invalid_argument>(HasSubstr(msg)));
+    EXPECT_THAT(
+        [&] {
+          EvaluateSchedule(p, {{}, {}});
+        },
+        ThrowsMessage<std::invalid_argument>(HasSubstr(msg)));
   };
   PlanProblem p = good;
   p.start_travel_s(1, 2) = kNaN;
@@ -389,11 +401,13 @@ TEST(PlanTest, EvaluateScheduleRejectsBadSchedules) {
   PlanProblem p = RandomProblem(2, 3, {1}, true, rng);
   p.robots_needed = {2, 2, 0};
   auto expect = [&](const std::vector<std::vector<int>>& s, const char* msg) {
-    EXPECT_THAT([&] { EvaluateSchedule(p, s); }, ThrowsMessage<std::invalid_argument>(HasSubstr(msg)));
+    EXPECT_THAT([&] { EvaluateSchedule(p, s); },
+                ThrowsMessage<std::invalid_argument>(HasSubstr(msg)));
   };
   expect({{0, 1}, {1, 0}}, "deadlock");
   expect({{0, 1}, {0}}, "object 1 has a coalition of 1 robots, expected 2");
-  expect({{0, 1, 2}, {0, 1}}, "object 2 has a coalition of 1 robots, expected 0 (not planned: k = 0");
+  expect({{0, 1, 2}, {0, 1}},
+         "object 2 has a coalition of 1 robots, expected 0 (not planned: k = 0");
   expect({{0, 1, 0}, {0, 1}}, "robot 0 lists object 0 twice");
   expect({{0, 1, 3}, {0, 1}}, "robot 0 lists object 3, out of range [0, 3)");
   expect({{0, 1}}, "robot_sequence has 1 entries, expected N = 2");
@@ -421,7 +435,8 @@ TEST(PlanTest, DISABLED_Scaling) {
       worst_gap = std::max(worst_gap, plan.info.gap);
       max_s = std::max(max_s, plan.info.seconds);
     }
-    std::printf("N=%d M=%d: %d of 10 optimal, worst gap %.3f, max %.2f s\n", N, M, optimal, worst_gap, max_s);
+    std::printf("N=%d M=%d: %d of 10 optimal, worst gap %.3f, max %.2f s\n", N, M, optimal,
+                worst_gap, max_s);
   }
 }
 }  // namespace

@@ -163,19 +163,20 @@ TEST(TimeModelTest, DISABLED_FitCalibration) {
   Eigen::VectorXd b(ok.size());
   for (std::size_t r = 0; r < ok.size(); ++r) {
     const sim::Configuration& c = c1[ok[r]];
-    const ApproachPath path = ApproachPathOf(geometry, {c.robot_x[0], c.robot_y[0], c.robot_theta[0]},
-                                             c.object_x[0], c.object_y[0], c.goal_x[0], c.goal_y[0], 1);
-    const double d = std::hypot(c.goal_x[0] - c.object_x[0], c.goal_y[0] - c.object_y[0]) -
-                     m1.goal_radius_m;
+    const ApproachPath path =
+        ApproachPathOf(geometry, {c.robot_x[0], c.robot_y[0], c.robot_theta[0]}, c.object_x[0],
+                       c.object_y[0], c.goal_x[0], c.goal_y[0], 1);
+    const double d =
+        std::hypot(c.goal_x[0] - c.object_x[0], c.goal_y[0] - c.object_y[0]) - m1.goal_radius_m;
     A.row(r) << path.length_m, path.turn_rad, 1.0, d;
     b(r) = t1[ok[r]];
   }
   const Eigen::VectorXd x = A.colPivHouseholderQr().solve(b);
-  std::printf("light fit: travel %.4f m/s (%.4f v_max), turn %.4f rad/s (%.4f w_max), overhead "
-              "%.3f s, push %.4f m/s (%.4f v_max); rms residual %.3f s\n",
-              1 / x(0), 1 / x(0) / m1.max_speed_mps, 1 / x(1), 1 / x(1) / m1.max_yaw_rate_radps,
-              x(2), 1 / x(3), 1 / x(3) / m1.max_speed_mps,
-              std::sqrt((A * x - b).squaredNorm() / b.size()));
+  std::printf(
+      "light fit: travel %.4f m/s (%.4f v_max), turn %.4f rad/s (%.4f w_max), overhead "
+      "%.3f s, push %.4f m/s (%.4f v_max); rms residual %.3f s\n",
+      1 / x(0), 1 / x(0) / m1.max_speed_mps, 1 / x(1), 1 / x(1) / m1.max_yaw_rate_radps, x(2),
+      1 / x(3), 1 / x(3) / m1.max_speed_mps, std::sqrt((A * x - b).squaredNorm() / b.size()));
 
   const model::Model m2 = CalibrationModel(2);
   TimeModel tm2 = CalibratedTimeModel(m2);
@@ -193,11 +194,13 @@ TEST(TimeModelTest, DISABLED_FitCalibration) {
     const sim::Configuration& c = c2[e];
     double arrive = 0;
     for (int i = 0; i < 2; ++i) {
-      arrive = std::max(arrive, TravelTime(tm2, ApproachPathOf(tm2, {c.robot_x[i], c.robot_y[i], c.robot_theta[i]},
-                                                               c.object_x[0], c.object_y[0], c.goal_x[0],
-                                                               c.goal_y[0], 2)));
+      arrive = std::max(
+          arrive, TravelTime(tm2, ApproachPathOf(
+                                      tm2, {c.robot_x[i], c.robot_y[i], c.robot_theta[i]},
+                                      c.object_x[0], c.object_y[0], c.goal_x[0], c.goal_y[0], 2)));
     }
-    dist.push_back(std::hypot(c.goal_x[0] - c.object_x[0], c.goal_y[0] - c.object_y[0]) - m2.goal_radius_m);
+    dist.push_back(std::hypot(c.goal_x[0] - c.object_x[0], c.goal_y[0] - c.object_y[0]) -
+                   m2.goal_radius_m);
     rest.push_back(t2[e] - arrive);
   }
   auto fit = [&](const std::vector<int>& use) {
@@ -213,10 +216,10 @@ TEST(TimeModelTest, DISABLED_FitCalibration) {
     if (rest[j] <= 1.5 * inv_all * dist[j]) kept.push_back(j);
   }
   const double inv = fit(kept);
-  std::printf("medium: %zu of %zu delivered, %zu without stall-and-recover\n", dist.size(), c2.size(),
-              kept.size());
-  std::printf("pair fit: all delivered %.4f m/s (%.4f v_max); kept %.4f m/s (%.4f v_max)\n", 1 / inv_all,
-              1 / inv_all / m2.max_speed_mps, 1 / inv, 1 / inv / m2.max_speed_mps);
+  std::printf("medium: %zu of %zu delivered, %zu without stall-and-recover\n", dist.size(),
+              c2.size(), kept.size());
+  std::printf("pair fit: all delivered %.4f m/s (%.4f v_max); kept %.4f m/s (%.4f v_max)\n",
+              1 / inv_all, 1 / inv_all / m2.max_speed_mps, 1 / inv, 1 / inv / m2.max_speed_mps);
 }
 
 // Predictions against the simulator on configurations other than the fitting ones.
@@ -242,8 +245,10 @@ Agreement Compare(int robots, int count, std::uint64_t seed, int objects = 1) {
     a.q90 = Quantile(rel, 0.9);
     a.max = Quantile(rel, 1.0);
   }
-  std::printf("%d robot(s), %d object(s): %d of %d delivered; relative error median %.3f, 90%% "
-              "%.3f, max %.3f\n", robots, objects, a.delivered, a.cases, a.median, a.q90, a.max);
+  std::printf(
+      "%d robot(s), %d object(s): %d of %d delivered; relative error median %.3f, 90%% "
+      "%.3f, max %.3f\n",
+      robots, objects, a.delivered, a.cases, a.median, a.q90, a.max);
   return a;
 }
 
@@ -360,7 +365,8 @@ TEST(TimeModelTest, ApproachPathGeometry) {
   EXPECT_FALSE(behind.detour);
   EXPECT_NEAR(behind.length_m, 2.0 - tm.pushing_distance_m, 1e-12);
   EXPECT_NEAR(behind.turn_rad, 0.0, 1e-12);
-  EXPECT_NEAR(TravelTime(tm, behind), behind.length_m / tm.travel_speed_mps + tm.approach_overhead_s, 1e-12);
+  EXPECT_NEAR(TravelTime(tm, behind),
+              behind.length_m / tm.travel_speed_mps + tm.approach_overhead_s, 1e-12);
   const ApproachPath turned = ApproachPathOf(tm, {-2.0, 0.0, std::numbers::pi}, 0, 0, 2, 0, 1);
   EXPECT_NEAR(turned.turn_rad, std::numbers::pi, 1e-12);
   // In front, slightly left: detour on the left, (0.46, -0.31) from the object.
@@ -379,16 +385,17 @@ TEST(TimeModelTest, BadInputIsNamed) {
   sim::ResetAll(m, s);
   TimeModel tm = CalibratedTimeModel(m);
   EXPECT_THAT([&] { BuildPlanProblem(tm, m, s, 2, m.class_robots_needed); },
-              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("env 2 out of range [0, 2)")));
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  ::testing::HasSubstr("env 2 out of range [0, 2)")));
   tm.travel_speed_mps = 0;
   EXPECT_THAT([&] { BuildPlanProblem(tm, m, s, 0, m.class_robots_needed); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
-                  ::testing::HasSubstr("TimeModel::travel_speed_mps must be finite and > 0, got 0")));
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr(
+                  "TimeModel::travel_speed_mps must be finite and > 0, got 0")));
   tm = CalibratedTimeModel(m);
   tm.push_speed_mps[1] = kNaN;
   EXPECT_THAT([&] { BuildPlanProblem(tm, m, s, 0, m.class_robots_needed); },
-              ::testing::ThrowsMessage<std::invalid_argument>(
-                  ::testing::HasSubstr("TimeModel::push_speed_mps[1] must be finite and >= 0, got nan")));
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr(
+                  "TimeModel::push_speed_mps[1] must be finite and >= 0, got nan")));
 }
 
 }  // namespace
