@@ -10,11 +10,11 @@
 // coalition as early as its members allow, and those schedules are exactly what the search
 // enumerates), with a lower bound from the remaining objects (plan.cpp describes the search,
 // its pruning and bounds). Proven optimal for the paper's sizes (N <= 4, M <= 6) well within
-// the default 2 s (measured, Release, 2 shared cores: 60 random N = 4, M = 6 instances, median
-// 1.2 ms, max 4.4 ms; also all of 10 random N = 5, M = 8, max 1.1 s); larger instances stop at
-// the time limit with the incumbent, its bound and gap (SolveInfo; e.g. N = 6, M = 10: gaps up
-// to 0.29 after 2 s; both the bound, which stays near the root's, and the incumbent, up to 10 %
-// above the optimum proven by a 20 s run, contribute).
+// the default 2 s (measured, Release, 2 shared cores: 60 random N = 4, M = 6 instances,
+// median 1.2 to 1.5 ms, max 4.4 to 5.7 ms over runs; all of 10 random N = 5, M = 8 within
+// 1.1 s). Larger instances stop at the time limit with the incumbent, its bound and gap
+// (SolveInfo; e.g. N = 6, M = 10: gaps up to 0.29 after 2 s, from both the bound, which stays
+// near the root's, and the incumbent).
 //
 // Times come from a PlanProblem, which analysis/optimality/time_model.h builds from a state.
 
