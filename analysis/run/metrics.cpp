@@ -54,6 +54,7 @@ TransportMetrics ComputeMetrics(std::span<const EpisodeOutcome> outcomes) {
   ratios.reserve(outcomes.size());
   int complete = 0;
   double ret = 0;
+  std::vector<double> completion;
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
     const EpisodeOutcome& o = outcomes[i];
     if (o.transportable <= 0) {
@@ -63,6 +64,7 @@ TransportMetrics ComputeMetrics(std::span<const EpisodeOutcome> outcomes) {
     ratios.push_back(static_cast<double>(o.delivered_transportable) / o.transportable);
     if (o.delivered_transportable == o.transportable) ++complete;
     ret += o.team_return;
+    if (std::isfinite(o.completion_s)) completion.push_back(o.completion_s);
   }
   TransportMetrics m;
   m.episodes = static_cast<int>(outcomes.size());
@@ -71,6 +73,9 @@ TransportMetrics ComputeMetrics(std::span<const EpisodeOutcome> outcomes) {
   m.cor.hi = std::min(1.0, m.cor.hi);
   m.tocr = WilsonCI95(complete, m.episodes);
   m.mean_return = ret / m.episodes;
+  m.completed = static_cast<int>(completion.size());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  m.completion_s = completion.empty() ? Interval{nan, nan, nan} : MeanWithCI95(completion);
   return m;
 }
 

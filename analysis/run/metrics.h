@@ -9,6 +9,7 @@
 // "Transportable" is derived from physics (model::Model::class_transportable): a class whose
 // stiction the whole team can overcome; heavy objects are not, as in the paper.
 
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -35,6 +36,9 @@ struct EpisodeOutcome {
   int transportable = 0;            ///< Transportable objects in the episode.
   int delivered_any = 0;            ///< All delivered objects (a heavy one too, if ever).
   double team_return = 0;           ///< Sum over steps of sum_l r_l (the higher layer's reward).
+  /// Time (s) from the start to the first state in which every transportable object was
+  /// delivered; NaN if that never happened.
+  double completion_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct TransportMetrics {
@@ -42,6 +46,10 @@ struct TransportMetrics {
   Interval cor;
   Interval tocr;
   double mean_return = 0;
+  /// Completion time over the episodes that reached a complete delivery (Student-t interval;
+  /// all NaN if none did), and how many did.
+  Interval completion_s;
+  int completed = 0;
 };
 
 /// @throws std::invalid_argument if `outcomes` is empty or an episode has no transportable

@@ -26,7 +26,10 @@ RunResult RunEpisodes(const model::Model& m, const policy::TeamSpec& spec,
   const double total_steps = static_cast<double>(batches) * m.episode_steps;
   // One team for the whole run: OnEpisodeStart resets its per-environment memory (and seeds a
   // stochastic team's streams from the episode seeds) at the start of every batch.
-  const auto team = policy::MakeTeam(spec, m, batch_size);
+  const std::unique_ptr<policy::TeamPolicy> team =
+      o.make_team ? o.make_team(spec, m, batch_size) : policy::MakeTeam(spec, m, batch_size);
+  if (!team) throw std::logic_error("RunEpisodes: the team factory returned no team");
+  const bool recording = o.writer != nullptr || o.observer != nullptr;
   for (int b = 0; b < batches; ++b) {
     const int envs = std::min(batch_size, o.episodes - b * batch_size);
     const int first = b * batch_size;
@@ -39,6 +42,17 @@ RunResult RunEpisodes(const model::Model& m, const policy::TeamSpec& spec,
     team->OnEpisodeStart(m, state, all);
     sim::Actions actions(state);
     std::vector<double> returns(envs, 0.0);
+    // Control steps until every transportable object was delivered at once; -1: not yet.
+    std::vector<int> completed_at(envs, -1);
+    const auto all_delivered = [&](int e) {
+      bool any = false;
+      for (int l = 0; l < m.num_objects; ++l) {
+        if (!m.class_transportable[static_cast<int>(state.true_class(e, l))]) continue;
+        any = true;
+        if (!state.delivered(e, l)) return false;
+      }
+      return any;
+    };
     // Record t holds state t, the commands applied during step t (zero at t = 0), and the
     // policy internals after it observed state t (the decision for step t + 1). The terminal
     // state gets one more Act so that its internals are recorded too.
@@ -46,25 +60,29 @@ RunResult RunEpisodes(const model::Model& m, const policy::TeamSpec& spec,
       sim::StepRecord rec = sim::CaptureStep(state, e);
       rec.internals.resize(m.num_robots);
       for (int i = 0; i < m.num_robots; ++i) team->GetInternals(e, i, rec.internals[i]);
-      o.writer->WriteStep(e, first + e, rec);
+      if (o.writer) o.writer->WriteStep(e, first + e, rec);
+      if (o.observer) o.observer->Step(e, first + e, rec);
     };
-    if (o.writer) {
+    if (recording) {
       for (int e = 0; e < envs; ++e) {
-        o.writer->BeginEpisode(sim::CaptureEpisodeInfo(m, state, e, first + e));
+        const sim::EpisodeInfo info = sim::CaptureEpisodeInfo(m, state, e, first + e);
+        if (o.writer) o.writer->BeginEpisode(info);
+        if (o.observer) o.observer->BeginEpisode(info);
       }
     }
     for (int t = 0; t < m.episode_steps; ++t) {
       team->Act(m, state, actions);
-      if (o.writer) {
+      if (recording) {
         for (int e = 0; e < envs; ++e) record(e);
       }
       sim::Step(m, state, actions, &pool, {.auto_reset = false});
       for (int e = 0; e < envs; ++e) {
         for (int l = 0; l < m.num_objects; ++l) returns[e] += state.reward(e, l);
+        if (completed_at[e] < 0 && all_delivered(e)) completed_at[e] = t + 1;
       }
       if (o.progress) o.progress((static_cast<double>(b) * m.episode_steps + t + 1) / total_steps);
     }
-    if (o.writer) {
+    if (recording) {
       team->Act(m, state, actions);
       for (int e = 0; e < envs; ++e) record(e);
     }
@@ -79,10 +97,12 @@ RunResult RunEpisodes(const model::Model& m, const policy::TeamSpec& spec,
         out.delivered_any += delivered;
       }
       out.team_return = returns[e];
+      if (completed_at[e] >= 0) out.completion_s = completed_at[e] * static_cast<double>(m.control_dt_s);
       result.outcomes.push_back(out);
       result.episode_seeds.push_back(state.episode_seed(e));
       result.layout_fallbacks += state.layout_fallbacks(e);
       if (o.writer) o.writer->EndEpisode(e, first + e, m.episode_steps + 1);
+      if (o.observer) o.observer->EndEpisode(e, first + e, m.episode_steps + 1);
     }
     result.env_steps += static_cast<long long>(envs) * m.episode_steps;
   }

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,22 @@
 
 namespace analysis {
 
+/// Receives a run's records in memory, exactly as a rollout writer would get them (the same
+/// EpisodeInfo, the same StepRecords with internals, the same step count at the end): analyses
+/// of fresh runs and of rollout files then see identical input.
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  virtual void BeginEpisode(const sim::EpisodeInfo& info) = 0;
+  virtual void Step(int env, int episode, const sim::StepRecord& step) = 0;
+  virtual void EndEpisode(int env, int episode, int steps) = 0;
+};
+
+/// Builds the team of a spec (policy::MakeTeam's signature). Layers above policy/ that define
+/// teams of their own (the weight-aware oracle of analysis/optimality) pass theirs.
+using TeamFactory = std::function<std::unique_ptr<policy::TeamPolicy>(
+    const policy::TeamSpec& spec, const model::Model& model, int num_envs)>;
+
 struct RunOptions {
   int episodes = 128;          ///< Episodes to run (the paper evaluates 128).
   /// Episode k is laid out from sim::DeriveSeed(seed, k), and stochastic teams draw its actions
@@ -25,6 +42,10 @@ struct RunOptions {
   int max_batch = 256;         ///< Environments stepped together.
   /// If set, every step of every episode is written here (episode, step, episode_end).
   sim::RolloutWriter* writer = nullptr;
+  /// If set, receives every record as `writer` would (both may be set).
+  RunObserver* observer = nullptr;
+  /// Builds the team; empty: policy::MakeTeam.
+  TeamFactory make_team;
   /// Called with the fraction done, at most once per control step.
   std::function<void(double)> progress;
 };

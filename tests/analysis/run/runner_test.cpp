@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 #include <sstream>
 
 #include "model/builtin_scenarios.h"
+#include "sim/record.h"
 #include "sim/rollout_io.h"
 
 namespace analysis {
@@ -207,6 +209,109 @@ TEST(RunnerTest, LayoutFallbacksAreCounted) {
   const RunResult r = RunEpisodes(crowded, Team("greedy"), o);
   EXPECT_GT(r.layout_fallbacks, 0);
   EXPECT_LE(r.layout_fallbacks, 16);
+}
+
+}  // namespace
+}  // namespace analysis
+
+namespace analysis {
+namespace {
+
+// Collects what a RunObserver receives, as a rollout file would hold it.
+class Collect final : public RunObserver {
+ public:
+  void BeginEpisode(const sim::EpisodeInfo& info) override { rollout.episodes.push_back({info, {}, false}); }
+  void Step(int env, int episode, const sim::StepRecord& step) override {
+    Find(env, episode).steps.push_back(step);
+  }
+  void EndEpisode(int env, int episode, int steps) override {
+    sim::Episode& e = Find(env, episode);
+    EXPECT_EQ(static_cast<int>(e.steps.size()), steps);
+    e.complete = true;
+  }
+  sim::Episode& Find(int env, int episode) {
+    for (sim::Episode& e : rollout.episodes) {
+      if (e.info.env == env && e.info.episode == episode) return e;
+    }
+    ADD_FAILURE() << "record of an episode never begun";
+    return rollout.episodes.front();
+  }
+  sim::Rollout rollout;
+};
+
+TEST(RunnerTest, AnObserverGetsExactlyTheRecordsAWriterWrites) {
+  const model::Model m = Train(30);
+  RunOptions o;
+  o.episodes = 5;
+  o.max_batch = 2;
+  std::stringstream file;
+  sim::RolloutHeader header = sim::MakeRolloutHeader(m);
+  header.team = policy::ToRolloutTeam(Team("prioritized"));
+  sim::RolloutWriter writer(file, header);
+  Collect observed;
+  o.writer = &writer;
+  o.observer = &observed;
+  RunEpisodes(m, Team("prioritized"), o);
+  writer.Flush();
+  sim::Rollout written = sim::ReadRollout(file, "mem");
+  observed.rollout.header = written.header;
+  std::string why;
+  EXPECT_TRUE(sim::SameRolloutData(written, observed.rollout, &why)) << why;
+  EXPECT_EQ(observed.rollout.episodes.size(), 5u);
+}
+
+TEST(RunnerTest, ATeamFactoryBuildsTheTeam) {
+  const model::Model m = Train(10);
+  RunOptions o;
+  o.episodes = 3;
+  int calls = 0;
+  o.make_team = [&calls](const policy::TeamSpec& spec, const model::Model& model, int n) {
+    ++calls;
+    EXPECT_EQ(n, 3);
+    return policy::MakeTeam(spec, model, n);
+  };
+  RunEpisodes(m, Team("greedy"), o);
+  EXPECT_EQ(calls, 1);
+  o.make_team = [](const policy::TeamSpec&, const model::Model&, int) {
+    return std::unique_ptr<policy::TeamPolicy>();
+  };
+  EXPECT_THROW(RunEpisodes(m, Team("greedy"), o), std::logic_error);
+}
+
+// Completion time: the first state in which every transportable object is delivered, checked
+// against the recorded delivery flags of the same run.
+TEST(RunnerTest, CompletionTimeIsTheFirstStepWithEverythingDelivered) {
+  model::ScenarioSpec spec = model::LoadScenario("eval_2L1M1H_3R");
+  spec.objects = {.light = 2, .medium = 0, .heavy = 1};
+  const model::Model m = model::Compile(spec);
+  RunOptions o;
+  o.episodes = 16;
+  Collect observed;
+  o.observer = &observed;
+  const RunResult r = RunEpisodes(m, Team("greedy"), o);
+  int completed = 0;
+  for (int k = 0; k < o.episodes; ++k) {
+    const sim::Episode& ep = observed.rollout.episodes[k];
+    int first = -1;
+    for (const sim::StepRecord& s : ep.steps) {
+      bool all = true;
+      for (int l = 0; l < m.num_objects; ++l) all = all && (ep.info.classes[l] == "heavy" || s.objects[l].delivered);
+      if (all) {
+        first = s.t;
+        break;
+      }
+    }
+    if (first < 0) {
+      EXPECT_TRUE(std::isnan(r.outcomes[k].completion_s)) << k;
+    } else {
+      ++completed;
+      EXPECT_NEAR(r.outcomes[k].completion_s, first * 0.1, 1e-6) << k;
+    }
+  }
+  EXPECT_GT(completed, 0);  // greedy delivers two light objects in some episodes
+  const TransportMetrics tm = ComputeMetrics(r.outcomes);
+  EXPECT_EQ(tm.completed, completed);
+  EXPECT_TRUE(std::isfinite(tm.completion_s.value));
 }
 
 }  // namespace
