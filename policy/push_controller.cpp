@@ -18,7 +18,7 @@ float Wrap(float a) {
 
 sim::Command PushObject(const model::Model& m, const sim::BatchState& s, int e, int i,
                         int target, const PushParams& params, PushState& st,
-                        float lateral_offset_m) {
+                        float lateral_offset_m, const CoalitionAim* aim) {
   const float x = s.robot_x(e, i), y = s.robot_y(e, i);
   const float heading = static_cast<float>(s.robot_theta(e, i));
   bool& pushing = st.pushing;
@@ -57,9 +57,12 @@ sim::Command PushObject(const model::Model& m, const sim::BatchState& s, int e, 
   if (pushing) {
     // Aim through the object centre, over-correcting the angle between robot->object and the
     // object->goal line, so the contact point moves the object back onto the line.
-    const float to_obj = std::atan2(zy - vy, zx - vx);
+    const float ax = aim ? aim->x : vx, ay = aim ? aim->y : vy;
+    const float to_obj = std::atan2(zy - ay, zx - ax);
     const float line = std::atan2(uy, ux);
-    desired = Wrap(to_obj + params.push_overcorrect * Wrap(to_obj - line));
+    const float gain = aim ? params.coalition_overcorrect : params.push_overcorrect;
+    desired = Wrap(to_obj + gain * Wrap(to_obj - line));
+    if (aim && aim->hold) speed = 0.0f;
   } else {
     // Approach: the standoff point behind the object; detour sideways if not yet behind.
     const float back = reach + params.standoff_m;
@@ -89,6 +92,20 @@ sim::Command PushObject(const model::Model& m, const sim::BatchState& s, int e, 
   const float c = std::cos(err);
   const float v = std::abs(err) < 1.2f ? speed * c * c : 0.0f;
   return {v, omega};
+}
+
+void VirtualPushPosition(const sim::BatchState& s, int e, int i, int target, float lateral_offset_m,
+                         float& x, float& y) {
+  const float zx = s.object_x(e, target), zy = s.object_y(e, target);
+  float ux = s.goal_x(e, target) - zx, uy = s.goal_y(e, target) - zy;
+  const float n = std::hypot(ux, uy);
+  x = s.robot_x(e, i);
+  y = s.robot_y(e, i);
+  if (n < 1e-6f) return;
+  ux /= n;
+  uy /= n;
+  x += uy * lateral_offset_m;  // minus perp (-uy, ux) times the offset
+  y -= ux * lateral_offset_m;
 }
 
 }  // namespace policy
