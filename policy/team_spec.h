@@ -42,6 +42,10 @@ struct TeamKind {
   bool priority_layer = false;      ///< Runs policy::UpdatePriorities (records phi, alpha, beta).
   bool stochastic = false;          ///< Draws random numbers while it acts.
   bool needs_policy_file = false;   ///< Learned: TeamSpec::policy_file is required.
+  /// Reads the true weights (the oracle): not a policy the paper's robots could run, a ceiling
+  /// for the others. Built by the layer that defines it (analysis::optimality::MakeAnyTeam), not
+  /// by policy::MakeTeam.
+  bool knows_weights = false;
 };
 
 /// Every team, in name order.
@@ -59,7 +63,8 @@ const TeamKind* FindTeamKind(std::string_view name);
 void ValidateTeamSpec(const TeamSpec& spec);
 
 /// Builds the team of a spec for `model` and batches of at most `num_envs` environments.
-/// @throws std::invalid_argument as ValidateTeamSpec, or if num_envs < 1.
+/// @throws std::invalid_argument as ValidateTeamSpec, if num_envs < 1, or for a team that
+///   knows weights (TeamKind::knows_weights: analysis::optimality::MakeAnyTeam builds those).
 std::unique_ptr<TeamPolicy> MakeTeam(const TeamSpec& spec, const model::Model& model,
                                      int num_envs);
 

@@ -17,6 +17,9 @@ namespace {
 constexpr TeamKind kTeams[] = {
     {.name = "greedy",
      .description = "each robot pushes the nearest undelivered object (scripted)"},
+    {.name = "oracle",
+     .description = "knows the weights: follows the optimal time-extended plan (a ceiling)",
+     .knows_weights = true},
     {.name = "prioritized",
      .description = "scripted higher layer + TIHDP priority layer + push controller",
      .priority_layer = true},
@@ -89,6 +92,11 @@ std::unique_ptr<TeamPolicy> MakeTeam(const TeamSpec& spec, const model::Model& m
   }
   if (spec.name == "random") return std::make_unique<RandomTeam>(model, num_envs, spec.seed);
   if (spec.name == "learned") return MakeLearnedTeam(spec, model, num_envs);
+  if (FindTeamKind(spec.name)->knows_weights) {
+    throw std::invalid_argument("team '" + spec.name +
+                                "' knows the true weights and is built by the optimality audit "
+                                "(analysis::optimality::MakeAnyTeam), not by policy::MakeTeam");
+  }
   // A name in the table without a constructor here is a programming error.
   throw std::logic_error("MakeTeam: no constructor for team '" + spec.name + "'");
 }

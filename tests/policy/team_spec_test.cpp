@@ -28,21 +28,35 @@ TeamSpec Spec(const std::string& name) {
 TEST(TeamSpecTest, EveryKnownNameBuildsItsTeam) {
   const model::Model m = MakeModel(1, 1, 0, 0);
   ASSERT_EQ(TeamNames(),
-            (std::vector<std::string>{"greedy", "prioritized", "learned", "random"}));
+            (std::vector<std::string>{"greedy", "oracle", "prioritized", "learned", "random"}));
   for (const std::string& n : TeamNames()) {
     if (FindTeamKind(n)->needs_policy_file) continue;  // tests/policy/learned/trainer_test.cpp
+    if (FindTeamKind(n)->knows_weights) continue;      // tests/analysis/optimality/oracle_test.cpp
     EXPECT_EQ(MakeTeam(Spec(n), m, 2)->name(), n);
     ASSERT_NE(FindTeamKind(n), nullptr);
     EXPECT_EQ(MakeTeam(Spec(n), m, 2)->HasInternals(), FindTeamKind(n)->priority_layer) << n;
   }
-  EXPECT_EQ(FindTeamKind("oracle"), nullptr);
+  EXPECT_EQ(FindTeamKind("bogus"), nullptr);
+}
+
+TEST(TeamSpecTest, TeamsThatKnowWeightsAreNotBuiltHere) {
+  const model::Model m = MakeModel(1, 1, 0, 0);
+  ASSERT_NE(FindTeamKind("oracle"), nullptr);
+  EXPECT_TRUE(FindTeamKind("oracle")->knows_weights);
+  EXPECT_NO_THROW(ValidateTeamSpec(Spec("oracle")));
+  EXPECT_THAT([&] { MakeTeam(Spec("oracle"), m, 1); },
+              ThrowsMessage<std::invalid_argument>(
+                  HasSubstr("team 'oracle' knows the true weights and is built by the optimality audit")));
+  for (const TeamKind& k : TeamKinds()) {
+    if (k.name != "oracle") EXPECT_FALSE(k.knows_weights) << k.name;
+  }
 }
 
 TEST(TeamSpecTest, UnknownNameIsRejectedListingTheKnownOnes) {
   const model::Model m = MakeModel(1, 1, 0, 0);
-  EXPECT_THAT([&] { MakeTeam(Spec("oracle"), m, 1); },
-              ThrowsMessage<std::invalid_argument>(
-                  HasSubstr("team 'oracle': unknown team (known: greedy, prioritized, learned, random)")));
+  EXPECT_THAT([&] { MakeTeam(Spec("bogus"), m, 1); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr(
+                  "team 'bogus': unknown team (known: greedy, oracle, prioritized, learned, random)")));
   EXPECT_THAT([&] { ValidateTeamSpec(Spec("")); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("team '': unknown team")));
 }

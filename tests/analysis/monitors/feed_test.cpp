@@ -122,6 +122,8 @@ TEST(MonitorsLiveTest, EveryTeamOnEveryKindOfScenarioKeepsThePhysicsInvariants) 
     for (const std::string& team : policy::TeamNames()) {
       // Learned teams need a policy file: the shipped one is checked in shipped_policy_test.
       if (policy::FindTeamKind(team)->needs_policy_file) continue;
+      // The oracle is built by analysis/optimality: tests/analysis/optimality/oracle_test.cpp.
+      if (policy::FindTeamKind(team)->knows_weights) continue;
       RunOptions o;
       o.episodes = 3;
       o.seed = 11;

@@ -1,0 +1,350 @@
+#include "analysis/optimality/gap.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "analysis/optimality/team_sizes.h"
+#include "analysis/optimality/teams.h"
+#include "model/spec_yaml.h"
+#include "sim/rollout_io.h"
+#include "sim/step.h"
+
+namespace analysis::optimality {
+
+struct GapAnalyzer::Open {
+  sim::EpisodeInfo info;
+  EpisodeGap gap;
+  std::vector<int> k;  ///< Per object: k_l if the team can move it (1 <= k_l <= N), else 0.
+  std::vector<model::WeightClass> classes;
+  bool completed = false;
+};
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string Where(int env, int episode, int t) {
+  return "episode " + std::to_string(episode) + " (env " + std::to_string(env) + "), step " +
+         std::to_string(t);
+}
+
+model::WeightClass ParseClass(const std::string& name, int env, int episode, int l) {
+  for (int c = 0; c < model::kNumWeightClasses; ++c) {
+    const auto wc = static_cast<model::WeightClass>(c);
+    if (model::ToString(wc) == name) return wc;
+  }
+  throw std::invalid_argument("episode " + std::to_string(episode) + " (env " + std::to_string(env) +
+                              "): object " + std::to_string(l) + " has unknown weight class '" +
+                              name + "' (known: light, medium, heavy)");
+}
+
+// Distance (m) from a robot to the pushing position of an object: behind it on the line from
+// its goal through it, as the push controller and the time model place it.
+double ApproachDistance(const TimeModel& tm, const sim::RobotFrame& r, const sim::ObjectFrame& o,
+                        double goal_x, double goal_y) {
+  double ux = goal_x - o.x, uy = goal_y - o.y;
+  const double n = std::hypot(ux, uy);
+  double px = o.x, py = o.y;
+  if (n > 1e-9) {
+    ux /= n;
+    uy /= n;
+    px -= ux * tm.pushing_distance_m;
+    py -= uy * tm.pushing_distance_m;
+  }
+  return std::hypot(r.x - px, r.y - py);
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+Interval MeanOrNaN(const std::vector<double>& v) {
+  if (v.empty()) return {kNaN, kNaN, kNaN};
+  return MeanWithCI95(v);
+}
+
+}  // namespace
+
+GapAnalyzer::GapAnalyzer(const model::Model& model, GapOptions options)
+    : model_(model), options_(options), time_model_(CalibratedTimeModel(model)) {
+  if (options_.decision_period_steps < 1) {
+    throw std::invalid_argument("decision period = " + std::to_string(options_.decision_period_steps) +
+                                " steps: must be >= 1");
+  }
+  report_.scenario = model.spec.name;
+  report_.num_robots = model.num_robots;
+  report_.num_objects = model.num_objects;
+  report_.robots_needed = DeriveTeamSizes(model);
+  report_.decision_period_steps = options_.decision_period_steps;
+  report_.control_period_s = model.control_dt_s;
+}
+
+GapAnalyzer::~GapAnalyzer() = default;
+
+void GapAnalyzer::BeginEpisode(const sim::EpisodeInfo& info) {
+  const int M = model_.num_objects;
+  if (static_cast<int>(info.classes.size()) != M || static_cast<int>(info.goal_x.size()) != M ||
+      static_cast<int>(info.goal_y.size()) != M) {
+    throw std::invalid_argument("episode " + std::to_string(info.episode) + ": " +
+                                std::to_string(info.classes.size()) + " objects, the scenario has " +
+                                std::to_string(M));
+  }
+  Open ep;
+  ep.info = info;
+  ep.gap.env = info.env;
+  ep.gap.episode = info.episode;
+  for (int l = 0; l < M; ++l) {
+    const model::WeightClass c = ParseClass(info.classes[l], info.env, info.episode, l);
+    ep.classes.push_back(c);
+    const int k = report_.robots_needed[static_cast<int>(c)];
+    ep.k.push_back(k >= 1 && k <= model_.num_robots ? k : 0);
+    ep.gap.transportable += ep.k.back() > 0;
+  }
+  open_[{info.env, info.episode}] = std::move(ep);
+}
+
+void GapAnalyzer::Step(int env, int episode, const sim::StepRecord& step) {
+  const auto it = open_.find({env, episode});
+  if (it == open_.end()) {
+    throw std::invalid_argument(Where(env, episode, step.t) + ": step of an episode never begun");
+  }
+  Open& ep = it->second;
+  const int N = model_.num_robots, M = model_.num_objects;
+  if (static_cast<int>(step.robots.size()) != N || static_cast<int>(step.objects.size()) != M) {
+    throw std::invalid_argument(Where(env, episode, step.t) + ": " + std::to_string(step.robots.size()) +
+                                " robots and " + std::to_string(step.objects.size()) +
+                                " objects, the scenario has " + std::to_string(N) + " and " +
+                                std::to_string(M));
+  }
+  if (static_cast<int>(step.internals.size()) != N) {
+    throw std::invalid_argument(Where(env, episode, step.t) +
+                                ": no robot targets recorded (internals): the team's allocation "
+                                "is unknown");
+  }
+  for (int i = 0; i < N; ++i) {
+    const int target = step.internals[i].target;
+    if (target < -1 || target >= M) {
+      throw std::invalid_argument(Where(env, episode, step.t) + ": robot " + std::to_string(i) +
+                                  " has target " + std::to_string(target) + ", not in [-1, " +
+                                  std::to_string(M) + ")");
+    }
+  }
+  const double dt = model_.control_dt_s;
+  if (step.t == 0) {
+    // The oracle's plan from the initial state, through the same builder the oracle uses.
+    sim::BatchState s(model_, {.num_envs = 1, .seed = 0});
+    sim::Configuration c;
+    for (const sim::RobotFrame& r : step.robots) {
+      c.robot_x.push_back(r.x);
+      c.robot_y.push_back(r.y);
+      c.robot_theta.push_back(r.theta);
+    }
+    for (int l = 0; l < M; ++l) {
+      c.object_x.push_back(step.objects[l].x);
+      c.object_y.push_back(step.objects[l].y);
+    }
+    c.goal_x = ep.info.goal_x;
+    c.goal_y = ep.info.goal_y;
+    c.classes = ep.classes;
+    sim::SetConfiguration(model_, s, 0, c);
+    const Plan plan =
+        SolveTimeExtendedPlan(BuildPlanProblem(time_model_, model_, s, 0, report_.robots_needed),
+                              options_.plan);
+    ep.gap.oracle_solve = plan.info;
+    ep.gap.oracle_planned = plan.num_planned;
+    if (plan.info.status == SolveStatus::kOptimal || plan.info.status == SolveStatus::kFeasible) {
+      ep.gap.oracle_makespan_s = plan.makespan_s;
+    }
+  }
+  int delivered = 0;
+  bool work_left = false;
+  for (int l = 0; l < M; ++l) {
+    if (ep.k[l] == 0) continue;
+    delivered += step.objects[l].delivered;
+    work_left = work_left || !step.objects[l].delivered;
+  }
+  ep.gap.delivered = delivered;
+  if (!ep.completed && ep.gap.transportable > 0 && !work_left) {
+    ep.completed = true;
+    ep.gap.completion_s = step.t * dt;
+  }
+  // The terminal record (t = episode_steps) holds no decision that acts.
+  if (step.t >= model_.episode_steps) return;
+  std::vector<int> count(M, 0);
+  for (int i = 0; i < N; ++i) {
+    const int l = step.internals[i].target;
+    if (l >= 0) ++count[l];
+  }
+  for (int i = 0; i < N; ++i) {
+    const int l = step.internals[i].target;
+    const bool live = l >= 0 && !step.objects[l].delivered;
+    if (live && ep.k[l] == 0) ep.gap.heavy_robot_s += dt;
+    if (!live && work_left) ep.gap.idle_robot_s += dt;
+  }
+  for (int l = 0; l < M; ++l) {
+    if (!step.objects[l].delivered && ep.k[l] >= 2 && count[l] >= 1 && count[l] < ep.k[l]) {
+      ep.gap.undermanned_robot_s += dt * count[l];
+    }
+  }
+  if (step.t % options_.decision_period_steps == 0) Decide(ep, step);
+}
+
+void GapAnalyzer::Decide(Open& ep, const sim::StepRecord& step) {
+  const int N = model_.num_robots, M = model_.num_objects;
+  CoalitionProblem problem;
+  problem.distance.resize(N, M);
+  problem.robots_needed.assign(M, 0);
+  for (int l = 0; l < M; ++l) {
+    problem.robots_needed[l] = step.objects[l].delivered ? 0 : ep.k[l];
+    for (int i = 0; i < N; ++i) {
+      problem.distance(i, l) = ApproachDistance(time_model_, step.robots[i], step.objects[l],
+                                                ep.info.goal_x[l], ep.info.goal_y[l]);
+    }
+  }
+  const CoalitionResult best = SolveCoalitionIlp(problem, options_.ilp);
+  DecisionGap d;
+  d.episode = ep.gap.episode;
+  d.t = step.t;
+  d.solve = best.info;
+  d.optimal_served = best.num_served;
+  d.optimal_distance_m = best.total_distance;
+  std::vector<int> count(M, 0);
+  for (int i = 0; i < N; ++i) {
+    const int l = step.internals[i].target;
+    if (l >= 0) ++count[l];
+  }
+  for (int l = 0; l < M; ++l) {
+    if (problem.robots_needed[l] > 0 && count[l] >= problem.robots_needed[l]) ++d.team_served;
+  }
+  for (int i = 0; i < N; ++i) {
+    const int l = step.internals[i].target;
+    if (l >= 0 && problem.robots_needed[l] > 0 && count[l] >= problem.robots_needed[l]) {
+      d.team_distance_m += problem.distance(i, l);
+    }
+    // A target the optimum cannot use (delivered, immovable) counts as idle (-1).
+    const int mine = (l >= 0 && problem.robots_needed[l] > 0) ? l : -1;
+    const int theirs = static_cast<std::size_t>(i) < best.robot_object.size() ? best.robot_object[i] : -1;
+    d.robots_agreeing += mine == theirs;
+  }
+  d.team_optimal = d.team_served == d.optimal_served &&
+                   std::abs(d.team_distance_m - d.optimal_distance_m) <=
+                       1e-6 * std::max(1.0, d.optimal_distance_m);
+  ++ep.gap.decisions;
+  ep.gap.optimal_decisions += d.team_optimal;
+  ep.gap.robots_agreeing += d.robots_agreeing;
+  report_.decisions.push_back(d);
+}
+
+void GapAnalyzer::EndEpisode(int env, int episode, int) {
+  const auto it = open_.find({env, episode});
+  if (it == open_.end()) {
+    throw std::invalid_argument("episode " + std::to_string(episode) + " (env " + std::to_string(env) +
+                                "): ended but never begun");
+  }
+  report_.episodes.push_back(it->second.gap);
+  open_.erase(it);
+}
+
+GapReport GapAnalyzer::Finish() {
+  for (auto& [key, ep] : open_) {
+    report_.warnings.push_back("episode " + std::to_string(key.second) + " (env " +
+                               std::to_string(key.first) +
+                               ") incomplete: analysed up to its last record");
+    report_.episodes.push_back(ep.gap);
+  }
+  open_.clear();
+  // Records of a batch arrive interleaved across environments, those of a file episode after
+  // episode: in (episode, t) order the report does not depend on where its records came from.
+  std::stable_sort(report_.decisions.begin(), report_.decisions.end(),
+                   [](const DecisionGap& a, const DecisionGap& b) {
+                     return a.episode != b.episode ? a.episode < b.episode : a.t < b.t;
+                   });
+  std::stable_sort(report_.episodes.begin(), report_.episodes.end(),
+                   [](const EpisodeGap& a, const EpisodeGap& b) { return a.episode < b.episode; });
+  report_.summary = Summarize(report_);
+  return report_;
+}
+
+GapSummary Summarize(const GapReport& r) {
+  GapSummary s;
+  s.episodes = static_cast<int>(r.episodes.size());
+  s.decisions = static_cast<int>(r.decisions.size());
+  std::vector<double> served, dist, ilp;
+  long long agree = 0;
+  for (const DecisionGap& d : r.decisions) {
+    served.push_back(d.optimal_served - d.team_served);
+    if (d.team_served == d.optimal_served) dist.push_back(d.team_distance_m - d.optimal_distance_m);
+    ilp.push_back(d.solve.seconds);
+    agree += d.robots_agreeing;
+    s.optimal_rate += d.team_optimal;
+    s.ilp_not_optimal += d.solve.status != SolveStatus::kOptimal;
+  }
+  if (s.decisions > 0) {
+    s.optimal_rate /= s.decisions;
+    s.agreement_rate = static_cast<double>(agree) / (static_cast<double>(s.decisions) * r.num_robots);
+  }
+  s.served_gap = MeanOrNaN(served);
+  s.distance_gap_m = MeanOrNaN(dist);
+  s.distance_gap_decisions = static_cast<int>(dist.size());
+  s.ilp_median_s = Median(ilp);
+  s.ilp_max_s = ilp.empty() ? 0 : *std::max_element(ilp.begin(), ilp.end());
+  std::vector<double> heavy, under, idle, frac, plan, completion, makespan;
+  for (const EpisodeGap& e : r.episodes) {
+    heavy.push_back(e.heavy_robot_s);
+    under.push_back(e.undermanned_robot_s);
+    idle.push_back(e.idle_robot_s);
+    if (e.transportable > 0) frac.push_back(static_cast<double>(e.delivered) / e.transportable);
+    plan.push_back(e.oracle_solve.seconds);
+    s.plans_not_optimal += e.oracle_solve.status != SolveStatus::kOptimal;
+    if (std::isfinite(e.completion_s)) completion.push_back(e.completion_s);
+    if (std::isfinite(e.oracle_makespan_s)) makespan.push_back(e.oracle_makespan_s);
+  }
+  s.heavy_robot_s = MeanOrNaN(heavy);
+  s.undermanned_robot_s = MeanOrNaN(under);
+  s.idle_robot_s = MeanOrNaN(idle);
+  s.delivered_fraction = MeanOrNaN(frac);
+  s.completed_episodes = static_cast<int>(completion.size());
+  s.mean_completion_s = MeanOrNaN(completion).value;
+  s.mean_oracle_makespan_s = MeanOrNaN(makespan).value;
+  s.plan_median_s = Median(plan);
+  s.plan_max_s = plan.empty() ? 0 : *std::max_element(plan.begin(), plan.end());
+  return s;
+}
+
+GapReport AnalyzeTeam(const model::Model& model, const policy::TeamSpec& team, RunOptions options,
+                      const GapOptions& gap_options) {
+  if (options.observer != nullptr) {
+    throw std::invalid_argument("AnalyzeTeam: options.observer must be null (the analysis is it)");
+  }
+  GapAnalyzer analyzer(model, gap_options);
+  options.observer = &analyzer;
+  if (!options.make_team) options.make_team = MakeAnyTeam;
+  RunEpisodes(model, team, options);
+  GapReport report = analyzer.Finish();
+  report.team = policy::Describe(team);
+  report.source = "fresh run";
+  return report;
+}
+
+GapReport AnalyzeRolloutFile(const std::string& path, const GapOptions& gap_options) {
+  const sim::Rollout rollout = sim::ReadRolloutFile(path);
+  const model::Model model =
+      model::Compile(model::LoadSpecFromString(rollout.header.scenario_yaml, path + " (header)"));
+  GapAnalyzer analyzer(model, gap_options);
+  for (const sim::Episode& ep : rollout.episodes) {
+    analyzer.BeginEpisode(ep.info);
+    for (const sim::StepRecord& step : ep.steps) analyzer.Step(ep.info.env, ep.info.episode, step);
+    if (ep.complete) analyzer.EndEpisode(ep.info.env, ep.info.episode, static_cast<int>(ep.steps.size()));
+  }
+  GapReport report = analyzer.Finish();
+  report.team = rollout.header.team.name;
+  report.source = path;
+  for (const std::string& w : rollout.warnings) report.warnings.push_back(w);
+  return report;
+}
+
+}  // namespace analysis::optimality

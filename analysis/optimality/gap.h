@@ -1,0 +1,148 @@
+#pragma once
+// The optimality gap of a team's allocation, for teams that do not know weights (and the
+// oracle, which does), against the best allocation an auditor who knows them computes.
+//
+// At every decision step (every decision_period_steps control steps) of every episode the
+// allocation the team executes (each robot's target: TIHDP's l*_i, a scripted team's choice,
+// from the rollout's internals) is compared with the optimal coalition assignment of the same
+// state (coalition.h, Cbc): objects served (an object is served when at least k_l robots
+// target it), total approach distance to the pushing positions, agreement per robot. Every
+// control step adds to the coalition errors: robot-seconds on objects the team cannot move
+// (heavy), robot-seconds on objects with fewer robots than they need (a medium object pushed by
+// one robot), and robot-seconds idle while transportable work remains. Per episode: objects
+// delivered and the completion time, against the oracle's time-extended plan from the
+// episode's initial state (plan.h).
+//
+// Input is the record stream of a run (analysis::RunObserver): a fresh run and a rollout file
+// of the same episodes give the same result. Coalition sizes k_l come from team_sizes.h.
+
+#include <array>
+#include <limits>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "analysis/optimality/coalition.h"
+#include "analysis/optimality/plan.h"
+#include "analysis/optimality/time_model.h"
+#include "analysis/run/metrics.h"
+#include "analysis/run/runner.h"
+#include "sim/rollout.h"
+
+namespace analysis::optimality {
+
+struct GapOptions {
+  /// The allocation is compared every this many control steps (10: once per second).
+  int decision_period_steps = 10;
+  CoalitionOptions ilp;
+  PlanOptions plan;  ///< The oracle's plan per episode.
+};
+
+/// One decision: the team's allocation against the optimal one from the same state.
+struct DecisionGap {
+  int episode = 0;
+  int t = 0;                      ///< Control step.
+  int team_served = 0;            ///< Objects with at least k_l robots targeting them.
+  int optimal_served = 0;
+  /// Approach distance (m) of the robots on served objects; with more than k_l robots on an
+  /// object all of them count (the extra ones are wasted effort).
+  double team_distance_m = 0;
+  double optimal_distance_m = 0;
+  int robots_agreeing = 0;        ///< Robots whose target is the optimal allocation's.
+  bool team_optimal = false;      ///< Same served count and distance (within 1e-6 relative).
+  SolveInfo solve;                ///< The ILP's status and time.
+};
+
+struct EpisodeGap {
+  int env = 0;
+  int episode = 0;
+  int transportable = 0;          ///< Objects with 1 <= k_l <= N.
+  int delivered = 0;              ///< Of those, delivered at the end.
+  /// First time (s) every transportable object was delivered; NaN if never.
+  double completion_s = std::numeric_limits<double>::quiet_NaN();
+  double oracle_makespan_s = std::numeric_limits<double>::quiet_NaN();  ///< Plan from t = 0.
+  int oracle_planned = 0;
+  SolveInfo oracle_solve;
+  double heavy_robot_s = 0;       ///< Robot-seconds targeting objects the team cannot move.
+  double undermanned_robot_s = 0; ///< Robot-seconds on objects with 1 <= robots < k_l.
+  double idle_robot_s = 0;        ///< Robot-seconds without a live target while work remains.
+  int decisions = 0;
+  int optimal_decisions = 0;
+  int robots_agreeing = 0;        ///< Summed over decisions.
+};
+
+struct GapSummary {
+  int episodes = 0;
+  int decisions = 0;
+  double agreement_rate = 0;      ///< Robots agreeing / robot-decisions.
+  double optimal_rate = 0;        ///< Decisions whose allocation is optimal.
+  Interval served_gap;            ///< optimal_served - team_served, per decision.
+  /// team - optimal distance (m), over decisions with equal served counts; NaN if none.
+  Interval distance_gap_m;
+  int distance_gap_decisions = 0;
+  Interval heavy_robot_s, undermanned_robot_s, idle_robot_s;  ///< Per episode.
+  Interval delivered_fraction;    ///< Per episode (COR).
+  int completed_episodes = 0;
+  double mean_completion_s = std::numeric_limits<double>::quiet_NaN();  ///< Completed ones.
+  double mean_oracle_makespan_s = std::numeric_limits<double>::quiet_NaN();
+  double ilp_median_s = 0, ilp_max_s = 0;    ///< Solve time per decision.
+  double plan_median_s = 0, plan_max_s = 0;  ///< Solve time per oracle plan.
+  int ilp_not_optimal = 0;        ///< Decisions whose ILP stopped before proving optimality.
+  int plans_not_optimal = 0;
+};
+
+struct GapReport {
+  std::string scenario;
+  std::string team;               ///< Team description (policy::Describe or the rollout's).
+  std::string source;             ///< "fresh run" or the rollout file.
+  int num_robots = 0, num_objects = 0;
+  std::array<int, model::kNumWeightClasses> robots_needed{};  ///< k per class, 0: immovable.
+  int decision_period_steps = 0;
+  double control_period_s = 0;
+  std::vector<DecisionGap> decisions;  ///< In (episode, t) order.
+  std::vector<EpisodeGap> episodes;    ///< In episode order.
+  GapSummary summary;
+  std::vector<std::string> warnings;
+};
+
+/// Accumulates a GapReport from a record stream (fresh or from a file).
+class GapAnalyzer final : public RunObserver {
+ public:
+  /// @throws std::invalid_argument if options.decision_period_steps < 1.
+  GapAnalyzer(const model::Model& model, GapOptions options);
+  ~GapAnalyzer() override;
+  GapAnalyzer(const GapAnalyzer&) = delete;
+  GapAnalyzer& operator=(const GapAnalyzer&) = delete;
+  void BeginEpisode(const sim::EpisodeInfo& info) override;
+  /// @throws std::invalid_argument if the record has no targets (internals), sizes differ
+  ///   from the model, or a class name is unknown, naming the episode and step.
+  void Step(int env, int episode, const sim::StepRecord& step) override;
+  void EndEpisode(int env, int episode, int steps) override;
+  /// The report so far, with its summary. Episodes never ended are reported with a warning.
+  GapReport Finish();
+
+ private:
+  struct Open;  // an episode being analysed (gap.cpp)
+  void Decide(Open& ep, const sim::StepRecord& step);
+  const model::Model& model_;
+  GapOptions options_;
+  TimeModel time_model_;
+  GapReport report_;
+  std::map<std::pair<int, int>, Open> open_;
+};
+
+/// Runs `options.episodes` fresh episodes of `team` (the oracle included) and analyses them.
+/// @throws std::invalid_argument for bad options or an invalid team spec.
+GapReport AnalyzeTeam(const model::Model& model, const policy::TeamSpec& team, RunOptions options,
+                      const GapOptions& gap_options);
+
+/// Analyses a recorded rollout; its scenario is compiled from the header's YAML.
+/// @throws sim::RolloutError (file unreadable or corrupt), model::SpecError (its scenario), or
+///   std::invalid_argument (no targets recorded).
+GapReport AnalyzeRolloutFile(const std::string& path, const GapOptions& gap_options);
+
+/// The summary of `report`'s decisions and episodes.
+GapSummary Summarize(const GapReport& report);
+
+}  // namespace analysis::optimality
