@@ -23,7 +23,7 @@ constexpr const char* kPrefix = "tihdp eval: ";
 struct EvalArgs {
   std::vector<std::string> scenarios = {"eval_2L1M1H_3R", "eval_3L1M1H_3R", "eval_3L2M1H_3R",
                                         "eval_3L2M1H_4R"};
-  std::vector<std::string> teams = {"greedy", "prioritized", "random"};
+  std::vector<std::string> teams = {"greedy", "prioritized", "random", "oracle"};
   bool teams_given = false;  // -t given: else the default teams run only without --policy
   std::vector<std::string> policies;
   int episodes = 128;

@@ -24,6 +24,7 @@ void AddScenarioCommand(CLI::App& app, int* exit_code);
 void AddCheckCommand(CLI::App& app, const std::string& command_line, int* exit_code);
 void AddProveCommand(CLI::App& app, const std::string& command_line, int* exit_code);
 void AddTrainCommand(CLI::App& app, int* exit_code);
+void AddAuditCommand(CLI::App& app, const std::string& command_line, int* exit_code);
 
 /// The team-spec flags of every command that runs teams: --variant, --no-com, --k-phi (the
 /// team name and seed come from each command's own --team and --seed).
@@ -82,7 +83,8 @@ CLI::Validator FiniteTolerance(bool positive);
 /// (CLI11 reads a leading 0 as octal: "-n 010" would run 8 episodes). Use with transform().
 CLI::Validator DecimalInRange(long long lo, long long hi);
 
-/// RunOptions from the flags every episode-running command has.
+/// RunOptions from the flags every episode-running command has; teams are built by
+/// analysis::optimality::MakeAnyTeam (every policy/ team, and the oracle).
 analysis::RunOptions MakeRunOptions(int episodes, std::uint64_t seed, int threads, int batch);
 
 /// Default simulator threads: the machine's cores, at least 1.

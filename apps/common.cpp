@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "analysis/optimality/teams.h"
 #include "apps/commands.h"
 #include "policy/team_policy.h"
 
@@ -159,6 +160,7 @@ analysis::RunOptions MakeRunOptions(int episodes, std::uint64_t seed, int thread
   o.seed = seed;
   o.num_threads = threads;
   o.max_batch = batch;
+  o.make_team = analysis::optimality::MakeAnyTeam;  // every team, the weight-aware oracle included
   return o;
 }
 

@@ -41,10 +41,20 @@ std::string Fmt(const char* f, double a, double b = 0, double c = 0) {
   return buf;
 }
 
-std::string Cell(const EvalRow* r, bool cor) {
+// The metric rows of each scenario: COR, TOCR, and the completion time of the episodes that
+// delivered everything (the oracle's is the ceiling the others are read against).
+constexpr int kMetricRows = 3;
+constexpr const char* kMetricNames[kMetricRows] = {"COR", "TOCR", "T (s)"};
+
+std::string Cell(const EvalRow* r, int metric) {
   if (!r) return "-";
   if (!r->not_applicable.empty()) return kNotApplicableCell;
-  const analysis::Interval& i = cor ? r->metrics.cor : r->metrics.tocr;
+  if (metric == 2) {
+    const analysis::Interval& i = r->metrics.completion_s;
+    if (r->metrics.completed == 0) return "none complete";
+    return Fmt("%.1f [%.1f, %.1f]", i.value, i.lo, i.hi) + " n=" + std::to_string(r->metrics.completed);
+  }
+  const analysis::Interval& i = metric == 0 ? r->metrics.cor : r->metrics.tocr;
   return Fmt("%.3f [%.3f, %.3f]", i.value, i.lo, i.hi);
 }
 
@@ -80,11 +90,11 @@ std::vector<std::string> NotApplicableNotes(const std::vector<EvalRow>& rows) {
 
 std::string FormatTable3Text(const std::vector<EvalRow>& rows) {
   const Grid g = MakeGrid(rows);
-  // A column is 24 wide, or its heading and two spaces if longer ("tihdp (runs/a/policy.pt)").
+  // A column is 28 wide, or its heading and two spaces if longer ("tihdp (runs/a/policy.pt)").
   std::vector<std::size_t> w;
   std::size_t total = 29;
   for (const std::string& t : g.teams) {
-    w.push_back(std::max<std::size_t>(24, Columns(t) + 2));
+    w.push_back(std::max<std::size_t>(28, Columns(t) + 2));
     total += w.back();
   }
   std::string out = Pad("#L  #M  #H", 12) + Pad("#Robots", 9) + Pad("Metric", 8);
@@ -92,15 +102,15 @@ std::string FormatTable3Text(const std::vector<EvalRow>& rows) {
   out += "\n" + std::string(total, '-') + "\n";
   for (const std::string& s : g.scenarios) {
     const EvalRow* f = g.first_of_scenario.at(s);
-    for (int k = 0; k < 2; ++k) {
+    for (int k = 0; k < kMetricRows; ++k) {
       std::string line =
           k == 0 ? Pad(std::to_string(f->light) + "   " + std::to_string(f->medium) + "   " +
                            std::to_string(f->heavy), 12) +
                        Pad(std::to_string(f->robots), 9)
                  : std::string(21, ' ');
-      line += Pad(k == 0 ? "COR" : "TOCR", 8);
+      line += Pad(kMetricNames[k], 8);
       for (std::size_t i = 0; i < g.teams.size(); ++i) {
-        line += PadColumns(Cell(Find(g, s, g.teams[i]), k == 0), w[i]);
+        line += PadColumns(Cell(Find(g, s, g.teams[i]), k), w[i]);
       }
       out += line + "\n";
     }
@@ -125,7 +135,8 @@ std::string FormatTable3Markdown(const std::vector<EvalRow>& rows, const EvalMet
   for (const EvalRow& r : rows) fallbacks += r.layout_fallbacks;
   out += "- layout fallbacks (episodes laid out from the reference layout): " +
          std::to_string(fallbacks) + "\n";
-  out += "- cells: value [95 % interval]; COR: Student-t on the mean, TOCR: Wilson\n\n";
+  out += "- cells: value [95 % interval]; COR: Student-t on the mean, TOCR: Wilson; T (s): "
+         "completion time of the n episodes that delivered every transportable object\n\n";
   out += "| #L | #M | #H | #Robots | Metric |";
   for (const std::string& t : g.teams) out += " " + t + " |";
   out += "\n|---|---|---|---|---|";
@@ -133,12 +144,12 @@ std::string FormatTable3Markdown(const std::vector<EvalRow>& rows, const EvalMet
   out += "\n";
   for (const std::string& s : g.scenarios) {
     const EvalRow* f = g.first_of_scenario.at(s);
-    for (int k = 0; k < 2; ++k) {
+    for (int k = 0; k < kMetricRows; ++k) {
       out += k == 0 ? "| " + std::to_string(f->light) + " | " + std::to_string(f->medium) +
                           " | " + std::to_string(f->heavy) + " | " + std::to_string(f->robots) +
                           " | COR |"
-                    : "| | | | | TOCR |";
-      for (const std::string& t : g.teams) out += " " + Cell(Find(g, s, t), k == 0) + " |";
+                    : "| | | | | " + std::string(kMetricNames[k]) + " |";
+      for (const std::string& t : g.teams) out += " " + Cell(Find(g, s, t), k) + " |";
       out += "\n";
     }
   }
@@ -162,26 +173,27 @@ std::string FormatTable3Html(const std::vector<EvalRow>& rows, const EvalMeta& m
       std::to_string(meta.seed) + ", " + HtmlEscape(meta.date_utc) + "<br>Build: " +
       HtmlEscape(meta.producer.tool) + ", commit " + HtmlEscape(meta.producer.commit) + ", " +
       HtmlEscape(meta.producer.build_type) + "; CPU " + HtmlEscape(meta.producer.cpu) +
-      "<br>Cells: value [95 % interval]; COR Student-t, TOCR Wilson.</p>\n<table>\n<tr>"
+      "<br>Cells: value [95 % interval]; COR Student-t, TOCR Wilson; T: completion time (s) "
+      "of the n episodes that delivered every transportable object, Student-t.</p>\n<table>\n<tr>"
       "<th>#L</th><th>#M</th><th>#H</th><th>#Robots</th><th>Metric</th>";
   for (const std::string& t : g.teams) out += "<th>" + HtmlEscape(t) + "</th>";
   out += "</tr>\n";
   for (const std::string& s : g.scenarios) {
     const EvalRow* f = g.first_of_scenario.at(s);
-    for (int k = 0; k < 2; ++k) {
+    for (int k = 0; k < kMetricRows; ++k) {
       out += "<tr>";
       if (k == 0) {
         for (int v : {f->light, f->medium, f->heavy, f->robots}) {
-          out += "<td rowspan=\"2\">" + std::to_string(v) + "</td>";
+          out += "<td rowspan=\"" + std::to_string(kMetricRows) + "\">" + std::to_string(v) + "</td>";
         }
       }
-      out += k == 0 ? "<td>COR</td>" : "<td>TOCR</td>";
+      out += "<td>" + std::string(kMetricNames[k]) + "</td>";
       for (const std::string& t : g.teams) {
         const EvalRow* r = Find(g, s, t);
         const bool na = r != nullptr && !r->not_applicable.empty();
         out += (na ? "<td title=\"not applicable: " + HtmlEscape(r->not_applicable) + "\">"
                    : std::string("<td>")) +
-               Cell(r, k == 0) + "</td>";
+               Cell(r, k) + "</td>";
       }
       out += "</tr>\n";
     }
@@ -214,7 +226,10 @@ std::string FormatTable3Json(const std::vector<EvalRow>& rows, const EvalMeta& m
                           {"tocr", iv(r.metrics.tocr)}, {"mean_return", r.metrics.mean_return},
                           {"wall_seconds", r.wall_seconds},
                           {"team_spec", r.team_description},
-                          {"layout_fallbacks", r.layout_fallbacks}};
+                          {"layout_fallbacks", r.layout_fallbacks},
+                          {"completed", r.metrics.completed},
+                          {"completion_s", r.metrics.completed > 0 ? iv(r.metrics.completion_s)
+                                                                   : nlohmann::json(nullptr)}};
     // Keys only learned rows have, so that scripted rows read as before.
     if (!r.label.empty()) row["label"] = r.label;
     if (!r.policy_file.empty()) row["policy_file"] = r.policy_file;
@@ -226,6 +241,8 @@ std::string FormatTable3Json(const std::vector<EvalRow>& rows, const EvalMeta& m
       row["cor"] = nullptr;
       row["tocr"] = nullptr;
       row["mean_return"] = nullptr;
+      row["completed"] = 0;
+      row["completion_s"] = nullptr;
     }
     j["rows"].push_back(std::move(row));
   }

@@ -89,7 +89,7 @@ TEST_F(PolicyCliTest, EvalPrintsThePolicyBesideAScriptedTeam) {
                             TihdpPolicy() + " -o " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string label = "tihdp (" + TihdpPolicy() + ")";
-  EXPECT_THAT(r.output, HasSubstr("Metric  greedy                  " + label));
+  EXPECT_THAT(r.output, HasSubstr("Metric  greedy                      " + label));
   // Both COR cells are numbers; no dash, no not-applicable note.
   EXPECT_THAT(r.output,
               testing::ContainsRegex("COR +[01]\\.[0-9]{3} \\[[^]]*\\] +[01]\\.[0-9]{3} \\["));

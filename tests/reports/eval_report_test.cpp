@@ -36,9 +36,24 @@ std::vector<EvalRow> Rows() {
 TEST(EvalReportTest, TextTableHasThePaperShape) {
   const std::string t = FormatTable3Text(Rows());
   EXPECT_THAT(t, HasSubstr("#L  #M  #H  #Robots  Metric  greedy"));
-  EXPECT_THAT(t, HasSubstr("COR     0.815 [0.780, 0.850]    0.100 [0.050, 0.150]"));
+  EXPECT_THAT(t, HasSubstr("COR     0.815 [0.780, 0.850]        0.100 [0.050, 0.150]"));
   EXPECT_THAT(t, HasSubstr("TOCR    0.500 [0.410, 0.590]"));
-  EXPECT_THAT(t, HasSubstr("4        COR     0.815 [0.780, 0.850]    -"));  // missing cell
+  EXPECT_THAT(t, HasSubstr("4        COR     0.815 [0.780, 0.850]        -"));  // missing cell
+  EXPECT_THAT(t, HasSubstr("T (s)   none complete               none complete"));
+}
+
+TEST(EvalReportTest, CompletionTimesShowTheirIntervalAndCount) {
+  std::vector<EvalRow> rows = Rows();
+  rows[0].metrics.completed = 64;
+  rows[0].metrics.completion_s = {32.14, 31.3, 32.96};
+  const std::string t = FormatTable3Text(rows);
+  EXPECT_THAT(t, HasSubstr("T (s)   32.1 [31.3, 33.0] n=64      none complete"));
+  const std::string md = FormatTable3Markdown(rows, {"tihdp eval", 1, 128, "2026-12-13T00:00:00Z", {}});
+  EXPECT_THAT(md, HasSubstr("| | | | | T (s) | 32.1 [31.3, 33.0] n=64 | none complete |"));
+  const std::string json = FormatTable3Json(rows, {"tihdp eval", 1, 128, "2026-12-13T00:00:00Z", {}});
+  EXPECT_THAT(json, HasSubstr("\"completed\": 64"));
+  EXPECT_THAT(json, HasSubstr("\"completion_s\": {\n        \"hi\": 32.96"));
+  EXPECT_THAT(json, HasSubstr("\"completion_s\": null"));  // random: none complete
 }
 
 TEST(EvalReportTest, WritesHtmlMarkdownAndJson) {
@@ -107,15 +122,15 @@ std::vector<EvalRow> RowsWithPolicy() {
 TEST(EvalReportTest, TextTableShowsLearnedColumnsAndNotApplicableCells) {
   const std::string t = FormatTable3Text(RowsWithPolicy());
   const std::string label = "global (runs/global-1/policy.pt)";  // 32 columns: width 34
-  EXPECT_THAT(t, HasSubstr("Metric  greedy                  random                  " + label +
-                           "  \n"));
-  EXPECT_THAT(t, HasSubstr("\n" + std::string(29 + 24 + 24 + 34, '-') + "\n"));
-  EXPECT_THAT(t, HasSubstr("0.100 [0.050, 0.150]    0.638 [0.600, 0.700]"));
+  EXPECT_THAT(t, HasSubstr("Metric  greedy                      random                      " +
+                           label + "  \n"));
+  EXPECT_THAT(t, HasSubstr("\n" + std::string(29 + 28 + 28 + 34, '-') + "\n"));
+  EXPECT_THAT(t, HasSubstr("0.100 [0.050, 0.150]        0.638 [0.600, 0.700]"));
   // s2: random was not run there ("-"), the policy cannot run there (the dash, padded as one
   // column: 33 spaces follow it).
-  EXPECT_THAT(t, HasSubstr("4        COR     0.815 [0.780, 0.850]    -                       "
+  EXPECT_THAT(t, HasSubstr("4        COR     0.815 [0.780, 0.850]        -                           "
                            "\u2013" + std::string(33, ' ') + "\n"));
-  EXPECT_THAT(t, HasSubstr("TOCR    0.500 [0.410, 0.590]    -                       \u2013"));
+  EXPECT_THAT(t, HasSubstr("TOCR    0.500 [0.410, 0.590]        -                           \u2013"));
   EXPECT_THAT(t, HasSubstr("\n\u2013 not applicable:\n  " + label +
                            " on s2: two-layered-global policy trained on N = 3 robots and M = 4 "
                            "objects\n"));
