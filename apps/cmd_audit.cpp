@@ -28,7 +28,7 @@ struct OptimalityArgs {
   std::vector<std::string> teams;
   std::vector<std::string> policies;
   std::vector<std::string> scenarios;
-  int episodes = 32;
+  int episodes = 128;
   std::uint64_t seed = 1;
   TeamArgs team_args;
   int threads = 1;

@@ -59,7 +59,7 @@ std::string FormatGapSummary(const std::vector<GapReport>& reports) {
         << r.decision_period_steps << " steps)\n";
     out << "  robots needed (contact mechanics): " << Sizes(r) << "\n";
     const auto row = [&out](const std::string& what, const std::string& value) {
-      out << "  " << Pad(what, 44) << value << "\n";
+      out << "  " << Pad(what, 48) << value << "\n";
     };
     row("allocation optimal (decisions)", Num(100 * s.optimal_rate, 1) + " %");
     row("robots agreeing with the optimum", Num(100 * s.agreement_rate, 1) + " %");

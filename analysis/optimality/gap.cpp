@@ -307,6 +307,10 @@ GapSummary Summarize(const GapReport& r) {
   s.undermanned_robot_s = MeanOrNaN(under);
   s.idle_robot_s = MeanOrNaN(idle);
   s.delivered_fraction = MeanOrNaN(frac);
+  if (!frac.empty()) {  // a fraction's mean lies in [0, 1]
+    s.delivered_fraction.lo = std::max(0.0, s.delivered_fraction.lo);
+    s.delivered_fraction.hi = std::min(1.0, s.delivered_fraction.hi);
+  }
   s.completed_episodes = static_cast<int>(completion.size());
   s.mean_completion_s = MeanOrNaN(completion).value;
   s.mean_oracle_makespan_s = MeanOrNaN(makespan).value;

@@ -1,0 +1,90 @@
+// `tihdp audit optimality` end to end: fresh teams, a policy file and a rollout file; the
+// summary and the JSON; bad input exits 2 with a message naming it.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "tests/apps/run_tihdp.h"
+
+namespace {
+
+using ::testing::HasSubstr;
+using tihdp_testing::FreshDir;
+using tihdp_testing::RunTihdp;
+
+nlohmann::json ReadJson(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+TEST(AuditCliTest, OptimalityOfScriptedTeamsAndTheOracle) {
+  const std::string dir = FreshDir("audit_teams");
+  const auto r = RunTihdp("audit optimality -q -n 4 -t greedy,oracle -s eval_2L1M1H_3R --json " +
+                          dir + "/o.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("optimality gap: greedy on eval_2L1M1H_3R (fresh run), 4 episodes, "
+                                  "160 decisions (every 10 steps)"));
+  EXPECT_THAT(r.output, HasSubstr("robots needed (contact mechanics): light 1, medium 2, heavy immovable"));
+  EXPECT_THAT(r.output, HasSubstr("optimality gap: oracle on eval_2L1M1H_3R"));
+  EXPECT_THAT(r.output, HasSubstr("json: " + dir + "/o.json"));
+  const nlohmann::json j = ReadJson(dir + "/o.json");
+  EXPECT_EQ(j["format"], "tihdp-optimality");
+  ASSERT_EQ(j["inputs"].size(), 2u);
+  const auto& greedy = j["inputs"][0];
+  const auto& oracle = j["inputs"][1];
+  EXPECT_EQ(greedy["summary"]["episodes"], 4);
+  EXPECT_EQ(greedy["decisions"].size(), 160u);
+  EXPECT_EQ(greedy["episodes"].size(), 4u);
+  EXPECT_EQ(greedy["robots_needed"]["heavy"], 0);
+  // Greedy pushes the heavy object, the oracle never does.
+  EXPECT_GT(greedy["summary"]["heavy_robot_s"]["value"].get<double>(), 0.0);
+  EXPECT_EQ(oracle["summary"]["heavy_robot_s"]["value"].get<double>(), 0.0);
+  EXPECT_GE(oracle["summary"]["delivered_fraction"]["value"].get<double>(),
+            greedy["summary"]["delivered_fraction"]["value"].get<double>());
+}
+
+TEST(AuditCliTest, OptimalityOfARolloutFileAndOfAPolicyFile) {
+  const std::string dir = FreshDir("audit_files");
+  const std::string rollout = dir + "/r.jsonl";
+  ASSERT_EQ(RunTihdp("rollout -q -s eval_3L1M1H_3R -t prioritized -n 2 -o " + rollout).exit_code, 0);
+  auto r = RunTihdp("audit optimality -q --rollouts " + rollout + " --json ''");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("optimality gap: prioritized on eval_3L1M1H_3R (" + rollout +
+                                  "), 2 episodes, 80 decisions"));
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("json:")));
+  r = RunTihdp(std::string("audit optimality -q -n 2 -s eval_3L1M1H_3R --policy ") + TIHDP_SOURCE_DIR +
+               "/policies/tihdp/policy.pt --json " + dir + "/p.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("optimality gap: learned (projected, k_phi 0.1, communication on) from "));
+  EXPECT_EQ(ReadJson(dir + "/p.json")["inputs"][0]["decisions"].size(), 80u);
+}
+
+TEST(AuditCliTest, BadInputExitsTwoNamingIt) {
+  const std::string dir = FreshDir("audit_bad");
+  auto r = RunTihdp("audit optimality -q -n 1 -t bogus");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("tihdp audit optimality: team 'bogus': unknown team"));
+  r = RunTihdp("audit optimality -q --rollouts " + dir + "/missing.jsonl");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr(dir + "/missing.jsonl: not a readable rollout file"));
+  std::ofstream(dir + "/corrupt.jsonl") << "{\"format\": \"tihdp-rollout\"\n";
+  r = RunTihdp("audit optimality -q --rollouts " + dir + "/corrupt.jsonl");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr(dir + "/corrupt.jsonl:"));
+  r = RunTihdp("audit optimality -q -n 1 -s no_such_scenario");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("no_such_scenario"));
+  r = RunTihdp("audit optimality -q -n 1 --decision-period 0");
+  EXPECT_EQ(r.exit_code, 2);
+  r = RunTihdp("audit");
+  EXPECT_EQ(r.exit_code, 2);
+  r = RunTihdp("audit optimality --help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("--rollouts"));
+  EXPECT_THAT(r.output, HasSubstr("--decision-period"));
+}
+
+}  // namespace
