@@ -4,7 +4,8 @@
 #   proofs     (Z3 proofs of the priority layer) <- policy
 #   properties (RapidCheck property suite)    <- policy
 #   optimality (assignment, coalition ILP, time-extended plan, team sizes, oracle, gap) <- run
-# Rooms to come (collisions, specifications/falsification) join the same way.
+#   collisions (FCL collision audit of rollouts) <- run
+# Rooms to come (specifications/falsification) join the same way.
 function(tihdp_analysis_room name)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
   add_library(tihdp_analysis_${name} ${srcs})
@@ -31,6 +32,14 @@ tihdp_analysis_room(optimality)
 target_link_libraries(tihdp_analysis_optimality PUBLIC tihdp_analysis_run Eigen3::Eigen
                       PRIVATE PkgConfig::CBC PkgConfig::IPOPT)
 
+# FCL 0.7 (Debian libfcl-dev), private to the room: its headers stay out of the public one.
+find_package(fcl REQUIRED)
+tihdp_analysis_room(collisions)
+# FCL internals under detail/ (the room's glob takes only the top folder).
+file(GLOB collisions_detail CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/collisions/detail/*.cpp)
+target_sources(tihdp_analysis_collisions PRIVATE ${collisions_detail})
+target_link_libraries(tihdp_analysis_collisions PUBLIC tihdp_analysis_run PRIVATE fcl)
+
 # RapidCheck generators and properties of the priority layer, shared by the GoogleTest suite
 # and the user-facing Catch2 runner `tihdp-props`.
 add_subdirectory(properties)
@@ -38,4 +47,5 @@ add_subdirectory(properties)
 # Everything above, for the layers that use all of analysis (reports, apps).
 add_library(tihdp_analysis INTERFACE)
 target_link_libraries(tihdp_analysis INTERFACE tihdp_analysis_run tihdp_analysis_monitors
-                      tihdp_analysis_proofs tihdp_analysis_optimality)
+                      tihdp_analysis_proofs tihdp_analysis_optimality
+                      tihdp_analysis_collisions)

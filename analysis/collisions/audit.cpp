@@ -1,0 +1,633 @@
+#include "analysis/collisions/audit.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "analysis/collisions/detail/fcl_world.h"
+#include "model/spec_yaml.h"
+#include "sim/rollout_io.h"
+
+namespace analysis::collisions {
+
+using detail::FclWorld;
+using detail::Pose2;
+
+const char* ToString(EventKind k) {
+  switch (k) {
+    case EventKind::kRobotRobot: return "robot-robot contact";
+    case EventKind::kRobotObject: return "robot-object contact (not its target)";
+    case EventKind::kObjectObject: return "object-object contact";
+    case EventKind::kWall: return "wall contact";
+    case EventKind::kOutsideArena: return "outside the arena";
+    case EventKind::kPenetration: return "penetration beyond tolerance";
+    case EventKind::kTunnelling: return "contact between frames (tunnelling)";
+    case EventKind::kNearMiss: return "near miss";
+  }
+  return "?";
+}
+
+const char* ToString(Severity s) {
+  switch (s) {
+    case Severity::kInfo: return "info";
+    case Severity::kWarning: return "warning";
+    case Severity::kCritical: return "critical";
+  }
+  return "?";
+}
+
+const char* ToString(PairClass c) {
+  switch (c) {
+    case PairClass::kRobotRobot: return "robot-robot";
+    case PairClass::kRobotObject: return "robot-object";
+    case PairClass::kObjectObject: return "object-object";
+    case PairClass::kRobotWall: return "robot-wall";
+    case PairClass::kObjectWall: return "object-wall";
+  }
+  return "?";
+}
+
+bool CollisionReport::clean() const {
+  return summary.by_severity[static_cast<int>(Severity::kWarning)] == 0 &&
+         summary.by_severity[static_cast<int>(Severity::kCritical)] == 0 &&
+         cross_check.over_tolerance == 0 && fcl_errors.empty();
+}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kMaxCrossCheckFindings = 20;
+constexpr int kMaxAdvancementSteps = 200;
+
+std::string Where(int env, int episode, int t) {
+  return "episode " + std::to_string(episode) + " (env " + std::to_string(env) + "), step " +
+         std::to_string(t);
+}
+
+double WrapAngle(double a) {
+  return std::remainder(a, 2 * M_PI);
+}
+
+Pose2 Lerp(const Pose2& p, const Pose2& q, double s) {
+  return {p.x + s * (q.x - p.x), p.y + s * (q.y - p.y), p.theta + s * WrapAngle(q.theta - p.theta)};
+}
+
+// One pair's intervals in an open episode.
+struct PairState {
+  int contact = -1;  // index of the open contact event, -2 if dropped, -1 none
+  bool in_contact = false;
+  int penetration = -1;
+  bool penetrating = false;
+  bool near_open = false, near_touched = false;
+  CollisionEvent near;  // the closest frame so far
+  bool outside = false;
+  int outside_event = -1;
+};
+
+}  // namespace
+
+struct CollisionAuditor::Impl {
+  struct Open {
+    sim::EpisodeInfo info;
+    std::vector<PairState> pairs;
+    int last_t = -1;
+    std::vector<Pose2> robots, objects;  // previous frame
+    std::vector<int> targets;            // previous frame's, -1: none
+    std::vector<double> d;               // previous frame's signed distance per pair
+    ClearanceSeries series;
+  };
+
+  const model::Model& model;
+  CollisionOptions o;
+  int N, M, P, first_wall;
+  double dt;
+  FclWorld world;
+  std::unique_ptr<FclWorld> disc_world;  // box footprint only: the simulator's geometry
+  CollisionReport report;
+  std::map<std::pair<int, int>, Open> open;
+  long long dropped = 0;
+  bool warned_no_targets = false;
+  std::vector<detail::PairDistance> pairs, disc_pairs;
+
+  Impl(const model::Model& m, const CollisionOptions& opt, const detail::WorldGeometry& g)
+      : model(m), o(opt), N(m.num_robots), M(m.num_objects), P(N + M + 4), first_wall(N + M),
+        dt(m.control_dt_s), world(g) {
+    if (g.robot_box) {
+      detail::WorldGeometry d = g;
+      d.robot_box = false;
+      disc_world = std::make_unique<FclWorld>(d);
+    }
+  }
+
+  std::string Name(int e) const {
+    if (e < N) return "robot " + std::to_string(e);
+    if (e < first_wall) return "object " + std::to_string(e - N);
+    static const char* walls[4] = {"wall +x", "wall -x", "wall +y", "wall -y"};
+    return walls[e - first_wall];
+  }
+
+  double Radius(int e) const { return e < N ? model.robot_radius_m : model.object_radius_m; }
+
+  PairClass ClassOf(int a, int b) const {
+    if (b >= first_wall) return a < N ? PairClass::kRobotWall : PairClass::kObjectWall;
+    if (b < N) return PairClass::kRobotRobot;
+    return a < N ? PairClass::kRobotObject : PairClass::kObjectObject;
+  }
+
+  static EventKind ContactKind(PairClass c) {
+    switch (c) {
+      case PairClass::kRobotRobot: return EventKind::kRobotRobot;
+      case PairClass::kRobotObject: return EventKind::kRobotObject;
+      case PairClass::kObjectObject: return EventKind::kObjectObject;
+      default: return EventKind::kWall;
+    }
+  }
+
+  // The simulator's distance: discs against discs and against the arena's edges.
+  double SimDistance(int a, int b, const std::vector<Pose2>& r, const std::vector<Pose2>& ob) const {
+    const Pose2& pa = a < N ? r[a] : ob[a - N];
+    if (b >= first_wall) {
+      const double h = model.arena_half_extent_m;
+      const double c[4] = {h - pa.x, h + pa.x, h - pa.y, h + pa.y};
+      return c[b - first_wall] - Radius(a);
+    }
+    const Pose2& pb = b < N ? r[b] : ob[b - N];
+    return std::hypot(pb.x - pa.x, pb.y - pa.y) - Radius(a) - Radius(b);
+  }
+
+  // Closing speed (m/s) along the line of centres, or towards the wall.
+  double ClosingSpeed(int a, int b, const sim::StepRecord& s) const {
+    const auto vel = [&](int e) -> std::pair<double, double> {
+      if (e < N) return {s.robots[e].vx, s.robots[e].vy};
+      return {s.objects[e - N].vx, s.objects[e - N].vy};
+    };
+    const auto pos = [&](int e) -> std::pair<double, double> {
+      if (e < N) return {s.robots[e].x, s.robots[e].y};
+      return {s.objects[e - N].x, s.objects[e - N].y};
+    };
+    const auto [vax, vay] = vel(a);
+    if (b >= first_wall) {
+      const double v[4] = {vax, -vax, vay, -vay};
+      return v[b - first_wall];
+    }
+    const auto [vbx, vby] = vel(b);
+    const auto [ax, ay] = pos(a);
+    const auto [bx, by] = pos(b);
+    const double n = std::hypot(bx - ax, by - ay);
+    if (n < 1e-12) return std::hypot(vax - vbx, vay - vby);
+    return ((vax - vbx) * (bx - ax) + (vay - vby) * (by - ay)) / n;
+  }
+
+  int AddEvent(const CollisionEvent& e) {
+    ++report.summary.events[static_cast<int>(e.kind)];
+    ++report.summary.by_severity[static_cast<int>(e.severity)];
+    if (static_cast<int>(report.events.size()) >= o.max_events) {
+      ++dropped;
+      return -2;
+    }
+    report.events.push_back(e);
+    return static_cast<int>(report.events.size()) - 1;
+  }
+
+  CollisionEvent MakeEvent(EventKind kind, Severity sev, const Open& ep, int t, int a, int b) const {
+    CollisionEvent e;
+    e.kind = kind;
+    e.severity = sev;
+    e.episode = ep.info.episode;
+    e.env = ep.info.env;
+    e.t = t;
+    e.time_s = t * dt;
+    e.a = Name(a);
+    e.b = Name(b);
+    return e;
+  }
+
+  void FlushNear(PairState& st) {
+    if (st.near_open && !st.near_touched) AddEvent(st.near);
+    st.near_open = st.near_touched = false;
+  }
+
+  void Validate(const Open& ep, int env, int episode, const sim::StepRecord& s) const {
+    const std::string where = Where(env, episode, s.t);
+    if (static_cast<int>(s.robots.size()) != N || static_cast<int>(s.objects.size()) != M) {
+      throw std::invalid_argument(where + ": " + std::to_string(s.robots.size()) + " robots and " +
+                                  std::to_string(s.objects.size()) + " objects, the scenario has " +
+                                  std::to_string(N) + " and " + std::to_string(M));
+    }
+    if (!s.internals.empty() && static_cast<int>(s.internals.size()) != N) {
+      throw std::invalid_argument(where + ": internals for " + std::to_string(s.internals.size()) +
+                                  " robots, the scenario has " + std::to_string(N));
+    }
+    if (s.t <= ep.last_t) {
+      throw std::invalid_argument(where + ": t = " + std::to_string(s.t) +
+                                  " does not increase (previous record: t = " +
+                                  std::to_string(ep.last_t) + ")");
+    }
+    const auto finite = [&](const std::string& who, double x, double y, double th, double vx,
+                            double vy) {
+      if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(th) || !std::isfinite(vx) ||
+          !std::isfinite(vy)) {
+        throw std::invalid_argument(where + ": " + who + " has a non-finite pose or velocity (x = " +
+                                    std::to_string(x) + ", y = " + std::to_string(y) + ")");
+      }
+    };
+    for (int i = 0; i < N; ++i) {
+      const sim::RobotFrame& r = s.robots[i];
+      finite(Name(i), r.x, r.y, r.theta, r.vx, r.vy);
+    }
+    for (int l = 0; l < M; ++l) {
+      const sim::ObjectFrame& b = s.objects[l];
+      finite(Name(N + l), b.x, b.y, b.theta, b.vx, b.vy);
+    }
+    for (int i = 0; i < static_cast<int>(s.internals.size()); ++i) {
+      const int target = s.internals[i].target;
+      if (target < -1 || target >= M) {
+        throw std::invalid_argument(where + ": robot " + std::to_string(i) + " has target " +
+                                    std::to_string(target) + ", not in [-1, " + std::to_string(M) +
+                                    ")");
+      }
+    }
+  }
+
+  void CompareWithSim(const Open& ep, int t, const std::vector<detail::PairDistance>& ps,
+                  const std::vector<Pose2>& r, const std::vector<Pose2>& ob) {
+    collisions::CrossCheck& c = report.cross_check;
+    for (const detail::PairDistance& p : ps) {
+      if (!p.ok) continue;
+      const double sim_d = SimDistance(p.a, p.b, r, ob);
+      const double diff = std::abs(sim_d - p.distance);
+      ++c.pairs;
+      c.max_abs_diff_m = std::max(c.max_abs_diff_m, diff);
+      if (diff > c.tolerance_m) {
+        ++c.over_tolerance;
+        if (static_cast<int>(c.findings.size()) < kMaxCrossCheckFindings) {
+          c.findings.push_back(Where(ep.info.env, ep.info.episode, t) + ": " + Name(p.a) + " / " +
+                               Name(p.b) + ": simulator " + std::to_string(sim_d) + " m, FCL " +
+                               std::to_string(p.distance) + " m (|diff| " + std::to_string(diff) +
+                               " m)");
+        }
+      }
+    }
+  }
+
+  void FclError(const Open& ep, int t, int a, int b, const std::string& what) {
+    if (static_cast<int>(report.fcl_errors.size()) < o.max_events) {
+      report.fcl_errors.push_back({ep.info.episode, t, Name(a), Name(b), what});
+    }
+  }
+
+  // Conservative advancement of pair (a, b) from the previous frame (s = 0) to this one (s = 1):
+  // each step advances by the distance over a bound on how fast the two shapes can approach
+  // (|translation| plus, for a turning box, |rotation| times its bounding radius), which can
+  // never step over a contact. Returns s at contact (distance <= tolerance) or a value > 1.
+  double Advance(FclWorld& w, int a, const Pose2& a0, const Pose2& a1, int b, const Pose2& b0,
+                 const Pose2& b1) {
+    const auto motion = [&](int e, const Pose2& p, const Pose2& q) {
+      double m = std::hypot(q.x - p.x, q.y - p.y);
+      if (e < N && o.footprint == Footprint::kBox) {
+        m += std::abs(WrapAngle(q.theta - p.theta)) * w.bounding_radius(e);
+      }
+      return m;
+    };
+    const double mu = motion(a, a0, a1) + motion(b, b0, b1);
+    if (mu <= 0) return 2;
+    // Centre distance minus bounding radii bounds the true distance from below.
+    const double lb0 = std::hypot(b0.x - a0.x, b0.y - a0.y) - w.bounding_radius(a) - w.bounding_radius(b);
+    if (lb0 - mu > o.contact_tolerance_m) return 2;
+    double s = 0;
+    for (int k = 0; k < kMaxAdvancementSteps && s <= 1; ++k) {
+      const double d = w.DistanceAt(a, Lerp(a0, a1, s), b, Lerp(b0, b1, s));
+      ++report.summary.ccd_queries;
+      if (d <= o.contact_tolerance_m) return s;
+      s += d / mu;
+    }
+    return 2;
+  }
+
+  void Frame(Open& ep, int env, const sim::StepRecord& s);
+};
+
+void CollisionAuditor::Impl::Frame(Open& ep, int env, const sim::StepRecord& s) {
+  const int t = s.t;
+  std::vector<Pose2> r(N), ob(M);
+  for (int i = 0; i < N; ++i) r[i] = {s.robots[i].x, s.robots[i].y, s.robots[i].theta};
+  for (int l = 0; l < M; ++l) ob[l] = {s.objects[l].x, s.objects[l].y, s.objects[l].theta};
+  std::vector<int> targets(N, -1);
+  if (s.internals.empty()) {
+    if (!warned_no_targets) {
+      report.warnings.push_back(Where(env, ep.info.episode, t) +
+                                ": no robot targets recorded: every robot-object contact counts");
+      warned_no_targets = true;
+    }
+  } else {
+    for (int i = 0; i < N; ++i) targets[i] = s.internals[i].target;
+  }
+  const bool has_prev = ep.last_t >= 0;
+  const auto is_target = [&](int a, int b) {
+    if (a >= N || b < N || b >= first_wall) return false;
+    const int l = b - N;
+    return targets[a] == l || (has_prev && ep.targets[a] == l);
+  };
+
+  // Per frame: broadphase, narrowphase, and the cross-check on the disc geometry.
+  world.SetPoses(r, ob);
+  world.QueryPairs(o.broadphase_margin_m, pairs);
+  std::vector<double> d(static_cast<std::size_t>(P) * P, kInf);
+  for (const detail::PairDistance& p : pairs) {
+    if (!p.ok) {
+      FclError(ep, t, p.a, p.b, p.error);
+      if (disc_world) continue;  // no analytic stand-in for the box
+      d[p.a * P + p.b] = SimDistance(p.a, p.b, r, ob);
+      continue;
+    }
+    ++report.summary.pair_queries;
+    d[p.a * P + p.b] = p.distance;
+  }
+  if (disc_world) {
+    disc_world->SetPoses(r, ob);
+    disc_world->QueryPairs(o.broadphase_margin_m, disc_pairs);
+    for (const detail::PairDistance& p : disc_pairs) {
+      if (!p.ok) FclError(ep, t, p.a, p.b, p.error + " (disc geometry)");
+    }
+    CompareWithSim(ep, t, disc_pairs, r, ob);
+  } else {
+    CompareWithSim(ep, t, pairs, r, ob);
+  }
+
+  std::array<double, kNumPairClasses> class_min;
+  class_min.fill(kInf);
+  for (int a = 0; a < first_wall; ++a) {
+    for (int b = a + 1; b < P; ++b) {
+      const double dist = d[a * P + b];
+      const PairClass cls = ClassOf(a, b);
+      PairState& st = ep.pairs[a * P + b];
+      if (is_target(a, b)) {  // pushing its own object: no event, no clearance
+        st.in_contact = st.penetrating = false;
+        st.near_open = st.near_touched = false;
+        continue;
+      }
+      class_min[static_cast<int>(cls)] = std::min(class_min[static_cast<int>(cls)], dist);
+      const double depth = std::max(0.0, -dist);
+      // Contact intervals.
+      if (dist <= o.contact_tolerance_m) {
+        if (!st.in_contact) {
+          CollisionEvent e = MakeEvent(ContactKind(cls), Severity::kWarning, ep, t, a, b);
+          e.depth_m = depth;
+          e.end_t = t;
+          e.relative_speed_mps = ClosingSpeed(a, b, s);
+          st.contact = AddEvent(e);
+          st.in_contact = true;
+        } else if (st.contact >= 0) {
+          CollisionEvent& e = report.events[st.contact];
+          e.depth_m = std::max(e.depth_m, depth);
+          e.end_t = t;
+        }
+      } else {
+        st.in_contact = false;
+      }
+      // Penetration intervals.
+      if (depth > o.penetration_tolerance_m) {
+        if (!st.penetrating) {
+          CollisionEvent e = MakeEvent(EventKind::kPenetration, Severity::kCritical, ep, t, a, b);
+          e.depth_m = depth;
+          e.end_t = t;
+          e.relative_speed_mps = ClosingSpeed(a, b, s);
+          st.penetration = AddEvent(e);
+          st.penetrating = true;
+        } else if (st.penetration >= 0) {
+          CollisionEvent& e = report.events[st.penetration];
+          e.depth_m = std::max(e.depth_m, depth);
+          e.end_t = t;
+        }
+      } else {
+        st.penetrating = false;
+      }
+      // Near misses: intervals within near_miss_m that never touched, between bodies.
+      if (b < first_wall) {
+        if (dist <= o.near_miss_m) {
+          if (!st.near_open) {
+            st.near_open = true;
+            st.near_touched = false;
+            st.near = MakeEvent(EventKind::kNearMiss, Severity::kInfo, ep, t, a, b);
+            st.near.clearance_m = kInf;
+          }
+          if (dist <= o.contact_tolerance_m) {
+            st.near_touched = true;
+          } else if (dist < st.near.clearance_m) {
+            st.near.t = t;
+            st.near.time_s = t * dt;
+            st.near.clearance_m = dist;
+            st.near.relative_speed_mps = ClosingSpeed(a, b, s);
+          }
+        } else {
+          FlushNear(st);
+        }
+      }
+    }
+  }
+  // Outside the arena: a centre beyond a wall's inner face.
+  const double h = model.arena_half_extent_m;
+  for (int e = 0; e < first_wall; ++e) {
+    const Pose2& p = e < N ? r[e] : ob[e - N];
+    const double beyond[4] = {p.x - h, -p.x - h, p.y - h, -p.y - h};
+    for (int k = 0; k < 4; ++k) {
+      PairState& st = ep.pairs[e * P + first_wall + k];
+      if (beyond[k] > 0) {
+        if (!st.outside) {
+          CollisionEvent ev = MakeEvent(EventKind::kOutsideArena, Severity::kCritical, ep, t, e,
+                                        first_wall + k);
+          ev.depth_m = beyond[k];
+          ev.end_t = t;
+          ev.relative_speed_mps = ClosingSpeed(e, first_wall + k, s);
+          st.outside_event = AddEvent(ev);
+          st.outside = true;
+        } else if (st.outside_event >= 0) {
+          CollisionEvent& ev = report.events[st.outside_event];
+          ev.depth_m = std::max(ev.depth_m, beyond[k]);
+          ev.end_t = t;
+        }
+      } else {
+        st.outside = false;
+      }
+    }
+  }
+  // Between frames: contacts of bodies that neither frame shows.
+  if (o.ccd && has_prev) {
+    const double span_s = (t - ep.last_t) * dt;
+    for (int a = 0; a < first_wall; ++a) {
+      for (int b = a + 1; b < first_wall; ++b) {
+        if (is_target(a, b)) continue;
+        if (d[a * P + b] <= o.contact_tolerance_m || ep.d[a * P + b] <= o.contact_tolerance_m) continue;
+        const Pose2& a0 = a < N ? ep.robots[a] : ep.objects[a - N];
+        const Pose2& a1 = a < N ? r[a] : ob[a - N];
+        const Pose2& b0 = b < N ? ep.robots[b] : ep.objects[b - N];
+        const Pose2& b1 = b < N ? r[b] : ob[b - N];
+        double toi = 2;
+        try {
+          toi = Advance(world, a, a0, a1, b, b0, b1);
+        } catch (const std::exception& ex) {
+          FclError(ep, t, a, b, std::string(ex.what()) + " (continuous collision)");
+        }
+        if (toi > 1) continue;
+        CollisionEvent e = MakeEvent(EventKind::kTunnelling, Severity::kCritical, ep, t, a, b);
+        e.time_s = (ep.last_t + toi * (t - ep.last_t)) * dt;
+        const Pose2 pa = Lerp(a0, a1, toi), pb = Lerp(b0, b1, toi);
+        const double nx = pb.x - pa.x, ny = pb.y - pa.y, n = std::hypot(nx, ny);
+        const double vx = ((a1.x - a0.x) - (b1.x - b0.x)) / span_s;
+        const double vy = ((a1.y - a0.y) - (b1.y - b0.y)) / span_s;
+        e.relative_speed_mps = n > 1e-12 ? (vx * nx + vy * ny) / n : std::hypot(vx, vy);
+        AddEvent(e);
+      }
+    }
+  }
+  ep.series.t.push_back(t);
+  for (int c = 0; c < kNumPairClasses; ++c) ep.series.min_clearance_m[c].push_back(class_min[c]);
+  ep.last_t = t;
+  ep.robots = std::move(r);
+  ep.objects = std::move(ob);
+  ep.targets = std::move(targets);
+  ep.d = std::move(d);
+  ++report.summary.frames;
+}
+
+namespace {
+
+detail::WorldGeometry Geometry(const model::Model& m, const CollisionOptions& o) {
+  const auto bad = [](const std::string& field, double v, const std::string& why) {
+    throw std::invalid_argument("collision options: " + field + " = " + std::to_string(v) + ": " + why);
+  };
+  if (!(o.contact_tolerance_m >= 0)) bad("contact_tolerance_m", o.contact_tolerance_m, "must be >= 0");
+  if (!(o.penetration_tolerance_m >= 0)) {
+    bad("penetration_tolerance_m", o.penetration_tolerance_m, "must be >= 0");
+  }
+  if (!(o.near_miss_m >= o.contact_tolerance_m)) {
+    bad("near_miss_m", o.near_miss_m, "must be >= contact_tolerance_m");
+  }
+  if (!(o.broadphase_margin_m >= o.near_miss_m) || !std::isfinite(o.broadphase_margin_m)) {
+    bad("broadphase_margin_m", o.broadphase_margin_m, "must be finite and >= near_miss_m");
+  }
+  if (o.max_events < 0) bad("max_events", o.max_events, "must be >= 0");
+  detail::WorldGeometry g;
+  g.robots = m.num_robots;
+  g.objects = m.num_objects;
+  g.robot_radius_m = m.robot_radius_m;
+  g.object_radius_m = m.object_radius_m;
+  g.robot_box = o.footprint == Footprint::kBox;
+  g.box_length_m = m.spec.robots.footprint_length_m;
+  g.box_width_m = m.spec.robots.footprint_width_m;
+  g.arena_half_extent_m = m.arena_half_extent_m;
+  return g;
+}
+
+}  // namespace
+
+CollisionAuditor::CollisionAuditor(const model::Model& model, CollisionOptions options)
+    : impl_(std::make_unique<Impl>(model, options, Geometry(model, options))) {
+  CollisionReport& r = impl_->report;
+  r.scenario = model.spec.name;
+  r.footprint = options.footprint;
+  r.options = options;
+  r.summary.min_clearance_m.fill(kInf);
+}
+
+CollisionAuditor::~CollisionAuditor() = default;
+
+void CollisionAuditor::BeginEpisode(const sim::EpisodeInfo& info) {
+  Impl& w = *impl_;
+  if (w.open.count({info.env, info.episode})) {
+    throw std::invalid_argument("episode " + std::to_string(info.episode) + " (env " +
+                                std::to_string(info.env) + "): begun twice");
+  }
+  Impl::Open ep;
+  ep.info = info;
+  ep.pairs.resize(static_cast<std::size_t>(w.P) * w.P);
+  ep.series.episode = info.episode;
+  ep.series.env = info.env;
+  w.open[{info.env, info.episode}] = std::move(ep);
+}
+
+void CollisionAuditor::Step(int env, int episode, const sim::StepRecord& step) {
+  Impl& w = *impl_;
+  const auto it = w.open.find({env, episode});
+  if (it == w.open.end()) {
+    throw std::invalid_argument(Where(env, episode, step.t) + ": step of an episode never begun");
+  }
+  w.Validate(it->second, env, episode, step);
+  w.Frame(it->second, env, step);
+}
+
+void CollisionAuditor::EndEpisode(int env, int episode, int) {
+  Impl& w = *impl_;
+  const auto it = w.open.find({env, episode});
+  if (it == w.open.end()) {
+    throw std::invalid_argument("episode " + std::to_string(episode) + " (env " + std::to_string(env) +
+                                "): ended but never begun");
+  }
+  for (PairState& st : it->second.pairs) w.FlushNear(st);
+  w.report.series.push_back(std::move(it->second.series));
+  ++w.report.summary.episodes;
+  w.open.erase(it);
+}
+
+CollisionReport CollisionAuditor::Finish() {
+  Impl& w = *impl_;
+  while (!w.open.empty()) {
+    const auto [env, episode] = w.open.begin()->first;
+    w.report.warnings.push_back("episode " + std::to_string(episode) + " (env " + std::to_string(env) +
+                                ") incomplete: audited up to its last record");
+    EndEpisode(env, episode, 0);
+  }
+  CollisionReport& r = w.report;
+  if (w.dropped > 0) {
+    r.warnings.push_back(std::to_string(w.dropped) + " events beyond max_events = " +
+                         std::to_string(w.o.max_events) + " not kept (counted in the summary)");
+  }
+  std::stable_sort(r.events.begin(), r.events.end(), [](const CollisionEvent& a, const CollisionEvent& b) {
+    if (a.episode != b.episode) return a.episode < b.episode;
+    return a.time_s < b.time_s;
+  });
+  std::stable_sort(r.series.begin(), r.series.end(),
+                   [](const ClearanceSeries& a, const ClearanceSeries& b) { return a.episode < b.episode; });
+  r.summary.min_clearance_m.fill(kInf);
+  for (const ClearanceSeries& s : r.series) {
+    for (int c = 0; c < kNumPairClasses; ++c) {
+      for (double v : s.min_clearance_m[c]) {
+        r.summary.min_clearance_m[c] = std::min(r.summary.min_clearance_m[c], v);
+      }
+    }
+  }
+  return r;
+}
+
+CollisionReport AnalyzeTeam(const model::Model& model, const policy::TeamSpec& team, RunOptions options,
+                            const CollisionOptions& collision_options) {
+  if (options.observer != nullptr) {
+    throw std::invalid_argument("AnalyzeTeam: options.observer must be null (the audit is it)");
+  }
+  CollisionAuditor auditor(model, collision_options);
+  options.observer = &auditor;
+  RunEpisodes(model, team, options);
+  CollisionReport report = auditor.Finish();
+  report.team = policy::Describe(team);
+  report.source = "fresh run";
+  return report;
+}
+
+CollisionReport AnalyzeRolloutFile(const std::string& path, const CollisionOptions& options) {
+  const sim::Rollout rollout = sim::ReadRolloutFile(path);
+  const model::Model model =
+      model::Compile(model::LoadSpecFromString(rollout.header.scenario_yaml, path + " (header)"));
+  CollisionAuditor auditor(model, options);
+  for (const sim::Episode& ep : rollout.episodes) {
+    auditor.BeginEpisode(ep.info);
+    for (const sim::StepRecord& step : ep.steps) auditor.Step(ep.info.env, ep.info.episode, step);
+    if (ep.complete) auditor.EndEpisode(ep.info.env, ep.info.episode, static_cast<int>(ep.steps.size()));
+  }
+  CollisionReport report = auditor.Finish();
+  report.team = rollout.header.team.name;
+  report.source = path;
+  for (const std::string& wmsg : rollout.warnings) report.warnings.push_back(wmsg);
+  return report;
+}
+
+}  // namespace analysis::collisions
