@@ -2,56 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "analysis/collisions/detail/fcl_world.h"
-#include "model/spec_yaml.h"
-#include "sim/rollout_io.h"
 
 namespace analysis::collisions {
 
 using detail::FclWorld;
 using detail::Pose2;
-
-const char* ToString(EventKind k) {
-  switch (k) {
-    case EventKind::kRobotRobot: return "robot-robot contact";
-    case EventKind::kRobotObject: return "robot-object contact (not its target)";
-    case EventKind::kObjectObject: return "object-object contact";
-    case EventKind::kWall: return "wall contact";
-    case EventKind::kOutsideArena: return "outside the arena";
-    case EventKind::kPenetration: return "penetration beyond tolerance";
-    case EventKind::kTunnelling: return "contact between frames (tunnelling)";
-    case EventKind::kNearMiss: return "near miss";
-  }
-  return "?";
-}
-
-const char* ToString(Severity s) {
-  switch (s) {
-    case Severity::kInfo: return "info";
-    case Severity::kWarning: return "warning";
-    case Severity::kCritical: return "critical";
-  }
-  return "?";
-}
-
-const char* ToString(PairClass c) {
-  switch (c) {
-    case PairClass::kRobotRobot: return "robot-robot";
-    case PairClass::kRobotObject: return "robot-object";
-    case PairClass::kObjectObject: return "object-object";
-    case PairClass::kRobotWall: return "robot-wall";
-    case PairClass::kObjectWall: return "object-wall";
-  }
-  return "?";
-}
-
-bool CollisionReport::clean() const {
-  return summary.by_severity[static_cast<int>(Severity::kWarning)] == 0 &&
-         summary.by_severity[static_cast<int>(Severity::kCritical)] == 0 &&
-         cross_check.over_tolerance == 0 && fcl_errors.empty();
-}
 
 namespace {
 
@@ -261,10 +220,20 @@ struct CollisionAuditor::Impl {
       if (diff > c.tolerance_m) {
         ++c.over_tolerance;
         if (static_cast<int>(c.findings.size()) < kMaxCrossCheckFindings) {
-          c.findings.push_back(Where(ep.info.env, ep.info.episode, t) + ": " + Name(p.a) + " / " +
-                               Name(p.b) + ": simulator " + std::to_string(sim_d) + " m, FCL " +
-                               std::to_string(p.distance) + " m (|diff| " + std::to_string(diff) +
-                               " m)");
+          const Pose2& pa = p.a < N ? r[p.a] : ob[p.a - N];
+          char buf[256];
+          std::snprintf(buf, sizeof buf,
+                        ": simulator %.9g m, FCL %.9g m (|diff| %.3g m); %s at (%.9g, %.9g, %.9g)",
+                        sim_d, p.distance, diff, Name(p.a).c_str(), pa.x, pa.y, pa.theta);
+          std::string msg = Where(ep.info.env, ep.info.episode, t) + ": " + Name(p.a) + " / " +
+                            Name(p.b) + buf;
+          if (p.b < first_wall) {
+            const Pose2& pb = p.b < N ? r[p.b] : ob[p.b - N];
+            std::snprintf(buf, sizeof buf, ", %s at (%.9g, %.9g, %.9g)", Name(p.b).c_str(), pb.x,
+                          pb.y, pb.theta);
+            msg += buf;
+          }
+          c.findings.push_back(std::move(msg));
         }
       }
     }
@@ -597,37 +566,6 @@ CollisionReport CollisionAuditor::Finish() {
     }
   }
   return r;
-}
-
-CollisionReport AnalyzeTeam(const model::Model& model, const policy::TeamSpec& team, RunOptions options,
-                            const CollisionOptions& collision_options) {
-  if (options.observer != nullptr) {
-    throw std::invalid_argument("AnalyzeTeam: options.observer must be null (the audit is it)");
-  }
-  CollisionAuditor auditor(model, collision_options);
-  options.observer = &auditor;
-  RunEpisodes(model, team, options);
-  CollisionReport report = auditor.Finish();
-  report.team = policy::Describe(team);
-  report.source = "fresh run";
-  return report;
-}
-
-CollisionReport AnalyzeRolloutFile(const std::string& path, const CollisionOptions& options) {
-  const sim::Rollout rollout = sim::ReadRolloutFile(path);
-  const model::Model model =
-      model::Compile(model::LoadSpecFromString(rollout.header.scenario_yaml, path + " (header)"));
-  CollisionAuditor auditor(model, options);
-  for (const sim::Episode& ep : rollout.episodes) {
-    auditor.BeginEpisode(ep.info);
-    for (const sim::StepRecord& step : ep.steps) auditor.Step(ep.info.env, ep.info.episode, step);
-    if (ep.complete) auditor.EndEpisode(ep.info.env, ep.info.episode, static_cast<int>(ep.steps.size()));
-  }
-  CollisionReport report = auditor.Finish();
-  report.team = rollout.header.team.name;
-  report.source = path;
-  for (const std::string& wmsg : rollout.warnings) report.warnings.push_back(wmsg);
-  return report;
 }
 
 }  // namespace analysis::collisions

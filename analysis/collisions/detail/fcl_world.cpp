@@ -13,6 +13,8 @@ namespace {
 constexpr double kHeight = 0.2;
 // Walls: boxes this thick outside the arena, long enough to close the corners.
 constexpr double kWallThickness = 1.0;
+// Distances below this (m) are confirmed by a contact query (see Impl::Signed).
+constexpr double kTouching = 1e-6;
 
 fcl::Transform3d ToTransform(const Pose2& p) {
   fcl::Transform3d X = fcl::Transform3d::Identity();
@@ -38,15 +40,17 @@ struct FclWorld::Impl {
 
   // Signed distance of two geometries: FCL's distance where apart; where they overlap (FCL
   // returns -1 with the libccd solver) the penetration depth of a contact query. The signed-
-  // distance request is avoided: Debian's libfcl asserts in it on touching cylinders.
+  // distance request is avoided: Debian's libfcl asserts in it on touching cylinders. GJK's
+  // distance also returns ~1e-17 instead of -1 for cylinders overlapping by up to 0.2 mm
+  // (measured on greedy runs of eval_3L2M1H_4R), so near-zero distances ask the contact query.
   double Signed(const fcl::CollisionGeometryd* ga, const fcl::Transform3d& Xa,
                 const fcl::CollisionGeometryd* gb, const fcl::Transform3d& Xb) const {
     fcl::DistanceResultd dr;
     const double d = fcl::distance(ga, Xa, gb, Xb, distance_request, dr);
-    if (d > 0) return d;
+    if (d > kTouching) return d;
     fcl::CollisionResultd cr;
     fcl::collide(ga, Xa, gb, Xb, collision_request, cr);
-    if (!cr.isCollision()) return 0.0;
+    if (!cr.isCollision()) return std::max(d, 0.0);
     double depth = 0;
     for (std::size_t k = 0; k < cr.numContacts(); ++k) {
       depth = std::max(depth, cr.getContact(k).penetration_depth);
