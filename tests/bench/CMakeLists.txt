@@ -14,3 +14,7 @@ endif()
 # Rectangular linear assignment against SciPy (tests/bench/assignment_side_by_side.py).
 add_executable(assignment_bench assignment_bench.cpp)
 target_link_libraries(assignment_bench PRIVATE tihdp_analysis_optimality benchmark::benchmark)
+
+# The FCL collision audit of a recorded 128 x 400-step run (goal: under 10 s with CCD).
+add_executable(collision_bench collision_bench.cpp)
+target_link_libraries(collision_bench PRIVATE tihdp_analysis_collisions benchmark::benchmark)
