@@ -7,6 +7,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include "analysis/collisions/audit.h"
@@ -89,6 +91,10 @@ void Audit(benchmark::State& state, Footprint footprint, bool ccd) {
   state.counters["ccd_queries"] = static_cast<double>(report.summary.ccd_queries);
   state.counters["events"] = static_cast<double>(report.events.size());
   state.counters["xcheck_over"] = static_cast<double>(report.cross_check.over_tolerance);
+  state.counters["xcheck_max_m"] = report.cross_check.max_abs_diff_m;
+  state.counters["fcl_errors"] = static_cast<double>(report.fcl_errors.size());
+  // Disagreements with the simulator are findings: show them.
+  for (const std::string& f : report.cross_check.findings) std::fprintf(stderr, "cross-check: %s\n", f.c_str());
 }
 
 BENCHMARK_CAPTURE(Audit, disc_ccd, Footprint::kDisc, true)->Unit(benchmark::kSecond)->Iterations(1);

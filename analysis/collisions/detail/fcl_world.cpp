@@ -62,7 +62,12 @@ struct FclWorld::Impl {
 FclWorld::FclWorld(const WorldGeometry& g) : impl_(std::make_unique<Impl>()) {
   Impl& w = *impl_;
   w.g = g;
+  // Distances from FCL's own GJK (GST_INDEP) to 1e-9: the libccd solver ignores the tolerance
+  // and was off by up to 2.8e-5 m on separated cylinders of a greedy run (8 of 203k pairs over
+  // 1e-6; GST_INDEP: < 1e-9 on the same poses). Penetration depths stay with libccd's contact
+  // query, exact for cylinders where GST_INDEP's was off by millimetres.
   w.distance_request.distance_tolerance = 1e-9;
+  w.distance_request.gjk_solver_type = fcl::GST_INDEP;
   w.collision_request.num_max_contacts = 1;
   w.collision_request.enable_contact = true;
   for (int i = 0; i < g.robots; ++i) {

@@ -131,6 +131,18 @@ TEST(CollisionAuditTest, AShallowOverlapThatGjkCallsTouchingIsAContactOfTheRight
   EXPECT_EQ(r.cross_check.over_tolerance, 0);
 }
 
+// libccd's GJK distance was 2.8e-5 m too large for this separated robot-object pair (poses
+// from a greedy run): distances must come from a solver that honours the 1e-9 tolerance.
+TEST(CollisionAuditTest, SeparatedCylindersAgreeWithTheAnalyticDistanceTo1e6) {
+  const model::Model m = tihdp_testing::MakeModel(1, 1, 0, 0, 20);
+  const CollisionReport r = Audit(
+      m, {Record(0, {{-2.48737168, 0.171079114, 0.72634456, 0, 0}}, {{-2.97874522, 0.139142483, 7.84828469e-09, 0, 0}},
+                 {-1})});
+  EXPECT_GT(r.cross_check.pairs, 0);
+  EXPECT_LT(r.cross_check.max_abs_diff_m, 1e-6);
+  EXPECT_EQ(r.cross_check.over_tolerance, 0);
+}
+
 TEST(CollisionAuditTest, PenetrationBeyondToleranceIsCritical) {
   const model::Model m = tihdp_testing::MakeModel(2, 1, 0, 0, 20);
   const double r2 = 2.0 * m.robot_radius_m;
