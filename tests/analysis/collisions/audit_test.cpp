@@ -283,6 +283,23 @@ TEST(CollisionAuditTest, TheFootprintBoxIsStricterThanTheDiscAtItsCorners) {
   EXPECT_EQ(r.cross_check.over_tolerance, 0);
 }
 
+// Box-cylinder is GJK/EPA's weakest pair (FCL issues #319, #366): the footprint box against an
+// object near touching, both sides of contact, turned so that no axis lines up.
+TEST(CollisionAuditTest, BoxCylinderDistancesNearTouchingAreExact) {
+  const model::Model m = tihdp_testing::MakeModel(1, 1, 0, 0, 20);
+  const double half_l = 0.5 * m.spec.robots.footprint_length_m, ro = m.object_radius_m;
+  CollisionOptions box;
+  box.footprint = Footprint::kBox;
+  for (const double gap : {1e-3, 1e-4, 1e-6, 0.0, -1e-6, -1e-4, -3e-3}) {
+    const double th = 0.3, c = half_l + ro + gap;  // the object on the box's front axis
+    const CollisionReport r = Audit(
+        m, {Record(0, {{1, 1, th, 0, 0}}, {{1 + c * std::cos(th), 1 + c * std::sin(th), 0, 0, 0}}, {-1})}, box);
+    EXPECT_NEAR(r.series[0].min_clearance_m[static_cast<int>(PairClass::kRobotObject)][0], gap, 1e-6) << gap;
+    EXPECT_EQ(OfKind(r, EventKind::kRobotObject).size(), gap < box.contact_tolerance_m ? 1u : 0u) << gap;
+    EXPECT_TRUE(r.fcl_errors.empty()) << gap;
+  }
+}
+
 TEST(CollisionAuditTest, AFreshScriptedRunAgreesWithTheSimulatorsDistances) {
   model::ScenarioSpec spec = model::LoadScenario("eval_3L2M1H_4R");
   spec.task.episode_steps = 150;
