@@ -93,6 +93,11 @@ void Audit(benchmark::State& state, Footprint footprint, bool ccd) {
   state.counters["xcheck_over"] = static_cast<double>(report.cross_check.over_tolerance);
   state.counters["xcheck_max_m"] = report.cross_check.max_abs_diff_m;
   state.counters["fcl_errors"] = static_cast<double>(report.fcl_errors.size());
+  for (int k = 0; k < analysis::collisions::kNumEventKinds; ++k) {
+    std::fprintf(stderr, "events: %s: %lld\n",
+                 analysis::collisions::ToString(static_cast<analysis::collisions::EventKind>(k)),
+                 report.summary.events[k]);
+  }
   // Disagreements with the simulator are findings: show them.
   for (const std::string& f : report.cross_check.findings) std::fprintf(stderr, "cross-check: %s\n", f.c_str());
 }
