@@ -4,6 +4,7 @@
 #   proofs     (Z3 proofs of the priority layer) <- policy
 #   properties (RapidCheck property suite)    <- policy
 #   optimality (assignment, coalition ILP, time-extended plan, team sizes, oracle, gap) <- run
+#   specifications (STL safety specifications, robustness per episode) <- run
 # Rooms to come (collisions, specifications/falsification) join the same way.
 function(tihdp_analysis_room name)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
@@ -31,6 +32,25 @@ tihdp_analysis_room(optimality)
 target_link_libraries(tihdp_analysis_optimality PUBLIC tihdp_analysis_run Eigen3::Eigen
                       PRIVATE PkgConfig::CBC PkgConfig::IPOPT)
 
+# Signal temporal logic specifications over rollouts; yaml-cpp (spec files) private to the room.
+# The shipped default_specs.yaml is compiled in (LoadSpecifications("default")): read at
+# configure time, re-read when it changes.
+tihdp_analysis_room(specifications)
+set(tihdp_default_specs ${CMAKE_CURRENT_SOURCE_DIR}/specifications/default_specs.yaml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${tihdp_default_specs})
+file(READ ${tihdp_default_specs} tihdp_default_specs_text)
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/specifications_default.cpp CONTENT
+  "// Generated from analysis/specifications/default_specs.yaml by analysis/CMakeLists.txt.
+#include \"analysis/specifications/spec_file.h\"
+namespace analysis::specifications {
+std::string_view DefaultSpecificationsYaml() {
+  return R\"tihdp_yaml(@tihdp_default_specs_text@)tihdp_yaml\";
+}
+}  // namespace analysis::specifications
+" @ONLY)
+target_sources(tihdp_analysis_specifications PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/specifications_default.cpp)
+target_link_libraries(tihdp_analysis_specifications PUBLIC tihdp_analysis_run PRIVATE yaml-cpp)
+
 # RapidCheck generators and properties of the priority layer, shared by the GoogleTest suite
 # and the user-facing Catch2 runner `tihdp-props`.
 add_subdirectory(properties)
@@ -38,4 +58,5 @@ add_subdirectory(properties)
 # Everything above, for the layers that use all of analysis (reports, apps).
 add_library(tihdp_analysis INTERFACE)
 target_link_libraries(tihdp_analysis INTERFACE tihdp_analysis_run tihdp_analysis_monitors
-                      tihdp_analysis_proofs tihdp_analysis_optimality)
+                      tihdp_analysis_proofs tihdp_analysis_optimality
+                      tihdp_analysis_specifications)
