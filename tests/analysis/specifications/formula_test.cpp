@@ -80,15 +80,15 @@ TEST(FormulaRobustnessTest, AlwaysAndEventuallyOverTheWholeTrace) {
 
 TEST(FormulaRobustnessTest, BoundedWindowsAreRelativeAndInclusive) {
   // t = 0, 0.1, ..., 0.5
-  const Trace t = MakeTrace({0.5, 0.4, 0.1, 0.3, 0.9, 0.0});
+  const Trace t = MakeTrace({0.5, 0.4, 0.1, 0.05, 0.9, 0.0});
   // [0.1, 0.3] from t = 0: samples 1..3 (0.3 included although 3 * 0.1 != 0.3 exactly)
-  EXPECT_DOUBLE_EQ(Rho("always[0.1, 0.3] robot_robot_clearance_m >= 0", t), 0.1);
+  EXPECT_DOUBLE_EQ(Rho("always[0.1, 0.3] robot_robot_clearance_m >= 0", t), 0.05);
   EXPECT_DOUBLE_EQ(Rho("eventually[0.1, 0.3] robot_robot_clearance_m >= 0", t), 0.4);
   EXPECT_DOUBLE_EQ(Rho("eventually[0.4, 0.4] robot_robot_clearance_m >= 0", t), 0.9);
   EXPECT_DOUBLE_EQ(Rho("always[0, inf] robot_robot_clearance_m >= 0", t), 0.0);
   // Nested: at every k in [0, 0.2], something >= 0.3 within the next 0.1 s.
-  // k=0: max(0.5,0.4)=0.5; k=1: max(0.4,0.1)=0.4; k=2: max(0.1,0.3)=0.3 -> min 0.3; minus 0.3 = 0
-  EXPECT_NEAR(Rho("always[0, 0.2] eventually[0, 0.1] robot_robot_clearance_m >= 0.3", t), 0.0, 1e-12);
+  // k=0: max(0.5,0.4)=0.5; k=1: max(0.4,0.1)=0.4; k=2: max(0.1,0.05)=0.1 -> min 0.1; minus 0.3
+  EXPECT_NEAR(Rho("always[0, 0.2] eventually[0, 0.1] robot_robot_clearance_m >= 0.3", t), -0.2, 1e-12);
   // A window past the end holds no sample.
   EXPECT_EQ(Rho("always[1, 2] robot_robot_clearance_m >= 0", t), kInf);
   EXPECT_EQ(Rho("eventually[1, 2] robot_robot_clearance_m >= 0", t), -kInf);
@@ -103,6 +103,10 @@ TEST(FormulaRobustnessTest, Until) {
   EXPECT_NEAR(Rho("robot_robot_clearance_m >= 0.2 until[0, 0.1] delivered_fraction >= 1", t), -1.0, 1e-12);
   // p fails before q: p: x >= 0.45 holds at 0 only -> j=2: min(0, min(0.05, -0.05)) = -0.05
   EXPECT_NEAR(Rho("robot_robot_clearance_m >= 0.45 until delivered_fraction >= 1", t), -0.05, 1e-12);
+  // p must hold from t_k on, also before the window opens: p fails at 0.1, q holds from 0.2.
+  const Trace late = MakeTrace({0.5, 0.1, 0.3, 0.3}, {0, 0, 1, 1});
+  EXPECT_NEAR(Rho("robot_robot_clearance_m >= 0.2 until[0.2, 0.3] delivered_fraction >= 1", late), -0.1, 1e-12);
+  EXPECT_NEAR(Rho("robot_robot_clearance_m >= 0.05 until[0.2, 0.3] delivered_fraction >= 1", late), 0.0, 1e-12);
 }
 
 TEST(FormulaRobustnessTest, ViolationTimes) {
