@@ -88,7 +88,16 @@ TEST(SpecificationCheckerTest, AFreshRunAndItsRolloutFileGiveTheSameReport) {
     writer.Flush();
   }
   const SpecReport file = CheckRolloutFile(path, specs);
+  // One episode directly, as a falsifier would: MakeTrace + Robustness.
+  const sim::Rollout rollout = sim::ReadRolloutFile(path);
   std::filesystem::remove(path);
+  ASSERT_EQ(rollout.episodes.size(), 4u);
+  const Trace trace = MakeTrace(m, rollout.episodes[2]);
+  EXPECT_EQ(trace.size(), m.episode_steps + 1);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_DOUBLE_EQ(Robustness(specs.specs[static_cast<std::size_t>(k)].formula, trace),
+                     file.results[static_cast<std::size_t>(2 * 3 + k)].robustness);
+  }
 
   ASSERT_EQ(fresh.results.size(), 4u * 3);
   ASSERT_EQ(file.results.size(), fresh.results.size());
