@@ -5,7 +5,8 @@
 #   properties (RapidCheck property suite)    <- policy
 #   optimality (assignment, coalition ILP, time-extended plan, team sizes, oracle, gap) <- run
 #   collisions (FCL collision audit of rollouts) <- run
-# Rooms to come (specifications/falsification) join the same way.
+#   specifications (STL safety specifications, robustness per episode) <- run
+# The room to come (falsification) joins the same way.
 function(tihdp_analysis_room name)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
   add_library(tihdp_analysis_${name} ${srcs})
@@ -40,6 +41,25 @@ file(GLOB collisions_detail CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/collis
 target_sources(tihdp_analysis_collisions PRIVATE ${collisions_detail})
 target_link_libraries(tihdp_analysis_collisions PUBLIC tihdp_analysis_run PRIVATE fcl)
 
+# Signal temporal logic specifications over rollouts; yaml-cpp (spec files) private to the room.
+# The shipped default_specs.yaml is compiled in (LoadSpecifications("default")): read at
+# configure time, re-read when it changes.
+tihdp_analysis_room(specifications)
+set(tihdp_default_specs ${CMAKE_CURRENT_SOURCE_DIR}/specifications/default_specs.yaml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${tihdp_default_specs})
+file(READ ${tihdp_default_specs} tihdp_default_specs_text)
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/specifications_default.cpp CONTENT
+  "// Generated from analysis/specifications/default_specs.yaml by analysis/CMakeLists.txt.
+#include \"analysis/specifications/spec_file.h\"
+namespace analysis::specifications {
+std::string_view DefaultSpecificationsYaml() {
+  return R\"tihdp_yaml(@tihdp_default_specs_text@)tihdp_yaml\";
+}
+}  // namespace analysis::specifications
+" @ONLY)
+target_sources(tihdp_analysis_specifications PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/specifications_default.cpp)
+target_link_libraries(tihdp_analysis_specifications PUBLIC tihdp_analysis_run PRIVATE yaml-cpp)
+
 # RapidCheck generators and properties of the priority layer, shared by the GoogleTest suite
 # and the user-facing Catch2 runner `tihdp-props`.
 add_subdirectory(properties)
@@ -48,4 +68,4 @@ add_subdirectory(properties)
 add_library(tihdp_analysis INTERFACE)
 target_link_libraries(tihdp_analysis INTERFACE tihdp_analysis_run tihdp_analysis_monitors
                       tihdp_analysis_proofs tihdp_analysis_optimality
-                      tihdp_analysis_collisions)
+                      tihdp_analysis_collisions tihdp_analysis_specifications)
