@@ -1,137 +1,145 @@
-// `tihdp audit`: audits that need more than the monitors. `audit optimality` compares the
-// allocation of teams (scripted, learned, the oracle) with the optimal coalition assignment
-// when weights are known (analysis/optimality/gap.h), on fresh runs or recorded rollouts, prints
-// a summary and writes JSON for reports. Exit codes: 0 done, 2 bad input.
+// `tihdp audit`: audits of teams and rollouts (apps/audit_inputs.h says what they read).
+//   optimality   the allocation against the optimal coalition assignment when weights are
+//                known (analysis/optimality/gap.h); exit 0 done, 2 bad input.
+//   collisions   the FCL collision audit (analysis/collisions/audit.h); exit 1 on a contact,
+//                penetration, tunnelling pass, cross-check disagreement or FCL error.
+//   specs        STL safety specifications (analysis/specifications); exit 1 on a violation.
+// Every subcommand prints a summary and writes JSON for reports.
 
-#include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <memory>
 
+#include "analysis/collisions/audit.h"
 #include "analysis/optimality/gap.h"
-#include "apps/commands.h"
-#include "apps/interrupt.h"
-#include "apps/progress.h"
+#include "analysis/specifications/checker.h"
+#include "analysis/specifications/spec_file.h"
+#include "apps/audit_inputs.h"
 #include "model/builtin_scenarios.h"
-#include "model/error.h"
 #include "reports/optimality_report.h"
 #include "reports/output.h"
-#include "sim/rollout_io.h"
+#include "reports/safety_report.h"
 
 namespace apps {
 namespace {
 
-constexpr const char* kPrefix = "tihdp audit optimality: ";
-
 struct OptimalityArgs {
-  std::vector<std::string> rollouts;
-  std::vector<std::string> teams;
-  std::vector<std::string> policies;
-  std::vector<std::string> scenarios;
-  int episodes = 128;
-  std::uint64_t seed = 1;
-  TeamArgs team_args;
-  int threads = 1;
-  int batch = 256;
+  AuditInputArgs in;
   int decision_period = analysis::optimality::GapOptions{}.decision_period_steps;
   double ilp_time_limit = analysis::optimality::CoalitionOptions{}.time_limit_s;
   std::string json = "out/audit/optimality.json";
-  bool quiet = false;
   std::string command;
 };
 
+struct CollisionArgs {
+  AuditInputArgs in;
+  std::string footprint = "disc";
+  bool no_ccd = false;
+  double penetration_tol = analysis::collisions::CollisionOptions{}.penetration_tolerance_m;
+  double near_miss = analysis::collisions::CollisionOptions{}.near_miss_m;
+  std::string json = "out/audit/collisions.json";
+  std::string command;
+};
+
+struct SpecArgs {
+  AuditInputArgs in;
+  std::string spec = "default";
+  std::string json = "out/audit/specifications.json";
+  std::string command;
+};
+
+// The JSON's place is checked before any work, like every other input.
+bool JsonWritable(const std::string& path, const char* prefix) {
+  if (path.empty()) return true;
+  if (const std::string why = reports::CheckWritable(path); !why.empty()) {
+    std::fprintf(stderr, "%s--json: %s\n", prefix, why.c_str());
+    return false;
+  }
+  return true;
+}
+
 int RunOptimality(const OptimalityArgs& a) {
-  analysis::optimality::GapOptions gap;
+  constexpr const char* kPrefix = "tihdp audit optimality: ";
+  namespace opt = analysis::optimality;
+  opt::GapOptions gap;
   gap.decision_period_steps = a.decision_period;
   gap.ilp.time_limit_s = a.ilp_time_limit;
-  // Inputs are checked before the first episode: a typo must not cost a run.
-  std::vector<std::string> scenario_names = a.scenarios;
-  std::vector<std::string> team_names = a.teams;
-  if (a.rollouts.empty() || !a.teams.empty() || !a.policies.empty() || !a.scenarios.empty()) {
-    if (scenario_names.empty()) scenario_names = {"eval_2L1M1H_3R"};
-    if (team_names.empty() && a.policies.empty()) team_names = {"greedy", "prioritized", "oracle"};
-  }
-  std::vector<model::Model> models;
+  const std::optional<AuditInputs> in = ResolveAuditInputs(a.in, {"greedy", "prioritized", "oracle"}, kPrefix);
+  if (!in || !JsonWritable(a.json, kPrefix)) return 2;
+  auto run = RunAudit<opt::GapReport>(
+      a.in, *in, kPrefix, "optimality",
+      [&](const std::string& path) { return opt::AnalyzeRolloutFile(path, gap); },
+      [&](const model::Model& m, const policy::TeamSpec& s, analysis::RunOptions o) {
+        return opt::AnalyzeTeam(m, s, std::move(o), gap);
+      });
+  if (const int* rc = std::get_if<int>(&run)) return *rc;
+  const auto& results = std::get<std::vector<opt::GapReport>>(run);
+  std::cout << reports::FormatGapSummary(results);
+  return WriteAuditJson(a.json, reports::GapReportsToJson(results, {a.command, NowUtc()}), kPrefix) ? 0 : 2;
+}
+
+int RunCollisions(const CollisionArgs& a) {
+  constexpr const char* kPrefix = "tihdp audit collisions: ";
+  namespace col = analysis::collisions;
+  col::CollisionOptions options;
+  options.footprint = a.footprint == "box" ? col::Footprint::kBox : col::Footprint::kDisc;
+  options.ccd = !a.no_ccd;
+  options.penetration_tolerance_m = a.penetration_tol;
+  options.near_miss_m = a.near_miss;
   try {
-    for (const std::string& s : scenario_names) models.push_back(model::Compile(model::LoadScenario(s)));
-  } catch (const model::SpecError& e) {
-    std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
-    return 2;
-  }
-  std::vector<std::pair<policy::TeamSpec, std::string>> teams;  // spec, label
-  for (const std::string& t : team_names) {
-    std::optional<policy::TeamSpec> spec = MakeTeamSpec(a.team_args, t, a.seed, kPrefix);
-    if (!spec) return 2;
-    teams.emplace_back(*spec, t);
-  }
-  for (const std::string& file : a.policies) {
-    std::optional<PolicyTeam> team = MakePolicyTeam(a.team_args, file, a.seed, kPrefix);
-    if (!team) return 2;
-    for (const model::Model& m : models) {
-      const std::optional<std::string> why = PolicyApplicability(*team, m, kPrefix);
-      if (!why) return 2;
-      if (!why->empty()) {
-        std::fprintf(stderr, "%spolicy file '%s': not applicable to %s: %s\n", kPrefix, file.c_str(),
-                     m.spec.name.c_str(), why->c_str());
-        return 2;
-      }
-    }
-    teams.emplace_back(team->spec, team->label);
-  }
-  for (const std::string& path : a.rollouts) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) {
-      std::fprintf(stderr, "%s%s: not a readable rollout file\n", kPrefix, path.c_str());
-      return 2;
-    }
-  }
-  if (!a.json.empty()) {
-    if (const std::string why = reports::CheckWritable(a.json); !why.empty()) {
-      std::fprintf(stderr, "%s--json: %s\n", kPrefix, why.c_str());
-      return 2;
-    }
-  }
-  const InterruptGuard interrupt;
-  std::vector<analysis::optimality::GapReport> results;
-  try {
-    for (const std::string& path : a.rollouts) {
-      if (!a.quiet) std::fprintf(stderr, "audit %s ...\n", path.c_str());
-      results.push_back(analysis::optimality::AnalyzeRolloutFile(path, gap));
-    }
-    for (const model::Model& m : models) {
-      for (const auto& [spec, label] : teams) {
-        Progress bar("optimality " + label + " on " + m.spec.name, !a.quiet);
-        analysis::RunOptions o = MakeRunOptions(a.episodes, a.seed, a.threads, a.batch);
-        o.progress = [&bar, &interrupt](double f) {
-          interrupt.ThrowIfInterrupted();
-          bar.Update(f);
-        };
-        results.push_back(analysis::optimality::AnalyzeTeam(m, spec, o, gap));
-        bar.Finish();
-      }
-    }
-  } catch (const Interrupted& e) {
-    std::fprintf(stderr, "%sinterrupted: nothing written\n", kPrefix);
-    return 128 + e.signal();
-  } catch (const sim::RolloutError& e) {
-    std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
-    return 2;
-  } catch (const model::SpecError& e) {
-    std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
-    return 2;
+    const model::Model probe = model::Compile(model::LoadScenario("eval_2L1M1H_3R"));
+    col::CollisionAuditor check(probe, options);  // the options' own checks, before any work
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
     return 2;
   }
-  std::cout << reports::FormatGapSummary(results);
-  if (!a.json.empty()) {
-    try {
-      reports::WriteFileAtomic(a.json, reports::GapReportsToJson(results, {a.command, NowUtc()}));
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
-      return 2;
-    }
-    std::cout << "json: " << a.json << "\n";
+  const std::optional<AuditInputs> in = ResolveAuditInputs(a.in, {"greedy", "prioritized", "oracle"}, kPrefix);
+  if (!in || !JsonWritable(a.json, kPrefix)) return 2;
+  auto run = RunAudit<col::CollisionReport>(
+      a.in, *in, kPrefix, "collisions",
+      [&](const std::string& path) { return col::AnalyzeRolloutFile(path, options); },
+      [&](const model::Model& m, const policy::TeamSpec& s, analysis::RunOptions o) {
+        col::CollisionReport r = col::AnalyzeTeam(m, s, std::move(o), options);
+        r.team = policy::Describe(s);
+        return r;
+      });
+  if (const int* rc = std::get_if<int>(&run)) return *rc;
+  const auto& results = std::get<std::vector<col::CollisionReport>>(run);
+  std::cout << reports::FormatCollisionSummary(results);
+  if (!WriteAuditJson(a.json, reports::CollisionReportsToJson(results, {a.command, NowUtc()}), kPrefix)) {
+    return 2;
+  }
+  for (const col::CollisionReport& r : results) {
+    if (!r.clean()) return 1;
+  }
+  return 0;
+}
+
+int RunSpecs(const SpecArgs& a) {
+  constexpr const char* kPrefix = "tihdp audit specs: ";
+  namespace spec = analysis::specifications;
+  spec::SpecificationSet specs;
+  try {
+    specs = spec::LoadSpecifications(a.spec);
+  } catch (const std::invalid_argument& e) {  // SpecFileError: file:line: field: reason
+    std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
+    return 2;
+  }
+  const std::optional<AuditInputs> in = ResolveAuditInputs(a.in, {"greedy", "prioritized", "oracle"}, kPrefix);
+  if (!in || !JsonWritable(a.json, kPrefix)) return 2;
+  auto run = RunAudit<spec::SpecReport>(
+      a.in, *in, kPrefix, "specs",
+      [&](const std::string& path) { return spec::CheckRolloutFile(path, specs); },
+      [&](const model::Model& m, const policy::TeamSpec& s, analysis::RunOptions o) {
+        spec::SpecReport r = spec::CheckTeam(m, s, std::move(o), specs);
+        r.team = policy::Describe(s);
+        return r;
+      });
+  if (const int* rc = std::get_if<int>(&run)) return *rc;
+  const auto& results = std::get<std::vector<spec::SpecReport>>(run);
+  std::cout << reports::FormatSpecSummary(results);
+  if (!WriteAuditJson(a.json, reports::SpecReportsToJson(results, {a.command, NowUtc()}), kPrefix)) return 2;
+  for (const spec::SpecReport& r : results) {
+    if (r.total_violations() > 0) return 1;
   }
   return 0;
 }
@@ -149,30 +157,7 @@ void AddOptimality(CLI::App* audit, const std::string& command_line, int* exit_c
       "  tihdp audit optimality --policy policies/tihdp/policy.pt -s eval_3L1M1H_3R\n"
       "  tihdp audit optimality --rollouts out/rollouts/train-greedy-seed1.jsonl\n"
       "Exit codes: 0 done, 2 bad input.");
-  cmd->add_option("--rollouts", args->rollouts, "Recorded rollout files to audit (JSON Lines)")
-      ->allow_extra_args(false)
-      ->delimiter(',');
-  cmd->add_option("-t,--team", args->teams,
-                  "Teams to run fresh (repeatable or a comma list; default greedy, prioritized, "
-                  "oracle unless --policy or only --rollouts is given)")
-      ->allow_extra_args(false)
-      ->delimiter(',');
-  AddPolicyOption(cmd, args->policies, "Trained policy files to run fresh (repeatable or a comma list)");
-  cmd->add_option("-s,--scenario", args->scenarios,
-                  "Scenarios of the fresh runs (names or YAML files; default eval_2L1M1H_3R)")
-      ->allow_extra_args(false)
-      ->delimiter(',');
-  cmd->add_option("-n,--episodes", args->episodes, "Fresh episodes per team and scenario")
-      ->transform(DecimalInRange(1, 1000000))
-      ->capture_default_str();
-  AddSeedOption(cmd, args->seed, "Random seed of the fresh runs");
-  AddTeamOptions(cmd, args->team_args);
-  cmd->add_option("-j,--threads", args->threads, "Simulator threads")
-      ->transform(DecimalInRange(1, 256))
-      ->capture_default_str();
-  cmd->add_option("--batch", args->batch, "Environments stepped together")
-      ->transform(DecimalInRange(1, 65536))
-      ->capture_default_str();
+  AddAuditInputOptions(cmd, args->in, "greedy, prioritized, oracle");
   cmd->add_option("--decision-period", args->decision_period,
                   "Compare the allocation every this many control steps")
       ->transform(DecimalInRange(1, 100000))
@@ -184,10 +169,63 @@ void AddOptimality(CLI::App* audit, const std::string& command_line, int* exit_c
       ->capture_default_str();
   cmd->add_option("--json", args->json, "Write the results as JSON here ('' to skip)")
       ->capture_default_str();
-  cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
   cmd->callback([args, exit_code, &command_line]() {
     args->command = command_line;
     *exit_code = RunOptimality(*args);
+  });
+}
+
+void AddCollisions(CLI::App* audit, const std::string& command_line, int* exit_code) {
+  auto args = std::make_shared<CollisionArgs>();
+  CLI::App* cmd = audit->add_subcommand(
+      "collisions",
+      "Audit rollouts for collisions with FCL: robot-robot, robot vs objects other than its "
+      "target, object-object and wall contacts, leaving the arena, penetration, tunnelling "
+      "between frames (continuous collision), near misses, minimum clearances, and FCL's "
+      "distances cross-checked against the simulator's.\n"
+      "Examples:\n"
+      "  tihdp audit collisions -t greedy -s eval_3L2M1H_4R -n 128\n"
+      "  tihdp audit collisions --rollouts out/r.jsonl --footprint box\n"
+      "Exit codes: 0 clean, 1 a contact, penetration, tunnelling pass, disagreement or FCL "
+      "error, 2 bad input.");
+  AddAuditInputOptions(cmd, args->in, "greedy, prioritized, oracle");
+  cmd->add_option("--footprint", args->footprint,
+                  "Robot geometry: the simulator's disc, or the Waffle Pi footprint box (stricter)")
+      ->check(CLI::IsMember({"disc", "box"}))
+      ->capture_default_str();
+  cmd->add_flag("--no-ccd", args->no_ccd, "Check frames only (no continuous collision between them)");
+  cmd->add_option("--penetration-tol", args->penetration_tol, "Overlap (m) beyond which a contact is a penetration")
+      ->check(FiniteTolerance(/*positive=*/false))
+      ->capture_default_str();
+  cmd->add_option("--near-miss", args->near_miss, "Clearance (m) below which a pass is a near miss")
+      ->check(FiniteTolerance(/*positive=*/false))
+      ->capture_default_str();
+  cmd->add_option("--json", args->json, "Write the results as JSON here ('' to skip)")
+      ->capture_default_str();
+  cmd->callback([args, exit_code, &command_line]() {
+    args->command = command_line;
+    *exit_code = RunCollisions(*args);
+  });
+}
+
+void AddSpecs(CLI::App* audit, const std::string& command_line, int* exit_code) {
+  auto args = std::make_shared<SpecArgs>();
+  CLI::App* cmd = audit->add_subcommand(
+      "specs",
+      "Check safety specifications (signal temporal logic with quantitative robustness, a YAML "
+      "file; 'default' is analysis/specifications/default_specs.yaml) on rollouts: robustness per "
+      "episode and specification, negative = violated, with its time.\n"
+      "Examples:\n"
+      "  tihdp audit specs -t greedy -s eval_3L2M1H_4R\n"
+      "  tihdp audit specs --spec my_specs.yaml --rollouts out/r.jsonl\n"
+      "Exit codes: 0 every specification held, 1 a violation, 2 bad input.");
+  AddAuditInputOptions(cmd, args->in, "greedy, prioritized, oracle");
+  cmd->add_option("--spec", args->spec, "Specification file, or 'default'")->capture_default_str();
+  cmd->add_option("--json", args->json, "Write the results as JSON here ('' to skip)")
+      ->capture_default_str();
+  cmd->callback([args, exit_code, &command_line]() {
+    args->command = command_line;
+    *exit_code = RunSpecs(*args);
   });
 }
 
@@ -195,9 +233,12 @@ void AddOptimality(CLI::App* audit, const std::string& command_line, int* exit_c
 
 void AddAuditCommand(CLI::App& app, const std::string& command_line, int* exit_code) {
   CLI::App* audit = app.add_subcommand(
-      "audit", "Audits of teams and rollouts: optimality of the allocation (more to come)");
+      "audit", "Audits of teams and rollouts: optimality of the allocation, collisions (FCL), "
+               "safety specifications (STL)");
   audit->require_subcommand(1);
   AddOptimality(audit, command_line, exit_code);
+  AddCollisions(audit, command_line, exit_code);
+  AddSpecs(audit, command_line, exit_code);
 }
 
 }  // namespace apps

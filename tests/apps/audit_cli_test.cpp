@@ -88,3 +88,54 @@ TEST(AuditCliTest, BadInputExitsTwoNamingIt) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(AuditCliTest, CollisionsOfARunAndARolloutWithExitCodes) {
+  const std::string dir = FreshDir("audit_collisions");
+  // Greedy robots on the 4-robot scenario touch each other and non-target objects: exit 1.
+  auto r = RunTihdp("audit collisions -q -n 2 -t greedy -s eval_3L2M1H_4R --json " + dir + "/c.json");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("collisions: greedy on eval_3L2M1H_4R (fresh run), 2 episodes, 802 frames, "
+                                  "footprint disc, CCD on"));
+  EXPECT_THAT(r.output, HasSubstr("FCL vs simulator distances: "));
+  EXPECT_THAT(r.output, HasSubstr(" 0 over 1e-06 m"));
+  EXPECT_THAT(r.output, HasSubstr("FAIL: collisions or disagreements found (exit 1)"));
+  const nlohmann::json j = ReadJson(dir + "/c.json");
+  EXPECT_EQ(j["format"], "tihdp-collisions");
+  EXPECT_EQ(j["verdict"], "fail");
+  EXPECT_EQ(j["inputs"][0]["series"].size(), 2u);
+  EXPECT_GT(j["inputs"][0]["events"].size(), 0u);
+  // A rollout with one robot and one object that it pushes to its goal: clean, exit 0.
+  std::ofstream(dir + "/one.yaml") << "version: 1\nname: one_robot\nrobots: {count: 1}\n"
+                                      "objects: {light: 1}\ntask: {episode_steps: 100}\n";
+  ASSERT_EQ(RunTihdp("rollout -q -s " + dir + "/one.yaml -t greedy -n 1 -o " + dir + "/one.jsonl").exit_code, 0);
+  r = RunTihdp("audit collisions -q --rollouts " + dir + "/one.jsonl --json ''");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("PASS"));
+  r = RunTihdp("audit collisions -q -n 1 --footprint round");
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST(AuditCliTest, SpecificationsWithExitCodesAndSpecFileErrors) {
+  const std::string dir = FreshDir("audit_specs");
+  std::ofstream(dir + "/loose.yaml") << "version: 1\nspecifications:\n"
+                                        "  - name: far_from_walls\n"
+                                        "    formula: \"always (wall_clearance_m >= -1)\"\n";
+  auto r = RunTihdp("audit specs -q -n 2 -t greedy --spec " + dir + "/loose.yaml --json " + dir + "/s.json");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("PASS: every specification held"));
+  EXPECT_EQ(ReadJson(dir + "/s.json")["verdict"], "pass");
+  r = RunTihdp("audit specs -q -n 2 -t greedy --json ''");  // the default specifications
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("delivered_in_40s"));
+  std::ofstream(dir + "/bad.yaml") << "version: 1\nspecifications:\n"
+                                      "  - name: typo\n"
+                                      "    formula: \"always (clearence >= 0)\"\n";
+  r = RunTihdp("audit specs -q -n 1 --spec " + dir + "/bad.yaml");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr(dir + "/bad.yaml:4: specifications[0].formula:"));
+  EXPECT_THAT(r.output, HasSubstr("unknown signal 'clearence'"));
+}
+
+}  // namespace
