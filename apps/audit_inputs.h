@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <stdexcept>
 #include <variant>
 #include <vector>
 
@@ -55,8 +56,9 @@ std::optional<AuditInputs> ResolveAuditInputs(const AuditInputArgs& args,
 
 /// Runs `file(path)` for every rollout and `fresh(model, spec, options)` for every (scenario,
 /// team), with a progress bar and Ctrl-C; bad input (a corrupt rollout, a bad scenario, an
-/// invalid record) prints "<prefix><reason>". @return the results, or the exit code (2, or
-/// 128 + signal).
+/// invalid record, named with its file) prints "<prefix><reason>". @return the results, or the
+/// exit code: 2 bad input, 1 a run that stopped ("<prefix>the run stopped: <reason>"),
+/// 128 + signal.
 template <typename Result>
 std::variant<std::vector<Result>, int> RunAudit(
     const AuditInputArgs& args, const AuditInputs& in, const char* prefix, const std::string& what,
@@ -67,7 +69,13 @@ std::variant<std::vector<Result>, int> RunAudit(
   try {
     for (const std::string& path : in.rollouts) {
       if (!args.quiet) std::fprintf(stderr, "%s %s ...\n", what.c_str(), path.c_str());
-      results.push_back(file(path));
+      try {
+        results.push_back(file(path));
+      } catch (const std::invalid_argument& e) {  // a malformed record: name the file
+        const std::string why = e.what();
+        throw std::invalid_argument(why.rfind(path, 0) == 0 ? why : path + ": " + why);
+      }
+      interrupt.ThrowIfInterrupted();
     }
     for (const model::Model& m : in.models) {
       for (const auto& [spec, label] : in.teams) {
@@ -93,6 +101,9 @@ std::variant<std::vector<Result>, int> RunAudit(
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "%s%s\n", prefix, e.what());
     return 2;
+  } catch (const std::exception& e) {  // a run that stopped (e.g. the simulator's NaN guard)
+    std::fprintf(stderr, "%sthe run stopped: %s\n", prefix, e.what());
+    return 1;
   }
   return results;
 }

@@ -1,6 +1,7 @@
 // `tihdp audit`: audits of teams and rollouts (apps/audit_inputs.h says what they read).
 //   optimality   the allocation against the optimal coalition assignment when weights are
 //                known (analysis/optimality/gap.h); exit 0 done, 2 bad input.
+// A fresh run that stops (the simulator's non-finite guard) exits 1 in every subcommand.
 //   collisions   the FCL collision audit (analysis/collisions/audit.h); exit 1 on a contact,
 //                penetration, tunnelling pass, cross-check disagreement or FCL error.
 //   specs        STL safety specifications (analysis/specifications); exit 1 on a violation.
@@ -85,11 +86,10 @@ int RunCollisions(const CollisionArgs& a) {
   options.ccd = !a.no_ccd;
   options.penetration_tolerance_m = a.penetration_tol;
   options.near_miss_m = a.near_miss;
-  try {
-    const model::Model probe = model::Compile(model::LoadScenario("eval_2L1M1H_3R"));
-    col::CollisionAuditor check(probe, options);  // the options' own checks, before any work
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
+  if (!(a.near_miss > options.contact_tolerance_m && a.near_miss <= options.broadphase_margin_m)) {
+    std::fprintf(stderr, "%s--near-miss %g: must lie in (%g, %g] m (above the contact tolerance, "
+                 "within the broadphase margin)\n", kPrefix, a.near_miss, options.contact_tolerance_m,
+                 options.broadphase_margin_m);
     return 2;
   }
   const std::optional<AuditInputs> in = ResolveAuditInputs(a.in, {"greedy", "prioritized", "oracle"}, kPrefix);
@@ -156,7 +156,7 @@ void AddOptimality(CLI::App* audit, const std::string& command_line, int* exit_c
       "  tihdp audit optimality -t greedy -s eval_3L2M1H_4R -n 128\n"
       "  tihdp audit optimality --policy policies/tihdp/policy.pt -s eval_3L1M1H_3R\n"
       "  tihdp audit optimality --rollouts out/rollouts/train-greedy-seed1.jsonl\n"
-      "Exit codes: 0 done, 2 bad input.");
+      "Exit codes: 0 done, 1 a run stopped (non-finite state), 2 bad input.");
   AddAuditInputOptions(cmd, args->in, "greedy, prioritized, oracle");
   cmd->add_option("--decision-period", args->decision_period,
                   "Compare the allocation every this many control steps")
@@ -186,8 +186,8 @@ void AddCollisions(CLI::App* audit, const std::string& command_line, int* exit_c
       "Examples:\n"
       "  tihdp audit collisions -t greedy -s eval_3L2M1H_4R -n 128\n"
       "  tihdp audit collisions --rollouts out/r.jsonl --footprint box\n"
-      "Exit codes: 0 clean, 1 a contact, penetration, tunnelling pass, disagreement or FCL "
-      "error, 2 bad input.");
+      "Exit codes: 0 clean, 1 a contact, penetration, tunnelling pass, disagreement, FCL "
+      "error or a run that stopped, 2 bad input.");
   AddAuditInputOptions(cmd, args->in, "greedy, prioritized, oracle");
   cmd->add_option("--footprint", args->footprint,
                   "Robot geometry: the simulator's disc, or the Waffle Pi footprint box (stricter)")
@@ -218,7 +218,7 @@ void AddSpecs(CLI::App* audit, const std::string& command_line, int* exit_code) 
       "Examples:\n"
       "  tihdp audit specs -t greedy -s eval_3L2M1H_4R\n"
       "  tihdp audit specs --spec my_specs.yaml --rollouts out/r.jsonl\n"
-      "Exit codes: 0 every specification held, 1 a violation, 2 bad input.");
+      "Exit codes: 0 every specification held, 1 a violation or a run that stopped, 2 bad input.");
   AddAuditInputOptions(cmd, args->in, "greedy, prioritized, oracle");
   cmd->add_option("--spec", args->spec, "Specification file, or 'default'")->capture_default_str();
   cmd->add_option("--json", args->json, "Write the results as JSON here ('' to skip)")

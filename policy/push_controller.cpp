@@ -94,7 +94,7 @@ sim::Command PushObject(const model::Model& m, const sim::BatchState& s, int e, 
   return {v, omega};
 }
 
-void VirtualPushPosition(const sim::BatchState& s, int e, int i, int target, float lateral_offset_m,
+void VirtualPushPosition(const model::Model& m, const sim::BatchState& s, int e, int i, int target, float lateral_offset_m,
                          float& x, float& y) {
   const float zx = s.object_x(e, target), zy = s.object_y(e, target);
   float ux = s.goal_x(e, target) - zx, uy = s.goal_y(e, target) - zy;
@@ -104,8 +104,11 @@ void VirtualPushPosition(const sim::BatchState& s, int e, int i, int target, flo
   if (n < 1e-6f) return;
   ux /= n;
   uy /= n;
-  x += uy * lateral_offset_m;  // minus perp (-uy, ux) times the offset
-  y -= ux * lateral_offset_m;
+  // The offset clamped as PushObject clamps it, so that the point matches its geometry.
+  const float contact = m.object_radius_m + m.robot_radius_m;
+  const float o = std::clamp(lateral_offset_m, -0.9f * contact, 0.9f * contact);
+  x += uy * o;  // minus perp (-uy, ux) times the offset
+  y -= ux * o;
 }
 
 }  // namespace policy

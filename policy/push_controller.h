@@ -51,7 +51,7 @@ sim::Command PushObject(const model::Model& m, const sim::BatchState& s, int env
 /// The point robot `robot` steers by when it pushes `target` with `lateral_offset_m`: its
 /// position shifted back onto the object-goal line (the mean of these over a coalition is its
 /// CoalitionAim).
-void VirtualPushPosition(const sim::BatchState& s, int env, int robot, int target,
+void VirtualPushPosition(const model::Model& m, const sim::BatchState& s, int env, int robot, int target,
                          float lateral_offset_m, float& x, float& y);
 
 }  // namespace policy

@@ -153,8 +153,7 @@ std::string GapReportsToJson(const std::vector<GapReport>& reports, const GapMet
                            {"optimal_distance_m", detail::JsonNumber(d.optimal_distance_m)},
                            {"robots_agreeing", d.robots_agreeing},
                            {"team_optimal", d.team_optimal},
-                           {"status", std::string(ToString(d.solve.status))},
-                           {"seconds", d.solve.seconds}});
+                           {"solve", Solve(d.solve)}});
     }
     in["decisions"] = std::move(decisions);
     in["warnings"] = r.warnings;

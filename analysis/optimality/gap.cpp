@@ -70,7 +70,7 @@ Interval MeanOrNaN(const std::vector<double>& v) {
 }  // namespace
 
 GapAnalyzer::GapAnalyzer(const model::Model& model, GapOptions options)
-    : model_(model), options_(options), time_model_(CalibratedTimeModel(model)) {
+    : model_(model), options_(options) {
   if (options_.decision_period_steps < 1) {
     throw std::invalid_argument("decision period = " + std::to_string(options_.decision_period_steps) +
                                 " steps: must be >= 1");
@@ -79,6 +79,7 @@ GapAnalyzer::GapAnalyzer(const model::Model& model, GapOptions options)
   report_.num_robots = model.num_robots;
   report_.num_objects = model.num_objects;
   report_.robots_needed = DeriveTeamSizes(model);
+  time_model_ = CalibratedTimeModel(model, report_.robots_needed);
   report_.decision_period_steps = options_.decision_period_steps;
   report_.control_period_s = model.control_dt_s;
 }
@@ -87,6 +88,12 @@ GapAnalyzer::~GapAnalyzer() = default;
 
 void GapAnalyzer::BeginEpisode(const sim::EpisodeInfo& info) {
   const int M = model_.num_objects;
+  for (std::size_t l = 0; l < info.goal_x.size() && l < info.goal_y.size(); ++l) {
+    if (!std::isfinite(info.goal_x[l]) || !std::isfinite(info.goal_y[l])) {
+      throw std::invalid_argument("episode " + std::to_string(info.episode) + ": goal of object " +
+                                  std::to_string(l) + " is not finite");
+    }
+  }
   if (static_cast<int>(info.classes.size()) != M || static_cast<int>(info.goal_x.size()) != M ||
       static_cast<int>(info.goal_y.size()) != M) {
     throw std::invalid_argument("episode " + std::to_string(info.episode) + ": " +
@@ -133,6 +140,22 @@ void GapAnalyzer::Step(int env, int episode, const sim::StepRecord& step) {
                                   std::to_string(M) + ")");
     }
   }
+  // A non-finite pose would vanish inside min/max or reach the solvers unnamed: refused here.
+  const auto finite = [&](double v, const char* what, int k) {
+    if (!std::isfinite(v)) {
+      throw std::invalid_argument(Where(env, episode, step.t) + ": " + what + " " + std::to_string(k) +
+                                  " has a non-finite position (" + std::to_string(v) + ")");
+    }
+  };
+  for (int i = 0; i < N; ++i) {
+    finite(step.robots[i].x, "robot", i);
+    finite(step.robots[i].y, "robot", i);
+    finite(step.robots[i].theta, "robot", i);
+  }
+  for (int l = 0; l < M; ++l) {
+    finite(step.objects[l].x, "object", l);
+    finite(step.objects[l].y, "object", l);
+  }
   const double dt = model_.control_dt_s;
   if (step.t == 0) {
     // The oracle's plan from the initial state, through the same builder the oracle uses.
@@ -151,9 +174,14 @@ void GapAnalyzer::Step(int env, int episode, const sim::StepRecord& step) {
     c.goal_y = ep.info.goal_y;
     c.classes = ep.classes;
     sim::SetConfiguration(model_, s, 0, c);
-    const Plan plan =
-        SolveTimeExtendedPlan(BuildPlanProblem(time_model_, model_, s, 0, report_.robots_needed),
-                              options_.plan);
+    Plan plan;
+    try {
+      plan = SolveTimeExtendedPlan(BuildPlanProblem(time_model_, model_, s, 0, report_.robots_needed),
+                                   options_.plan);
+    } catch (const std::invalid_argument& e) {  // e.g. more robots than the plan handles
+      plan.info.status = SolveStatus::kError;
+      plan.info.message = e.what();
+    }
     ep.gap.oracle_solve = plan.info;
     ep.gap.oracle_planned = plan.num_planned;
     if (plan.info.status == SolveStatus::kOptimal || plan.info.status == SolveStatus::kFeasible) {
@@ -230,7 +258,8 @@ void GapAnalyzer::Decide(Open& ep, const sim::StepRecord& step) {
     const int theirs = static_cast<std::size_t>(i) < best.robot_object.size() ? best.robot_object[i] : -1;
     d.robots_agreeing += mine == theirs;
   }
-  d.team_optimal = d.team_served == d.optimal_served &&
+  // Only a proven optimum is a yardstick (Summarize leaves the other decisions out).
+  d.team_optimal = best.info.status == SolveStatus::kOptimal && d.team_served == d.optimal_served &&
                    std::abs(d.team_distance_m - d.optimal_distance_m) <=
                        1e-6 * std::max(1.0, d.optimal_distance_m);
   ++ep.gap.decisions;
@@ -275,17 +304,22 @@ GapSummary Summarize(const GapReport& r) {
   s.decisions = static_cast<int>(r.decisions.size());
   std::vector<double> served, dist, ilp;
   long long agree = 0;
+  int compared = 0;
   for (const DecisionGap& d : r.decisions) {
+    ilp.push_back(d.solve.seconds);
+    if (d.solve.status != SolveStatus::kOptimal) {
+      ++s.ilp_not_optimal;  // no proven optimum to compare with: counted, not compared
+      continue;
+    }
+    ++compared;
     served.push_back(d.optimal_served - d.team_served);
     if (d.team_served == d.optimal_served) dist.push_back(d.team_distance_m - d.optimal_distance_m);
-    ilp.push_back(d.solve.seconds);
     agree += d.robots_agreeing;
     s.optimal_rate += d.team_optimal;
-    s.ilp_not_optimal += d.solve.status != SolveStatus::kOptimal;
   }
-  if (s.decisions > 0) {
-    s.optimal_rate /= s.decisions;
-    s.agreement_rate = static_cast<double>(agree) / (static_cast<double>(s.decisions) * r.num_robots);
+  if (compared > 0) {
+    s.optimal_rate /= compared;
+    s.agreement_rate = static_cast<double>(agree) / (static_cast<double>(compared) * r.num_robots);
   }
   s.served_gap = MeanOrNaN(served);
   s.distance_gap_m = MeanOrNaN(dist);

@@ -75,6 +75,8 @@ struct EpisodeGap {
 struct GapSummary {
   int episodes = 0;
   int decisions = 0;
+  /// The rates and gaps below are over the decisions whose ILP was proven optimal; the others
+  /// are only counted (ilp_not_optimal).
   double agreement_rate = 0;      ///< Robots agreeing / robot-decisions.
   double optimal_rate = 0;        ///< Decisions whose allocation is optimal.
   Interval served_gap;            ///< optimal_served - team_served, per decision.
@@ -116,7 +118,8 @@ class GapAnalyzer final : public RunObserver {
   GapAnalyzer& operator=(const GapAnalyzer&) = delete;
   void BeginEpisode(const sim::EpisodeInfo& info) override;
   /// @throws std::invalid_argument if the record has no targets (internals), sizes differ
-  ///   from the model, or a class name is unknown, naming the episode and step.
+  ///   from the model, a position is not finite, or a class name is unknown, naming the
+  ///   episode and step.
   void Step(int env, int episode, const sim::StepRecord& step) override;
   void EndEpisode(int env, int episode, int steps) override;
   /// The report so far, with its summary. Episodes never ended are reported with a warning.

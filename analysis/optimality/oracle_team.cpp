@@ -15,8 +15,8 @@ OracleTeam::OracleTeam(const model::Model& model, int num_envs, OracleParams par
     : params_(params),
       num_robots_(model.num_robots),
       num_objects_(model.num_objects),
-      time_model_(CalibratedTimeModel(model)),
-      robots_needed_(DeriveTeamSizes(model)) {
+      robots_needed_(DeriveTeamSizes(model)),
+      time_model_(CalibratedTimeModel(model, robots_needed_)) {
   if (num_envs < 1) throw std::invalid_argument("OracleTeam: num_envs must be >= 1");
   envs_.resize(static_cast<std::size_t>(num_envs));
   target_.assign(static_cast<std::size_t>(num_envs) * num_robots_, -1);
@@ -152,7 +152,7 @@ void OracleTeam::Act(const model::Model& m, const sim::BatchState& s, sim::Actio
       for (int r = 0; r < n; ++r) {
         const int i = es.lanes[k][r];
         float vx = 0, vy = 0;
-        policy::VirtualPushPosition(s, e, i, l, LaneOffset(m, r, n), vx, vy);
+        policy::VirtualPushPosition(m, s, e, i, l, LaneOffset(m, r, n), vx, vy);
         aims[k].x += vx / n;
         aims[k].y += vy / n;
         all_pushing = all_pushing && target_[Index(e, i)] == l && push_[Index(e, i)].pushing;

@@ -69,8 +69,8 @@ class OracleTeam final : public policy::TeamPolicy {
 
   OracleParams params_;
   int num_robots_, num_objects_;
+  std::array<int, model::kNumWeightClasses> robots_needed_{};  // before time_model_: it uses them
   TimeModel time_model_;
-  std::array<int, model::kNumWeightClasses> robots_needed_{};
   std::vector<EnvState> envs_;
   std::vector<int> target_;
   std::vector<policy::PushState> push_;

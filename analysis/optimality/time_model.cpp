@@ -55,6 +55,11 @@ void RequirePositive(double v, const char* field) {
 //      that succeed, and a plan's makespan assumes every planned object is delivered.
 // Constants scale with the robot's top speed and yaw rate (the fit is for the defaults).
 TimeModel CalibratedTimeModel(const model::Model& m) {
+  return CalibratedTimeModel(m, m.class_robots_needed);
+}
+
+TimeModel CalibratedTimeModel(const model::Model& m,
+                              const std::array<int, model::kNumWeightClasses>& robots_needed) {
   constexpr double kTravelSpeedFactor = 1.0207;  // x max_speed_mps
   constexpr double kTurnSpeedFactor = 0.8975;    // x max_yaw_rate_radps
   constexpr double kApproachOverheadS = 3.51;
@@ -76,7 +81,7 @@ TimeModel CalibratedTimeModel(const model::Model& m) {
   tm.detour_back_m = contact;
   tm.goal_radius_m = m.goal_radius_m;
   for (int c = 0; c < model::kNumWeightClasses; ++c) {
-    const int k = m.class_robots_needed[c];
+    const int k = robots_needed[c];
     double v = 0;
     // Only coalitions of one and two were measured; a class needing more robots (a heavy
     // class in a team of >= 8) would be pushed by a row the scripted offsets do not lay out

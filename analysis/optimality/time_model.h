@@ -53,7 +53,12 @@ struct TimeModel {
   double detour_back_m = 0;
 };
 
-/// The calibrated model for `m`'s robots, objects and task.
+/// The calibrated model for `m`'s robots, objects and task, with push speeds for coalitions of
+/// `robots_needed[c]` robots per class (the sizes the plan uses, e.g. DeriveTeamSizes); a class
+/// whose coalition is not 1 or 2 robots (the measured ones) gets push speed 0 and is not planned.
+TimeModel CalibratedTimeModel(const model::Model& m,
+                              const std::array<int, model::kNumWeightClasses>& robots_needed);
+/// The same with the model's ceil(mu m g / F) sizes (model::Model::class_robots_needed).
 TimeModel CalibratedTimeModel(const model::Model& m);
 
 /// A planar robot pose (world frame).

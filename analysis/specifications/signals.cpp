@@ -75,6 +75,16 @@ Sample ComputeSignals(const model::Model& model, const sim::EpisodeInfo& info,
   bodies.reserve(static_cast<std::size_t>(N + M));
   for (const sim::RobotFrame& r : step.robots) bodies.push_back({r.x, r.y, r.vx, r.vy, rr});
   for (const sim::ObjectFrame& o : step.objects) bodies.push_back({o.x, o.y, o.vx, o.vy, ro});
+  // A NaN would vanish inside min/max and let a specification pass: refused, named.
+  for (std::size_t k = 0; k < bodies.size(); ++k) {
+    const Body& b = bodies[k];
+    if (!std::isfinite(b.x) || !std::isfinite(b.y) || !std::isfinite(b.vx) || !std::isfinite(b.vy)) {
+      const bool robot = static_cast<int>(k) < N;
+      throw std::invalid_argument(Where(info, step) + ": " + (robot ? "robot " : "object ") +
+                                  std::to_string(robot ? k : k - static_cast<std::size_t>(N)) +
+                                  " has a non-finite position or velocity");
+    }
+  }
 
   Sample s;
   s.fill(0);

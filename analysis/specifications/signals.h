@@ -62,7 +62,8 @@ struct Trace {
 /// (step.internals[i].target, if recorded) is excluded from its robot-object clearance (pushing
 /// is contact by design). A pair list that is empty (one robot, no objects) gives +infinity for
 /// its clearance.
-/// @throws std::invalid_argument if the record's sizes differ from the model, a class name is
+/// @throws std::invalid_argument if the record's sizes differ from the model, a position or
+///   velocity is not finite, a class name is
 ///   unknown or a target is out of range, naming the episode and step.
 Sample ComputeSignals(const model::Model& model, const sim::EpisodeInfo& info,
                       const sim::StepRecord& step, const SignalOptions& options = {});

@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -74,6 +75,18 @@ TEST(AuditCliTest, BadInputExitsTwoNamingIt) {
   r = RunTihdp("audit optimality -q --rollouts " + dir + "/corrupt.jsonl");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr(dir + "/corrupt.jsonl:"));
+  // A record error in a rollout file names the file (review finding).
+  ASSERT_EQ(RunTihdp("rollout -q -s eval_2L1M1H_3R -t greedy -n 1 -o " + dir + "/r.jsonl").exit_code, 0);
+  ASSERT_EQ(std::system(("sed -i '3s/\\[\\[[-0-9.e]*,/[[\"nan\",/' " + dir + "/r.jsonl").c_str()), 0);
+  for (const char* audit : {"optimality", "specs", "collisions"}) {
+    r = RunTihdp(std::string("audit ") + audit + " -q --json '' --rollouts " + dir + "/r.jsonl");
+    EXPECT_EQ(r.exit_code, 2) << audit << ": " << r.output;
+    EXPECT_THAT(r.output, HasSubstr(dir + "/r.jsonl")) << audit;
+    EXPECT_THAT(r.output, HasSubstr("non-finite")) << audit;
+  }
+  r = RunTihdp("audit collisions -q -n 1 --near-miss 0.5");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("--near-miss 0.5: must lie in"));
   r = RunTihdp("audit optimality -q -n 1 -s no_such_scenario");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr("no_such_scenario"));

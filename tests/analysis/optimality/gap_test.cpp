@@ -156,6 +156,22 @@ TEST(GapAnalyzerTest, BadRecordsAreRejectedNamingEpisodeAndStep) {
               ThrowsMessage<std::invalid_argument>(HasSubstr("decision period = 0 steps: must be >= 1")));
 }
 
+// A NaN position reached the ILP and failed there without episode or step (review finding).
+TEST(GapAnalyzerTest, ANonFinitePositionIsRefusedNamingEpisodeAndStep) {
+  const model::Model m = tihdp_testing::MakeModel(2, 1, 0, 1, 10);
+  GapAnalyzer a(m, {});
+  a.BeginEpisode(Info(2));
+  sim::StepRecord r = Record(4, {0, -1});
+  r.robots[1].y = std::nan("");
+  EXPECT_THAT([&] { a.Step(0, 2, r); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr(
+                  "episode 2 (env 0), step 4: robot 1 has a non-finite position")));
+  sim::EpisodeInfo bad = Info(5);
+  bad.goal_x[0] = INFINITY;
+  EXPECT_THAT([&] { a.BeginEpisode(bad); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("episode 5: goal of object 0 is not finite")));
+}
+
 TEST(GapAnalysisTest, AFreshRunAndItsRolloutFileGiveTheSameReport) {
   model::ScenarioSpec spec = model::LoadScenario("eval_3L2M1H_4R");
   spec.task.episode_steps = 120;

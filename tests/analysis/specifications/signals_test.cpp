@@ -113,3 +113,32 @@ TEST(SignalNamesTest, RoundTrip) {
 
 }  // namespace
 }  // namespace analysis::specifications
+
+namespace analysis::specifications {
+namespace {
+
+// A NaN position used to vanish inside min/max, so that a clearance specification passed on a
+// broken rollout (review finding): now it is refused, naming the body, episode and step.
+TEST(SignalsNonFiniteTest, ANonFinitePositionOrVelocityIsRefused) {
+  const model::Model m = model::Compile(model::LoadScenario("eval_2L1M1H_3R"));
+  sim::EpisodeInfo info;
+  info.episode = 3;
+  info.classes = {"light", "light", "medium", "heavy"};
+  info.goal_x.assign(4, 0);
+  info.goal_y.assign(4, 0);
+  sim::StepRecord step;
+  step.t = 7;
+  for (int i = 0; i < 3; ++i) step.robots.push_back({.x = -1.0 + i, .y = -1.5});
+  for (int l = 0; l < 4; ++l) step.objects.push_back({.x = -1.5 + l, .y = 1.0});
+  EXPECT_NO_THROW(ComputeSignals(m, info, step));
+  step.robots[1].x = std::nan("");
+  EXPECT_THAT([&] { ComputeSignals(m, info, step); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("robot 1 has a non-finite position or velocity")));
+  step.robots[1].x = 0;
+  step.objects[2].vy = INFINITY;
+  EXPECT_THAT([&] { ComputeSignals(m, info, step); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("object 2 has a non-finite position or velocity")));
+}
+
+}  // namespace
+}  // namespace analysis::specifications
