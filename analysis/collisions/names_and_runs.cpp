@@ -64,14 +64,9 @@ CollisionReport AnalyzeTeam(const model::Model& model, const policy::TeamSpec& t
 
 CollisionReport AnalyzeRolloutFile(const std::string& path, const CollisionOptions& options) {
   const sim::Rollout rollout = sim::ReadRolloutFile(path);
-  const model::Model model =
-      model::Compile(model::LoadSpecFromString(rollout.header.scenario_yaml, path + " (header)"));
+  const model::Model model = CompileRolloutScenario(rollout, path);
   CollisionAuditor auditor(model, options);
-  for (const sim::Episode& ep : rollout.episodes) {
-    auditor.BeginEpisode(ep.info);
-    for (const sim::StepRecord& step : ep.steps) auditor.Step(ep.info.env, ep.info.episode, step);
-    if (ep.complete) auditor.EndEpisode(ep.info.env, ep.info.episode, static_cast<int>(ep.steps.size()));
-  }
+  FeedRollout(rollout, auditor);
   CollisionReport report = auditor.Finish();
   report.team = rollout.header.team.name;
   report.source = path;

@@ -370,14 +370,9 @@ GapReport AnalyzeTeam(const model::Model& model, const policy::TeamSpec& team, R
 
 GapReport AnalyzeRolloutFile(const std::string& path, const GapOptions& gap_options) {
   const sim::Rollout rollout = sim::ReadRolloutFile(path);
-  const model::Model model =
-      model::Compile(model::LoadSpecFromString(rollout.header.scenario_yaml, path + " (header)"));
+  const model::Model model = CompileRolloutScenario(rollout, path);
   GapAnalyzer analyzer(model, gap_options);
-  for (const sim::Episode& ep : rollout.episodes) {
-    analyzer.BeginEpisode(ep.info);
-    for (const sim::StepRecord& step : ep.steps) analyzer.Step(ep.info.env, ep.info.episode, step);
-    if (ep.complete) analyzer.EndEpisode(ep.info.env, ep.info.episode, static_cast<int>(ep.steps.size()));
-  }
+  FeedRollout(rollout, analyzer);
   GapReport report = analyzer.Finish();
   report.team = rollout.header.team.name;
   report.source = path;

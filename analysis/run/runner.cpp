@@ -4,10 +4,23 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "model/spec_yaml.h"
 #include "sim/record.h"
 #include "sim/step.h"
 
 namespace analysis {
+
+void FeedRollout(const sim::Rollout& rollout, RunObserver& observer) {
+  for (const sim::Episode& ep : rollout.episodes) {
+    observer.BeginEpisode(ep.info);
+    for (const sim::StepRecord& step : ep.steps) observer.Step(ep.info.env, ep.info.episode, step);
+    if (ep.complete) observer.EndEpisode(ep.info.env, ep.info.episode, static_cast<int>(ep.steps.size()));
+  }
+}
+
+model::Model CompileRolloutScenario(const sim::Rollout& rollout, const std::string& source) {
+  return model::Compile(model::LoadSpecFromString(rollout.header.scenario_yaml, source + " (header)"));
+}
 
 std::uint64_t EpisodeSeed(std::uint64_t run_seed, int episode) {
   return sim::DeriveSeed(run_seed, static_cast<std::uint64_t>(episode));

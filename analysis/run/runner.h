@@ -68,6 +68,15 @@ struct RunResult {
 RunResult RunEpisodes(const model::Model& model, const policy::TeamSpec& team,
                       const RunOptions& options);
 
+/// Feeds every record of `rollout` to `observer` as a run would, episode after episode
+/// (EndEpisode only for the complete ones): the one replay of a recorded rollout that every
+/// analysis built on RunObserver shares.
+void FeedRollout(const sim::Rollout& rollout, RunObserver& observer);
+
+/// The scenario `rollout` was recorded on, compiled from its header's YAML.
+/// @throws model::SpecError naming "<source> (header)".
+model::Model CompileRolloutScenario(const sim::Rollout& rollout, const std::string& source);
+
 /// The seed episode `episode` of a run with seed `run_seed` starts from.
 std::uint64_t EpisodeSeed(std::uint64_t run_seed, int episode);
 

@@ -136,14 +136,9 @@ SpecReport CheckTeam(const model::Model& model, const policy::TeamSpec& team, Ru
 
 SpecReport CheckRolloutFile(const std::string& path, const SpecificationSet& specs) {
   const sim::Rollout rollout = sim::ReadRolloutFile(path);
-  const model::Model model =
-      model::Compile(model::LoadSpecFromString(rollout.header.scenario_yaml, path + " (header)"));
+  const model::Model model = CompileRolloutScenario(rollout, path);
   SpecificationChecker checker(model, specs);
-  for (const sim::Episode& ep : rollout.episodes) {
-    checker.BeginEpisode(ep.info);
-    for (const sim::StepRecord& step : ep.steps) checker.Step(ep.info.env, ep.info.episode, step);
-    if (ep.complete) checker.EndEpisode(ep.info.env, ep.info.episode, static_cast<int>(ep.steps.size()));
-  }
+  FeedRollout(rollout, checker);
   SpecReport report = checker.Finish();
   report.team = rollout.header.team.name;
   report.source = path;

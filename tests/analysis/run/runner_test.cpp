@@ -258,6 +258,12 @@ TEST(RunnerTest, AnObserverGetsExactlyTheRecordsAWriterWrites) {
   std::string why;
   EXPECT_TRUE(sim::SameRolloutData(written, observed.rollout, &why)) << why;
   EXPECT_EQ(observed.rollout.episodes.size(), 5u);
+  // Replaying the file gives the observer the same records again.
+  Collect replayed;
+  FeedRollout(written, replayed);
+  replayed.rollout.header = written.header;
+  EXPECT_TRUE(sim::SameRolloutData(written, replayed.rollout, &why)) << why;
+  EXPECT_EQ(CompileRolloutScenario(written, "mem").fingerprint, m.fingerprint);
 }
 
 TEST(RunnerTest, ATeamFactoryBuildsTheTeam) {
