@@ -98,9 +98,7 @@ int RunCollisions(const CollisionArgs& a) {
       a.in, *in, kPrefix, "collisions",
       [&](const std::string& path) { return col::AnalyzeRolloutFile(path, options); },
       [&](const model::Model& m, const policy::TeamSpec& s, analysis::RunOptions o) {
-        col::CollisionReport r = col::AnalyzeTeam(m, s, std::move(o), options);
-        r.team = policy::Describe(s);
-        return r;
+        return col::AnalyzeTeam(m, s, std::move(o), options);
       });
   if (const int* rc = std::get_if<int>(&run)) return *rc;
   const auto& results = std::get<std::vector<col::CollisionReport>>(run);
@@ -130,9 +128,7 @@ int RunSpecs(const SpecArgs& a) {
       a.in, *in, kPrefix, "specs",
       [&](const std::string& path) { return spec::CheckRolloutFile(path, specs); },
       [&](const model::Model& m, const policy::TeamSpec& s, analysis::RunOptions o) {
-        spec::SpecReport r = spec::CheckTeam(m, s, std::move(o), specs);
-        r.team = policy::Describe(s);
-        return r;
+        return spec::CheckTeam(m, s, std::move(o), specs);
       });
   if (const int* rc = std::get_if<int>(&run)) return *rc;
   const auto& results = std::get<std::vector<spec::SpecReport>>(run);

@@ -337,40 +337,27 @@ void CollisionAuditor::Impl::Frame(Open& ep, int env, const sim::StepRecord& s) 
       }
       class_min[static_cast<int>(cls)] = std::min(class_min[static_cast<int>(cls)], dist);
       const double depth = std::max(0.0, -dist);
-      // Contact intervals.
-      if (dist <= o.contact_tolerance_m) {
-        if (!st.in_contact) {
-          CollisionEvent e = MakeEvent(ContactKind(cls), Severity::kWarning, ep, t, a, b);
+      // Contact and penetration intervals: an event at the first frame of the interval, its
+      // depth the deepest and its end the last frame of the interval.
+      const auto interval = [&](bool active, bool& open, auto& index, EventKind kind, Severity severity) {
+        if (!active) {
+          open = false;
+        } else if (!open) {
+          CollisionEvent e = MakeEvent(kind, severity, ep, t, a, b);
           e.depth_m = depth;
           e.end_t = t;
           e.relative_speed_mps = ClosingSpeed(a, b, s);
-          st.contact = AddEvent(e);
-          st.in_contact = true;
-        } else if (st.contact >= 0) {
-          CollisionEvent& e = report.events[st.contact];
+          index = AddEvent(e);
+          open = true;
+        } else if (index >= 0) {
+          CollisionEvent& e = report.events[index];
           e.depth_m = std::max(e.depth_m, depth);
           e.end_t = t;
         }
-      } else {
-        st.in_contact = false;
-      }
-      // Penetration intervals.
-      if (depth > o.penetration_tolerance_m) {
-        if (!st.penetrating) {
-          CollisionEvent e = MakeEvent(EventKind::kPenetration, Severity::kCritical, ep, t, a, b);
-          e.depth_m = depth;
-          e.end_t = t;
-          e.relative_speed_mps = ClosingSpeed(a, b, s);
-          st.penetration = AddEvent(e);
-          st.penetrating = true;
-        } else if (st.penetration >= 0) {
-          CollisionEvent& e = report.events[st.penetration];
-          e.depth_m = std::max(e.depth_m, depth);
-          e.end_t = t;
-        }
-      } else {
-        st.penetrating = false;
-      }
+      };
+      interval(dist <= o.contact_tolerance_m, st.in_contact, st.contact, ContactKind(cls), Severity::kWarning);
+      interval(depth > o.penetration_tolerance_m, st.penetrating, st.penetration, EventKind::kPenetration,
+               Severity::kCritical);
       // Near misses: intervals within near_miss_m that never touched, between bodies.
       if (b < first_wall) {
         if (dist <= o.near_miss_m) {

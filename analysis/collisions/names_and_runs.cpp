@@ -50,12 +50,8 @@ bool CollisionReport::clean() const {
 
 CollisionReport AnalyzeTeam(const model::Model& model, const policy::TeamSpec& team, RunOptions options,
                             const CollisionOptions& collision_options) {
-  if (options.observer != nullptr) {
-    throw std::invalid_argument("AnalyzeTeam: options.observer must be null (the audit is it)");
-  }
   CollisionAuditor auditor(model, collision_options);
-  options.observer = &auditor;
-  RunEpisodes(model, team, options);
+  RunObserved(model, team, std::move(options), auditor);
   CollisionReport report = auditor.Finish();
   report.team = policy::Describe(team);
   report.source = "fresh run";

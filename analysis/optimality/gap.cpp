@@ -355,13 +355,9 @@ GapSummary Summarize(const GapReport& r) {
 
 GapReport AnalyzeTeam(const model::Model& model, const policy::TeamSpec& team, RunOptions options,
                       const GapOptions& gap_options) {
-  if (options.observer != nullptr) {
-    throw std::invalid_argument("AnalyzeTeam: options.observer must be null (the analysis is it)");
-  }
   GapAnalyzer analyzer(model, gap_options);
-  options.observer = &analyzer;
   if (!options.make_team) options.make_team = MakeAnyTeam;
-  RunEpisodes(model, team, options);
+  RunObserved(model, team, std::move(options), analyzer);
   GapReport report = analyzer.Finish();
   report.team = policy::Describe(team);
   report.source = "fresh run";

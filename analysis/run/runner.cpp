@@ -10,6 +10,15 @@
 
 namespace analysis {
 
+RunResult RunObserved(const model::Model& m, const policy::TeamSpec& team, RunOptions options,
+                      RunObserver& observer) {
+  if (options.observer != nullptr) {
+    throw std::invalid_argument("RunObserved: options.observer must be null (the analysis is it)");
+  }
+  options.observer = &observer;
+  return RunEpisodes(m, team, options);
+}
+
 void FeedRollout(const sim::Rollout& rollout, RunObserver& observer) {
   for (const sim::Episode& ep : rollout.episodes) {
     observer.BeginEpisode(ep.info);

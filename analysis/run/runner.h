@@ -68,6 +68,12 @@ struct RunResult {
 RunResult RunEpisodes(const model::Model& model, const policy::TeamSpec& team,
                       const RunOptions& options);
 
+/// RunEpisodes with `observer` receiving every record (the fresh-run half of every analysis
+/// built on RunObserver). @throws std::invalid_argument if options.observer is already set,
+/// and as RunEpisodes.
+RunResult RunObserved(const model::Model& model, const policy::TeamSpec& team, RunOptions options,
+                      RunObserver& observer);
+
 /// Feeds every record of `rollout` to `observer` as a run would, episode after episode
 /// (EndEpisode only for the complete ones): the one replay of a recorded rollout that every
 /// analysis built on RunObserver shares.

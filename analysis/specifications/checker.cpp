@@ -122,12 +122,8 @@ Trace MakeTrace(const model::Model& model, const sim::Episode& episode, const Si
 
 SpecReport CheckTeam(const model::Model& model, const policy::TeamSpec& team, RunOptions options,
                      const SpecificationSet& specs) {
-  if (options.observer != nullptr) {
-    throw std::invalid_argument("CheckTeam: options.observer must be null (the checker is it)");
-  }
   SpecificationChecker checker(model, specs);
-  options.observer = &checker;
-  RunEpisodes(model, team, options);
+  RunObserved(model, team, std::move(options), checker);
   SpecReport report = checker.Finish();
   report.team = policy::Describe(team);
   report.source = "fresh run";
