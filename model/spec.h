@@ -21,7 +21,9 @@
 // The train scenario's values: (T) 0.0255 <= 0.05 m, (R) 0.0455 rad, (A) 0.139 <= 0.52 m/s.
 
 #include <map>
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace model {
 
@@ -139,6 +141,28 @@ struct PhysicsSpec {
   double speculative_margin_m = 0.05;
 };
 
+/// One robot of an explicit initial configuration (world frame; heading in [-pi, pi]).
+struct InitialRobot {
+  double x_m = 0, y_m = 0, theta_rad = 0;
+};
+
+/// One object of an explicit initial configuration, with its goal and its true weight class.
+struct InitialObject {
+  double x_m = 0, y_m = 0;
+  double goal_x_m = 0, goal_y_m = 0;
+  std::string weight_class;             ///< "light", "medium" or "heavy".
+};
+
+/// An explicit start for every episode, instead of the random layout: a test fixture, or the
+/// worst case a falsifier found (analysis/falsification), which then replays exactly (values
+/// are written in shortest round-trip form). Velocities start at zero. Validated: one entry per
+/// robot and per object, the classes' counts equal to objects.light/medium/heavy, every body
+/// and goal inside the walls, no two bodies overlapping.
+struct InitialSpec {
+  std::vector<InitialRobot> robots;     ///< Robot i, size robots.count.
+  std::vector<InitialObject> objects;   ///< Object id l, size light + medium + heavy.
+};
+
 /// Where a spec came from: used to name file and line in error messages.
 struct SourceInfo {
   std::string name;                     ///< File path, or "<builtin:NAME>", or "<string>".
@@ -160,6 +184,8 @@ struct ScenarioSpec {
   TaskSpec task;
   LayoutSpec layout;
   PhysicsSpec physics;
+  /// Optional; empty: every episode is drawn from the random layout.
+  std::optional<InitialSpec> initial;
   SourceInfo source;                    ///< Not serialized.
 };
 

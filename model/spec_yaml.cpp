@@ -384,7 +384,11 @@ std::vector<Section> Sections(ScenarioSpec& s) {
 }
 
 constexpr std::string_view kTopLevelKeys[] = {"version", "name",   "description", "robots",
-                                              "objects", "task",   "layout",      "physics"};
+                                              "objects", "task",   "layout",      "physics",
+                                              "initial"};
+constexpr std::string_view kInitialKeys[] = {"robots", "objects"};
+constexpr std::string_view kInitialRobotKeys[] = {"x_m", "y_m", "theta_rad"};
+constexpr std::string_view kInitialObjectKeys[] = {"x_m", "y_m", "goal_x_m", "goal_y_m", "class"};
 
 // ---------------------------------------------------------------------------------------------
 // Scalar syntax. Numbers follow YAML 1.2's core schema in decimal form; we parse them ourselves
@@ -529,6 +533,8 @@ class SpecReader {
         if (spec_.name.empty()) Fail(value.line, key, "must be a non-empty string (got '')");
       } else if (key == "description") {
         spec_.description = value.kind == YamlNode::Kind::kNull ? "" : ReadString(key, value);
+      } else if (key == "initial") {
+        ReadInitial(e.value);
       } else {
         auto section = std::find_if(sections.begin(), sections.end(),
                                     [&](const Section& s) { return s.key == key; });
@@ -657,6 +663,90 @@ class SpecReader {
     }
   }
 
+  /// The optional explicit initial configuration (model/spec.h, InitialSpec).
+  void ReadInitial(int id) {
+    const YamlNode& node = Node(id);
+    if (node.kind != YamlNode::Kind::kMap) {
+      Fail(node.line, "initial", "expected a map with robots and objects, got " + Describe(node));
+    }
+    InitialSpec init;
+    bool robots = false, objects = false;
+    for (const Entry& e : Entries(id, "initial", KeyList(kInitialKeys))) {
+      const std::string field = Join("initial", e.key);
+      Record(field, e);
+      const bool is_robots = e.key == "robots";
+      (is_robots ? robots : objects) = true;
+      const YamlNode& list = Node(e.value);
+      if (list.kind != YamlNode::Kind::kSequence) {
+        Fail(list.line, field, "expected a list (one entry per " +
+                                   std::string(is_robots ? "robot" : "object") + "), got " +
+                                   Describe(list));
+      }
+      for (std::size_t k = 0; k < list.children.size(); ++k) {
+        const std::string item = field + "[" + std::to_string(k) + "]";
+        const int child = list.children[k];
+        const YamlNode& map = Node(child);
+        if (map.kind != YamlNode::Kind::kMap) {
+          Fail(map.line, item, "expected a map of " +
+                                   std::string(is_robots ? "x_m, y_m, theta_rad"
+                                                         : "x_m, y_m, goal_x_m, goal_y_m, class") +
+                                   ", got " + Describe(map));
+        }
+        spec_.source.line_of[item] = map.line;
+        if (is_robots) {
+          init.robots.push_back(ReadInitialRobot(child, item));
+        } else {
+          init.objects.push_back(ReadInitialObject(child, item));
+        }
+      }
+    }
+    if (!robots) Fail(node.line, "initial.robots", "required field is missing");
+    if (!objects) Fail(node.line, "initial.objects", "required field is missing");
+    spec_.initial = std::move(init);
+  }
+
+  /// Reads every key of map `id` at `item` (all of `keys` are required) through `read`.
+  template <std::size_t N, typename Read>
+  void ReadAll(int id, const std::string& item, const std::string_view (&keys)[N], Read read) {
+    std::vector<std::string_view> seen;
+    for (const Entry& e : Entries(id, item, KeyList(keys))) {
+      const std::string field = Join(item, e.key);
+      Record(field, e);
+      read(e.key, field, Node(e.value));
+      seen.push_back(e.key);
+    }
+    for (std::string_view k : keys) {
+      if (std::find(seen.begin(), seen.end(), k) == seen.end()) {
+        Fail(Node(id).line, Join(item, k), "required field is missing");
+      }
+    }
+  }
+
+  InitialRobot ReadInitialRobot(int id, const std::string& item) {
+    InitialRobot r;
+    ReadAll(id, item, kInitialRobotKeys,
+            [&](std::string_view key, const std::string& field, const YamlNode& v) {
+              const double d = ReadDouble(field, v);
+              (key == "x_m" ? r.x_m : key == "y_m" ? r.y_m : r.theta_rad) = d;
+            });
+    return r;
+  }
+
+  InitialObject ReadInitialObject(int id, const std::string& item) {
+    InitialObject o;
+    ReadAll(id, item, kInitialObjectKeys,
+            [&](std::string_view key, const std::string& field, const YamlNode& v) {
+              if (key == "class") {
+                o.weight_class = ReadString(field, v);
+                return;
+              }
+              const double d = ReadDouble(field, v);
+              (key == "x_m" ? o.x_m : key == "y_m" ? o.y_m : key == "goal_x_m" ? o.goal_x_m
+                                                                                : o.goal_y_m) = d;
+            });
+    return o;
+  }
+
   /// A plain (unquoted) scalar's text; anything else is a type error naming `expected`.
   const std::string& PlainScalar(const std::string& field, const YamlNode& n,
                                  const char* expected) const {
@@ -779,6 +869,21 @@ std::string SaveSpecToString(const ScenarioSpec& spec) {
       }
       out += "\n";
     }
+  }
+  if (copy.initial) {
+    out += "initial:\n  robots:\n";
+    for (const InitialRobot& r : copy.initial->robots) {
+      out += "    - {x_m: " + FormatDouble(r.x_m) + ", y_m: " + FormatDouble(r.y_m) +
+             ", theta_rad: " + FormatDouble(r.theta_rad) + "}\n";
+    }
+    if (copy.initial->robots.empty()) out += "    []\n";
+    out += "  objects:\n";
+    for (const InitialObject& o : copy.initial->objects) {
+      out += "    - {x_m: " + FormatDouble(o.x_m) + ", y_m: " + FormatDouble(o.y_m) +
+             ", goal_x_m: " + FormatDouble(o.goal_x_m) + ", goal_y_m: " +
+             FormatDouble(o.goal_y_m) + ", class: " + QuoteString(o.weight_class) + "}\n";
+    }
+    if (copy.initial->objects.empty()) out += "    []\n";
   }
   return out;
 }

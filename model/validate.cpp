@@ -12,6 +12,7 @@
 //    pair of ring phases, and everything must stay inside the arena at maximal offset.
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <initializer_list>
 #include <cmath>
@@ -19,6 +20,7 @@
 #include <numbers>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "model/error.h"
 #include "model/model.h"
@@ -102,11 +104,11 @@ class Checker {
     if (v < 0 || v > 1) Fail(field, "must be between 0 and 1" + Got(v));
   }
 
- private:
   void Finite(const std::string& field, double v) const {
     if (!std::isfinite(v)) Fail(field, "must be a finite number" + Got(v));
   }
 
+ private:
   void InRange(const std::string& field, double v, double lo, double hi) const {
     if (v < lo || v > hi) {
       Fail(field, "is outside the supported range [" + Exact(lo) + ", " + Exact(hi) + "]" + Got(v));
@@ -320,6 +322,85 @@ void CheckLayout(const Checker& c, const ScenarioSpec& s) {
   CheckInArena(c, "goals", "goal ring", l.goal_ring_radius_m, nullptr, object_radius, half);
 }
 
+/// The explicit initial configuration (model/spec.h, InitialSpec): sizes, classes, arena, overlap.
+void CheckInitial(const Checker& c, const ScenarioSpec& s) {
+  if (!s.initial) return;
+  const InitialSpec& init = *s.initial;
+  const int num_objects = s.objects.light + s.objects.medium + s.objects.heavy;
+  if (static_cast<int>(init.robots.size()) != s.robots.count) {
+    c.Fail("initial.robots", "has " + std::to_string(init.robots.size()) +
+                                 " entries but robots.count is " + std::to_string(s.robots.count));
+  }
+  if (static_cast<int>(init.objects.size()) != num_objects) {
+    c.Fail("initial.objects", "has " + std::to_string(init.objects.size()) +
+                                  " entries but objects.light + medium + heavy is " +
+                                  std::to_string(num_objects));
+  }
+  const double half = s.layout.arena_half_extent_m;
+  const double rr = s.robots.collision_radius_m, ro = s.objects.radius_m;
+  struct Body {
+    std::string field;
+    double x, y, r;
+  };
+  std::vector<Body> bodies;
+  auto inside = [&](const std::string& field, double x, double y, double r, const char* what) {
+    c.Finite(field, x);
+    c.Finite(field, y);
+    const double reach = std::max(std::abs(x), std::abs(y)) + r;
+    if (!(reach <= half + kFitTolerance)) {
+      c.Fail(field, std::string(what) + " at (" + Exact(x) + ", " + Exact(y) + ") with radius " +
+                        Exact(r) + " m is not inside the walls at +-" + Exact(half) + " m");
+    }
+  };
+  for (std::size_t i = 0; i < init.robots.size(); ++i) {
+    const InitialRobot& r = init.robots[i];
+    const std::string item = "initial.robots[" + std::to_string(i) + "]";
+    inside(item + ".x_m", r.x_m, r.y_m, rr, "the robot");
+    c.Finite(item + ".theta_rad", r.theta_rad);
+    if (!(std::abs(r.theta_rad) <= std::numbers::pi)) {
+      c.Fail(item + ".theta_rad", "must be in [-pi, pi]" + Got(r.theta_rad));
+    }
+    bodies.push_back({item, r.x_m, r.y_m, rr});
+  }
+  std::array<int, kNumWeightClasses> count{};
+  for (std::size_t l = 0; l < init.objects.size(); ++l) {
+    const InitialObject& o = init.objects[l];
+    const std::string item = "initial.objects[" + std::to_string(l) + "]";
+    inside(item + ".x_m", o.x_m, o.y_m, ro, "the object");
+    inside(item + ".goal_x_m", o.goal_x_m, o.goal_y_m, ro, "the goal (with the object on it)");
+    if (o.weight_class == "light") {
+      ++count[0];
+    } else if (o.weight_class == "medium") {
+      ++count[1];
+    } else if (o.weight_class == "heavy") {
+      ++count[2];
+    } else {
+      c.Fail(item + ".class", "must be light, medium or heavy (got '" + o.weight_class + "')");
+    }
+    bodies.push_back({item, o.x_m, o.y_m, ro});
+  }
+  const std::array<int, kNumWeightClasses> want = {s.objects.light, s.objects.medium,
+                                                   s.objects.heavy};
+  constexpr const char* kNames[] = {"light", "medium", "heavy"};
+  for (int k = 0; k < kNumWeightClasses; ++k) {
+    if (count[k] != want[k]) {
+      c.Fail("initial.objects", "has " + std::to_string(count[k]) + " " + kNames[k] +
+                                    " objects but objects." + kNames[k] + " is " +
+                                    std::to_string(want[k]));
+    }
+  }
+  for (std::size_t a = 0; a < bodies.size(); ++a) {
+    for (std::size_t b = a + 1; b < bodies.size(); ++b) {
+      const double d = std::hypot(bodies[a].x - bodies[b].x, bodies[a].y - bodies[b].y);
+      if (!(d >= bodies[a].r + bodies[b].r)) {
+        c.Fail(bodies[b].field, "overlaps " + bodies[a].field + ": centres " + Approx(d) +
+                                    " m apart, radii sum " + Approx(bodies[a].r + bodies[b].r) +
+                                    " m");
+      }
+    }
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Text fields (the rules are documented next to the fields in model/spec.h).
 //
@@ -483,6 +564,7 @@ void Validate(const ScenarioSpec& spec) {
   CheckSolverLimits(c, spec);
   CheckRobotsNeeded(c, spec);
   CheckLayout(c, spec);
+  CheckInitial(c, spec);
 }
 
 }  // namespace model

@@ -1,6 +1,8 @@
 #include "sim/layout.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <numbers>
 
 namespace sim {
@@ -94,6 +96,51 @@ Configuration SampleLayout(const model::Model& m, Pcg32& rng, bool* fallback) {
     }
   }
   return c;
+}
+
+Configuration InitialConfiguration(const model::Model& m) {
+  if (!m.spec.initial) {
+    throw std::logic_error("InitialConfiguration: scenario '" + m.spec.name +
+                           "' has no initial configuration");
+  }
+  const model::InitialSpec& init = *m.spec.initial;
+  Configuration c;
+  for (const model::InitialRobot& r : init.robots) {
+    c.robot_x.push_back(r.x_m);
+    c.robot_y.push_back(r.y_m);
+    c.robot_theta.push_back(r.theta_rad);
+  }
+  for (const model::InitialObject& o : init.objects) {
+    c.object_x.push_back(o.x_m);
+    c.object_y.push_back(o.y_m);
+    c.goal_x.push_back(o.goal_x_m);
+    c.goal_y.push_back(o.goal_y_m);
+    c.classes.push_back(o.weight_class == "light"    ? model::WeightClass::kLight
+                        : o.weight_class == "medium" ? model::WeightClass::kMedium
+                                                     : model::WeightClass::kHeavy);
+  }
+  return c;
+}
+
+model::InitialSpec ToInitialSpec(const model::Model& m, const Configuration& c) {
+  const std::size_t N = static_cast<std::size_t>(m.num_robots);
+  const std::size_t M = static_cast<std::size_t>(m.num_objects);
+  if (c.robot_x.size() != N || c.robot_y.size() != N || c.robot_theta.size() != N ||
+      c.object_x.size() != M || c.object_y.size() != M || c.goal_x.size() != M ||
+      c.goal_y.size() != M || c.classes.size() != M) {
+    throw std::invalid_argument("ToInitialSpec: configuration sizes do not match scenario '" +
+                                m.spec.name + "' (" + std::to_string(N) + " robots, " +
+                                std::to_string(M) + " objects)");
+  }
+  model::InitialSpec init;
+  for (std::size_t i = 0; i < N; ++i) {
+    init.robots.push_back({c.robot_x[i], c.robot_y[i], c.robot_theta[i]});
+  }
+  for (std::size_t l = 0; l < M; ++l) {
+    init.objects.push_back({c.object_x[l], c.object_y[l], c.goal_x[l], c.goal_y[l],
+                            std::string(model::ToString(c.classes[l]))});
+  }
+  return init;
 }
 
 }  // namespace sim

@@ -22,4 +22,14 @@ namespace sim {
 ///    layout.shuffle_classes.
 Configuration SampleLayout(const model::Model& model, Pcg32& rng, bool* fallback);
 
+/// The scenario's explicit initial configuration (model::ScenarioSpec::initial, validated by
+/// model::Compile). Every episode of such a scenario starts from it, whatever its seed.
+/// @throws std::logic_error if the scenario has none.
+Configuration InitialConfiguration(const model::Model& model);
+
+/// The configuration as the scenario section that reproduces it (values as given: the
+/// simulator rounds them to float when an episode starts).
+/// @throws std::invalid_argument if its sizes differ from the model's.
+model::InitialSpec ToInitialSpec(const model::Model& model, const Configuration& config);
+
 }  // namespace sim

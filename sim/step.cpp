@@ -186,7 +186,7 @@ void CheckEnv(const BatchState& s, int env) {
 void ResetEnvWithSeedImpl(const model::Model& m, BatchState& s, int env, std::uint64_t seed) {
   Pcg32 rng(seed);
   bool fallback = false;
-  const Configuration c = SampleLayout(m, rng, &fallback);
+  const Configuration c = m.spec.initial ? InitialConfiguration(m) : SampleLayout(m, rng, &fallback);
   StartEpisode(m, s, env, c);
   s.ep_seed[env] = seed;
   if (fallback) s.fallbacks[env] += 1;

@@ -257,7 +257,7 @@ TEST(LoadSpecErrors, UnknownTopLevelKeySuggestsAndListsValidKeys) {
   const SpecError e = LoadError("nmae: t\nrobots: {count: 3}\nobjects: {light: 1}\n");
   EXPECT_STREQ(e.what(),
                "test.yaml:1: nmae: unknown key 'nmae' (did you mean 'name'?); valid keys: "
-               "version, name, description, robots, objects, task, layout, physics");
+               "version, name, description, robots, objects, task, layout, physics, initial");
   EXPECT_EQ(e.line(), 1);
   EXPECT_EQ(e.field(), "nmae");
 }
