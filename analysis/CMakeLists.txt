@@ -62,10 +62,16 @@ target_link_libraries(tihdp_analysis_specifications PUBLIC tihdp_analysis_run PR
 
 # RapidCheck generators and properties of the priority layer, shared by the GoogleTest suite
 # and the user-facing Catch2 runner `tihdp-props`.
+find_package(NLopt REQUIRED)
+tihdp_analysis_room(falsification)
+target_link_libraries(tihdp_analysis_falsification PUBLIC tihdp_analysis_specifications
+                      PRIVATE NLopt::nlopt)
+
 add_subdirectory(properties)
 
 # Everything above, for the layers that use all of analysis (reports, apps).
 add_library(tihdp_analysis INTERFACE)
 target_link_libraries(tihdp_analysis INTERFACE tihdp_analysis_run tihdp_analysis_monitors
                       tihdp_analysis_proofs tihdp_analysis_optimality
-                      tihdp_analysis_collisions tihdp_analysis_specifications)
+                      tihdp_analysis_collisions tihdp_analysis_specifications
+                      tihdp_analysis_falsification)

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   apps::AddProveCommand(app, command_line, &exit_code);
   apps::AddTrainCommand(app, &exit_code);
   apps::AddAuditCommand(app, command_line, &exit_code);
+  apps::AddFalsifyCommand(app, command_line, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -13,6 +13,7 @@ PACKAGES=(
   libz3-dev catch2                  # SMT proofs of the priority layer; user-facing property suite
   coinor-libcbc-dev coinor-libipopt-dev  # coalition ILP; team sizes from contact mechanics
   libfcl-dev                        # collision audit of rollouts (analysis/collisions)
+  libnlopt-dev                      # falsification of safety specifications (analysis/falsification)
   python3-scipy                     # side-by-side assignment benchmark (BENCHMARKS.md)
   libtorch-dev libopenblas0-openmp  # learned policies + MAPPO; OpenBLAS: ~20x faster GEMM than
                                     # Debian's default reference BLAS (GUIDE.md)
