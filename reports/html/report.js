@@ -38,14 +38,15 @@
   const label = (s, t) => `${s} · ${t}`;
   const errText = (e) => (e && (e.stack || e.message)) ? String(e.message || e) : String(e);
 
-  function section(key, title, caption) {
+  function section(key, title, caption, short) {
     const sec = el("section", { class: "report", id: "sec-" + key, "data-section": key }, el("h2", {}, title));
     if (caption) sec.append(el("p", { class: "caption" }, caption));
     root.append(sec);
-    toc.append(el("a", { href: "#sec-" + key }, title));
+    toc.append(el("a", { href: "#sec-" + key }, short || title));
     return sec;
   }
   function notRun(parent, key, what) {
+    if (parent.dataset.section === key) parent.querySelectorAll(":scope > p.caption").forEach((c) => c.remove());
     parent.append(el("p", { class: "not-run", "data-not-run": key }, `Not run: ${what}.`));
   }
   function fail(where, name, e) {
@@ -162,7 +163,7 @@
     const sec = section("table", "Table III — COR and TOCR per scenario and team",
       "COR: share of the transportable objects delivered per episode (mean, 95 % Student-t interval). " +
       "TOCR: share of episodes with every transportable object delivered (Wilson 95 % interval). " +
-      "T: completion time of the completed episodes in s. Bold: best COR without the ceiling team.");
+      "T: completion time of the completed episodes in s. Bold: best COR without the ceiling team.", "Table III");
     const cells = arr(t && t.cells);
     if (!cells.length) return notRun(sec, "table", "no evaluation cells in this report");
     const scenarios = arr(t.scenarios).length ? t.scenarios : [...new Set(cells.map((c) => c.scenario))];
@@ -211,7 +212,7 @@
       },
       layer: [
         { name: "cor_interval", mark: { type: "rule", strokeWidth: 2.5 },
-          encoding: { x: { field: "lo", type: "quantitative", scale: { domain: [0, 1] }, title: "COR (share of transportable objects delivered)" }, x2: { field: "hi" } } },
+          encoding: { x: { field: "lo", type: "quantitative", scale: { domain: [0, 1] }, axis: { format: ".1f" }, title: "COR (share of transportable objects delivered)" }, x2: { field: "hi" } } },
         { name: "cor_mean", mark: { type: "point", filled: true, size: 55, opacity: 1 },
           encoding: { x: { field: "mean", type: "quantitative" } } },
       ],
@@ -347,7 +348,7 @@
   function renderTrajectories(doc) {
     const sec = section("trajectories", "Trajectories (Fig. 5)",
       "Per episode: object paths (dashed, object colour) and robot paths (dots coloured by the robot's target) in four time windows, " +
-      "goal rings in their object's colour, discs labelled L/M/H by weight class; then each robot's target and priority over time, and a replay.");
+      "goal rings in their object's colour, discs labelled L/M/H by weight class; then each robot's target and priority over time, and a replay.", "Trajectories");
     const trs = arr(doc.trajectories);
     if (!trs.length) return notRun(sec, "trajectories", "no recorded trajectories in this report");
     trs.forEach((tr, k) => guarded(sec, `trajectory-${k}`, () => renderTrajectory(sec, tr, k)));
@@ -355,7 +356,7 @@
 
   function renderOptimality(doc) {
     const sec = section("optimality", "Optimality gap",
-      "Per episode, the time robots spent on heavy (immovable) objects, in undermanned coalitions and idle, and the completion time beyond the oracle's makespan.");
+      "Per episode, the time robots spent on heavy (immovable) objects, in undermanned coalitions and idle, and the completion time beyond the oracle's makespan.", "Optimality");
     const opt = arr(doc.optimality);
     if (!opt.length) return notRun(sec, "optimality", "no optimality audit in this report");
     const labels = opt.map((o) => label(o.scenario, o.team));
@@ -407,7 +408,7 @@
   const SEVERITIES = ["info", "warning", "critical"];
   function renderCollisions(doc) {
     const c = doc.collisions;
-    const sec = section("collisions", "Collisions (FCL audit)");
+    const sec = section("collisions", "Collisions (FCL audit)", null, "Collisions");
     if (!c || (!arr(c.events).length && !arr(c.clearance).length && !isNum(c.episodes)))
       return notRun(sec, "collisions", "no collision audit in this report");
     const ev = arr(c.events).map((e) => Object.assign({ label: label(e.scenario, e.team) }, e));
@@ -461,7 +462,7 @@
   function renderSpecs(doc) {
     const s = doc.specifications;
     const sec = section("specifications", "Safety specifications (STL robustness)",
-      "Robustness > 0: the episode satisfies the specification with that margin; < 0: violated.");
+      "Robustness > 0: the episode satisfies the specification with that margin; < 0: violated.", "Specifications");
     if (!s || (!arr(s.summary).length && !arr(s.robustness).length)) return notRun(sec, "specifications", "no specification audit in this report");
     const formula = Object.fromEntries(arr(s.specs).map((x) => [x.name, x.formula]));
     if (arr(s.summary).length) table(sec, [
@@ -560,7 +561,7 @@
 
   function renderInvariants(doc) {
     const inv = doc.invariants;
-    const sec = section("invariants", "Invariants (runtime monitors and SMT proofs)");
+    const sec = section("invariants", "Invariants (runtime monitors and SMT proofs)", null, "Invariants");
     if (!inv || (!arr(inv.monitors).length && !arr(inv.proofs).length)) return notRun(sec, "invariants", "no monitors or proofs in this report");
     if (arr(inv.monitors).length) {
       sec.append(el("h3", {}, "Runtime monitors"));
