@@ -17,7 +17,7 @@ if (!htmlPath || !shotPath) {
   process.exit(2);
 }
 const SECTIONS = ["table", "learning_curves", "trajectories", "optimality", "collisions", "specifications", "falsification", "invariants"];
-const TIMEOUT_MS = 30000;
+const TIMEOUT_MS = Number(process.env.REPORT_TEST_TIMEOUT_MS) || 30000;
 
 let browser;
 async function failWith(msg) {
@@ -118,8 +118,14 @@ if (nonEmpty(d.falsification)) {
   if (d.falsification.some((f) => (f.searches || []).some((s) => nonEmpty(s.curve)))) expected.push("fals-curves");
   d.falsification.forEach((f, k) => { if (f.worst_case && nonEmpty(f.worst_case.robots)) expected.push(`fals-worst-${k}`); });
 }
+// A section counts as run when it has data to show (as the page decides; SCHEMA.md: "missing or empty").
+const ran = {
+  table: (x) => nonEmpty(x.cells), collisions: (x) => nonEmpty(x.events) || nonEmpty(x.clearance) || Number.isFinite(x.episodes),
+  specifications: (x) => nonEmpty(x.summary) || nonEmpty(x.robustness), invariants: (x) => nonEmpty(x.monitors) || nonEmpty(x.proofs),
+  learning_curves: (x) => nonEmpty(x) && x.some((r) => nonEmpty(r.points)),
+};
 for (const s of SECTIONS) {
-  const present = d[s] && (Array.isArray(d[s]) ? d[s].length > 0 : Object.keys(d[s]).length > 0);
+  const present = !!d[s] && (ran[s] ? ran[s](d[s]) : nonEmpty(d[s]));
   if (present) await check(!state.notRun.includes(s), `section "${s}" has data but says "not run"`);
   else await check(state.notRun.includes(s), `section "${s}" is missing but has no "not run" note`);
 }
