@@ -1,4 +1,4 @@
-// Renders the "tihdp-report" v1 document (SCHEMA.md) found in <script id="report-data"> with
+// Renders the "tihdp-report" v1 document (SCHEMA.md) found in the script element #report-data, with
 // Vega-Lite charts (vega-embed). Every chart container has data-chart="NAME"; when all charts are
 // settled, window.__tihdpReport = {charts: {NAME: vega.View}, errors: [...]} and
 // document.body.dataset.rendered = "true". A missing or empty section shows a "not run" note.

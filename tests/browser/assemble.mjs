@@ -10,7 +10,9 @@ const html = join(dirname(fileURLToPath(import.meta.url)), "../../reports/html")
 const read = (p) => readFileSync(join(html, p), "utf8");
 const vendor = ["vega/build/vega.min.js", "vega-lite/build/vega-lite.min.js", "vega-embed/build/vega-embed.min.js"]
   .map((p) => read("node_modules/" + p) + "\n").join("");
-const data = JSON.stringify(JSON.parse(readFileSync(fixture, "utf8"))).split("</").join("<\\/");
+// Every "<" as \u003c (only strings can hold one): the data can neither close the script tag
+// nor open "<!--<script" (which would swallow the rest of the page).
+const data = JSON.stringify(JSON.parse(readFileSync(fixture, "utf8"))).split("<").join("\\u003c");
 // split/join, not String.replace: the inserted texts contain "$" patterns.
 const page = read("report_template.html").split("/*@@VENDOR_JS@@*/").join(vendor)
   .split("/*@@REPORT_JS@@*/").join(read("report.js")).split("@@REPORT_DATA@@").join(data);

@@ -200,7 +200,9 @@ const doc = {
       { id: "I1", description: "priorities in [0, 1] and finite", checks: 51200, violations: 0 },
       { id: "I2", description: "at most one target per robot", checks: 51200, violations: 0 },
       { id: "I3", description: "delivered objects are never targeted", checks: 51200, violations: 0 },
-      { id: "I4", description: "coalition size <= robots available", checks: 12800, violations: 0 }],
+      { id: "I4", description: "coalition size <= robots available", checks: 12800, violations: 0 },
+      // markup in a string: the page must neither end its data block nor start an HTML comment here
+      { id: "I5", description: "labels are text, not markup: </script><!--<script> & <b>", checks: 4, violations: 0 }],
     proofs: [
       { id: "P1", description: "projected priorities stay in the simplex", status: "proved", seconds: 0.12 },
       { id: "P2", description: "argmax target is unique under tie-break", status: "proved", seconds: 0.31 },
