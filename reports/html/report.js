@@ -297,10 +297,12 @@
     chart(sec, `traj-priority-${k}`, () => ({
       title: "Task priority per robot (colour: target object, opacity: priority of that target)",
       data: { values: rf }, width: nWin * (W + 14) + 40, height: Math.max(1, tr.num_robots || 3) * 24,
-      mark: { type: "rect" },
+      // each frame's bar reaches a little into the next one: no anti-aliased seams between frames
+      transform: [{ calculate: `datum.time_end + ${0.3 * dt}`, as: "time_end_draw" }],
+      mark: { type: "rect", clip: true },
       encoding: {
         x: { field: "time_s", type: "quantitative", title: "time (s)", scale: { domain: [0, tMax], nice: false } },
-        x2: { field: "time_end" },
+        x2: { field: "time_end_draw" },
         y: { field: "rname", type: "nominal", title: "robot", sort: "ascending" },
         color: { field: "tname", type: "nominal", scale: colour, title: "target" },
         opacity: { field: "shade", type: "quantitative", scale: { domain: [0, 1], range: [0.12, 1] }, title: "priority" },
