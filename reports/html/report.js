@@ -295,7 +295,8 @@
     chart(sec, `traj-paths-${k}`, () => ({ hconcat: panels, spacing: 14, resolve: { scale: { color: "shared" } } }));
     // (b) task-priority colour bar
     chart(sec, `traj-priority-${k}`, () => ({
-      title: "Task priority per robot (colour: target object, opacity: priority of that target)",
+      title: rf.some((f) => isNum(f.priority)) ? "Task priority per robot (colour: target object, opacity: priority of that target)"
+        : "Target per robot (colour: target object; this team has no priority layer)",
       data: { values: rf }, width: nWin * (W + 14) + 40, height: Math.max(1, tr.num_robots || 3) * 24,
       // each frame's bar reaches a little into the next one: no anti-aliased seams between frames
       transform: [{ calculate: `datum.time_end + ${0.3 * dt}`, as: "time_end_draw" }],

@@ -43,7 +43,7 @@ function simulate(team, episode) {
     });
     if (t % STRIDE === 0 || t === STEPS) {
       robots.forEach((r, i) => rf.push({ t, time_s: r3(t * DT), robot: i, x: r3(r.x), y: r3(r.y),
-        theta: r3(r.theta), target: r.target, priority: r.target < 0 ? null : r.prio }));
+        theta: r3(r.theta), target: r.target, priority: r.target < 0 || team === "greedy" ? null : r.prio }));  // greedy: no priority layer
       objects.forEach((o, k) => of.push({ t, time_s: r3(t * DT), object: k, x: r3(o.x), y: r3(o.y),
         delivered: o.delivered }));
     }
