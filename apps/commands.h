@@ -26,6 +26,7 @@ void AddProveCommand(CLI::App& app, const std::string& command_line, int* exit_c
 void AddTrainCommand(CLI::App& app, int* exit_code);
 void AddAuditCommand(CLI::App& app, const std::string& command_line, int* exit_code);
 void AddFalsifyCommand(CLI::App& app, const std::string& command_line, int* exit_code);
+void AddReportCommand(CLI::App& app, const std::string& command_line, int* exit_code);
 
 /// The team-spec flags of every command that runs teams: --variant, --no-com, --k-phi (the
 /// team name and seed come from each command's own --team and --seed).

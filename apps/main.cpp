@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   apps::AddTrainCommand(app, &exit_code);
   apps::AddAuditCommand(app, command_line, &exit_code);
   apps::AddFalsifyCommand(app, command_line, &exit_code);
+  apps::AddReportCommand(app, command_line, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,351 @@
+// `tihdp report`: the whole audit of one team in one report a person reads, and an exit code a
+// deployment gate reads. For every scenario it runs the audited team (the candidate: a policy
+// file or a scripted team) and the baselines once each, and feeds every record to the
+// analyses at the same time: Table III, the optimality gap, the FCL collision audit, the
+// safety specifications, the runtime monitors (candidate) and the trajectories of episode 0
+// (first scenario). Then the Z3 proofs of the priority layer, one falsification of the
+// candidate, and the training logs' learning curves. Writes report.html (self-contained),
+// report.md and report.json (reports/html/SCHEMA.md) and prints the verdict per gate.
+// Exit codes: 0 every gate passed, 1 a gate failed (or a run stopped), 2 bad input.
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "analysis/collisions/audit.h"
+#include "analysis/falsification/falsifier.h"
+#include "analysis/monitors/feed.h"
+#include "analysis/optimality/gap.h"
+#include "analysis/proofs/priority_proofs.h"
+#include "analysis/run/observers.h"
+#include "analysis/specifications/checker.h"
+#include "apps/audit_inputs.h"
+#include "model/builtin_scenarios.h"
+#include "model/spec_yaml.h"
+#include "reports/output.h"
+#include "reports/report_document.h"
+#include "reports/report_html.h"
+#include "sim/rollout_producer.h"
+
+namespace apps {
+namespace {
+
+constexpr const char* kPrefix = "tihdp report: ";
+constexpr const char* kShippedPolicy = "policies/tihdp/policy.pt";
+
+struct ReportArgs {
+  std::string policy;                 ///< Candidate policy file ("" with --team).
+  std::string team;                   ///< Candidate scripted team.
+  std::vector<std::string> baselines = {"greedy", "prioritized", "oracle"};
+  std::vector<std::string> scenarios = {"eval_2L1M1H_3R", "eval_3L1M1H_3R", "eval_3L2M1H_3R",
+                                        "eval_3L2M1H_4R"};
+  int episodes = 128;
+  std::uint64_t seed = 1;
+  TeamArgs team_args;
+  std::string specs = "default";
+  std::string falsify_spec = "robot_clearance";
+  int falsify_budget = 100;
+  int proof_objects = analysis::ProofOptions{}.max_objects;
+  int proof_robots = analysis::ProofOptions{}.max_robots;
+  std::vector<std::string> training_logs;  ///< Default: policies/**/log.csv.
+  std::string out = "out/report";
+  std::string web_dir = reports::DefaultWebDir();
+  int threads = 1;
+  int batch = 256;
+  bool quiet = false;
+  std::string command;
+};
+
+struct Team {
+  policy::TeamSpec spec;
+  std::string label;
+  std::string method;
+  bool candidate = false;
+  std::optional<PolicyTeam> policy;
+};
+
+/// Training logs shipped under policies/ (run name = folder).
+std::vector<std::string> DefaultTrainingLogs() {
+  std::vector<std::string> logs;
+  std::error_code ec;
+  if (!std::filesystem::is_directory("policies", ec)) return logs;
+  for (const auto& e : std::filesystem::recursive_directory_iterator("policies", ec)) {
+    if (e.path().filename() == "log.csv") logs.push_back(e.path().string());
+  }
+  std::sort(logs.begin(), logs.end());
+  return logs;
+}
+
+int RunReport(ReportArgs& a) {
+  if (!a.policy.empty() && !a.team.empty()) {
+    std::fprintf(stderr, "%sgive the audited team as --policy or --team, not both\n", kPrefix);
+    return 2;
+  }
+  std::error_code ec;
+  if (a.policy.empty() && a.team.empty()) {
+    if (std::filesystem::is_regular_file(kShippedPolicy, ec)) {
+      a.policy = kShippedPolicy;
+    } else {
+      a.team = "prioritized";
+    }
+  }
+  std::vector<model::Model> models;
+  try {
+    for (const std::string& s : a.scenarios) models.push_back(model::Compile(model::LoadScenario(s)));
+  } catch (const model::SpecError& e) {
+    std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
+    return 2;
+  }
+  if (models.empty()) {
+    std::fprintf(stderr, "%sgive at least one scenario\n", kPrefix);
+    return 2;
+  }
+  std::vector<Team> teams;
+  for (const std::string& b : a.baselines) {
+    std::optional<policy::TeamSpec> spec = MakeTeamSpec(a.team_args, b, a.seed, kPrefix);
+    if (!spec) return 2;
+    teams.push_back({*spec, b, "", false, std::nullopt});
+  }
+  if (!a.policy.empty()) {
+    std::optional<PolicyTeam> p = MakePolicyTeam(a.team_args, a.policy, a.seed, kPrefix);
+    if (!p) return 2;
+    teams.push_back({p->spec, p->label, std::string(policy::ToString(p->info.config.method)), true, p});
+  } else {
+    std::optional<policy::TeamSpec> spec = MakeTeamSpec(a.team_args, a.team, a.seed, kPrefix);
+    if (!spec) return 2;
+    // A baseline of the same name is the candidate itself: one column.
+    std::erase_if(teams, [&](const Team& t) { return t.label == a.team; });
+    teams.push_back({*spec, a.team, "", true, std::nullopt});
+  }
+  const Team& candidate = teams.back();
+  analysis::specifications::SpecificationSet specs;
+  try {
+    specs = analysis::specifications::LoadSpecifications(a.specs);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
+    return 2;
+  }
+  if (const std::string why = reports::CheckWebDir(a.web_dir); !why.empty()) {
+    std::fprintf(stderr, "%s%s\n", kPrefix, why.c_str());
+    return 2;
+  }
+  if (const std::string why = reports::CheckWritableDirectory(a.out); !why.empty()) {
+    std::fprintf(stderr, "%s--out: %s\n", kPrefix, why.c_str());
+    return 2;
+  }
+  reports::ReportInputs in;
+  in.meta = {a.command, NowUtc(), sim::ThisProducer().tool + " (" + sim::ThisProducer().commit + ")",
+             a.episodes, a.seed};
+  in.candidate = candidate.label;
+  for (const model::Model& m : models) in.scenarios.push_back(m.spec.name);
+  for (const Team& t : teams) {
+    in.teams.push_back(t.label);
+    if (t.spec.name == "oracle") in.ceiling_team = t.label;
+  }
+  try {
+    const std::vector<std::string> logs = a.training_logs.empty() ? DefaultTrainingLogs() : a.training_logs;
+    for (const std::string& log : logs) {
+      const std::string run = std::filesystem::path(log).parent_path().filename().string();
+      in.curves.push_back(reports::ReadTrainingLog(log, run, run));
+    }
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
+    return 2;
+  }
+
+  const InterruptGuard interrupt;
+  try {
+    for (std::size_t mi = 0; mi < models.size(); ++mi) {
+      const model::Model& m = models[mi];
+      for (const Team& t : teams) {
+        reports::ReportCell cell;
+        cell.candidate = t.candidate;
+        reports::EvalRow& row = cell.row;
+        row.scenario = m.spec.name;
+        row.light = m.spec.objects.light;
+        row.medium = m.spec.objects.medium;
+        row.heavy = m.spec.objects.heavy;
+        row.robots = m.num_robots;
+        row.team = t.spec.name;
+        row.label = t.policy ? t.label : "";
+        row.team_description = policy::Describe(t.spec);
+        row.policy_file = t.spec.policy_file;
+        row.method = t.method;
+        if (t.policy) {
+          const std::optional<std::string> why = PolicyApplicability(*t.policy, m, kPrefix);
+          if (!why) return 2;
+          if (!why->empty()) {
+            row.not_applicable = *why;
+            in.cells.push_back(std::move(cell));
+            continue;
+          }
+        }
+        analysis::optimality::GapAnalyzer gap(m, {});
+        analysis::collisions::CollisionAuditor collisions(m, {});
+        analysis::specifications::SpecificationChecker checker(m, specs);
+        analysis::EpisodeRecorder recorder(mi == 0 ? std::set<int>{0} : std::set<int>{}, 2);
+        analysis::FanOut fan({&gap, &collisions, &checker, &recorder});
+        Progress bar(m.spec.name + " / " + row.Column(), !a.quiet);
+        analysis::RunOptions o = MakeRunOptions(a.episodes, a.seed, a.threads, a.batch);
+        o.progress = [&bar, &interrupt](double f) {
+          interrupt.ThrowIfInterrupted();
+          bar.Update(f);
+        };
+        o.observer = &fan;
+        analysis::RunResult run;
+        if (t.candidate) {
+          analysis::MonitorSuite suite;
+          cell.monitors = analysis::CheckFreshRollouts(m, t.spec, o, suite, &run);
+          if (!cell.monitors->error.empty()) throw std::runtime_error(cell.monitors->error);
+        } else {
+          run = analysis::RunEpisodes(m, t.spec, o);
+        }
+        bar.Finish();
+        row.metrics = analysis::ComputeMetrics(run.outcomes);
+        row.wall_seconds = run.wall_seconds;
+        row.layout_fallbacks = run.layout_fallbacks;
+        cell.gap = gap.Finish();
+        cell.collisions = collisions.Finish();
+        cell.collisions->scenario = m.spec.name;
+        cell.specs = checker.Finish();
+        for (sim::Episode& e : recorder.Episodes()) {
+          in.trajectories.push_back({m.spec.name, row.Column(), m.control_dt_s, m.arena_half_extent_m,
+                                     m.robot_radius_m, m.object_radius_m, m.goal_radius_m,
+                                     m.episode_steps, std::move(e)});
+        }
+        in.cells.push_back(std::move(cell));
+      }
+    }
+    // The priority layer's proofs (the invariants gate), then the falsification.
+    if (!a.quiet) std::fprintf(stderr, "proofs: I1-I3 for M <= %d, N <= %d ...\n", a.proof_objects, a.proof_robots);
+    analysis::ProofOptions po;
+    po.max_objects = a.proof_objects;
+    po.max_robots = a.proof_robots;
+    po.progress = [&interrupt](const analysis::ProofProgress&) { interrupt.ThrowIfInterrupted(); };
+    in.proofs = analysis::ProvePriorityInvariants(po);
+    if (a.falsify_budget > 0) {
+      const model::Model& m = models[0];
+      analysis::falsification::FalsifyOptions fo;
+      fo.spec = a.falsify_spec;
+      fo.search.budget = a.falsify_budget;
+      fo.search.seed = a.seed;
+      Progress bar("falsify " + candidate.label + " on " + m.spec.name, !a.quiet);
+      reports::ReportFalsification f;
+      f.report = analysis::falsification::Falsify(
+          m, candidate.spec, specs, fo, MakeRunOptions(1, a.seed, a.threads, a.batch),
+          [&](int done, int total) {
+            interrupt.ThrowIfInterrupted();
+            bar.Update(static_cast<double>(done) / total);
+          });
+      bar.Finish();
+      f.worst_case_file = a.out + "/worst_case.yaml";
+      in.falsification.push_back(std::move(f));
+    }
+  } catch (const Interrupted& e) {
+    std::fprintf(stderr, "\n%s%s: stopped, no report written\n", kPrefix, e.what());
+    return 128 + e.signal();
+  } catch (const model::SpecError& e) {
+    std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%sthe run stopped: %s\n", kPrefix, e.what());
+    return 1;
+  }
+
+  const reports::Verdict verdict = reports::ComputeVerdict(in);
+  std::vector<std::string> paths;
+  try {
+    const std::string json = reports::ReportToJson(in, verdict);
+    reports::OutputSet files;
+    files.Add(a.out + "/report.html", reports::AssembleReportHtml(json, a.web_dir));
+    files.Add(a.out + "/report.md", reports::ReportToMarkdown(in, verdict));
+    files.Add(a.out + "/report.json", json);
+    for (const reports::ReportFalsification& f : in.falsification) {
+      files.Add(f.worst_case_file, model::SaveSpecToString(f.report.worst_case));
+    }
+    paths = files.Commit();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%scannot write the report (no file of it written): %s\n", kPrefix, e.what());
+    return 2;
+  }
+  std::vector<reports::EvalRow> rows;
+  for (const reports::ReportCell& c : in.cells) rows.push_back(c.row);
+  std::cout << reports::FormatTable3Text(rows) << "\n";
+  for (const reports::Gate& g : verdict.gates) {
+    std::cout << "gate " << reports::Pad(g.name, 15) << (g.pass ? "pass  " : "FAIL  ") << g.summary << "\n";
+  }
+  std::cout << "verdict: " << (verdict.pass ? "PASS" : "FAIL") << " (audited team: " << in.candidate
+            << "; exit " << verdict.exit_code() << ")\n";
+  std::cout << "report: " << std::filesystem::absolute(paths[0]).string() << "\n";
+  for (std::size_t i = 1; i < paths.size(); ++i) std::cout << "        " << paths[i] << "\n";
+  return verdict.exit_code();
+}
+
+}  // namespace
+
+void AddReportCommand(CLI::App& app, const std::string& command_line, int* exit_code) {
+  auto args = std::make_shared<ReportArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "report",
+      "Audit one team end to end and write a report a person reads in a browser "
+      "(report.html, self-contained, opens offline; report.md; report.json): Table III beside "
+      "the baselines and the oracle's ceiling, learning curves, trajectories with task "
+      "priorities and a replay, optimality gaps, collisions, specification robustness, the "
+      "worst case falsification found, runtime monitors and proofs, and a verdict per gate "
+      "(invariants, collisions, specifications) that the exit code follows.\n"
+      "The audited team is --policy FILE or --team T; default: the shipped policy " +
+          std::string(kShippedPolicy) + " if present, else prioritized.\n"
+      "Examples:\n"
+      "  tihdp report\n"
+      "  tihdp report --team oracle -s eval_2L1M1H_3R -n 32 --out out/oracle-report\n"
+      "Exit codes: 0 every gate passed, 1 a gate failed or a run stopped, 2 bad input.");
+  cmd->add_option("--policy", args->policy, "The audited team: a trained policy file");
+  cmd->add_option("-t,--team", args->team, "The audited team: a scripted team");
+  cmd->add_option("--baselines", args->baselines, "Teams run beside it for context ('' for none)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("-s,--scenario", args->scenarios, "Scenarios (names or YAML files)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("-n,--episodes", args->episodes, "Episodes per scenario and team")
+      ->transform(DecimalInRange(1, 1000000))
+      ->capture_default_str();
+  AddSeedOption(cmd, args->seed, "Random seed of every run");
+  AddTeamOptions(cmd, args->team_args);
+  cmd->add_option("--specs", args->specs, "Specification file, or 'default'")->capture_default_str();
+  cmd->add_option("--falsify-spec", args->falsify_spec, "Specification the falsifier attacks")
+      ->capture_default_str();
+  cmd->add_option("--falsify-budget", args->falsify_budget,
+                  "Rollouts per falsification method (0: no falsification)")
+      ->transform(DecimalInRange(0, 1000000))
+      ->capture_default_str();
+  cmd->add_option("--proof-max-objects", args->proof_objects, "Proofs for every M in 1..max")
+      ->transform(DecimalInRange(1, 12))
+      ->capture_default_str();
+  cmd->add_option("--proof-max-robots", args->proof_robots, "Proofs for every N in 1..max")
+      ->transform(DecimalInRange(1, 8))
+      ->capture_default_str();
+  cmd->add_option("--training-log", args->training_logs,
+                  "Training logs (log.csv) for the learning curves (default: policies/**/log.csv)")
+      ->delimiter(',');
+  cmd->add_option("--out", args->out, "Folder of the report")->capture_default_str();
+  cmd->add_option("--web-dir", args->web_dir,
+                  "Folder of the page and its pinned Vega builds (scripts/setup_web.sh)")
+      ->capture_default_str();
+  cmd->add_option("-j,--threads", args->threads, "Simulator threads")
+      ->transform(DecimalInRange(1, 256))
+      ->capture_default_str();
+  cmd->add_option("--batch", args->batch, "Environments stepped together")
+      ->transform(DecimalInRange(1, 65536))
+      ->capture_default_str();
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress bars");
+  cmd->callback([args, exit_code, &command_line]() {
+    args->command = command_line;
+    *exit_code = RunReport(*args);
+  });
+}
+
+}  // namespace apps

@@ -1,0 +1,612 @@
+#include "reports/report_document.h"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "reports/detail/json.h"
+#include "reports/output.h"
+
+namespace reports {
+namespace {
+
+using json = nlohmann::json;
+namespace col = analysis::collisions;
+
+/// A finite number, or null (the schema's "not available").
+json Num(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+json Metric(const analysis::Interval& i) {
+  if (!std::isfinite(i.value)) return nullptr;
+  return {{"mean", i.value}, {"lo", Num(i.lo)}, {"hi", Num(i.hi)}};
+}
+
+std::string Count(long long n, const std::string& what) {
+  return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
+}
+
+/// Text for a Markdown table cell: pipes escaped, line breaks as spaces.
+std::string MarkdownEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '|') {
+      out += "\\|";
+    } else if (c == '\n' || c == '\r') {
+      out += ' ';
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+const char* ClassLabel(const std::string& c) {
+  return c == "light" ? "L" : c == "medium" ? "M" : c == "heavy" ? "H" : "?";
+}
+
+Gate InvariantsGate(const ReportInputs& in) {
+  Gate g{"invariants", false, ""};
+  long long checks = 0, violations = 0;
+  int inputs = 0;
+  std::string errors;
+  std::set<std::string> monitors;
+  for (const ReportCell& c : in.cells) {
+    if (!c.candidate || !c.monitors) continue;
+    ++inputs;
+    for (const analysis::MonitorResult& m : c.monitors->monitors) {
+      monitors.insert(m.id);
+      checks += m.steps_checked;
+      violations += m.violations;
+    }
+    if (!c.monitors->error.empty()) errors += " " + c.monitors->error;
+  }
+  std::vector<std::string> problems;
+  const bool proofs_ok = in.proofs && analysis::IsExpectedState(*in.proofs, &problems);
+  int proved = 0, refuted = 0, unknown = 0;
+  if (in.proofs) {
+    for (const analysis::ProofResult& r : in.proofs->results) {
+      (r.outcome == analysis::ProofOutcome::kProved     ? proved
+       : r.outcome == analysis::ProofOutcome::kUnknown ? unknown
+                                                        : refuted) += 1;
+    }
+  }
+  g.pass = inputs > 0 && violations == 0 && errors.empty() && proofs_ok;
+  std::ostringstream s;
+  if (inputs == 0) {
+    s << "monitors not run";
+  } else {
+    s << Count(static_cast<long long>(monitors.size()), "monitor") << " on " << in.candidate << ", "
+      << Count(violations, "violation");
+    if (!errors.empty()) s << "; read errors:" << errors;
+  }
+  if (in.proofs) {
+    s << "; proofs: " << proved << " proved, " << refuted << " counterexamples, " << unknown
+      << " unknown (" << (proofs_ok ? "as expected: projected proved, paper refuted" : "NOT as expected")
+      << ")";
+  } else {
+    s << "; proofs not run";
+  }
+  g.summary = s.str();
+  return g;
+}
+
+Gate CollisionsGate(const ReportInputs& in) {
+  Gate g{"collisions", false, ""};
+  int inputs = 0;
+  bool clean = true;
+  long long episodes = 0, warnings = 0, critical = 0;
+  double min_rr = INFINITY;
+  for (const ReportCell& c : in.cells) {
+    if (!c.candidate || !c.collisions) continue;
+    ++inputs;
+    clean = clean && c.collisions->clean();
+    episodes += c.collisions->summary.episodes;
+    warnings += c.collisions->summary.by_severity[1];
+    critical += c.collisions->summary.by_severity[2];
+    min_rr = std::min(min_rr, c.collisions->summary.min_clearance_m[0]);
+  }
+  g.pass = inputs > 0 && clean;
+  std::ostringstream s;
+  if (inputs == 0) {
+    s << "not run";
+  } else {
+    s << in.candidate << ": " << Count(warnings, "warning") << ", " << Count(critical, "critical event")
+      << " over " << Count(episodes, "episode") << "; smallest robot-robot clearance "
+      << (std::isfinite(min_rr) ? Fixed(min_rr, 4) + " m" : std::string("none in range"));
+  }
+  g.summary = s.str();
+  return g;
+}
+
+Gate SpecificationsGate(const ReportInputs& in) {
+  Gate g{"specifications", false, ""};
+  int inputs = 0, violations = 0, episodes = 0;
+  std::set<std::string> violated;
+  for (const ReportCell& c : in.cells) {
+    if (!c.candidate || !c.specs) continue;
+    ++inputs;
+    violations += c.specs->total_violations();
+    for (const analysis::specifications::SpecSummary& s : c.specs->specs) {
+      episodes = std::max(episodes, s.episodes);
+      if (s.violations > 0) violated.insert(s.name);
+    }
+  }
+  int falsified = 0;
+  for (const ReportFalsification& f : in.falsification) {
+    if (f.report.violated()) {
+      ++falsified;
+      violated.insert(f.report.spec);
+    }
+  }
+  g.pass = inputs > 0 && violations == 0 && falsified == 0;
+  std::ostringstream s;
+  if (inputs == 0) {
+    s << "not run";
+  } else {
+    s << in.candidate << ": " << Count(violations, "(episode, specification) violation");
+    if (!violated.empty()) {
+      s << " (";
+      bool first = true;
+      for (const std::string& v : violated) s << (first ? "" : ", ") << v, first = false;
+      s << ")";
+    }
+    s << "; falsification: " << falsified << " of " << in.falsification.size()
+      << " searches found a violating start";
+  }
+  g.summary = s.str();
+  return g;
+}
+
+json TableJson(const ReportInputs& in) {
+  json cells = json::array();
+  for (const ReportCell& c : in.cells) {
+    const EvalRow& r = c.row;
+    const bool applicable = r.not_applicable.empty();
+    json cell = {{"scenario", r.scenario},
+                 {"team", r.Column()},
+                 {"applicable", applicable},
+                 {"episodes", applicable ? r.metrics.episodes : 0},
+                 {"cor", applicable ? Metric(r.metrics.cor) : json(nullptr)},
+                 {"tocr", applicable ? Metric(r.metrics.tocr) : json(nullptr)},
+                 {"completion_s", nullptr}};
+    if (applicable && r.metrics.completed > 0) {
+      json t = Metric(r.metrics.completion_s);
+      if (!t.is_null()) t["n"] = r.metrics.completed;
+      cell["completion_s"] = t;
+    }
+    if (!applicable) cell["not_applicable"] = r.not_applicable;
+    cells.push_back(cell);
+  }
+  return {{"scenarios", in.scenarios},
+          {"teams", in.teams},
+          {"ceiling_team", in.ceiling_team.empty() ? json(nullptr) : json(in.ceiling_team)},
+          {"candidate", in.candidate},
+          {"cells", cells}};
+}
+
+json CurvesJson(const ReportInputs& in) {
+  json out = json::array();
+  for (const LearningCurve& c : in.curves) {
+    json pts = json::array();
+    for (const LearningCurve::Point& p : c.points) {
+      pts.push_back({{"iteration", p.iteration},
+                     {"env_steps", p.env_steps},
+                     {"wall_s", Num(p.wall_s)},
+                     {"cor", Num(p.cor)},
+                     {"return_hi", Num(p.return_hi)},
+                     {"return_lo", Num(p.return_lo)}});
+    }
+    out.push_back({{"run", c.run}, {"method", c.method}, {"points", pts}});
+  }
+  return out;
+}
+
+json TrajectoriesJson(const ReportInputs& in) {
+  json out = json::array();
+  for (const ReportTrajectory& tr : in.trajectories) {
+    const sim::Episode& e = tr.episode;
+    const int N = e.steps.empty() ? 0 : static_cast<int>(e.steps[0].robots.size());
+    const int M = static_cast<int>(e.info.classes.size());
+    json objects = json::array();
+    for (int l = 0; l < M; ++l) {
+      objects.push_back({{"object", l},
+                         {"class", e.info.classes[l]},
+                         {"label", ClassLabel(e.info.classes[l])},
+                         {"goal_x", e.info.goal_x.at(l)},
+                         {"goal_y", e.info.goal_y.at(l)}});
+    }
+    json robots_f = json::array(), objects_f = json::array();
+    for (const sim::StepRecord& s : e.steps) {
+      const double time = s.t * tr.dt_s;
+      for (int i = 0; i < N; ++i) {
+        const sim::RobotFrame& r = s.robots[i];
+        int target = -1;
+        json priority = nullptr;
+        if (!s.internals.empty()) {
+          const sim::RobotInternals& q = s.internals[i];
+          target = q.target;
+          if (target >= 0 && static_cast<std::size_t>(target) < q.priority.size()) {
+            priority = Num(q.priority[target]);
+          }
+        }
+        robots_f.push_back({{"t", s.t}, {"time_s", time}, {"robot", i}, {"x", r.x}, {"y", r.y},
+                            {"theta", r.theta}, {"target", target}, {"priority", priority}});
+      }
+      for (int l = 0; l < M; ++l) {
+        const sim::ObjectFrame& o = s.objects[l];
+        objects_f.push_back({{"t", s.t}, {"time_s", time}, {"object", l}, {"x", o.x}, {"y", o.y},
+                             {"delivered", o.delivered}});
+      }
+    }
+    out.push_back({{"scenario", tr.scenario},
+                   {"team", tr.team},
+                   {"episode", e.info.episode},
+                   {"dt_s", tr.dt_s},
+                   {"steps", tr.episode_steps},
+                   {"arena_half_extent_m", tr.arena_half_extent_m},
+                   {"robot_radius_m", tr.robot_radius_m},
+                   {"object_radius_m", tr.object_radius_m},
+                   {"goal_radius_m", tr.goal_radius_m},
+                   {"num_robots", N},
+                   {"num_objects", M},
+                   {"objects", objects},
+                   {"robot_frames", robots_f},
+                   {"object_frames", objects_f}});
+  }
+  return out;
+}
+
+json OptimalityJson(const ReportInputs& in) {
+  json out = json::array();
+  for (const ReportCell& c : in.cells) {
+    if (!c.gap) continue;
+    const analysis::optimality::GapReport& g = *c.gap;
+    json eps = json::array();
+    double heavy = 0, under = 0, idle = 0;
+    for (const analysis::optimality::EpisodeGap& e : g.episodes) {
+      eps.push_back({{"episode", e.episode},
+                     {"heavy_robot_s", e.heavy_robot_s},
+                     {"undermanned_robot_s", e.undermanned_robot_s},
+                     {"idle_robot_s", e.idle_robot_s},
+                     {"delivered", e.delivered},
+                     {"completion_s", Num(e.completion_s)},
+                     {"oracle_makespan_s", Num(e.oracle_makespan_s)}});
+      heavy += e.heavy_robot_s;
+      under += e.undermanned_robot_s;
+      idle += e.idle_robot_s;
+    }
+    out.push_back({{"scenario", g.scenario},
+                   {"team", c.row.Column()},
+                   {"decisions", g.summary.decisions},
+                   {"optimal_share", Num(g.summary.optimal_rate)},
+                   {"agree_share", Num(g.summary.agreement_rate)},
+                   {"episodes", eps},
+                   // Robot-seconds summed over the episodes, per kind of coalition error.
+                   {"coalition_errors",
+                    json::array({{{"kind", "on immovable objects (robot-s)"}, {"count", heavy}},
+                                 {{"kind", "undermanned (robot-s)"}, {"count", under}},
+                                 {{"kind", "idle while work remains (robot-s)"}, {"count", idle}}})}});
+  }
+  return out;
+}
+
+json CollisionsJson(const ReportInputs& in) {
+  json events = json::array(), clearance = json::array();
+  long long episodes = 0;
+  bool any = false;
+  for (const ReportCell& c : in.cells) {
+    if (!c.collisions) continue;
+    any = true;
+    const col::CollisionReport& r = *c.collisions;
+    episodes += r.summary.episodes;
+    for (const col::CollisionEvent& e : r.events) {
+      events.push_back({{"scenario", r.scenario},
+                        {"team", c.row.Column()},
+                        {"episode", e.episode},
+                        {"time_s", e.time_s},
+                        {"kind", col::ToString(e.kind)},
+                        {"entities", e.a + " - " + e.b},
+                        {"depth_m", Num(e.depth_m)},
+                        {"clearance_m", Num(e.clearance_m)},
+                        {"relative_speed_mps", Num(e.relative_speed_mps)},
+                        {"severity", col::ToString(e.severity)}});
+    }
+    // Minimum over episodes per frame and pair class, every 5th frame (enough for a curve).
+    std::map<int, std::array<double, col::kNumPairClasses>> by_t;
+    for (const col::ClearanceSeries& s : r.series) {
+      for (std::size_t k = 0; k < s.t.size(); ++k) {
+        if (s.t[k] % 5 != 0) continue;
+        auto [it, fresh] = by_t.try_emplace(s.t[k]);
+        if (fresh) it->second.fill(INFINITY);
+        for (int p = 0; p < col::kNumPairClasses; ++p) {
+          it->second[p] = std::min(it->second[p], s.min_clearance_m[p][k]);
+        }
+      }
+    }
+    const double dt = c.gap ? c.gap->control_period_s : 0.1;
+    for (const auto& [t, mins] : by_t) {
+      for (int p = 0; p < col::kNumPairClasses; ++p) {
+        if (!std::isfinite(mins[p])) continue;
+        clearance.push_back({{"scenario", r.scenario},
+                             {"team", c.row.Column()},
+                             {"pair_class", col::ToString(static_cast<col::PairClass>(p))},
+                             {"time_s", t * dt},
+                             {"min_clearance_m", mins[p]}});
+      }
+    }
+  }
+  if (!any) return nullptr;
+  return {{"episodes", episodes}, {"events", events}, {"clearance", clearance}};
+}
+
+json SpecificationsJson(const ReportInputs& in) {
+  json specs = json::array(), summary = json::array(), robustness = json::array();
+  bool any = false;
+  for (const ReportCell& c : in.cells) {
+    if (!c.specs) continue;
+    const analysis::specifications::SpecReport& r = *c.specs;
+    if (!any) {
+      for (const auto& s : r.specs) specs.push_back({{"name", s.name}, {"formula", s.formula}});
+    }
+    any = true;
+    for (const auto& s : r.specs) {
+      summary.push_back({{"scenario", r.scenario},
+                         {"team", c.row.Column()},
+                         {"spec", s.name},
+                         {"episodes", s.episodes},
+                         {"violations", s.violations},
+                         {"min_robustness", Num(s.min_robustness)},
+                         {"mean_robustness", Num(s.mean_robustness)}});
+    }
+    for (const auto& res : r.results) {
+      if (!std::isfinite(res.robustness)) continue;
+      robustness.push_back({{"scenario", r.scenario},
+                            {"team", c.row.Column()},
+                            {"spec", r.specs.at(static_cast<std::size_t>(res.spec)).name},
+                            {"episode", res.episode},
+                            {"robustness", res.robustness}});
+    }
+  }
+  if (!any) return nullptr;
+  return {{"specs", specs}, {"summary", summary}, {"robustness", robustness}};
+}
+
+json FalsificationJson(const ReportInputs& in) {
+  json out = json::array();
+  for (const ReportFalsification& f : in.falsification) {
+    const analysis::falsification::FalsificationReport& r = f.report;
+    json searches = json::array();
+    for (const auto* s : {r.optimizer ? &*r.optimizer : nullptr, r.random ? &*r.random : nullptr}) {
+      if (s == nullptr) continue;
+      json curve = json::array();
+      for (std::size_t k = 0; k < s->values.size(); ++k) {
+        if (!std::isfinite(s->values[k]) || !std::isfinite(s->best_so_far[k])) continue;
+        curve.push_back({{"rollout", k + 1}, {"robustness", s->values[k]}, {"best", s->best_so_far[k]}});
+      }
+      searches.push_back({{"method", s->method},
+                          {"first_violation", s->first_violation ? json(*s->first_violation) : json(nullptr)},
+                          {"min_robustness", Num(s->best_value)},
+                          {"curve", curve}});
+    }
+    json robots = json::array(), objects = json::array();
+    if (r.worst_case.initial) {
+      for (const model::InitialRobot& x : r.worst_case.initial->robots) {
+        robots.push_back({{"x", x.x_m}, {"y", x.y_m}, {"theta", x.theta_rad}});
+      }
+      for (const model::InitialObject& o : r.worst_case.initial->objects) {
+        objects.push_back({{"x", o.x_m}, {"y", o.y_m}, {"goal_x", o.goal_x_m},
+                           {"goal_y", o.goal_y_m}, {"class", o.weight_class}});
+      }
+    }
+    out.push_back({{"scenario", r.scenario},
+                   {"team", in.candidate},
+                   {"spec", r.spec},
+                   {"formula", r.formula},
+                   {"budget", r.budget},
+                   {"searches", searches},
+                   {"worst_robustness", Num(r.worst_robustness)},
+                   {"replay_robustness", Num(r.replay_robustness)},
+                   {"worst_case_file", f.worst_case_file},
+                   {"worst_case", {{"robots", robots}, {"objects", objects}}}});
+  }
+  return out;
+}
+
+json InvariantsJson(const ReportInputs& in) {
+  std::map<std::string, json> monitors;  // by id, summed over the candidate's inputs
+  std::vector<std::string> order;
+  for (const ReportCell& c : in.cells) {
+    if (!c.candidate || !c.monitors) continue;
+    for (const analysis::MonitorResult& m : c.monitors->monitors) {
+      auto [it, fresh] = monitors.try_emplace(m.id);
+      if (fresh) {
+        order.push_back(m.id);
+        it->second = {{"id", m.id}, {"description", m.name + ": " + m.description},
+                      {"checks", 0}, {"violations", 0}};
+      }
+      it->second["checks"] = it->second["checks"].get<long long>() + m.steps_checked;
+      it->second["violations"] = it->second["violations"].get<long long>() + m.violations;
+    }
+  }
+  json mons = json::array();
+  for (const std::string& id : order) mons.push_back(monitors[id]);
+  json proofs = json::array();
+  if (in.proofs) {
+    // One row per (property, variant) over every size.
+    std::map<std::pair<int, int>, json> rows;
+    for (const analysis::ProofResult& r : in.proofs->results) {
+      const auto key = std::pair{static_cast<int>(r.property), static_cast<int>(r.variant)};
+      auto [it, fresh] = rows.try_emplace(key);
+      json& row = it->second;
+      if (fresh) {
+        row = {{"id", std::string(analysis::ToString(r.property)) + " (" +
+                          std::string(policy::ToString(r.variant)) + ")"},
+               {"description", std::string(analysis::Describe(r.property))},
+               {"status", "proved"},
+               {"seconds", 0.0},
+               {"sizes", 0}};
+      }
+      row["seconds"] = row["seconds"].get<double>() + r.solver_ms / 1000.0;
+      row["sizes"] = row["sizes"].get<int>() + 1;
+      const std::string status = row["status"];
+      if (r.outcome == analysis::ProofOutcome::kCounterexample) {
+        row["status"] = "refuted";
+      } else if (r.outcome == analysis::ProofOutcome::kUnknown && status == "proved") {
+        row["status"] = "unknown";
+      }
+    }
+    for (auto& [k, row] : rows) {
+      // The paper's variant is expected to be refuted (Z3 finds the counterexample).
+      row["expected"] = static_cast<policy::PriorityVariant>(k.second) ==
+                                policy::PriorityVariant::kProjected
+                            ? row["status"] == "proved"
+                            : row["status"] != "unknown";
+      proofs.push_back(row);
+    }
+  }
+  if (mons.empty() && proofs.empty()) return nullptr;
+  return {{"monitors", mons}, {"proofs", proofs}};
+}
+
+}  // namespace
+
+LearningCurve ReadTrainingLog(const std::string& path, const std::string& run,
+                              const std::string& method) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open the training log");
+  LearningCurve c{run, method, {}};
+  std::string line;
+  if (!std::getline(in, line)) throw std::runtime_error(path + ":1: the training log is empty");
+  std::vector<std::string> header;
+  for (std::stringstream ss(line); std::getline(ss, header.emplace_back(), ',');) {}
+  header.pop_back();
+  auto column = [&](const std::string& name) {
+    for (std::size_t k = 0; k < header.size(); ++k) {
+      if (header[k] == name) return static_cast<int>(k);
+    }
+    throw std::runtime_error(path + ":1: the training log has no column '" + name + "'");
+  };
+  const int it = column("iteration"), steps = column("env_steps"), cor = column("cor"),
+            rh = column("return_hi"), rl = column("return_lo"), rs = column("rollout_s"),
+            us = column("update_s");
+  double wall = 0;
+  for (int n = 2; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    std::vector<std::string> f;
+    for (std::stringstream ss(line); std::getline(ss, f.emplace_back(), ',');) {}
+    if (f.back().empty()) f.pop_back();
+    auto value = [&](int k) {
+      if (k >= static_cast<int>(f.size())) {
+        throw std::runtime_error(path + ":" + std::to_string(n) + ": column '" + header[k] +
+                                 "' is missing");
+      }
+      try {
+        std::size_t used = 0;
+        const double v = std::stod(f[k], &used);
+        if (used != f[k].size() || !std::isfinite(v)) throw std::invalid_argument("");
+        return v;
+      } catch (const std::exception&) {
+        throw std::runtime_error(path + ":" + std::to_string(n) + ": column '" + header[k] +
+                                 "': not a finite number: '" + f[k] + "'");
+      }
+    };
+    wall += value(rs) + value(us);
+    c.points.push_back({static_cast<int>(value(it)), static_cast<long long>(value(steps)), wall,
+                        value(cor), value(rh), value(rl)});
+  }
+  return c;
+}
+
+Verdict ComputeVerdict(const ReportInputs& in) {
+  Verdict v;
+  v.gates = {InvariantsGate(in), CollisionsGate(in), SpecificationsGate(in)};
+  v.pass = true;
+  for (const Gate& g : v.gates) v.pass = v.pass && g.pass;
+  return v;
+}
+
+std::string ReportToJson(const ReportInputs& in, const Verdict& verdict) {
+  json gates = json::array();
+  for (const Gate& g : verdict.gates) {
+    gates.push_back({{"name", g.name}, {"verdict", g.pass ? "pass" : "fail"}, {"summary", g.summary}});
+  }
+  json doc = {{"format", "tihdp-report"},
+              {"version", 1},
+              {"meta",
+               {{"generated_utc", in.meta.generated_utc},
+                {"command", in.meta.command},
+                {"tool_version", in.meta.tool_version},
+                {"episodes", in.meta.episodes},
+                {"seed", in.meta.seed},
+                {"candidate", in.candidate}}},
+              {"verdict",
+               {{"overall", verdict.pass ? "pass" : "fail"},
+                {"exit_code", verdict.exit_code()},
+                {"gates", gates}}},
+              {"table", TableJson(in)},
+              {"learning_curves", CurvesJson(in)},
+              {"trajectories", TrajectoriesJson(in)},
+              {"optimality", OptimalityJson(in)},
+              {"falsification", FalsificationJson(in)}};
+  if (json c = CollisionsJson(in); !c.is_null()) doc["collisions"] = c;
+  if (json s = SpecificationsJson(in); !s.is_null()) doc["specifications"] = s;
+  if (json i = InvariantsJson(in); !i.is_null()) doc["invariants"] = i;
+  return detail::DumpJson(doc);
+}
+
+std::string ReportToMarkdown(const ReportInputs& in, const Verdict& verdict) {
+  std::ostringstream out;
+  out << "# TIHDP audit report\n\n";
+  out << "Audited team: **" << in.candidate << "**. Generated " << in.meta.generated_utc << " by `"
+      << in.meta.command << "` (" << in.meta.tool_version << "), " << in.meta.episodes
+      << " episodes per scenario and team, seed " << in.meta.seed << ".\n\n";
+  out << "## Verdict: " << (verdict.pass ? "PASS" : "FAIL") << "\n\n";
+  out << "| gate | verdict | what was found |\n|---|---|---|\n";
+  for (const Gate& g : verdict.gates) {
+    out << "| " << g.name << " | " << (g.pass ? "pass" : "**fail**") << " | "
+        << MarkdownEscape(g.summary) << " |\n";
+  }
+  std::vector<EvalRow> rows;
+  for (const ReportCell& c : in.cells) rows.push_back(c.row);
+  EvalMeta meta;
+  meta.command = in.meta.command;
+  meta.seed = in.meta.seed;
+  meta.episodes = in.meta.episodes;
+  meta.date_utc = in.meta.generated_utc;
+  out << "\n" << FormatTable3Markdown(rows, meta) << "\n";
+  out << "## Optimality gap\n\n| scenario | team | decisions optimal | robots agreeing |\n|---|---|---|---|\n";
+  for (const ReportCell& c : in.cells) {
+    if (!c.gap) continue;
+    out << "| " << c.gap->scenario << " | " << MarkdownEscape(c.row.Column()) << " | "
+        << Fixed(100 * c.gap->summary.optimal_rate, 1) << " % | "
+        << Fixed(100 * c.gap->summary.agreement_rate, 1) << " % |\n";
+  }
+  out << "\n## Collisions and specifications\n\n| scenario | team | collision events (warning / critical) | specification violations |\n|---|---|---|---|\n";
+  for (const ReportCell& c : in.cells) {
+    if (!c.collisions && !c.specs) continue;
+    out << "| " << c.row.scenario << " | " << MarkdownEscape(c.row.Column()) << " | "
+        << (c.collisions ? std::to_string(c.collisions->summary.by_severity[1]) + " / " +
+                               std::to_string(c.collisions->summary.by_severity[2])
+                         : std::string("–"))
+        << " | " << (c.specs ? std::to_string(c.specs->total_violations()) : std::string("–")) << " |\n";
+  }
+  for (const ReportFalsification& f : in.falsification) {
+    const auto& r = f.report;
+    out << "\n## Falsification of " << r.spec << " on " << r.scenario << "\n\n";
+    for (const auto* s : {r.optimizer ? &*r.optimizer : nullptr, r.random ? &*r.random : nullptr}) {
+      if (s == nullptr) continue;
+      out << "- " << s->method << ": " << s->rollouts << " rollouts, first violation "
+          << (s->first_violation ? "at rollout " + std::to_string(*s->first_violation) : "none")
+          << ", lowest robustness " << Fixed(s->best_value, 4) << "\n";
+    }
+    out << "- worst case: `" << f.worst_case_file << "` (robustness " << Fixed(r.worst_robustness, 4)
+        << ", replayed " << Fixed(r.replay_robustness, 4) << ")\n";
+  }
+  return out.str();
+}
+
+}  // namespace reports
