@@ -8,6 +8,7 @@
 // report.md and report.json (reports/html/SCHEMA.md) and prints the verdict per gate.
 // Exit codes: 0 every gate passed, 1 a gate failed (or a run stopped), 2 bad input.
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -123,6 +124,15 @@ int RunReport(ReportArgs& a) {
     specs = analysis::specifications::LoadSpecifications(a.specs);
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
+    return 2;
+  }
+  if (a.falsify_budget > 0 &&
+      std::none_of(specs.specs.begin(), specs.specs.end(),
+                   [&](const auto& s) { return s.name == a.falsify_spec; })) {
+    std::string names;
+    for (const auto& s : specs.specs) names += (names.empty() ? "" : ", ") + s.name;
+    std::fprintf(stderr, "%s--falsify-spec: no specification '%s' in %s (it has: %s)\n", kPrefix,
+                 a.falsify_spec.c_str(), specs.source.c_str(), names.c_str());
     return 2;
   }
   if (const std::string why = reports::CheckWebDir(a.web_dir); !why.empty()) {

@@ -1,12 +1,17 @@
 #!/usr/bin/env bash
-# The main job on its default: set up, build, evaluate the scripted teams on the paper's
-# evaluation scenarios (128 episodes each), print Table III and write the report.
-# Extra arguments go to `tihdp eval` (see `build/apps/tihdp eval --help`).
+# The main job on its default: set up, build, and audit the shipped policy
+# (policies/tihdp/policy.pt) beside the scripted teams and the oracle on the paper's four
+# evaluation scenarios (128 episodes each): Table III, optimality gaps, collisions,
+# specifications, falsification, monitors and proofs, in one report (out/report/report.html,
+# self-contained; report.md, report.json). Prints the verdict per gate and the report's path;
+# the exit code follows the verdict (0 pass, 1 a gate failed, 2 bad input).
+# Extra arguments go to `tihdp report` (see `build/apps/tihdp report --help`).
 # Each stage prints one line per step (setup) or its progress (build); the full output of
-# apt and of the compiler goes to log files named on screen, whose tail is shown on failure.
+# apt, npm and the compiler goes to log files named on screen, whose tail is shown on failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
+scripts/setup_web.sh
 BUILD_LOG=build.log scripts/build.sh
-echo "eval: build/apps/tihdp eval $*"
-exec build/apps/tihdp eval "$@"
+echo "report: build/apps/tihdp report $*"
+exec build/apps/tihdp report "$@"

@@ -23,6 +23,7 @@ run_ctest() {
 
 stage "setup"
 scripts/setup.sh
+scripts/setup_web.sh   # the report page's pinned Vega builds and Chromium (browser test)
 
 stage "release build + tests"
 BUILD_DIR=build scripts/build.sh

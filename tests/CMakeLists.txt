@@ -58,6 +58,16 @@ if(NOT TIHDP_FUZZ)
   set_tests_properties(readme_figures_tool PROPERTIES LABELS readme)
 endif()
 
+# The HTML report in a real browser (Debian's headless Chromium, puppeteer-core; installed by
+# scripts/setup_web.sh): `tihdp report` on a small run, then the page test on its report.html and
+# on the fixtures. Not under the sanitizers (one browser run of the release build is the test).
+if(NOT TIHDP_FUZZ AND NOT TIHDP_SANITIZE)
+  add_test(NAME browser_report
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_e2e.sh $<TARGET_FILE:tihdp>
+                   ${CMAKE_CURRENT_BINARY_DIR}/browser_report)
+  set_tests_properties(browser_report PROPERTIES TIMEOUT 300 LABELS browser)
+endif()
+
 # 8 vs 16 lanes: the lane-comparison run built against the simulator with the other block
 # width (sim/CMakeLists.txt), run by tests/sim/lanes_test.cpp.
 if(TARGET tihdp_sim_other_lanes AND TARGET sim_tests)

@@ -1,0 +1,83 @@
+// `tihdp report` end to end: the three files, the JSON's content, the verdict line and exit
+// code that follow the gates, and bad input that exits 2 naming it.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "tests/apps/run_tihdp.h"
+
+namespace {
+
+using ::testing::HasSubstr;
+using tihdp_testing::FreshDir;
+using tihdp_testing::RunTihdp;
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+constexpr const char* kSmall =
+    "report -q -s eval_2L1M1H_3R -n 3 --proof-max-objects 2 --proof-max-robots 2 "
+    "--falsify-budget 4 --training-log " TIHDP_SOURCE_DIR "/policies/tihdp/log.csv ";
+
+TEST(ReportCliTest, WritesTheReportAndTheVerdictFollowsTheGates) {
+  const std::string dir = FreshDir("report_greedy");
+  const auto r = RunTihdp(std::string(kSmall) + "-t greedy --baselines oracle --out " + dir);
+  // Greedy robots bump into each other: the collision gate fails, and so does the run.
+  ASSERT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("gate collisions     FAIL"));
+  EXPECT_THAT(r.output, HasSubstr("gate invariants     pass"));
+  EXPECT_THAT(r.output, HasSubstr("verdict: FAIL (audited team: greedy; exit 1)"));
+  EXPECT_THAT(r.output, HasSubstr("report: "));
+  const nlohmann::json j = nlohmann::json::parse(Slurp(dir + "/report.json"));
+  EXPECT_EQ(j["format"], "tihdp-report");
+  EXPECT_EQ(j["verdict"]["overall"], "fail");
+  EXPECT_EQ(j["verdict"]["exit_code"], 1);
+  EXPECT_EQ(j["table"]["teams"], nlohmann::json::array({"oracle", "greedy"}));
+  EXPECT_EQ(j["table"]["ceiling_team"], "oracle");
+  ASSERT_EQ(j["table"]["cells"].size(), 2u);
+  EXPECT_EQ(j["table"]["cells"][0]["episodes"], 3);
+  EXPECT_EQ(j["trajectories"].size(), 2u);  // episode 0 of each team, first scenario
+  EXPECT_EQ(j["trajectories"][0]["robot_frames"].size(), 3u * 201u);  // every 2nd of 401 records
+  EXPECT_EQ(j["optimality"].size(), 2u);
+  EXPECT_GT(j["collisions"]["events"].size(), 0u);
+  EXPECT_EQ(j["specifications"]["specs"].size(), 3u);
+  EXPECT_EQ(j["falsification"].size(), 1u);
+  EXPECT_EQ(j["falsification"][0]["searches"].size(), 2u);
+  EXPECT_GT(j["invariants"]["monitors"].size(), 5u);
+  EXPECT_GT(j["invariants"]["proofs"].size(), 0u);
+  EXPECT_GT(j["learning_curves"][0]["points"].size(), 10u);
+  const std::string html = Slurp(dir + "/report.html");
+  EXPECT_GT(html.size(), 500000u);  // the Vega builds are inlined
+  EXPECT_EQ(html.find("@@"), std::string::npos);
+  EXPECT_EQ(html.find("src=\"http"), std::string::npos);
+  EXPECT_THAT(Slurp(dir + "/report.md"), HasSubstr("## Verdict: FAIL"));
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir + "/worst_case.yaml"));
+}
+
+TEST(ReportCliTest, BadInputExitsTwoNamingIt) {
+  const std::string dir = FreshDir("report_bad");
+  auto expect2 = [&](const std::string& args, const std::string& message) {
+    const auto r = RunTihdp(std::string(kSmall) + "--out " + dir + " " + args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
+    EXPECT_THAT(r.output, HasSubstr(message)) << args;
+  };
+  expect2("-t greedy --policy x.pt", "not both");
+  expect2("-t greedy --web-dir " + dir + "/none", "report_template.html: missing");
+  expect2("-t nosuchteam", "nosuchteam");
+  expect2("-t greedy -s nosuchscenario", "nosuchscenario");
+  expect2("-t greedy --falsify-spec nope", "no specification 'nope'");
+  std::ofstream(dir + "/log.csv") << "iteration\n";
+  expect2("-t greedy --training-log " + dir + "/log.csv", "has no column");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/report.html"));
+}
+
+}  // namespace
