@@ -29,6 +29,7 @@ struct FalsifyArgs {
   std::string local = analysis::falsification::SearchOptions{}.local_algorithm;
   double global_fraction = analysis::falsification::SearchOptions{}.global_fraction;
   int population = 0;
+  double local_step = analysis::falsification::SearchOptions{}.local_step;
   double mass_perturbation = 0;
   std::string method = "both";
   bool stop_at_violation = false;
@@ -98,6 +99,7 @@ int RunFalsify(FalsifyArgs& a) {
   o.search.local_algorithm = a.local;
   o.search.global_fraction = a.global_fraction;
   o.search.population = a.population;
+  o.search.local_step = a.local_step;
   o.search.stop_at_violation = a.stop_at_violation;
   o.space.mass_perturbation = a.mass_perturbation;
   o.run_optimizer = a.method != "random";
@@ -189,6 +191,10 @@ void AddFalsifyCommand(CLI::App& app, const std::string& command_line, int* exit
   cmd->add_option("--population", args->population,
                   "Population of the global method (0: max(2 (n + 1), 16) for n dimensions)")
       ->transform(DecimalInRange(0, 100000))
+      ->capture_default_str();
+  cmd->add_option("--local-step", args->local_step,
+                  "Initial step of the local method, as a share of each dimension's range")
+      ->check(CLI::Range(1e-9, 1.0))
       ->capture_default_str();
   cmd->add_option("--mass-perturbation", args->mass_perturbation,
                   "Also search class masses scaled within [1 - f, 1 + f], f in [0, 0.9]")
