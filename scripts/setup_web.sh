@@ -26,8 +26,16 @@ stage() {
   fi
 }
 
-command -v node > /dev/null || die "node is missing (install Node.js >= 18, e.g. apt-get install nodejs npm)"
-command -v npm > /dev/null || die "npm is missing (install npm, e.g. apt-get install npm)"
+SUDO=()
+if [ "$(id -u)" -ne 0 ] && command -v sudo > /dev/null; then SUDO=(sudo); fi
+export DEBIAN_FRONTEND=noninteractive
+if ! command -v node > /dev/null || ! command -v npm > /dev/null; then
+  # Machines of this kind come with Node.js 20; elsewhere Debian 12's nodejs (18) will do.
+  [ "$CHECK_ONLY" -eq 1 ] && die "node or npm is missing (run scripts/setup_web.sh)"
+  : > "$LOG"
+  stage "apt-get update (log: $LOG)" "${SUDO[@]}" apt-get update
+  stage "installing nodejs npm" "${SUDO[@]}" apt-get install -y --no-install-recommends nodejs npm
+fi
 node_major=$(node -p 'process.versions.node.split(".")[0]')
 [ "$node_major" -ge 18 ] || die "node $(node --version) is too old (need >= 18)"
 echo "setup_web: node $(node --version), npm $(npm --version) (log: $LOG)"
@@ -38,12 +46,9 @@ if [ -x "$CHROMIUM_BIN" ]; then
 elif [ "$CHECK_ONLY" -eq 1 ]; then
   die "no chromium at $CHROMIUM_BIN (run scripts/setup_web.sh, or set CHROMIUM)"
 else
-  SUDO=()
-  if [ "$(id -u)" -ne 0 ]; then
-    command -v sudo > /dev/null || die "chromium is missing; run this as root or install sudo"
-    SUDO=(sudo)
+  if [ "$(id -u)" -ne 0 ] && [ ${#SUDO[@]} -eq 0 ]; then
+    die "chromium is missing; run this as root or install sudo"
   fi
-  export DEBIAN_FRONTEND=noninteractive
   stage "apt-get update" "${SUDO[@]}" apt-get update
   stage "installing chromium" "${SUDO[@]}" apt-get install -y --no-install-recommends chromium
   [ -x "$CHROMIUM_BIN" ] || die "chromium still missing at $CHROMIUM_BIN after apt-get install (log: $LOG)"
