@@ -38,6 +38,16 @@ struct FalsifyArgs {
   std::string command;
 };
 
+/// `s` as one shell word (single-quoted when it holds anything but safe characters).
+std::string ShellWord(const std::string& s) {
+  const bool safe = !s.empty() && s.find_first_not_of(
+      "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=:,+") == std::string::npos;
+  if (safe) return s;
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
 std::string Slug(std::string s) {
   for (char& c : s) {
     const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
@@ -51,7 +61,7 @@ std::string Slug(std::string s) {
 std::string ReplayCommand(const FalsifyArgs& a, const analysis::falsification::FalsificationReport& r) {
   std::string cmd = "tihdp audit specs";
   if (!a.in.policies.empty()) {
-    cmd += " --policy " + a.in.policies[0];
+    cmd += " --policy " + ShellWord(a.in.policies[0]);
   } else {
     cmd += " -t " + (a.in.teams.empty() ? std::string("greedy") : a.in.teams[0]);
   }
@@ -61,7 +71,8 @@ std::string ReplayCommand(const FalsifyArgs& a, const analysis::falsification::F
   if (t.k_phi_option != nullptr && t.k_phi_option->count() > 0) {
     cmd += " --k-phi " + t.k_phi_option->as<std::string>();
   }
-  return cmd + " -s " + a.out + " -n 1 --seed " + std::to_string(r.seed) + " --spec " + a.specs;
+  return cmd + " -s " + ShellWord(a.out) + " -n 1 --seed " + std::to_string(r.seed) + " --spec " +
+         ShellWord(a.specs);
 }
 
 int RunFalsify(FalsifyArgs& a) {
@@ -194,7 +205,7 @@ void AddFalsifyCommand(CLI::App& app, const std::string& command_line, int* exit
       ->capture_default_str();
   cmd->add_option("--local-step", args->local_step,
                   "Initial step of the local method, as a share of each dimension's range")
-      ->check(CLI::Range(1e-9, 1.0))
+      ->check(CLI::Range(1e-9, 0.5))
       ->capture_default_str();
   cmd->add_option("--mass-perturbation", args->mass_perturbation,
                   "Also search class masses scaled within [1 - f, 1 + f], f in [0, 0.9]")

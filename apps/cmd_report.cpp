@@ -135,6 +135,14 @@ int RunReport(ReportArgs& a) {
                  a.falsify_spec.c_str(), specs.source.c_str(), names.c_str());
     return 2;
   }
+  if (a.falsify_budget > 0 && models[0].spec.initial) {
+    std::fprintf(stderr,
+                 "%s--falsify-budget: the first scenario, %s, has an explicit initial "
+                 "configuration and no spawn region to search (put another scenario first, or "
+                 "give --falsify-budget 0)\n",
+                 kPrefix, models[0].spec.name.c_str());
+    return 2;
+  }
   if (const std::string why = reports::CheckWebDir(a.web_dir); !why.empty()) {
     std::fprintf(stderr, "%s%s\n", kPrefix, why.c_str());
     return 2;
@@ -170,6 +178,7 @@ int RunReport(ReportArgs& a) {
       for (const Team& t : teams) {
         reports::ReportCell cell;
         cell.candidate = t.candidate;
+        cell.dt_s = m.control_dt_s;
         reports::EvalRow& row = cell.row;
         row.scenario = m.spec.name;
         row.light = m.spec.objects.light;
@@ -233,7 +242,18 @@ int RunReport(ReportArgs& a) {
     po.max_robots = a.proof_robots;
     po.progress = [&interrupt](const analysis::ProofProgress&) { interrupt.ThrowIfInterrupted(); };
     in.proofs = analysis::ProvePriorityInvariants(po);
-    if (a.falsify_budget > 0) {
+    // Falsified on the first scenario, unless the candidate cannot run there.
+    const bool applicable = !in.cells.empty() && [&] {
+      for (const reports::ReportCell& c : in.cells) {
+        if (c.candidate && c.row.scenario == models[0].spec.name) return c.row.not_applicable.empty();
+      }
+      return false;
+    }();
+    if (a.falsify_budget > 0 && !applicable && !a.quiet) {
+      std::fprintf(stderr, "falsification: skipped, %s does not run on %s\n", candidate.label.c_str(),
+                   models[0].spec.name.c_str());
+    }
+    if (a.falsify_budget > 0 && applicable) {
       const model::Model& m = models[0];
       analysis::falsification::FalsifyOptions fo;
       fo.spec = a.falsify_spec;

@@ -343,19 +343,24 @@ void CheckInitial(const Checker& c, const ScenarioSpec& s) {
     double x, y, r;
   };
   std::vector<Body> bodies;
-  auto inside = [&](const std::string& field, double x, double y, double r, const char* what) {
-    c.Finite(field, x);
-    c.Finite(field, y);
+  // x_field / y_field: the fields named when x or y is the problem (the larger of |x|, |y| sets
+  // how close to a wall the body is).
+  auto inside = [&](const std::string& x_field, const std::string& y_field, double x, double y,
+                    double r, const char* what) {
+    c.Finite(x_field, x);
+    c.Finite(y_field, y);
     const double reach = std::max(std::abs(x), std::abs(y)) + r;
     if (!(reach <= half + kFitTolerance)) {
-      c.Fail(field, std::string(what) + " at (" + Exact(x) + ", " + Exact(y) + ") with radius " +
-                        Exact(r) + " m is not inside the walls at +-" + Exact(half) + " m");
+      c.Fail(std::abs(x) >= std::abs(y) ? x_field : y_field,
+             std::string(what) + " at (" + Exact(x) + ", " + Exact(y) + ") with radius " +
+                 Exact(r) + " m is not inside the walls at +-" + Exact(half) + " m");
     }
   };
+
   for (std::size_t i = 0; i < init.robots.size(); ++i) {
     const InitialRobot& r = init.robots[i];
     const std::string item = "initial.robots[" + std::to_string(i) + "]";
-    inside(item + ".x_m", r.x_m, r.y_m, rr, "the robot");
+    inside(item + ".x_m", item + ".y_m", r.x_m, r.y_m, rr, "the robot");
     c.Finite(item + ".theta_rad", r.theta_rad);
     if (!(std::abs(r.theta_rad) <= std::numbers::pi)) {
       c.Fail(item + ".theta_rad", "must be in [-pi, pi]" + Got(r.theta_rad));
@@ -366,8 +371,9 @@ void CheckInitial(const Checker& c, const ScenarioSpec& s) {
   for (std::size_t l = 0; l < init.objects.size(); ++l) {
     const InitialObject& o = init.objects[l];
     const std::string item = "initial.objects[" + std::to_string(l) + "]";
-    inside(item + ".x_m", o.x_m, o.y_m, ro, "the object");
-    inside(item + ".goal_x_m", o.goal_x_m, o.goal_y_m, ro, "the goal (with the object on it)");
+    inside(item + ".x_m", item + ".y_m", o.x_m, o.y_m, ro, "the object");
+    inside(item + ".goal_x_m", item + ".goal_y_m", o.goal_x_m, o.goal_y_m, ro,
+           "the goal (with the object on it)");
     if (o.weight_class == "light") {
       ++count[0];
     } else if (o.weight_class == "medium") {

@@ -124,25 +124,26 @@ Gate CollisionsGate(const ReportInputs& in) {
 
 Gate SpecificationsGate(const ReportInputs& in) {
   Gate g{"specifications", false, ""};
-  int inputs = 0, violations = 0, episodes = 0;
+  int inputs = 0, violations = 0;
   std::set<std::string> violated;
   for (const ReportCell& c : in.cells) {
     if (!c.candidate || !c.specs) continue;
     ++inputs;
     violations += c.specs->total_violations();
     for (const analysis::specifications::SpecSummary& s : c.specs->specs) {
-      episodes = std::max(episodes, s.episodes);
       if (s.violations > 0) violated.insert(s.name);
     }
   }
-  int falsified = 0;
+  int falsified = 0, not_replayed = 0;
   for (const ReportFalsification& f : in.falsification) {
     if (f.report.violated()) {
       ++falsified;
       violated.insert(f.report.spec);
     }
+    // A worst case that does not replay to the same robustness is a finding of its own.
+    if (f.report.replay_robustness != f.report.worst_robustness) ++not_replayed;
   }
-  g.pass = inputs > 0 && violations == 0 && falsified == 0;
+  g.pass = inputs > 0 && violations == 0 && falsified == 0 && not_replayed == 0;
   std::ostringstream s;
   if (inputs == 0) {
     s << "not run";
@@ -156,6 +157,7 @@ Gate SpecificationsGate(const ReportInputs& in) {
     }
     s << "; falsification: " << falsified << " of " << in.falsification.size()
       << " searches found a violating start";
+    if (not_replayed > 0) s << ", " << not_replayed << " worst case(s) did NOT replay exactly";
   }
   g.summary = s.str();
   return g;
@@ -327,7 +329,7 @@ json CollisionsJson(const ReportInputs& in) {
         }
       }
     }
-    const double dt = c.gap ? c.gap->control_period_s : 0.1;
+    const double dt = c.dt_s;
     for (const auto& [t, mins] : by_t) {
       for (int p = 0; p < col::kNumPairClasses; ++p) {
         if (!std::isfinite(mins[p])) continue;
@@ -460,7 +462,8 @@ json InvariantsJson(const ReportInputs& in) {
       }
     }
     for (auto& [k, row] : rows) {
-      // The paper's variant is expected to be refuted (Z3 finds the counterexample).
+      // Expected (analysis::IsExpectedState): the projected variant proved; the paper's
+      // variant refuted, or proved at a size where the property happens to hold.
       row["expected"] = static_cast<policy::PriorityVariant>(k.second) ==
                                 policy::PriorityVariant::kProjected
                             ? row["status"] == "proved"
@@ -481,6 +484,7 @@ LearningCurve ReadTrainingLog(const std::string& path, const std::string& run,
   LearningCurve c{run, method, {}};
   std::string line;
   if (!std::getline(in, line)) throw std::runtime_error(path + ":1: the training log is empty");
+  if (!line.empty() && line.back() == '\r') line.pop_back();
   std::vector<std::string> header;
   for (std::stringstream ss(line); std::getline(ss, header.emplace_back(), ',');) {}
   header.pop_back();
@@ -495,6 +499,7 @@ LearningCurve ReadTrainingLog(const std::string& path, const std::string& run,
             us = column("update_s");
   double wall = 0;
   for (int n = 2; std::getline(in, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF files
     if (line.empty()) continue;
     std::vector<std::string> f;
     for (std::stringstream ss(line); std::getline(ss, f.emplace_back(), ',');) {}
@@ -507,7 +512,9 @@ LearningCurve ReadTrainingLog(const std::string& path, const std::string& run,
       try {
         std::size_t used = 0;
         const double v = std::stod(f[k], &used);
-        if (used != f[k].size() || !std::isfinite(v)) throw std::invalid_argument("");
+        if (used != f[k].size() || !std::isfinite(v) || std::abs(v) > 1e15) {
+          throw std::invalid_argument("");
+        }
         return v;
       } catch (const std::exception&) {
         throw std::runtime_error(path + ":" + std::to_string(n) + ": column '" + header[k] +

@@ -23,6 +23,7 @@ namespace reports {
 struct ReportCell {
   EvalRow row;  ///< Table III (metrics, or the not-applicable reason).
   bool candidate = false;
+  double dt_s = 0.1;  ///< The scenario's control period (time axis of the clearance curves).
   std::optional<analysis::optimality::GapReport> gap;
   std::optional<analysis::collisions::CollisionReport> collisions;
   std::optional<analysis::specifications::SpecReport> specs;
@@ -38,7 +39,7 @@ struct LearningCurve {
     double cor = 0, return_hi = 0, return_lo = 0;
   };
   std::string run;     ///< E.g. "tihdp" (the folder name).
-  std::string method;  ///< From train_config.json if known, else the run name.
+  std::string method;  ///< The training method (the caller's; `tihdp report` uses the run name).
   std::vector<Point> points;
 };
 

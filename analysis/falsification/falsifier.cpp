@@ -1,6 +1,7 @@
 #include "analysis/falsification/falsifier.h"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "analysis/specifications/checker.h"
@@ -113,7 +114,7 @@ FalsificationReport Falsify(const model::Model& model, const policy::TeamSpec& t
   }
   const SearchResult* worst = rep.optimizer ? &*rep.optimizer : &*rep.random;
   if (rep.random && rep.random->best_value < worst->best_value) worst = &*rep.random;
-  if (worst->best_x.empty()) {
+  if (worst->rollouts == 0) {
     throw std::runtime_error("falsifier: no feasible configuration was evaluated");
   }
   rep.worst_robustness = worst->best_value;

@@ -28,10 +28,16 @@ void CheckOptions(const std::vector<double>& lower, const std::vector<double>& u
   if (!(o.global_fraction > 0 && o.global_fraction <= 1)) {
     throw std::invalid_argument("global fraction must be in (0, 1]");
   }
-  if (!(o.local_step > 0 && o.local_step <= 1)) {
-    throw std::invalid_argument("local step must be in (0, 1]");
+  if (!(o.local_step > 0 && o.local_step <= 0.5)) {
+    // BOBYQA needs the bounds at least two initial steps apart.
+    throw std::invalid_argument("local step must be in (0, 0.5]");
   }
   if (o.population < 0) throw std::invalid_argument("population must be >= 0 (0: automatic)");
+  if (o.population > 0 && o.population < static_cast<int>(lower.size()) + 2) {
+    throw std::invalid_argument("population " + std::to_string(o.population) +
+                                " is too small for " + std::to_string(lower.size()) +
+                                " dimensions (at least n + 2, or 0 for automatic)");
+  }
   if (o.max_rejections_per_rollout < 1) {
     throw std::invalid_argument("max rejections per rollout must be >= 1");
   }
@@ -48,12 +54,16 @@ void CheckOptions(const std::vector<double>& lower, const std::vector<double>& u
 nlopt_algorithm Algorithm(const std::string& name, bool global) {
   const nlopt_algorithm a = nlopt_algorithm_from_string(name.c_str());
   const std::string prefix = global ? "GN_" : "LN_";
-  if (static_cast<int>(a) < 0 || name.rfind(prefix, 0) != 0 ||
-      name.find("MLSL") != std::string::npos || name == "GN_AGS") {
+  // Methods that need a subsidiary optimizer (MLSL, AUGLAG) or constraints (AGS) are left out.
+  auto usable = [&](const std::string& s) {
+    return s.rfind(prefix, 0) == 0 && s.find("MLSL") == std::string::npos &&
+           s.find("AUGLAG") == std::string::npos && s != "GN_AGS";
+  };
+  if (static_cast<int>(a) < 0 || !usable(name)) {
     std::string valid;
     for (int k = 0; k < NLOPT_NUM_ALGORITHMS; ++k) {
       const std::string s = nlopt_algorithm_to_string(static_cast<nlopt_algorithm>(k));
-      if (s.rfind(prefix, 0) == 0 && s.find("MLSL") == std::string::npos && s != "GN_AGS") {
+      if (usable(s)) {
         valid += (valid.empty() ? "" : ", ") + s;
       }
     }
@@ -70,7 +80,8 @@ struct Run {
   const SearchOptions& o;
   const SearchProgress& progress;
   SearchResult& r;
-  double max_seen = -std::numeric_limits<double>::infinity();  ///< Max finite value seen.
+  /// Max value the optimizer has seen for a feasible point (after the cap).
+  double max_seen = -std::numeric_limits<double>::infinity();
   bool done = false;  ///< A violation was found and stop_at_violation is set.
 
   /// Evaluates x; records a rollout. False (and *penalty set) for an infeasible point.
@@ -99,10 +110,10 @@ struct Run {
     }
     r.best_so_far.push_back(r.best_value);
     if (e.value < 0 && !r.first_violation) r.first_violation = r.rollouts;
-    if (std::isfinite(e.value)) max_seen = std::max(max_seen, e.value);
+    *out = std::clamp(e.value, -kValueCap, kValueCap);
+    max_seen = std::max(max_seen, *out);
     if (e.value < 0 && o.stop_at_violation) done = true;
     if (progress) progress(r.rollouts, o.budget);
-    *out = std::clamp(e.value, -kValueCap, kValueCap);
     return true;
   }
 };
@@ -119,6 +130,9 @@ struct Phase {
 
 double Callback(unsigned n, const double* x, double* /*grad*/, void* data) {
   Phase& p = *static_cast<Phase*>(data);
+  // After an error or a stop, NLopt may still call (CRS2 fills its population without checking
+  // for a forced stop): no further rollout.
+  if (p.error || nlopt_get_force_stop(p.opt) != 0) return HUGE_VAL;
   try {
     if (p.run->r.rollouts >= p.cap || p.run->done) {
       nlopt_force_stop(p.opt);
@@ -190,7 +204,15 @@ std::string RunPhase(Run& run, nlopt_algorithm alg, bool global, std::vector<dou
   const nlopt_result res = nlopt_optimize(opt.get(), x.data(), &fmin);
   if (p.error) std::rethrow_exception(p.error);
   std::string name = nlopt_algorithm_to_string(alg);
-  if (global) name += " (population " + std::to_string(nlopt_get_population(opt.get())) + ")";
+  if (res < 0 && res != NLOPT_FORCED_STOP) {
+    const char* why = nlopt_get_errmsg(opt.get());
+    throw std::invalid_argument(name + " failed (" + ResultName(res) + ")" +
+                                (why != nullptr ? std::string(": ") + why : std::string()));
+  }
+  const bool populated = alg == NLOPT_GN_CRS2_LM || alg == NLOPT_GN_ISRES || alg == NLOPT_GN_ESCH;
+  if (global && populated) {
+    name += " (population " + std::to_string(nlopt_get_population(opt.get())) + ")";
+  }
   std::string how = ResultName(res);
   if (res == NLOPT_FORCED_STOP && run.done) how = "violation found";
   return name + ": " + std::to_string(run.r.rollouts - before) + " rollouts, " + how;
@@ -253,7 +275,9 @@ SearchResult RandomSearch(const Objective& f, const std::vector<double>& lower,
   Run run{f, o, progress, r};
   sim::Pcg32 rng(o.seed ^ 0x9e3779b97f4a7c15ull);
   std::vector<double> x(lower.size());
-  while (r.rollouts < o.budget && !run.done) {
+  // Without dimensions there is one configuration: one rollout says all.
+  const int budget = lower.empty() ? 1 : o.budget;
+  while (r.rollouts < budget && !run.done) {
     for (std::size_t k = 0; k < x.size(); ++k) x[k] = rng.Uniform(lower[k], upper[k]);
     double out = 0;
     run.Evaluate(x, &out);

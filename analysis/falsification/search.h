@@ -8,9 +8,9 @@
 // the random layout does, and the optimizer sees a penalty above everything it has seen,
 // growing with the overlap, so that it is led back into the feasible region.
 //
-// NLopt's stochastic methods draw from NLopt's own generator, which is process-wide; it is
-// seeded (nlopt_srand) before every run, so a search is repeatable for a given seed as long as
-// no other thread runs NLopt at the same time.
+// NLopt's stochastic methods draw from NLopt's own generator (global, or thread-local when NLopt
+// is built with thread-local storage); it is seeded (nlopt_srand) before every run, so a search
+// is repeatable for a given seed as long as no other thread runs NLopt at the same time.
 
 #include <cstdint>
 #include <functional>
@@ -34,19 +34,22 @@ using Objective = std::function<Evaluation(const std::vector<double>& x)>;
 struct SearchOptions {
   int budget = 200;             ///< Rollouts (feasible evaluations), >= 1.
   std::uint64_t seed = 1;       ///< Seeds NLopt's generator and the random search.
-  /// NLopt global method: GN_CRS2_LM (controlled random search with local mutation),
-  /// GN_ISRES (evolution strategy), GN_DIRECT_L, GN_ESCH or GN_MLSL_LDS... (nlopt_algorithm_from_string).
+    /// NLopt global method: GN_CRS2_LM (controlled random search with local mutation),
+  /// GN_ISRES (evolution strategy), GN_ESCH, GN_DIRECT_L, ... (nlopt_algorithm_from_string; the
+  /// methods that need a subsidiary optimizer, MLSL and AUGLAG, are refused).
   std::string global_algorithm = "GN_CRS2_LM";
   /// NLopt local derivative-free method for the refinement: LN_BOBYQA, LN_COBYLA,
   /// LN_NELDERMEAD, LN_SBPLX.
   std::string local_algorithm = "LN_BOBYQA";
   /// Share of the budget spent in the global phase before the first local refinement, in (0, 1].
   double global_fraction = 0.5;
-  /// Population of the global method; 0: max(2 (n + 1), 16) for a search space of n dimensions
+  /// Population of the global method (CRS2, ISRES, ESCH), 0 or at least n + 2; 0:
+  /// max(2 (n + 1), 16) for a search space of n dimensions
   /// (NLopt's own default, 10 (n + 1) for CRS2 and 20 (n + 1) for ISRES, would spend a small
   /// budget on the initial population alone).
   int population = 0;
-  /// Initial step of the local method as a share of each dimension's range, in (0, 1].
+  /// Initial step of the local method as a share of each dimension's range, in (0, 0.5]
+  /// (BOBYQA needs the bounds two steps apart).
   double local_step = 0.1;
   /// Stop at the first point with robustness < 0 (the rollouts to the first violation are
   /// counted either way).
@@ -58,7 +61,7 @@ struct SearchOptions {
 
 struct SearchResult {
   std::string method;           ///< "optimizer" or "random".
-  std::string detail;           ///< E.g. "GN_CRS2_LM (pop 26) then LN_BOBYQA".
+  std::string detail;           ///< E.g. "GN_CRS2_LM then LN_BOBYQA".
   int rollouts = 0;             ///< Feasible evaluations made.
   int rejected = 0;             ///< Infeasible points (no rollout).
   /// 1-based rollout at which robustness first went below 0; nullopt if never.

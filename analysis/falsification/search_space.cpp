@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <numeric>
 #include <stdexcept>
@@ -32,6 +33,21 @@ SearchSpace::SearchSpace(const model::Model& model, const SearchSpaceOptions& op
   if (!(options.mass_perturbation >= 0 && options.mass_perturbation <= 0.9)) {
     throw std::invalid_argument("mass perturbation must be in [0, 0.9] (got " +
                                 Exact(options.mass_perturbation) + ")");
+  }
+  // Both extremes of the perturbation must still be valid scenarios (e.g. a heavier heavy class
+  // may need more robots than the checks allow): refuse up front, not mid-search.
+  for (const double scale : {1.0 - options.mass_perturbation, 1.0 + options.mass_perturbation}) {
+    model::ScenarioSpec s = model.spec;
+    s.objects.light_mass_kg *= scale;
+    s.objects.medium_mass_kg *= scale;
+    s.objects.heavy_mass_kg *= scale;
+    try {
+      model::Validate(s);
+    } catch (const std::exception& e) {
+      throw std::invalid_argument("mass perturbation " + Exact(options.mass_perturbation) +
+                                  ": the masses scaled by " + Exact(scale) +
+                                  " do not make a valid scenario: " + e.what());
+    }
   }
   const model::LayoutSpec& L = model.layout;
   const int N = model.num_robots, M = model.num_objects;

@@ -576,11 +576,15 @@
     } else notRun(sec, "monitors", "no runtime monitors");
     if (arr(inv.proofs).length) {
       sec.append(el("h3", {}, "Proofs"));
-      const cls = { proved: "pass", refuted: "fail", error: "fail", unknown: "warn" };
+      // A row is judged by "expected" when present (the paper's variant is expected to be
+      // refuted: Z3 finds its counterexample), else refuted/error is bad.
+      const bad = (p) => (typeof p.expected === "boolean" ? !p.expected
+                                                          : p.status === "refuted" || p.status === "error");
+      const cls = (p) => (bad(p) ? "fail" : p.status === "unknown" ? "warn" : "pass");
       table(sec, [{ title: "id", cls: "left", get: (p) => p.id }, { title: "description", cls: "wrap", get: (p) => p.description },
-        { title: "status", cls: "left", get: (p) => badge(p.status || "?", cls[p.status] || "warn") },
+        { title: "status", cls: "left", get: (p) => badge((p.status || "?") + (typeof p.expected === "boolean" ? (p.expected ? " (expected)" : " (NOT expected)") : ""), cls(p)) },
         { title: "time (s)", get: (p) => fmt(p.seconds, 2) }],
-      inv.proofs, (p) => (p.status === "refuted" || p.status === "error" ? "bad" : null)).setAttribute("data-table", "proofs");
+      inv.proofs, (p) => (bad(p) ? "bad" : null)).setAttribute("data-table", "proofs");
     } else notRun(sec, "proofs", "no proofs");
   }
 

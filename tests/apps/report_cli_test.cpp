@@ -75,8 +75,14 @@ TEST(ReportCliTest, BadInputExitsTwoNamingIt) {
   expect2("-t nosuchteam", "nosuchteam");
   expect2("-t greedy -s nosuchscenario", "nosuchscenario");
   expect2("-t greedy --falsify-spec nope", "no specification 'nope'");
+
   std::ofstream(dir + "/log.csv") << "iteration\n";
   expect2("-t greedy --training-log " + dir + "/log.csv", "has no column");
+  // A first scenario with a fixed start has no spawn region to falsify.
+  const auto r = RunTihdp("report -q -t greedy --out " + dir + " -s " TIHDP_SOURCE_DIR
+                          "/tests/fuzz/corpus/scenario_loader/with_initial.yaml,eval_2L1M1H_3R");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("has an explicit initial configuration and no spawn region"));
   EXPECT_FALSE(std::filesystem::exists(dir + "/report.html"));
 }
 

@@ -125,6 +125,13 @@ TEST(InitialSpec, SemanticChecks) {
                                 "    - {x_m: -1.0, y_m: 0.0, theta_rad: 0}\n", o2)),
               HasSubstr("initial.robots[0].x_m: the robot at (3.9, 0) with radius 0.16 m is not "
                         "inside the walls at +-4 m"));
+  EXPECT_THAT(CompileError(with("    - {x_m: 1.0, y_m: -3.9, theta_rad: 0.5}\n"
+                                "    - {x_m: -1.0, y_m: 0.0, theta_rad: 0}\n", o2)),
+              HasSubstr("initial.robots[0].y_m: the robot at (1, -3.9)"));
+  EXPECT_THAT(CompileError(with(r2,
+                                "    - {x_m: 2.0, y_m: 0.0, goal_x_m: 3.0, goal_y_m: 3.9, class: light}\n"
+                                "    - {x_m: -2.0, y_m: 0.0, goal_x_m: -3.0, goal_y_m: 0.0, class: heavy}\n")),
+              HasSubstr("initial.objects[0].goal_y_m: the goal"));
   EXPECT_THAT(CompileError(with(r2,
                                 "    - {x_m: 2.0, y_m: 0.0, goal_x_m: 3.9, goal_y_m: 0.0, class: light}\n"
                                 "    - {x_m: -2.0, y_m: 0.0, goal_x_m: -3.0, goal_y_m: 0.0, class: heavy}\n")),

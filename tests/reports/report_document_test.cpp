@@ -108,6 +108,17 @@ TEST(ReportVerdict, PassesOnlyWhenEveryGateOfTheCandidatePasses) {
   EXPECT_THAT(v.gates[2].summary, HasSubstr("1 of 1 searches found a violating start"));
 
   c = Clean();
+  f.report.worst_robustness = 0.5;
+  f.report.replay_robustness = 0.25;  // holds, but the written worst case does not replay
+  c.falsification = {f};
+  v = ComputeVerdict(c);
+  EXPECT_FALSE(v.gates[2].pass);
+  EXPECT_THAT(v.gates[2].summary, HasSubstr("did NOT replay exactly"));
+  f.report.replay_robustness = 0.5;
+  c.falsification = {f};
+  EXPECT_TRUE(ComputeVerdict(c).gates[2].pass);
+
+  c = Clean();
   c.proofs.reset();
   EXPECT_FALSE(ComputeVerdict(c).gates[0].pass);
   c = Clean();
@@ -143,7 +154,16 @@ TEST(ReportJson, CarriesTheTableTheGatesAndTheTrajectories) {
     tr.episode.steps.push_back(s);
   }
   in.trajectories.push_back(tr);
+  in.cells[1].dt_s = 0.2;
+  analysis::collisions::ClearanceSeries series;
+  series.t = {0, 5, 7};
+  for (auto& v : series.min_clearance_m) v = {1.0, 0.5, 0.25};
+  in.cells[1].collisions->series.push_back(series);
   const json j = json::parse(ReportToJson(in, ComputeVerdict(in)));
+  // Every 5th frame per pair class, on the scenario's own clock.
+  ASSERT_EQ(j["collisions"]["clearance"].size(), 2u * 5u);
+  EXPECT_EQ(j["collisions"]["clearance"][5 * 1]["time_s"], 1.0);
+  EXPECT_EQ(j["collisions"]["clearance"][5 * 1]["min_clearance_m"], 0.5);
   EXPECT_EQ(j["format"], "tihdp-report");
   EXPECT_EQ(j["version"], 1);
   EXPECT_EQ(j["verdict"]["overall"], "pass");
@@ -192,6 +212,9 @@ TEST(TrainingLog, ReadsTheCurveAndNamesBadLines) {
   EXPECT_EQ(c.points[1].env_steps, 200);
   EXPECT_EQ(c.points[1].wall_s, 11.0);
   EXPECT_EQ(c.points[1].cor, 0.2);
+  std::ofstream(path) << "iteration,env_steps,return_hi,return_lo,cor,rollout_s,update_s\r\n"
+                         "1,100,0.5,1.5,0.1,2,3\r\n";  // CRLF
+  EXPECT_EQ(ReadTrainingLog(path, "run", "tihdp").points.at(0).wall_s, 5.0);
   std::ofstream(path) << "iteration,env_steps,return_hi,return_lo,cor,rollout_s,update_s\n1,100,x,1,0,1,1\n";
   EXPECT_THAT([&] { ReadTrainingLog(path, "r", "m"); },
               ::testing::ThrowsMessage<std::runtime_error>(

@@ -48,7 +48,7 @@ TEST(Falsifier, TheWorstCaseReplaysExactlyFromItsScenarioText) {
   const model::ScenarioSpec text =
       model::LoadSpecFromString(model::SaveSpecToString(r.worst_case), "worst.yaml");
   EXPECT_EQ(EpisodeRobustness(text, Team("prioritized"), specs, 0, 5, {}), r.worst_robustness);
-  // ... and a different seed or team is a different episode.
+  // The masses were searched too.
   EXPECT_NE(text.objects.light_mass_kg, m.spec.objects.light_mass_kg);
 }
 
@@ -66,6 +66,33 @@ TEST(Falsifier, BestValuesAreTheMinimaOfTheRollouts) {
   EXPECT_EQ(r.optimizer->best_value,
             *std::min_element(r.optimizer->values.begin(), r.optimizer->values.end()));
   EXPECT_EQ(r.worst_method, "optimizer");
+}
+
+TEST(Falsifier, AFixedLayoutHasNothingToSearchAndOneRolloutSaysAll) {
+  model::ScenarioSpec s = model::LoadScenario("eval_2L1M1H_3R");
+  s.layout.random_ring_phase = false;
+  s.layout.random_heading = false;
+  s.layout.shuffle_classes = false;
+  s.layout.robot_offset_max_m = 0;
+  s.layout.object_offset_max_m = 0;
+  const model::Model m = model::Compile(s);
+  FalsifyOptions o;
+  o.spec = "robot_clearance";
+  o.search.budget = 5;
+  const FalsificationReport r = Falsify(m, Team("greedy"), spec::LoadSpecifications("default"), o, {});
+  EXPECT_TRUE(r.dimensions.empty());
+  EXPECT_EQ(r.optimizer->rollouts, 1);
+  EXPECT_EQ(r.random->rollouts, 1);
+  EXPECT_EQ(r.replay_robustness, r.worst_robustness);
+}
+
+TEST(Falsifier, RefusesMassPerturbationsThatBreakTheScenario) {
+  model::ScenarioSpec s = model::LoadScenario("eval_2L1M1H_3R");
+  s.objects.heavy_mass_kg = 1e6;  // the largest mass a scenario may have
+  const model::Model m = model::Compile(s);
+  EXPECT_THAT([&] { SearchSpace(m, {.mass_perturbation = 0.5}); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  HasSubstr("mass perturbation 0.5: the masses scaled by 1.5 do not make a valid scenario")));
 }
 
 TEST(Falsifier, RefusesUnknownSpecificationsNamingTheValidOnes) {

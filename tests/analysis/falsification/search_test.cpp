@@ -130,6 +130,8 @@ TEST(Search, ObjectiveErrorsComeOutUnchanged) {
   } catch (const std::runtime_error& e) {
     EXPECT_STREQ(e.what(), "simulator blew up at rollout 5");
   }
+  // No rollout after the error (CRS2 fills its population of 48 without checking for a stop).
+  EXPECT_EQ(calls, 5);
   auto nan = [](const std::vector<double>&) { return Evaluation{true, std::nan(""), 0}; };
   EXPECT_THROW(RandomSearch(nan, kLo, kHi, o), std::logic_error);
   EXPECT_THROW(OptimizerSearch(nan, kLo, kHi, o), std::logic_error);
@@ -157,6 +159,16 @@ TEST(Search, BadOptionsAreRefusedWithTheReason) {
   EXPECT_THAT([&] { OptimizerSearch(std::ref(n), kLo, kHi, o); },
               ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("LN_BOBYQA")));
   o = {};
+  o.local_algorithm = "LN_AUGLAG";  // needs a subsidiary optimizer
+  EXPECT_THROW(OptimizerSearch(std::ref(n), kLo, kHi, o), std::invalid_argument);
+  o = {};
+  o.population = 7;  // CRS2 needs more than n + 1 = 7 in 6 dimensions
+  EXPECT_THAT([&] { OptimizerSearch(std::ref(n), kLo, kHi, o); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("population 7 is too small")));
+  o = {};
+  o.local_step = 0.6;  // BOBYQA refuses bounds closer than two initial steps
+  EXPECT_THROW(OptimizerSearch(std::ref(n), kLo, kHi, o), std::invalid_argument);
+  o = {};
   o.budget = 0;
   EXPECT_THROW(RandomSearch(std::ref(n), kLo, kHi, o), std::invalid_argument);
   o = {};
@@ -175,6 +187,24 @@ TEST(Search, OneAndZeroDimensions) {
   const SearchResult none = OptimizerSearch(f, {}, {}, o);
   EXPECT_EQ(none.rollouts, 1);
   EXPECT_EQ(none.best_value, 2.0);
+  const SearchResult none_random = RandomSearch(f, {}, {}, o);
+  EXPECT_EQ(none_random.rollouts, 1);  // one configuration: one rollout, not the whole budget
+  EXPECT_EQ(none_random.best_value, 2.0);
+}
+
+TEST(Search, InfeasiblePointsRankAboveInfiniteRobustness) {
+  // Feasible points have robustness +infinity (no pair of the signal's kind comes close), except
+  // a small violating corner; infeasible points lie at x0 < 0.5. The penalty must stay above
+  // what the optimizer sees for +infinity, or it is drawn into the infeasible half.
+  auto f = [](const std::vector<double>& x) {
+    if (x[0] < 0.5) return Evaluation{false, 0, 0.5 - x[0]};
+    return Evaluation{true, x[1] > 0.97 ? -1.0 : INFINITY, 0};
+  };
+  SearchOptions o;
+  o.budget = 200;
+  const SearchResult r = OptimizerSearch(f, {0, 0}, {1, 1}, o);
+  EXPECT_EQ(r.rollouts, 200);
+  EXPECT_LT(r.rejected, 2 * r.rollouts) << "the optimizer went for the infeasible half";
 }
 
 }  // namespace
