@@ -193,15 +193,16 @@ TEST(Search, OneAndZeroDimensions) {
 }
 
 TEST(Search, InfeasiblePointsRankAboveInfiniteRobustness) {
-  // Feasible points have robustness +infinity (no pair of the signal's kind comes close), except
-  // a small violating corner; infeasible points lie at x0 < 0.5. The penalty must stay above
-  // what the optimizer sees for +infinity, or it is drawn into the infeasible half.
+  // Every feasible point has robustness +infinity (no pair of the signal's kind ever comes
+  // close); infeasible points lie at x0 < 0.5. The penalty must rank above what the optimizer
+  // sees for +infinity, or it is drawn into the infeasible half and gives up there.
   auto f = [](const std::vector<double>& x) {
     if (x[0] < 0.5) return Evaluation{false, 0, 0.5 - x[0]};
-    return Evaluation{true, x[1] > 0.97 ? -1.0 : INFINITY, 0};
+    return Evaluation{true, INFINITY, 0};
   };
   SearchOptions o;
   o.budget = 200;
+  o.max_rejections_per_rollout = 5;
   const SearchResult r = OptimizerSearch(f, {0, 0}, {1, 1}, o);
   EXPECT_EQ(r.rollouts, 200);
   EXPECT_LT(r.rejected, 2 * r.rollouts) << "the optimizer went for the infeasible half";
