@@ -92,17 +92,7 @@ int RunEval(const EvalArgs& a) {
     for (std::size_t mi = 0; mi < models.size(); ++mi) {
       const model::Model& m = models[mi];
       for (const Column& c : columns) {
-        reports::EvalRow row;
-        row.scenario = m.spec.name;
-        row.light = m.spec.objects.light;
-        row.medium = m.spec.objects.medium;
-        row.heavy = m.spec.objects.heavy;
-        row.robots = m.num_robots;
-        row.team = c.spec.name;
-        row.label = c.label;
-        row.team_description = policy::Describe(c.spec);
-        row.policy_file = c.spec.policy_file;
-        row.method = c.method;
+        reports::EvalRow row = EvalRowFor(m, c.spec, c.label, c.method);
         if (!c.not_applicable.empty() && !c.not_applicable[mi].empty()) {
           row.not_applicable = c.not_applicable[mi];  // a "–" cell: nothing runs
           rows.push_back(row);

@@ -179,17 +179,8 @@ int RunReport(ReportArgs& a) {
         reports::ReportCell cell;
         cell.candidate = t.candidate;
         cell.dt_s = m.control_dt_s;
+        cell.row = EvalRowFor(m, t.spec, t.policy ? t.label : "", t.method);
         reports::EvalRow& row = cell.row;
-        row.scenario = m.spec.name;
-        row.light = m.spec.objects.light;
-        row.medium = m.spec.objects.medium;
-        row.heavy = m.spec.objects.heavy;
-        row.robots = m.num_robots;
-        row.team = t.spec.name;
-        row.label = t.policy ? t.label : "";
-        row.team_description = policy::Describe(t.spec);
-        row.policy_file = t.spec.policy_file;
-        row.method = t.method;
         if (t.policy) {
           const std::optional<std::string> why = PolicyApplicability(*t.policy, m, kPrefix);
           if (!why) return 2;

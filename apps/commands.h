@@ -14,6 +14,7 @@
 #include "model/model.h"
 #include "policy/learned/policy_file.h"
 #include "policy/team_spec.h"
+#include "reports/eval_report.h"
 
 namespace apps {
 
@@ -88,6 +89,11 @@ CLI::Validator DecimalInRange(long long lo, long long hi);
 /// RunOptions from the flags every episode-running command has; teams are built by
 /// analysis::optimality::MakeAnyTeam (every policy/ team, and the oracle).
 analysis::RunOptions MakeRunOptions(int episodes, std::uint64_t seed, int threads, int batch);
+
+/// The Table III row of `spec` on `model` before it runs: scenario, counts, team, column label
+/// (`label`, "" for scripted teams), description, policy file and method.
+reports::EvalRow EvalRowFor(const model::Model& model, const policy::TeamSpec& spec,
+                            const std::string& label, const std::string& method);
 
 /// Default simulator threads: the machine's cores, at least 1.
 int DefaultThreads();
