@@ -82,6 +82,28 @@ std::optional<AuditInputs> ResolveAuditInputs(const AuditInputArgs& a,
   return in;
 }
 
+std::optional<int> GuardRun(const char* prefix, const std::function<void()>& work) {
+  try {
+    work();
+  } catch (const Interrupted& e) {
+    std::fprintf(stderr, "\n%sinterrupted: nothing written\n", prefix);
+    return 128 + e.signal();
+  } catch (const sim::RolloutError& e) {
+    std::fprintf(stderr, "%s%s\n", prefix, e.what());
+    return 2;
+  } catch (const model::SpecError& e) {
+    std::fprintf(stderr, "%s%s\n", prefix, e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "%s%s\n", prefix, e.what());
+    return 2;
+  } catch (const std::exception& e) {  // a run that stopped (e.g. the simulator's NaN guard)
+    std::fprintf(stderr, "%sthe run stopped: %s\n", prefix, e.what());
+    return 1;
+  }
+  return std::nullopt;
+}
+
 bool WriteAuditJson(const std::string& path, const std::string& text, const char* prefix) {
   if (path.empty()) return true;
   try {

@@ -54,6 +54,13 @@ std::optional<AuditInputs> ResolveAuditInputs(const AuditInputArgs& args,
                                               const std::vector<std::string>& default_teams,
                                               const char* prefix);
 
+/// Runs `work` and maps what it throws to an exit code, printing "<prefix><reason>": nullopt if
+/// it returned; 128 + signal for Ctrl-C ("interrupted: nothing written"); 2 for bad input (a
+/// corrupt rollout, a bad scenario, an invalid argument or record); 1 for any other failure, a
+/// run that stopped ("the run stopped: <reason>", e.g. the simulator's non-finite guard). The
+/// one mapping every command that runs episodes shares.
+std::optional<int> GuardRun(const char* prefix, const std::function<void()>& work);
+
 /// Runs `file(path)` for every rollout and `fresh(model, spec, options)` for every (scenario,
 /// team), with a progress bar and Ctrl-C; bad input (a corrupt rollout, a bad scenario, an
 /// invalid record, named with its file) prints "<prefix><reason>". @return the results, or the
@@ -66,7 +73,7 @@ std::variant<std::vector<Result>, int> RunAudit(
     const std::function<Result(const model::Model&, const policy::TeamSpec&, analysis::RunOptions)>& fresh) {
   const InterruptGuard interrupt;
   std::vector<Result> results;
-  try {
+  const std::optional<int> failed = GuardRun(prefix, [&] {
     for (const std::string& path : in.rollouts) {
       if (!args.quiet) std::fprintf(stderr, "%s %s ...\n", what.c_str(), path.c_str());
       try {
@@ -89,22 +96,8 @@ std::variant<std::vector<Result>, int> RunAudit(
         bar.Finish();
       }
     }
-  } catch (const Interrupted& e) {
-    std::fprintf(stderr, "%sinterrupted: nothing written\n", prefix);
-    return 128 + e.signal();
-  } catch (const sim::RolloutError& e) {
-    std::fprintf(stderr, "%s%s\n", prefix, e.what());
-    return 2;
-  } catch (const model::SpecError& e) {
-    std::fprintf(stderr, "%s%s\n", prefix, e.what());
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "%s%s\n", prefix, e.what());
-    return 2;
-  } catch (const std::exception& e) {  // a run that stopped (e.g. the simulator's NaN guard)
-    std::fprintf(stderr, "%sthe run stopped: %s\n", prefix, e.what());
-    return 1;
-  }
+  });
+  if (failed) return *failed;
   return results;
 }
 

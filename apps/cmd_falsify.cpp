@@ -120,26 +120,15 @@ int RunFalsify(FalsifyArgs& a) {
   const InterruptGuard interrupt;
   Progress bar("falsify " + label + " on " + m.spec.name, !a.in.quiet);
   fal::FalsificationReport rep;
-  try {
+  const std::optional<int> failed = GuardRun(kPrefix, [&] {
     rep = fal::Falsify(m, team, specs, o, run, [&](int done, int total) {
       interrupt.ThrowIfInterrupted();
       bar.Update(static_cast<double>(done) / total);
     });
     bar.Finish();
     rep.spec_source = a.specs;  // what the user gave ("default" or a path): the replay names it
-  } catch (const Interrupted& e) {
-    std::fprintf(stderr, "%sinterrupted: nothing written\n", kPrefix);
-    return 128 + e.signal();
-  } catch (const model::SpecError& e) {
-    std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%sthe run stopped: %s\n", kPrefix, e.what());
-    return 1;
-  }
+  });
+  if (failed) return *failed;
   try {
     reports::WriteFileAtomic(a.out, model::SaveSpecToString(rep.worst_case));
   } catch (const std::exception& e) {

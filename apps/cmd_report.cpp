@@ -172,7 +172,9 @@ int RunReport(ReportArgs& a) {
   }
 
   const InterruptGuard interrupt;
-  try {
+  // A candidate that cannot run on a scenario is found before its first episode (exit 2).
+  std::optional<int> not_applicable;
+  const std::optional<int> failed = GuardRun(kPrefix, [&] {
     for (std::size_t mi = 0; mi < models.size(); ++mi) {
       const model::Model& m = models[mi];
       for (const Team& t : teams) {
@@ -183,7 +185,10 @@ int RunReport(ReportArgs& a) {
         reports::EvalRow& row = cell.row;
         if (t.policy) {
           const std::optional<std::string> why = PolicyApplicability(*t.policy, m, kPrefix);
-          if (!why) return 2;
+          if (!why) {
+            not_applicable = 2;
+            return;
+          }
           if (!why->empty()) {
             row.not_applicable = *why;
             in.cells.push_back(std::move(cell));
@@ -262,19 +267,9 @@ int RunReport(ReportArgs& a) {
       f.worst_case_file = a.out + "/worst_case.yaml";
       in.falsification.push_back(std::move(f));
     }
-  } catch (const Interrupted& e) {
-    std::fprintf(stderr, "\n%s%s: stopped, no report written\n", kPrefix, e.what());
-    return 128 + e.signal();
-  } catch (const model::SpecError& e) {
-    std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%sthe run stopped: %s\n", kPrefix, e.what());
-    return 1;
-  }
+  });
+  if (failed) return *failed;
+  if (not_applicable) return *not_applicable;
 
   const reports::Verdict verdict = reports::ComputeVerdict(in);
   std::vector<std::string> paths;
