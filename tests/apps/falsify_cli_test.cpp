@@ -14,12 +14,8 @@ namespace {
 
 using ::testing::HasSubstr;
 using tihdp_testing::FreshDir;
+using tihdp_testing::ReadJson;
 using tihdp_testing::RunTihdp;
-
-nlohmann::json ReadJson(const std::string& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
 
 void Write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 

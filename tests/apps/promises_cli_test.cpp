@@ -28,14 +28,10 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::Not;
 using tihdp_testing::Result;
+using tihdp_testing::ReadJson;
 using tihdp_testing::RunTihdp;
 
 std::string TempDir(const std::string& name) { return tihdp_testing::FreshDir("promise_" + name); }
-
-nlohmann::json ReadJson(const std::string& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
 
 std::vector<std::string> Entries(const std::string& dir) {
   std::vector<std::string> names;
