@@ -186,6 +186,15 @@ void ValidateObsConfig(const ObsConfig& config) {
     const auto res = std::to_chars(buf, buf + sizeof buf, config.approach_bonus);
     Fail("obs.approach_bonus = " + std::string(buf, res.ptr) + ": must be finite and >= 0");
   }
+  for (const auto& [field, v] : {std::pair<const char*, float>{"push_shaping", config.push_shaping},
+                                 {"delivery_bonus", config.delivery_bonus}}) {
+    if (!(std::isfinite(v) && v >= 0.0f)) {
+      char buf[32];
+      const auto res = std::to_chars(buf, buf + sizeof buf, v);
+      Fail(std::string("obs.") + field + " = " + std::string(buf, res.ptr) +
+           ": must be finite and >= 0");
+    }
+  }
 }
 
 int HigherLocalObsSize(const ObsConfig& config) {
@@ -326,8 +335,11 @@ float LowerReward(const sim::BatchState& state, const ObsConfig& config, int env
   if (target != -1) CheckIndex(kFn, "target", target, state.num_objects());
 
   float r = 0.0f;
-  if (target >= 0) {
+  if (target < 0) {
+    r += config.approach_bonus;
+  } else {
     r += state.reward(env, target);
+    if (state.delivered(env, target)) r += config.delivery_bonus;
     const float dx = state.object_x(env, target) - state.robot_x(env, robot);
     const float dy = state.object_y(env, target) - state.robot_y(env, robot);
     const float toward = state.robot_vx(env, robot) * dx + state.robot_vy(env, robot) * dy;
@@ -337,6 +349,27 @@ float LowerReward(const sim::BatchState& state, const ObsConfig& config, int env
   const int other = NearestObjectExcept(state, env, robot, target);
   if (other >= 0) r += std::fmin(0.0f, state.reward(env, other));
   return r;
+}
+
+float PushShaping(const model::Model& model, const sim::BatchState& state,
+                  const ObsConfig& config, int env, int robot, int target) {
+  static constexpr const char* kFn = "PushShaping";
+  CheckCommon(kFn, model, state, env);
+  CheckIndex(kFn, "robot", robot, state.num_robots());
+  if (target != -1) CheckIndex(kFn, "target", target, state.num_objects());
+  if (config.push_shaping == 0.0f || target < 0 || state.delivered(env, target)) return 0.0f;
+  const float zx = state.object_x(env, target), zy = state.object_y(env, target);
+  const float gx = state.goal_x(env, target) - zx, gy = state.goal_y(env, target) - zy;
+  const float g = std::sqrt(gx * gx + gy * gy);
+  if (g < 1e-3f) return 0.0f;
+  const float contact = model.robot_radius_m + model.object_radius_m;
+  const float dx = zx - contact * gx / g - state.robot_x(env, robot);
+  const float dy = zy - contact * gy / g - state.robot_y(env, robot);
+  const float d = std::sqrt(dx * dx + dy * dy);
+  if (d < 1e-3f) return 0.0f;
+  const float rvx = state.robot_vx(env, robot) - state.object_vx(env, target);
+  const float rvy = state.robot_vy(env, robot) - state.object_vy(env, target);
+  return config.push_shaping * (dx * rvx + dy * rvy) / d;
 }
 
 }  // namespace policy

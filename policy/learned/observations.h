@@ -69,6 +69,19 @@ struct ObsConfig {
   /// return saturated at 390 of 400 while COR stayed at 0.02: the robots learned to stay near
   /// their target, not to push it. With w = 0.1 pushing at full speed earns 2.6 times the bonus.
   float approach_bonus = 0.1f;
+  /// Weight w_s of the push-point shaping term added to r_lo during training (PushShaping
+  /// below; not in the paper; 0 turns it off). The paper's r_lo pays for the target's motion
+  /// toward its goal but not for getting behind the target first, and a robot that drives
+  /// straight at a disc pushes it along the line of centres, goalward or not; measured on a
+  /// one-robot, one-light-object scenario (BENCHMARKS.md, "Push shaping"), the paper's reward
+  /// alone learned no pushing in 0.4 M env-steps.
+  float push_shaping = 1.0f;
+  /// Reward added to r_lo in the step the robot's target reaches its goal (not in the paper,
+  /// whose r_l pays only for velocity toward the goal). Measured: without it, a robot on a
+  /// one-robot, one-light-object scenario pushed its object to 4-7 cm outside the 0.1 m goal
+  /// and stopped there, because delivering ends the near-target bonus e_i (BENCHMARKS.md,
+  /// "Push shaping").
+  float delivery_bonus = 5.0f;
 };
 
 /// Upper bound of J and K: the builders select the nearest entities into fixed-size arrays on
@@ -116,8 +129,29 @@ float HigherReward(const sim::BatchState& state, int env);
 /// of the object nearest to the robot other than its target (the same object as the lower
 /// row's last slot; none when M == 1 with a target: the term is 0); e_i = 1 if
 /// v_i . (z_{l*} - x_i) > 0 or ||z_{l*} - x_i|| < near_m, else 0, with v_i the robot's world
-/// velocity (robot_vx, robot_vy), not its command. With no target (-1) r_{l*} = e_i = 0.
+/// velocity (robot_vx, robot_vy), not its command. With no target (-1: every object
+/// delivered) r_{l*} = 0 and e_i = 1: a robot with nothing left to do keeps the bonus, so that
+/// finishing the work never pays less than hovering near an undelivered object. A target that
+/// is delivered in `state` (the layers pick only undelivered targets, so it was delivered in
+/// the last step) adds ObsConfig::delivery_bonus.
 float LowerReward(const sim::BatchState& state, const ObsConfig& config, int env, int robot,
                   int target);
+
+/// The push point of object `target` for a robot: the point behind the object on the line
+/// from its goal through its centre, at the contact distance (robot collision radius + object
+/// radius), b = z_l - (r_robot + r_object) (z*_l - z_l) / ||z*_l - z_l||. A robot standing there
+/// and driving forward pushes the object straight at its goal.
+///
+/// Shaping term of the training reward r_lo (ObsConfig::push_shaping = w_s):
+///   w_s * (b - x_i) / ||b - x_i|| . (v_i - w_l),
+/// the rate at which the robot closes on the push point, relative to the object's velocity
+/// w_l (the push point moves with the object). It is the time derivative of the potential
+/// -w_s ||b - x_i|| (up to the rotation of the goal direction), so over an episode it sums to
+/// the potential's change (Ng et al. 1999: potential-based shaping keeps the optimal policy up
+/// to the discount). 0 when w_s = 0, with no target (-1), for a delivered target, when the
+/// object is within 1 mm of its goal or the robot within 1 mm of the push point (directions
+/// undefined).
+float PushShaping(const model::Model& model, const sim::BatchState& state,
+                  const ObsConfig& config, int env, int robot, int target);
 
 }  // namespace policy

@@ -251,6 +251,8 @@ std::string TrainConfigToJson(const TrainConfig& c) {
   obs["pos_scale"] = FloatJson(c.obs.pos_scale);
   obs["near_m"] = FloatJson(c.obs.near_m);
   obs["approach_bonus"] = FloatJson(c.obs.approach_bonus);
+  obs["push_shaping"] = FloatJson(c.obs.push_shaping);
+  obs["delivery_bonus"] = FloatJson(c.obs.delivery_bonus);
   nlohmann::ordered_json j;
   j["method"] = std::string(ToString(c.method));
   j["obs"] = std::move(obs);
@@ -299,6 +301,8 @@ TrainConfig TrainConfigFromJson(std::string_view text, std::string_view source) 
     o.ReadFloat("pos_scale", c.obs.pos_scale);
     o.ReadFloat("near_m", c.obs.near_m);
     o.ReadFloat("approach_bonus", c.obs.approach_bonus);
+    o.ReadFloat("push_shaping", c.obs.push_shaping);
+    o.ReadFloat("delivery_bonus", c.obs.delivery_bonus);
     o.Finish();
   }
   r.ReadDouble("k_phi", c.k_phi);

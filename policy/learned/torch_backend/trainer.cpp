@@ -196,7 +196,9 @@ struct TrainerState {
         const float team = HigherReward(state, e);
         for (int i = 0; i < N; ++i) {
           r_hi[e * N + i] = team;
-          r_lo[e * N + i] = LowerReward(state, cfg.obs, e, i, hier.target(e, i));
+          const int target = hier.target(e, i);
+          r_lo[e * N + i] = LowerReward(state, cfg.obs, e, i, target) +
+                            PushShaping(model, state, cfg.obs, e, i, target);
         }
       }
     }

@@ -97,6 +97,10 @@ TEST(ValidateObsConfigTest, MessagesNameFieldAndValue) {
             "obs.near_m = nan: must be finite and > 0");
   EXPECT_EQ(message({.near_m = 0.0f}), "obs.near_m = 0: must be finite and > 0");
   EXPECT_EQ(message({.approach_bonus = -0.5f}), "obs.approach_bonus = -0.5: must be finite and >= 0");
+  EXPECT_EQ(message({.push_shaping = -1.0f}), "obs.push_shaping = -1: must be finite and >= 0");
+  EXPECT_EQ(message({.push_shaping = std::numeric_limits<float>::infinity()}),
+            "obs.push_shaping = inf: must be finite and >= 0");
+  EXPECT_EQ(message({.delivery_bonus = -2.0f}), "obs.delivery_bonus = -2: must be finite and >= 0");
 }
 
 TEST(HigherLocalObsTest, RotatesIntoTheRobotFrameAndScales) {
@@ -323,6 +327,10 @@ class RewardTest : public ::testing::Test {
     s.rvx[s.R(0, i)] = vx;
     s.rvy[s.R(0, i)] = vy;
   }
+  void SetObjectV(sim::BatchState& s, int l, float vx, float vy) {
+    s.ovx[s.R(0, l)] = vx;
+    s.ovy[s.R(0, l)] = vy;
+  }
 };
 
 TEST_F(RewardTest, HigherIsTheSumOfObjectRewardsAfterARealPush) {
@@ -366,10 +374,11 @@ TEST_F(RewardTest, LowerTermsOneByOne) {
   // Target 1: the nearest other object is now 0 (reward 0.3 > 0: no penalty); 1.5 m, sideways
   // motion toward it: e = 1.
   EXPECT_FLOAT_EQ(LowerReward(s, c, 0, 0, 1), -0.2f + 1.0f);
-  // No target: only min(0, r_nearest) of the nearest object (0, r = 0.3) -> 0; then negative.
-  EXPECT_FLOAT_EQ(LowerReward(s, c, 0, 0, -1), 0.0f);
+  // No target (every object delivered): the bonus e = 1, plus min(0, r_nearest) of the
+  // nearest object (0, r = 0.3) -> 0; then negative.
+  EXPECT_FLOAT_EQ(LowerReward(s, c, 0, 0, -1), 1.0f);
   SetR(s, 0, -0.4f);
-  EXPECT_FLOAT_EQ(LowerReward(s, c, 0, 0, -1), -0.4f);
+  EXPECT_FLOAT_EQ(LowerReward(s, c, 0, 0, -1), 1.0f - 0.4f);
 }
 
 TEST_F(RewardTest, LowerBonusByDistance) {
@@ -385,13 +394,79 @@ TEST_F(RewardTest, LowerBonusByDistance) {
   SetR(far, 0, 0.1f);
   EXPECT_FLOAT_EQ(LowerReward(far, c, 0, 0, 0), 0.1f);
   EXPECT_FLOAT_EQ(LowerReward(far, {.near_m = 0.5f, .approach_bonus = 1.0f}, 0, 0, 0), 1.1f);
-  // No target: no bonus even when close, and M == 1 leaves min(0, r_nearest) of object 0.
+  // No target: the bonus whatever the distance, and M == 1 leaves min(0, r_nearest) of
+  // object 0.
   SetR(near, 0, -0.3f);
-  EXPECT_FLOAT_EQ(LowerReward(near, c, 0, 0, -1), -0.3f);
+  EXPECT_FLOAT_EQ(LowerReward(near, c, 0, 0, -1), 1.0f - 0.3f);
+  EXPECT_FLOAT_EQ(LowerReward(far, c, 0, 0, -1), 1.0f + 0.0f);  // far: r = 0.1 > 0, no term
   EXPECT_FLOAT_EQ(LowerReward(near, c, 0, 0, 0), 0.7f);
   // The shipped weight of the bonus (ObsConfig::approach_bonus = 0.1) scales e_i only.
   EXPECT_FLOAT_EQ(LowerReward(near, ObsConfig{}, 0, 0, 0), -0.3f + 0.1f);
   EXPECT_FLOAT_EQ(LowerReward(near, {.approach_bonus = 0.0f}, 0, 0, 0), -0.3f);
+}
+
+// A target that reached its goal in the last step pays ObsConfig::delivery_bonus once per
+// step it stays the target (the layers then move on: they pick undelivered targets only).
+TEST_F(RewardTest, DeliveringTheTargetPaysTheDeliveryBonus) {
+  const model::Model m = MakeModel(1, 2, 0, 0);
+  sim::BatchState s = MakeState(m, {{0.7, 0, 0}}, {{1, 0, 1.05, 0}, {-2, 2, -3, 3}});
+  sim::Actions a(s);
+  a.Clear();
+  sim::Step(m, s, a);
+  ASSERT_TRUE(s.delivered(0, 0));
+  ASSERT_FALSE(s.delivered(0, 1));
+  SetR(s, 0, 0.0f);
+  SetR(s, 1, 0.0f);
+  const ObsConfig c{.approach_bonus = 0.0f, .delivery_bonus = 3.0f};
+  EXPECT_FLOAT_EQ(LowerReward(s, c, 0, 0, 0), 3.0f);
+  EXPECT_FLOAT_EQ(LowerReward(s, c, 0, 0, 1), 0.0f);  // undelivered target: no bonus
+  EXPECT_FLOAT_EQ(LowerReward(s, {.approach_bonus = 0.0f, .delivery_bonus = 0.0f}, 0, 0, 0),
+                  0.0f);
+  EXPECT_FLOAT_EQ(LowerReward(s, ObsConfig{}, 0, 0, 0), 5.0f + 0.1f);  // shipped: 5, near
+}
+
+// The push point of target 0 at (1, 0) with its goal at (3, 0) lies at 1 - (r_robot + r_obj)
+// on the x axis; the term is w_s times the robot's velocity toward it, relative to the object.
+TEST_F(RewardTest, PushShapingIsTheClosingRateOnThePushPoint) {
+  const model::Model m = MakeModel(1, 2, 0, 0);
+  const float contact = m.robot_radius_m + m.object_radius_m;
+  const ObsConfig c{.push_shaping = 2.0f};
+  // The robot sits 1 m to the side of the push point: (bx, -1).
+  const float bx = 1.0f - contact;
+  sim::BatchState s = MakeState(m, {{bx, -1, 0}}, {{1, 0, 3, 0}, {-2, 2, -3, 3}});
+  EXPECT_FLOAT_EQ(PushShaping(m, s, c, 0, 0, 0), 0.0f);  // still
+  SetV(s, 0, 0.0f, 0.2f);                                 // straight at the push point
+  EXPECT_FLOAT_EQ(PushShaping(m, s, c, 0, 0, 0), 2.0f * 0.2f);
+  SetV(s, 0, 0.2f, 0.0f);                                 // across: no closing
+  EXPECT_NEAR(PushShaping(m, s, c, 0, 0, 0), 0.0f, 1e-7f);
+  SetV(s, 0, 0.0f, -0.1f);                                // away
+  EXPECT_FLOAT_EQ(PushShaping(m, s, c, 0, 0, 0), -2.0f * 0.1f);
+  // Relative to the object: an object moving with the robot leaves the distance unchanged.
+  SetV(s, 0, 0.0f, 0.2f);
+  SetObjectV(s, 0, 0.0f, 0.2f);
+  EXPECT_NEAR(PushShaping(m, s, c, 0, 0, 0), 0.0f, 1e-7f);
+  SetObjectV(s, 0, 0.0f, 0.0f);
+  // The goal decides the side: with object 0's goal at (-3, 0) the push point is at
+  // (1 + contact, 0); moving +y closes on it at 0.2 times the sine of its bearing.
+  sim::BatchState t = MakeState(m, {{bx, -1, 0}}, {{1, 0, -3, 0}, {-2, 2, -3, 3}});
+  SetV(t, 0, 0.0f, 0.2f);
+  const float ex = 1.0f + contact - bx, ey = 1.0f;
+  EXPECT_NEAR(PushShaping(m, t, c, 0, 0, 0), 2.0f * 0.2f * ey / std::hypot(ex, ey), 1e-6f);
+  // Off: weight 0, no target, a delivered target, or the robot on the push point.
+  EXPECT_EQ(PushShaping(m, s, {.push_shaping = 0.0f}, 0, 0, 0), 0.0f);
+  EXPECT_EQ(PushShaping(m, s, c, 0, 0, -1), 0.0f);
+  sim::BatchState on = MakeState(m, {{bx, 0, 0}}, {{1, 0, 3, 0}, {-2, 2, -3, 3}});
+  SetV(on, 0, 0.2f, 0.0f);
+  EXPECT_EQ(PushShaping(m, on, c, 0, 0, 0), 0.0f);
+  sim::BatchState done = MakeState(m, {{bx, -1, 0}}, {{1, 0, 1.05, 0}, {-2, 2, -3, 3}});
+  sim::Actions a(done);
+  a.Clear();
+  sim::Step(m, done, a);
+  ASSERT_TRUE(done.delivered(0, 0));
+  SetV(done, 0, 0.0f, 0.2f);
+  EXPECT_EQ(PushShaping(m, done, c, 0, 0, 0), 0.0f);
+  EXPECT_THROW(PushShaping(m, s, c, 0, 0, 2), std::invalid_argument);
+  EXPECT_THROW(PushShaping(m, s, c, 0, 1, 0), std::invalid_argument);
 }
 
 }  // namespace

@@ -42,7 +42,9 @@ TrainConfig NonDefault() {
   TrainConfig c;
   c.method = Method::kGlobal;
   c.obs = {.j_robots = 4, .k_objects = 5, .pos_scale = 0.3f, .near_m = 0.35f,
-           .approach_bonus = 0.25f};
+           .approach_bonus = 0.25f,
+           .push_shaping = 0.5f,
+           .delivery_bonus = 2.5f};
   c.k_phi = 0.37;
   c.actor_hidden = {32, 16};
   c.lstm_size = 48;
@@ -77,6 +79,8 @@ void ExpectSameConfig(const TrainConfig& a, const TrainConfig& b) {
   EXPECT_EQ(a.obs.pos_scale, b.obs.pos_scale);
   EXPECT_EQ(a.obs.near_m, b.obs.near_m);
   EXPECT_EQ(a.obs.approach_bonus, b.obs.approach_bonus);
+  EXPECT_EQ(a.obs.push_shaping, b.obs.push_shaping);
+  EXPECT_EQ(a.obs.delivery_bonus, b.obs.delivery_bonus);
   EXPECT_EQ(a.k_phi, b.k_phi);
   EXPECT_EQ(a.actor_hidden, b.actor_hidden);
   EXPECT_EQ(a.lstm_size, b.lstm_size);
@@ -127,11 +131,11 @@ TEST(TrainConfigJsonTest, WritesEveryFieldReadably) {
   EXPECT_EQ(j.size(), 26u);
   EXPECT_EQ(j.at("method"), "global");
   ASSERT_TRUE(j.at("obs").is_object());
-  EXPECT_EQ(j.at("obs").size(), 5u);
+  EXPECT_EQ(j.at("obs").size(), 7u);
   EXPECT_EQ(j.at("obs").at("k_objects"), 5);
   EXPECT_EQ(j.at("seed").get<std::uint64_t>(), 18'000'000'000'000'000'001ull);
   // Floats are written as their shortest decimal, pretty-printed.
-  EXPECT_THAT(text, HasSubstr("\"pos_scale\": 0.3,\n    \"near_m\": 0.35,\n    \"approach_bonus\": 0.25\n"));
+  EXPECT_THAT(text, HasSubstr("\"pos_scale\": 0.3,\n    \"near_m\": 0.35,\n    \"approach_bonus\": 0.25,\n    \"push_shaping\": 0.5,\n    \"delivery_bonus\": 2.5\n"));
   EXPECT_THAT(text, HasSubstr("\n  \"lr\": 0.00033,\n"));
   EXPECT_THAT(text, HasSubstr("\"actor_hidden\": [\n    32,\n    16\n  ]"));
 }

@@ -50,7 +50,9 @@ TrainConfig Tiny(Method method) {
 TEST(TrainerTest, LowerLayerReturnRisesWellAboveTheRandomPolicy) {
   const model::Model m = tihdp_testing::MakeModel(1, 1, 0, 0, 100);
   TrainConfig c = Tiny(Method::kTihdp);
-  c.obs.approach_bonus = 1.0f;  // the paper's weight: the margins below were measured with it
+  c.obs.approach_bonus = 1.0f;  // the paper's reward: the margins below were measured with it
+  c.obs.push_shaping = 0.0f;
+  c.obs.delivery_bonus = 0.0f;
   std::unique_ptr<Trainer> trainer = MakeTrainer(m, c);
   const IterationLog first = trainer->RunIteration();
   std::vector<double> last;
