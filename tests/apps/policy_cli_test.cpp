@@ -62,6 +62,7 @@ class PolicyCliTest : public ::testing::Test {
     c.lstm_size = 8;
     c.critic_hidden = {16};
     c.epochs = 1;
+    c.minibatches = 1;  // <= --envs 2
     c.k_phi = 0.15;  // not the command line's default: a --policy run takes the trained k_phi
     const std::string config = dir_ + "/tiny.json";
     std::ofstream(config) << policy::TrainConfigToJson(c);

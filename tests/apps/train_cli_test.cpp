@@ -63,6 +63,7 @@ TinySetup MakeTiny(const std::string& name) {
   c.lstm_size = 16;
   c.critic_hidden = {32};
   c.epochs = 2;
+  c.minibatches = 2;  // <= --envs 4
   t.config = t.dir + "/tiny.json";
   std::ofstream(t.config) << policy::TrainConfigToJson(c);
   return t;
