@@ -36,11 +36,13 @@ struct TrainArgs {
   std::uint64_t seed = policy::TrainConfig{}.seed;
   int threads = policy::TrainConfig{}.sim_threads;
   int torch_threads = policy::TrainConfig{}.torch_threads;
+  std::string init_lower;
   bool quiet = false;
   // Which flags the command line gave: they override the config file, and on --resume they
   // must agree with the run (except --env-steps, which sets a new budget).
   bool given_method = false, given_scenario = false, given_env_steps = false, given_envs = false,
-       given_seed = false, given_threads = false, given_torch_threads = false;
+       given_seed = false, given_threads = false, given_torch_threads = false,
+       given_init_lower = false;
 };
 
 /// A run ready to train: new or resumed.
@@ -91,6 +93,7 @@ std::optional<int> MakeNewConfig(const TrainArgs& a, policy::TrainConfig* c) {
   if (a.given_seed) c->seed = a.seed;
   if (a.given_threads) c->sim_threads = a.threads;
   if (a.given_torch_threads) c->torch_threads = a.torch_threads;
+  if (a.given_init_lower) c->init_lower_from = a.init_lower;
   try {
     policy::ValidateTrainConfig(*c);
   } catch (const std::invalid_argument& e) {
@@ -186,6 +189,10 @@ std::optional<int> PrepareResume(const TrainArgs& a, Session* s) {
   }
   if (!a.config_file.empty()) {
     return BadInput("--config cannot be combined with --resume: a resumed run keeps " + f.Config());
+  }
+  if (a.given_init_lower) {
+    return BadInput("--init-lower cannot be combined with --resume: a resumed run takes its "
+                    "weights from " + f.Checkpoint());
   }
   if (!std::filesystem::exists(f.Config(), ec)) {
     return BadInput("--resume: " + a.out + " is not a run folder (no train_config.json)");
@@ -401,6 +408,10 @@ void AddTrainCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--torch-threads", args->torch_threads, "torch intra-op threads")
       ->transform(DecimalInRange(1, 256))
       ->capture_default_str();
+  cmd->add_option("--init-lower", args->init_lower,
+                  "Policy file whose robot-control (lower) actor starts this run's "
+                  "(init_lower_from: a curriculum, e.g. a lower layer trained on one robot and "
+                  "one object); same actor sizes required. Not with --resume");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress lines");
   cmd->footer(
       "Defaults are TrainConfig's (policy/learned/train_config.h); an iteration is one episode "
@@ -418,6 +429,7 @@ void AddTrainCommand(CLI::App& app, int* exit_code) {
     a.given_seed = cmd->count("--seed") > 0;
     a.given_threads = cmd->count("--threads") > 0;
     a.given_torch_threads = cmd->count("--torch-threads") > 0;
+    a.given_init_lower = cmd->count("--init-lower") > 0;
     *exit_code = RunTrain(a);
   });
 }

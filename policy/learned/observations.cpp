@@ -351,25 +351,27 @@ float LowerReward(const sim::BatchState& state, const ObsConfig& config, int env
   return r;
 }
 
-float PushShaping(const model::Model& model, const sim::BatchState& state,
-                  const ObsConfig& config, int env, int robot, int target) {
-  static constexpr const char* kFn = "PushShaping";
+float PushPointDistance(const model::Model& model, const sim::BatchState& state, int env,
+                        int robot, int target) {
+  static constexpr const char* kFn = "PushPointDistance";
   CheckCommon(kFn, model, state, env);
   CheckIndex(kFn, "robot", robot, state.num_robots());
   if (target != -1) CheckIndex(kFn, "target", target, state.num_objects());
-  if (config.push_shaping == 0.0f || target < 0 || state.delivered(env, target)) return 0.0f;
+  if (target < 0 || state.delivered(env, target)) return -1.0f;
   const float zx = state.object_x(env, target), zy = state.object_y(env, target);
   const float gx = state.goal_x(env, target) - zx, gy = state.goal_y(env, target) - zy;
   const float g = std::sqrt(gx * gx + gy * gy);
-  if (g < 1e-3f) return 0.0f;
+  if (g < 1e-3f) return -1.0f;
   const float contact = model.robot_radius_m + model.object_radius_m;
   const float dx = zx - contact * gx / g - state.robot_x(env, robot);
   const float dy = zy - contact * gy / g - state.robot_y(env, robot);
-  const float d = std::sqrt(dx * dx + dy * dy);
-  if (d < 1e-3f) return 0.0f;
-  const float rvx = state.robot_vx(env, robot) - state.object_vx(env, target);
-  const float rvy = state.robot_vy(env, robot) - state.object_vy(env, target);
-  return config.push_shaping * (dx * rvx + dy * rvy) / d;
+  return std::sqrt(dx * dx + dy * dy);
+}
+
+float PushShaping(const ObsConfig& config, float distance_before, float distance_after,
+                  float dt_s) {
+  if (config.push_shaping == 0.0f || distance_before < 0.0f || distance_after < 0.0f) return 0.0f;
+  return config.push_shaping * (distance_before - distance_after) / dt_s;
 }
 
 }  // namespace policy

@@ -142,16 +142,23 @@ float LowerReward(const sim::BatchState& state, const ObsConfig& config, int env
 /// radius), b = z_l - (r_robot + r_object) (z*_l - z_l) / ||z*_l - z_l||. A robot standing there
 /// and driving forward pushes the object straight at its goal.
 ///
-/// Shaping term of the training reward r_lo (ObsConfig::push_shaping = w_s):
-///   w_s * (b - x_i) / ||b - x_i|| . (v_i - w_l),
-/// the rate at which the robot closes on the push point, relative to the object's velocity
-/// w_l (the push point moves with the object). It is the time derivative of the potential
-/// -w_s ||b - x_i|| (up to the rotation of the goal direction), so over an episode it sums to
-/// the potential's change (Ng et al. 1999: potential-based shaping keeps the optimal policy up
-/// to the discount). 0 when w_s = 0, with no target (-1), for a delivered target, when the
-/// object is within 1 mm of its goal or the robot within 1 mm of the push point (directions
-/// undefined).
-float PushShaping(const model::Model& model, const sim::BatchState& state,
-                  const ObsConfig& config, int env, int robot, int target);
+/// PushPointDistance returns ||b - x_i||, or -1 where the potential is not defined: no target
+/// (-1), a delivered target, or an object within 1 mm of its goal (no direction).
+///
+/// The training reward r_lo adds the shaping term (ObsConfig::push_shaping = w_s)
+///   F = w_s (d_before - d_after) / dt
+/// over each control step, d the distance to the push point of the target the robot had during
+/// that step, before and after the step (0 if either is -1). F is the change of the potential
+/// -w_s d / dt, so over any path with one target it sums to the potential's change and a loop
+/// earns nothing (Ng et al. 1999; a first version used the closing speed on b relative to the
+/// object instead, which ignores the turning of the goal direction; a robot jiggling an object
+/// next to its goal farmed it: return up 50 % while COR fell from 0.7 to 0.2, measured).
+/// Divided by dt so that it has the units of r_l (m/s).
+float PushPointDistance(const model::Model& model, const sim::BatchState& state, int env,
+                        int robot, int target);
+
+/// F above; 0 when push_shaping is 0 or either distance is -1.
+float PushShaping(const ObsConfig& config, float distance_before, float distance_after,
+                  float dt_s);
 
 }  // namespace policy

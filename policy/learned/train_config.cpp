@@ -160,6 +160,13 @@ class Reader {
     out = std::move(r);
   }
 
+  void ReadString(const char* key, std::string& out) {
+    const json* v = Find(key);
+    if (v == nullptr) return;
+    if (!v->is_string()) Error(prefix_ + key, "a string", *v);
+    out = v->get<std::string>();
+  }
+
   void ReadMethod(const char* key, Method& out) {
     const json* v = Find(key);
     if (v == nullptr) return;
@@ -280,6 +287,7 @@ std::string TrainConfigToJson(const TrainConfig& c) {
   j["torch_threads"] = c.torch_threads;
   j["sim_threads"] = c.sim_threads;
   j["checkpoint_every"] = c.checkpoint_every;
+  j["init_lower_from"] = c.init_lower_from;
   return j.dump(2) + "\n";
 }
 
@@ -329,6 +337,7 @@ TrainConfig TrainConfigFromJson(std::string_view text, std::string_view source) 
   r.ReadInt("torch_threads", c.torch_threads);
   r.ReadInt("sim_threads", c.sim_threads);
   r.ReadInt("checkpoint_every", c.checkpoint_every);
+  r.ReadString("init_lower_from", c.init_lower_from);
   r.Finish();
   try {
     ValidateTrainConfig(c);

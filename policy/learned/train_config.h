@@ -72,6 +72,15 @@ struct TrainConfig {
   int torch_threads = 1;
   int sim_threads = 1;          ///< Simulator threads.
   int checkpoint_every = 1;     ///< Iterations between checkpoints.
+
+  // Curriculum.
+  /// A policy file whose robot-control (lower) actor gives this run's initial lower actor
+  /// ("" = fresh weights): e.g. a lower layer first trained on one robot and one object, where
+  /// its target never changes. Only the actor: the critics' inputs depend on N and M. The
+  /// file's lower actor must have this run's shape (actor_hidden, and the same obs.pos_scale,
+  /// which scales its inputs); MakeTrainer checks. A resumed run takes its weights from the
+  /// checkpoint, so this records where the run started.
+  std::string init_lower_from;
 };
 
 /// Checks every field: obs (ValidateObsConfig); k_phi, clip in (0, 1); gamma, gae_lambda in

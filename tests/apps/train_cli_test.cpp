@@ -91,6 +91,7 @@ TEST(TrainCliTest, HelpDocumentsEveryOptionWithItsDefault) {
                                           "--seed",
                                           "--threads",
                                           "--torch-threads",
+                                          "--init-lower",
                                           "--quiet",
                                           "epochs " + std::to_string(d.epochs),
                                           "checkpoint_every " + std::to_string(d.checkpoint_every)};

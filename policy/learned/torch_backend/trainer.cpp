@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "policy/learned/gae.h"
 #include "policy/learned/hierarchy.h"
@@ -82,6 +83,7 @@ struct TrainerState {
   torch::Tensor h0, c0;  // [T / L, B, H] higher LSTM state at chunk starts
   torch::Tensor starts;  // [T, B]
   torch::Tensor env_of_row;
+  std::vector<float> push_before;  // [B] push-point distance before the step (PushShaping)
 
   TrainerState(const model::Model& m, const TrainConfig& c)
       : model(m),
@@ -114,6 +116,7 @@ struct TrainerState {
     // generator; seeding it here makes the initial networks a function of the config).
     torch::manual_seed(cfg.seed);
     actors = nets::BuildActors(shapes);
+    if (!cfg.init_lower_from.empty()) InitLowerFrom(cfg.init_lower_from);
     critic[0] = nets::Critic(d_crit + shapes.higher_obs, cfg.critic_hidden);
     critic[1] = nets::Critic(d_crit + shapes.lower_obs, cfg.critic_hidden);
     const auto opts = torch::optim::AdamOptions(cfg.lr).eps(cfg.adam_eps);
@@ -138,9 +141,50 @@ struct TrainerState {
     starts = torch::zeros({T, B});
     starts[0].fill_(1.0f);
     env_of_row = torch::arange(B, torch::kLong).div(N, "floor");
+    push_before.assign(B, -1.0f);
   }
 
   nets::Actor& actor(int k) { return k == 0 ? actors.hi : actors.lo; }
+
+  // TrainConfig::init_lower_from: the file's lower actor, checked against this run's shape.
+  void InitLowerFrom(const std::string& file) {
+    const std::string what = "init_lower_from '" + file + "'";
+    PolicyInfo src;
+    nets::PolicyNetworks from;
+    try {
+      from = nets::ReadPolicy(file, src);
+    } catch (const std::runtime_error& e) {
+      throw std::invalid_argument(what + ": " + e.what());
+    } catch (const c10::Error& e) {
+      throw std::invalid_argument(what + ": malformed (" + std::string(e.what_without_backtrace()) +
+                                  ")");
+    }
+    auto list = [](const std::vector<int>& v) {
+      std::string s = "[";
+      for (std::size_t q = 0; q < v.size(); ++q) s += (q ? ", " : "") + std::to_string(v[q]);
+      return s + "]";
+    };
+    if (src.config.actor_hidden != cfg.actor_hidden) {
+      throw std::invalid_argument(what + ": its actors are " + list(src.config.actor_hidden) +
+                                  ", this run's " + list(cfg.actor_hidden));
+    }
+    if (src.lower_obs != shapes.lower_obs || src.lower_outputs != shapes.lower_outputs) {
+      throw std::invalid_argument(what + ": its lower layer maps " + std::to_string(src.lower_obs) +
+                                  " inputs to " + std::to_string(src.lower_outputs) +
+                                  ", this run's " + std::to_string(shapes.lower_obs) + " to " +
+                                  std::to_string(shapes.lower_outputs));
+    }
+    if (src.config.obs.pos_scale != cfg.obs.pos_scale) {
+      throw std::invalid_argument(what + ": trained with obs.pos_scale = " +
+                                  std::to_string(src.config.obs.pos_scale) + ", this run has " +
+                                  std::to_string(cfg.obs.pos_scale));
+    }
+    torch::NoGradGuard no_grad;
+    const auto dst = actors.lo->named_parameters(), got = from.lo->named_parameters();
+    for (const auto& p : dst) p.value().copy_(got[p.key()]);
+    const auto dbuf = actors.lo->named_buffers(), gbuf = from.lo->named_buffers();
+    for (const auto& b : dbuf) b.value().copy_(gbuf[b.key()]);
+  }
 
   struct Outcome {
     double return_hi = 0, return_lo = 0, cor = 0, tocr = 0;
@@ -187,7 +231,10 @@ struct TrainerState {
       act[1][t].copy_(a_lo);
       const int* a = a_lo.data_ptr<int>();
       for (int e = 0; e < E; ++e) {
-        for (int i = 0; i < N; ++i) actions.SetDiscrete(e, i, a[e * N + i]);
+        for (int i = 0; i < N; ++i) {
+          actions.SetDiscrete(e, i, a[e * N + i]);
+          push_before[e * N + i] = PushPointDistance(model, state, e, i, hier.target(e, i));
+        }
       }
       sim::Step(model, state, actions, pool.get(), {.auto_reset = false});
       float* r_hi = reward[0][t].data_ptr<float>();
@@ -197,8 +244,9 @@ struct TrainerState {
         for (int i = 0; i < N; ++i) {
           r_hi[e * N + i] = team;
           const int target = hier.target(e, i);
+          const float after = PushPointDistance(model, state, e, i, target);
           r_lo[e * N + i] = LowerReward(state, cfg.obs, e, i, target) +
-                            PushShaping(model, state, cfg.obs, e, i, target);
+                            PushShaping(cfg.obs, push_before[e * N + i], after, model.control_dt_s);
         }
       }
     }

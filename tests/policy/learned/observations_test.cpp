@@ -425,48 +425,42 @@ TEST_F(RewardTest, DeliveringTheTargetPaysTheDeliveryBonus) {
   EXPECT_FLOAT_EQ(LowerReward(s, ObsConfig{}, 0, 0, 0), 5.0f + 0.1f);  // shipped: 5, near
 }
 
-// The push point of target 0 at (1, 0) with its goal at (3, 0) lies at 1 - (r_robot + r_obj)
-// on the x axis; the term is w_s times the robot's velocity toward it, relative to the object.
-TEST_F(RewardTest, PushShapingIsTheClosingRateOnThePushPoint) {
+// The push point of target 0 at (1, 0) with its goal at (3, 0) lies at (1 - contact, 0),
+// contact = r_robot + r_object; the distance to it is the potential of the shaping term.
+TEST_F(RewardTest, PushPointDistanceIsMeasuredBehindTheTargetOnItsGoalLine) {
   const model::Model m = MakeModel(1, 2, 0, 0);
   const float contact = m.robot_radius_m + m.object_radius_m;
-  const ObsConfig c{.push_shaping = 2.0f};
-  // The robot sits 1 m to the side of the push point: (bx, -1).
   const float bx = 1.0f - contact;
-  sim::BatchState s = MakeState(m, {{bx, -1, 0}}, {{1, 0, 3, 0}, {-2, 2, -3, 3}});
-  EXPECT_FLOAT_EQ(PushShaping(m, s, c, 0, 0, 0), 0.0f);  // still
-  SetV(s, 0, 0.0f, 0.2f);                                 // straight at the push point
-  EXPECT_FLOAT_EQ(PushShaping(m, s, c, 0, 0, 0), 2.0f * 0.2f);
-  SetV(s, 0, 0.2f, 0.0f);                                 // across: no closing
-  EXPECT_NEAR(PushShaping(m, s, c, 0, 0, 0), 0.0f, 1e-7f);
-  SetV(s, 0, 0.0f, -0.1f);                                // away
-  EXPECT_FLOAT_EQ(PushShaping(m, s, c, 0, 0, 0), -2.0f * 0.1f);
-  // Relative to the object: an object moving with the robot leaves the distance unchanged.
-  SetV(s, 0, 0.0f, 0.2f);
-  SetObjectV(s, 0, 0.0f, 0.2f);
-  EXPECT_NEAR(PushShaping(m, s, c, 0, 0, 0), 0.0f, 1e-7f);
-  SetObjectV(s, 0, 0.0f, 0.0f);
-  // The goal decides the side: with object 0's goal at (-3, 0) the push point is at
-  // (1 + contact, 0); moving +y closes on it at 0.2 times the sine of its bearing.
-  sim::BatchState t = MakeState(m, {{bx, -1, 0}}, {{1, 0, -3, 0}, {-2, 2, -3, 3}});
-  SetV(t, 0, 0.0f, 0.2f);
-  const float ex = 1.0f + contact - bx, ey = 1.0f;
-  EXPECT_NEAR(PushShaping(m, t, c, 0, 0, 0), 2.0f * 0.2f * ey / std::hypot(ex, ey), 1e-6f);
-  // Off: weight 0, no target, a delivered target, or the robot on the push point.
-  EXPECT_EQ(PushShaping(m, s, {.push_shaping = 0.0f}, 0, 0, 0), 0.0f);
-  EXPECT_EQ(PushShaping(m, s, c, 0, 0, -1), 0.0f);
-  sim::BatchState on = MakeState(m, {{bx, 0, 0}}, {{1, 0, 3, 0}, {-2, 2, -3, 3}});
-  SetV(on, 0, 0.2f, 0.0f);
-  EXPECT_EQ(PushShaping(m, on, c, 0, 0, 0), 0.0f);
+  const sim::BatchState s = MakeState(m, {{bx, -1, 0}}, {{1, 0, 3, 0}, {-2, 2, -3, 3}});
+  EXPECT_FLOAT_EQ(PushPointDistance(m, s, 0, 0, 0), 1.0f);
+  // The goal decides the side: goal at (-3, 0) puts the push point at (1 + contact, 0).
+  const sim::BatchState t = MakeState(m, {{bx, -1, 0}}, {{1, 0, -3, 0}, {-2, 2, -3, 3}});
+  EXPECT_FLOAT_EQ(PushPointDistance(m, t, 0, 0, 0), std::hypot(2.0f * contact, 1.0f));
+  const sim::BatchState on = MakeState(m, {{bx, 0, 0}}, {{1, 0, 3, 0}, {-2, 2, -3, 3}});
+  EXPECT_NEAR(PushPointDistance(m, on, 0, 0, 0), 0.0f, 1e-6f);
+  // Undefined (-1): no target, a delivered target.
+  EXPECT_EQ(PushPointDistance(m, s, 0, 0, -1), -1.0f);
   sim::BatchState done = MakeState(m, {{bx, -1, 0}}, {{1, 0, 1.05, 0}, {-2, 2, -3, 3}});
   sim::Actions a(done);
   a.Clear();
   sim::Step(m, done, a);
   ASSERT_TRUE(done.delivered(0, 0));
-  SetV(done, 0, 0.0f, 0.2f);
-  EXPECT_EQ(PushShaping(m, done, c, 0, 0, 0), 0.0f);
-  EXPECT_THROW(PushShaping(m, s, c, 0, 0, 2), std::invalid_argument);
-  EXPECT_THROW(PushShaping(m, s, c, 0, 1, 0), std::invalid_argument);
+  EXPECT_EQ(PushPointDistance(m, done, 0, 0, 0), -1.0f);
+  EXPECT_THROW(PushPointDistance(m, s, 0, 0, 2), std::invalid_argument);
+  EXPECT_THROW(PushPointDistance(m, s, 0, 1, 0), std::invalid_argument);
+}
+
+// F = w_s (d_before - d_after) / dt: a potential difference, so a loop earns nothing.
+TEST_F(RewardTest, PushShapingIsAPotentialDifference) {
+  const ObsConfig c{.push_shaping = 2.0f};
+  EXPECT_NEAR(PushShaping(c, 1.0f, 0.98f, 0.1f), 2.0f * 0.02f / 0.1f, 1e-5f);
+  EXPECT_NEAR(PushShaping(c, 0.98f, 1.0f, 0.1f), -2.0f * 0.02f / 0.1f, 1e-5f);
+  EXPECT_NEAR(PushShaping(c, 0.5f, 0.98f, 0.1f) + PushShaping(c, 0.98f, 0.7f, 0.1f) +
+                  PushShaping(c, 0.7f, 0.5f, 0.1f),
+              0.0f, 1e-5f);
+  EXPECT_EQ(PushShaping(c, -1.0f, 0.5f, 0.1f), 0.0f);
+  EXPECT_EQ(PushShaping(c, 0.5f, -1.0f, 0.1f), 0.0f);
+  EXPECT_EQ(PushShaping({.push_shaping = 0.0f}, 1.0f, 0.5f, 0.1f), 0.0f);
 }
 
 }  // namespace

@@ -69,6 +69,7 @@ TrainConfig NonDefault() {
   c.torch_threads = 2;
   c.sim_threads = 3;
   c.checkpoint_every = 9;
+  c.init_lower_from = "runs/one/policy.pt";
   return c;
 }
 
@@ -105,6 +106,7 @@ void ExpectSameConfig(const TrainConfig& a, const TrainConfig& b) {
   EXPECT_EQ(a.torch_threads, b.torch_threads);
   EXPECT_EQ(a.sim_threads, b.sim_threads);
   EXPECT_EQ(a.checkpoint_every, b.checkpoint_every);
+  EXPECT_EQ(a.init_lower_from, b.init_lower_from);
 }
 
 TEST(MethodTest, NamesRoundTripAndUnknownListsKnown) {
@@ -128,7 +130,7 @@ TEST(TrainConfigJsonTest, RoundTripsEveryField) {
 TEST(TrainConfigJsonTest, WritesEveryFieldReadably) {
   const std::string text = TrainConfigToJson(NonDefault());
   const nlohmann::json j = nlohmann::json::parse(text);
-  EXPECT_EQ(j.size(), 26u);
+  EXPECT_EQ(j.size(), 27u);
   EXPECT_EQ(j.at("method"), "global");
   ASSERT_TRUE(j.at("obs").is_object());
   EXPECT_EQ(j.at("obs").size(), 7u);
@@ -171,6 +173,8 @@ TEST(TrainConfigJsonTest, WrongTypesNameFieldAndExpectedType) {
   EXPECT_EQ(ParseMessage(R"({"critic_hidden": 64})"),
             "cfg.json: critic_hidden: expected an array of integers, got number 64");
   EXPECT_EQ(ParseMessage(R"({"method": 1})"), "cfg.json: method: expected a string, got number 1");
+  EXPECT_EQ(ParseMessage(R"({"init_lower_from": 3})"),
+            "cfg.json: init_lower_from: expected a string, got number 3");
   EXPECT_EQ(ParseMessage(R"({"obs": [1]})"), "cfg.json: obs: expected an object");
   EXPECT_EQ(ParseMessage("[1, 2]"), "cfg.json: (top level): expected an object");
   EXPECT_EQ(ParseMessage(R"({"seed": -1})"),
