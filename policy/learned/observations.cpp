@@ -1,5 +1,6 @@
 #include "policy/learned/observations.h"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -339,7 +340,6 @@ float LowerReward(const sim::BatchState& state, const ObsConfig& config, int env
     r += config.approach_bonus;
   } else {
     r += state.reward(env, target);
-    if (state.delivered(env, target)) r += config.delivery_bonus;
     const float dx = state.object_x(env, target) - state.robot_x(env, robot);
     const float dy = state.object_y(env, target) - state.robot_y(env, robot);
     const float toward = state.robot_vx(env, robot) * dx + state.robot_vy(env, robot) * dy;
@@ -357,11 +357,11 @@ float PushPointDistance(const model::Model& model, const sim::BatchState& state,
   CheckCommon(kFn, model, state, env);
   CheckIndex(kFn, "robot", robot, state.num_robots());
   if (target != -1) CheckIndex(kFn, "target", target, state.num_objects());
-  if (target < 0 || state.delivered(env, target)) return -1.0f;
+  if (target < 0 || state.delivered(env, target)) return 0.0f;
   const float zx = state.object_x(env, target), zy = state.object_y(env, target);
   const float gx = state.goal_x(env, target) - zx, gy = state.goal_y(env, target) - zy;
   const float g = std::sqrt(gx * gx + gy * gy);
-  if (g < 1e-3f) return -1.0f;
+  if (g < 1e-3f) return 0.0f;
   const float contact = model.robot_radius_m + model.object_radius_m;
   const float dx = zx - contact * gx / g - state.robot_x(env, robot);
   const float dy = zy - contact * gy / g - state.robot_y(env, robot);
@@ -370,8 +370,41 @@ float PushPointDistance(const model::Model& model, const sim::BatchState& state,
 
 float PushShaping(const ObsConfig& config, float distance_before, float distance_after,
                   float dt_s) {
-  if (config.push_shaping == 0.0f || distance_before < 0.0f || distance_after < 0.0f) return 0.0f;
   return config.push_shaping * (distance_before - distance_after) / dt_s;
+}
+
+FirstDeliveries::FirstDeliveries(int num_envs, int num_objects)
+    : num_envs_(num_envs),
+      num_objects_(num_objects),
+      ever_(static_cast<std::size_t>(num_envs) * num_objects, 0),
+      first_(ever_.size(), 0) {
+  if (num_envs < 1 || num_objects < 1) {
+    throw std::invalid_argument("FirstDeliveries: num_envs and num_objects must be >= 1");
+  }
+}
+
+std::size_t FirstDeliveries::Index(int env, int l) const {
+  CheckIndex("FirstDeliveries", "env", env, num_envs_);
+  CheckIndex("FirstDeliveries", "object", l, num_objects_);
+  return static_cast<std::size_t>(env) * num_objects_ + l;
+}
+
+void FirstDeliveries::Reset(const sim::BatchState& state, int env) {
+  CheckIndex("FirstDeliveries::Reset", "env", env, std::min(num_envs_, state.num_envs()));
+  for (int l = 0; l < num_objects_; ++l) {
+    ever_[Index(env, l)] = state.delivered(env, l) ? 1 : 0;
+    first_[Index(env, l)] = 0;
+  }
+}
+
+void FirstDeliveries::Update(const sim::BatchState& state, int env) {
+  CheckIndex("FirstDeliveries::Update", "env", env, std::min(num_envs_, state.num_envs()));
+  for (int l = 0; l < num_objects_; ++l) {
+    const std::size_t k = Index(env, l);
+    const bool now = state.delivered(env, l);
+    first_[k] = now && !ever_[k] ? 1 : 0;
+    ever_[k] = ever_[k] || now ? 1 : 0;
+  }
 }
 
 }  // namespace policy

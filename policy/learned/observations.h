@@ -76,11 +76,13 @@ struct ObsConfig {
   /// one-robot, one-light-object scenario (BENCHMARKS.md, "Push shaping"), the paper's reward
   /// alone learned no pushing in 0.4 M env-steps.
   float push_shaping = 1.0f;
-  /// Reward added to r_lo in the step the robot's target reaches its goal (not in the paper,
-  /// whose r_l pays only for velocity toward the goal). Measured: without it, a robot on a
-  /// one-robot, one-light-object scenario pushed its object to 4-7 cm outside the 0.1 m goal
-  /// and stopped there, because delivering ends the near-target bonus e_i (BENCHMARKS.md,
-  /// "Push shaping").
+  /// Reward added to r_lo in the step the robot's target reaches its goal for the first time
+  /// in the episode (FirstDeliveries; not in the paper, whose r_l pays only for velocity toward
+  /// the goal). Measured: without it, a robot on a one-robot, one-light-object scenario pushed
+  /// its object to 4-7 cm outside the 0.1 m goal and stopped there, because delivering ended
+  /// the near-target bonus e_i (BENCHMARKS.md, "Push shaping"). Once per object and episode:
+  /// the simulator's delivered flag is not latched, and a bonus paid on every entry was farmed
+  /// by pushing the object out of its goal and back.
   float delivery_bonus = 5.0f;
 };
 
@@ -131,24 +133,46 @@ float HigherReward(const sim::BatchState& state, int env);
 /// v_i . (z_{l*} - x_i) > 0 or ||z_{l*} - x_i|| < near_m, else 0, with v_i the robot's world
 /// velocity (robot_vx, robot_vy), not its command. With no target (-1: every object
 /// delivered) r_{l*} = 0 and e_i = 1: a robot with nothing left to do keeps the bonus, so that
-/// finishing the work never pays less than hovering near an undelivered object. A target that
-/// is delivered in `state` (the layers pick only undelivered targets, so it was delivered in
-/// the last step) adds ObsConfig::delivery_bonus.
+/// finishing the work never pays less than hovering near an undelivered object. The delivery
+/// bonus is added by the caller (FirstDeliveries below).
 float LowerReward(const sim::BatchState& state, const ObsConfig& config, int env, int robot,
                   int target);
+
+/// Which objects reach their goal for the first time in their episode. The simulator's
+/// delivered flag is the distance test of the current step (an object pushed out of its goal
+/// is undelivered again); this latches it per (env, object) until Reset.
+class FirstDeliveries {
+ public:
+  FirstDeliveries(int num_envs, int num_objects);
+  /// A new episode in `env`: nothing delivered yet. Objects that start inside their goal
+  /// count as delivered already (they never pay).
+  void Reset(const sim::BatchState& state, int env);
+  /// After a Step: marks the objects of `env` delivered now and never before in the episode;
+  /// `first(env, l)` is then true for those, until the next Update.
+  void Update(const sim::BatchState& state, int env);
+  bool first(int env, int l) const { return first_[Index(env, l)] != 0; }
+
+ private:
+  std::size_t Index(int env, int l) const;
+  int num_envs_, num_objects_;
+  std::vector<unsigned char> ever_, first_;
+};
 
 /// The push point of object `target` for a robot: the point behind the object on the line
 /// from its goal through its centre, at the contact distance (robot collision radius + object
 /// radius), b = z_l - (r_robot + r_object) (z*_l - z_l) / ||z*_l - z_l||. A robot standing there
 /// and driving forward pushes the object straight at its goal.
 ///
-/// PushPointDistance returns ||b - x_i||, or -1 where the potential is not defined: no target
-/// (-1), a delivered target, or an object within 1 mm of its goal (no direction).
+/// PushPointDistance returns ||b - x_i||, and 0 where the task of the robot is done: no target
+/// (-1), a delivered target, or an object within 1 mm of its goal (no direction). 0 there,
+/// not "undefined", so that pushing an object out of its goal costs what putting it in paid
+/// (a version that skipped those steps let a robot farm the approach to the push point by
+/// pushing its object out of the goal and back).
 ///
 /// The training reward r_lo adds the shaping term (ObsConfig::push_shaping = w_s)
 ///   F = w_s (d_before - d_after) / dt
 /// over each control step, d the distance to the push point of the target the robot had during
-/// that step, before and after the step (0 if either is -1). F is the change of the potential
+/// that step, before and after the step. F is the change of the potential
 /// -w_s d / dt, so over any path with one target it sums to the potential's change and a loop
 /// earns nothing (Ng et al. 1999; a first version used the closing speed on b relative to the
 /// object instead, which ignores the turning of the goal direction; a robot jiggling an object
@@ -157,7 +181,7 @@ float LowerReward(const sim::BatchState& state, const ObsConfig& config, int env
 float PushPointDistance(const model::Model& model, const sim::BatchState& state, int env,
                         int robot, int target);
 
-/// F above; 0 when push_shaping is 0 or either distance is -1.
+/// F above.
 float PushShaping(const ObsConfig& config, float distance_before, float distance_after,
                   float dt_s);
 

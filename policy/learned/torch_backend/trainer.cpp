@@ -84,6 +84,7 @@ struct TrainerState {
   torch::Tensor starts;  // [T, B]
   torch::Tensor env_of_row;
   std::vector<float> push_before;  // [B] push-point distance before the step (PushShaping)
+  FirstDeliveries deliveries;      // the delivery bonus: once per object and episode
 
   TrainerState(const model::Model& m, const TrainConfig& c)
       : model(m),
@@ -100,7 +101,8 @@ struct TrainerState {
         actions(state),
         hier(c.method, c.obs, PriorityConfig{.k_phi = c.k_phi}, c.num_envs, m.num_robots,
              m.num_objects),
-        gen(at::make_generator<at::CPUGeneratorImpl>(c.seed)) {
+        gen(at::make_generator<at::CPUGeneratorImpl>(c.seed)),
+        deliveries(c.num_envs, m.num_objects) {
     ValidateTrainConfig(cfg);
     if (T % L != 0) {
       throw std::invalid_argument("chunk_length = " + std::to_string(L) +
@@ -199,6 +201,7 @@ struct TrainerState {
     for (int e = 0; e < E; ++e) {
       all[e] = e;
       sim::ResetEnvWithSeed(model, state, e, sim::DeriveSeed(it_seed, e));
+      deliveries.Reset(state, e);
     }
     hier.Reset(state, all);
     nets::LstmState hs = actors.hi->Zero(B);
@@ -241,12 +244,15 @@ struct TrainerState {
       float* r_lo = reward[1][t].data_ptr<float>();
       for (int e = 0; e < E; ++e) {
         const float team = HigherReward(state, e);
+        deliveries.Update(state, e);
         for (int i = 0; i < N; ++i) {
           r_hi[e * N + i] = team;
           const int target = hier.target(e, i);
           const float after = PushPointDistance(model, state, e, i, target);
+          const bool delivered = target >= 0 && deliveries.first(e, target);
           r_lo[e * N + i] = LowerReward(state, cfg.obs, e, i, target) +
-                            PushShaping(cfg.obs, push_before[e * N + i], after, model.control_dt_s);
+                            PushShaping(cfg.obs, push_before[e * N + i], after, model.control_dt_s) +
+                            (delivered ? cfg.obs.delivery_bonus : 0.0f);
         }
       }
     }

@@ -405,24 +405,52 @@ TEST_F(RewardTest, LowerBonusByDistance) {
   EXPECT_FLOAT_EQ(LowerReward(near, {.approach_bonus = 0.0f}, 0, 0, 0), -0.3f);
 }
 
-// A target that reached its goal in the last step pays ObsConfig::delivery_bonus once per
-// step it stays the target (the layers then move on: they pick undelivered targets only).
-TEST_F(RewardTest, DeliveringTheTargetPaysTheDeliveryBonus) {
+// The delivery bonus pays once per object and episode: the simulator's delivered flag is the
+// distance test of the step, so an object pushed out of its goal and back is "delivered"
+// again; FirstDeliveries latches the first time.
+TEST_F(RewardTest, FirstDeliveriesMarksOnlyTheFirstEntryIntoTheGoal) {
   const model::Model m = MakeModel(1, 2, 0, 0);
-  sim::BatchState s = MakeState(m, {{0.7, 0, 0}}, {{1, 0, 1.05, 0}, {-2, 2, -3, 3}});
+  // Object 0 starts 5 cm from its goal: inside, so it never pays. Object 1 starts outside.
+  sim::BatchState s = MakeState(m, {{-2, -2, 0}}, {{1, 0, 1.05, 0}, {2, 2, 2.5, 2}});
+  FirstDeliveries d(1, 2);
+  d.Reset(s, 0);
+  auto place = [&](int l, float x, float y) {
+    s.ox[s.R(0, l)] = x;
+    s.oy[s.R(0, l)] = y;
+  };
   sim::Actions a(s);
   a.Clear();
   sim::Step(m, s, a);
-  ASSERT_TRUE(s.delivered(0, 0));
+  d.Update(s, 0);
+  EXPECT_FALSE(d.first(0, 0));  // inside from the start
+  EXPECT_FALSE(d.first(0, 1));
+  place(1, 2.45f, 2.0f);  // into its goal
+  sim::Step(m, s, a);
+  ASSERT_TRUE(s.delivered(0, 1));
+  d.Update(s, 0);
+  EXPECT_TRUE(d.first(0, 1));
+  sim::Step(m, s, a);
+  d.Update(s, 0);
+  EXPECT_FALSE(d.first(0, 1));  // still inside: paid already
+  place(1, 2.0f, 2.0f);         // out ...
+  sim::Step(m, s, a);
+  d.Update(s, 0);
   ASSERT_FALSE(s.delivered(0, 1));
-  SetR(s, 0, 0.0f);
-  SetR(s, 1, 0.0f);
-  const ObsConfig c{.approach_bonus = 0.0f, .delivery_bonus = 3.0f};
-  EXPECT_FLOAT_EQ(LowerReward(s, c, 0, 0, 0), 3.0f);
-  EXPECT_FLOAT_EQ(LowerReward(s, c, 0, 0, 1), 0.0f);  // undelivered target: no bonus
-  EXPECT_FLOAT_EQ(LowerReward(s, {.approach_bonus = 0.0f, .delivery_bonus = 0.0f}, 0, 0, 0),
-                  0.0f);
-  EXPECT_FLOAT_EQ(LowerReward(s, ObsConfig{}, 0, 0, 0), 5.0f + 0.1f);  // shipped: 5, near
+  place(1, 2.45f, 2.0f);        // ... and back in: no second bonus
+  sim::Step(m, s, a);
+  d.Update(s, 0);
+  ASSERT_TRUE(s.delivered(0, 1));
+  EXPECT_FALSE(d.first(0, 1));
+  // A new episode pays again.
+  place(1, 2.0f, 2.0f);
+  sim::Step(m, s, a);
+  d.Reset(s, 0);
+  place(1, 2.45f, 2.0f);
+  sim::Step(m, s, a);
+  d.Update(s, 0);
+  EXPECT_TRUE(d.first(0, 1));
+  EXPECT_THROW(d.Update(s, 1), std::invalid_argument);
+  EXPECT_THROW(FirstDeliveries(1, 0), std::invalid_argument);
 }
 
 // The push point of target 0 at (1, 0) with its goal at (3, 0) lies at (1 - contact, 0),
@@ -438,14 +466,14 @@ TEST_F(RewardTest, PushPointDistanceIsMeasuredBehindTheTargetOnItsGoalLine) {
   EXPECT_FLOAT_EQ(PushPointDistance(m, t, 0, 0, 0), std::hypot(2.0f * contact, 1.0f));
   const sim::BatchState on = MakeState(m, {{bx, 0, 0}}, {{1, 0, 3, 0}, {-2, 2, -3, 3}});
   EXPECT_NEAR(PushPointDistance(m, on, 0, 0, 0), 0.0f, 1e-6f);
-  // Undefined (-1): no target, a delivered target.
-  EXPECT_EQ(PushPointDistance(m, s, 0, 0, -1), -1.0f);
+  // The task done (0): no target, a delivered target.
+  EXPECT_EQ(PushPointDistance(m, s, 0, 0, -1), 0.0f);
   sim::BatchState done = MakeState(m, {{bx, -1, 0}}, {{1, 0, 1.05, 0}, {-2, 2, -3, 3}});
   sim::Actions a(done);
   a.Clear();
   sim::Step(m, done, a);
   ASSERT_TRUE(done.delivered(0, 0));
-  EXPECT_EQ(PushPointDistance(m, done, 0, 0, 0), -1.0f);
+  EXPECT_EQ(PushPointDistance(m, done, 0, 0, 0), 0.0f);
   EXPECT_THROW(PushPointDistance(m, s, 0, 0, 2), std::invalid_argument);
   EXPECT_THROW(PushPointDistance(m, s, 0, 1, 0), std::invalid_argument);
 }
@@ -458,8 +486,11 @@ TEST_F(RewardTest, PushShapingIsAPotentialDifference) {
   EXPECT_NEAR(PushShaping(c, 0.5f, 0.98f, 0.1f) + PushShaping(c, 0.98f, 0.7f, 0.1f) +
                   PushShaping(c, 0.7f, 0.5f, 0.1f),
               0.0f, 1e-5f);
-  EXPECT_EQ(PushShaping(c, -1.0f, 0.5f, 0.1f), 0.0f);
-  EXPECT_EQ(PushShaping(c, 0.5f, -1.0f, 0.1f), 0.0f);
+  // Delivering (the distance drops to 0) pays what the robot still was from the push point;
+  // pushing the object out again costs it back.
+  EXPECT_NEAR(PushShaping(c, 0.05f, 0.0f, 0.1f) + PushShaping(c, 0.0f, 0.6f, 0.1f) +
+                  PushShaping(c, 0.6f, 0.05f, 0.1f),
+              0.0f, 1e-5f);
   EXPECT_EQ(PushShaping({.push_shaping = 0.0f}, 1.0f, 0.5f, 0.1f), 0.0f);
 }
 
