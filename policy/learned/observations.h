@@ -170,14 +170,17 @@ class FirstDeliveries {
 /// pushing its object out of the goal and back).
 ///
 /// The training reward r_lo adds the shaping term (ObsConfig::push_shaping = w_s)
-///   F = w_s (d_before - d_after) / dt
-/// over each control step, d the distance to the push point of the target the robot had during
-/// that step, before and after the step. F is the change of the potential
-/// -w_s d / dt, so over any path with one target it sums to the potential's change and a loop
-/// earns nothing (Ng et al. 1999; a first version used the closing speed on b relative to the
-/// object instead, which ignores the turning of the goal direction; a robot jiggling an object
-/// next to its goal farmed it: return up 50 % while COR fell from 0.7 to 0.2, measured).
-/// Divided by dt so that it has the units of r_l (m/s).
+///   F_t = w_s (d(s_t, l_t) - d(s_{t+1}, l_{t+1})) / dt
+/// to step t, d the distance to the push point of the robot's target, measured from the state
+/// and target of step t to those of step t + 1 (the trainer adds it once the next targets are
+/// applied; the last step uses its own targets). F is the change of the potential -w_s d / dt,
+/// so the terms of an episode telescope to w_s (d_0 - d_T) / dt and no loop of states and
+/// targets earns anything (Ng et al. 1999). Two earlier versions were farmed (measured on
+/// one robot and one object: the return rose by half or more while COR fell from 0.8 to
+/// 0.3): the closing speed on b relative to the object, which ignores the turning of the goal
+/// direction, and a difference taken with the step's own target at both ends, which paid a
+/// robot for re-approaching its object after pushing it out of its goal while it had no
+/// target. Divided by dt so that it has the units of r_l (m/s).
 float PushPointDistance(const model::Model& model, const sim::BatchState& state, int env,
                         int robot, int target);
 

@@ -83,7 +83,7 @@ struct TrainerState {
   torch::Tensor h0, c0;  // [T / L, B, H] higher LSTM state at chunk starts
   torch::Tensor starts;  // [T, B]
   torch::Tensor env_of_row;
-  std::vector<float> push_before;  // [B] push-point distance before the step (PushShaping)
+  std::vector<float> push_before;  // [B] push-point distance at the last target (ShapeLastStep)
   FirstDeliveries deliveries;      // the delivery bonus: once per object and episode
 
   TrainerState(const model::Model& m, const TrainConfig& c)
@@ -188,6 +188,24 @@ struct TrainerState {
     for (const auto& b : dbuf) b.value().copy_(gbuf[b.key()]);
   }
 
+  // The push shaping of step t - 1 (PushShaping), once the targets of step t are known:
+  // F = w_s (d(s_{t-1}, l_{t-1}) - d(s_t, l_t)) / dt, with l_t the targets just applied (t = T:
+  // the last ones). Measured from target to target, the terms of an episode telescope to
+  // d(s_0, l_0) - d(s_T, l_T), so no loop of states and targets earns anything: a version that
+  // measured both ends with the step's own target paid a robot for re-approaching its object
+  // after pushing it out of its goal while it had no target.
+  void ShapeLastStep(int t) {
+    float* r = t > 0 ? reward[1][t - 1].data_ptr<float>() : nullptr;
+    for (int e = 0; e < E; ++e) {
+      for (int i = 0; i < N; ++i) {
+        const std::size_t b = std::size_t(e) * N + i;
+        const float d = PushPointDistance(model, state, e, i, hier.target(e, i));
+        if (r != nullptr) r[b] += PushShaping(cfg.obs, push_before[b], d, model.control_dt_s);
+        push_before[b] = d;
+      }
+    }
+  }
+
   struct Outcome {
     double return_hi = 0, return_lo = 0, cor = 0, tocr = 0;
   };
@@ -224,6 +242,7 @@ struct TrainerState {
       logp[0][t].copy_(nets::Evaluate(bern, lg_hi, m_hi, a_hi).log_prob);
       act[0][t].copy_(a_hi);
       hier.Apply(state, Span<int>(a_hi));
+      ShapeLastStep(t);
 
       torch::Tensor o_lo = obs[1][t];
       hier.BuildLower(model, state, Span<float>(o_lo));
@@ -234,10 +253,7 @@ struct TrainerState {
       act[1][t].copy_(a_lo);
       const int* a = a_lo.data_ptr<int>();
       for (int e = 0; e < E; ++e) {
-        for (int i = 0; i < N; ++i) {
-          actions.SetDiscrete(e, i, a[e * N + i]);
-          push_before[e * N + i] = PushPointDistance(model, state, e, i, hier.target(e, i));
-        }
+        for (int i = 0; i < N; ++i) actions.SetDiscrete(e, i, a[e * N + i]);
       }
       sim::Step(model, state, actions, pool.get(), {.auto_reset = false});
       float* r_hi = reward[0][t].data_ptr<float>();
@@ -248,14 +264,13 @@ struct TrainerState {
         for (int i = 0; i < N; ++i) {
           r_hi[e * N + i] = team;
           const int target = hier.target(e, i);
-          const float after = PushPointDistance(model, state, e, i, target);
           const bool delivered = target >= 0 && deliveries.first(e, target);
           r_lo[e * N + i] = LowerReward(state, cfg.obs, e, i, target) +
-                            PushShaping(cfg.obs, push_before[e * N + i], after, model.control_dt_s) +
                             (delivered ? cfg.obs.delivery_bonus : 0.0f);
         }
       }
     }
+    ShapeLastStep(T);
     Outcome out;
     out.return_hi = reward[0].sum(0).mean().item<double>();
     out.return_lo = reward[1].sum(0).mean().item<double>();
