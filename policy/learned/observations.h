@@ -73,14 +73,14 @@ struct ObsConfig {
   /// below; not in the paper; 0 turns it off). The paper's r_lo pays for the target's motion
   /// toward its goal but not for getting behind the target first, and a robot that drives
   /// straight at a disc pushes it along the line of centres, goalward or not; measured on a
-  /// one-robot, one-light-object scenario (BENCHMARKS.md, "Push shaping"), the paper's reward
-  /// alone learned no pushing in 0.4 M env-steps.
+  /// one-robot, one-light-object scenario (BENCHMARKS.md, "Learning to push"), the shaping
+  /// raised the object's progress at 0.3 M env-steps from 0.2 to 0.5 m (return hi 2.0 -> 5.3).
   float push_shaping = 1.0f;
   /// Reward added to r_lo in the step the robot's target reaches its goal for the first time
   /// in the episode (FirstDeliveries; not in the paper, whose r_l pays only for velocity toward
   /// the goal). Measured: without it, a robot on a one-robot, one-light-object scenario pushed
   /// its object to 4-7 cm outside the 0.1 m goal and stopped there, because delivering ended
-  /// the near-target bonus e_i (BENCHMARKS.md, "Push shaping"). Once per object and episode:
+  /// the near-target bonus e_i (BENCHMARKS.md, "Learning to push"). Once per object and episode:
   /// the simulator's delivered flag is not latched, and a bonus paid on every entry was farmed
   /// by pushing the object out of its goal and back.
   float delivery_bonus = 5.0f;

@@ -49,7 +49,7 @@ struct TrainConfig {
   double lr = 7e-4;             ///< Adam, actors and critics.
   double adam_eps = 1e-5;
   int epochs = 4;
-  /// 8 rather than 2 (measured, BENCHMARKS.md "Push shaping"): on a one-robot, one-object
+  /// 8 rather than 2 (measured, BENCHMARKS.md "Learning to push"): on a one-robot, one-object
   /// scenario the return reached 9 (of about 10 for the whole push) in 25 iterations against
   /// 90 with 2, at the same seconds per iteration (the rows per epoch do not change).
   int minibatches = 8;
