@@ -69,6 +69,27 @@ TEST(TrainerTest, LowerLayerReturnRisesWellAboveTheRandomPolicy) {
   EXPECT_EQ(trainer->env_steps(), 41LL * 16 * 100);
 }
 
+// The shipped reward (ObsConfig defaults: push-point shaping, the delivery bonus once per
+// object) on one robot and one light object, with the layout of `train`: the random policy
+// delivers nothing, and within 45 iterations (288 k env-steps, ~20 s) the robot pushes its
+// object into the goal in most episodes (measured with this seed: COR 0.56-0.88 over
+// iterations 41-45; the paper's terms alone stay at 0, BENCHMARKS.md "Learning to push").
+TEST(TrainerTest, ShippedRewardLearnsToDeliverOnOneRobotAndOneObject) {
+  const model::Model m = tihdp_testing::MakeModel(1, 1, 0, 0, 400);
+  TrainConfig c = Tiny(Method::kTihdp);
+  c.minibatches = TrainConfig{}.minibatches;
+  ASSERT_EQ(c.obs.push_shaping, ObsConfig{}.push_shaping);
+  std::unique_ptr<Trainer> trainer = MakeTrainer(m, c);
+  double early = 0, late = 0;
+  for (int k = 1; k <= 45; ++k) {
+    const IterationLog log = trainer->RunIteration();
+    if (k <= 5) early += log.cor / 5;
+    if (k > 40) late += log.cor / 5;
+  }
+  EXPECT_LT(early, 0.1);
+  EXPECT_GT(late, 0.4) << "early " << early;
+}
+
 // A run resumed from a checkpoint continues bit for bit as the uninterrupted run.
 TEST(TrainerTest, ResumeContinuesExactlyAsTheUninterruptedRun) {
   const model::Model m = tihdp_testing::MakeModel(2, 1, 1, 0, 40);
