@@ -391,6 +391,11 @@ std::size_t FirstDeliveries::Index(int env, int l) const {
 
 void FirstDeliveries::Reset(const sim::BatchState& state, int env) {
   CheckIndex("FirstDeliveries::Reset", "env", env, std::min(num_envs_, state.num_envs()));
+  if (state.num_objects() != num_objects_) {
+    throw std::invalid_argument("FirstDeliveries::Reset: the state has " +
+                                std::to_string(state.num_objects()) + " objects, not " +
+                                std::to_string(num_objects_));
+  }
   for (int l = 0; l < num_objects_; ++l) {
     ever_[Index(env, l)] = state.delivered(env, l) ? 1 : 0;
     first_[Index(env, l)] = 0;
@@ -399,6 +404,11 @@ void FirstDeliveries::Reset(const sim::BatchState& state, int env) {
 
 void FirstDeliveries::Update(const sim::BatchState& state, int env) {
   CheckIndex("FirstDeliveries::Update", "env", env, std::min(num_envs_, state.num_envs()));
+  if (state.num_objects() != num_objects_) {
+    throw std::invalid_argument("FirstDeliveries::Update: the state has " +
+                                std::to_string(state.num_objects()) + " objects, not " +
+                                std::to_string(num_objects_));
+  }
   for (int l = 0; l < num_objects_; ++l) {
     const std::size_t k = Index(env, l);
     const bool now = state.delivered(env, l);

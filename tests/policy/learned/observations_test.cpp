@@ -451,6 +451,7 @@ TEST_F(RewardTest, FirstDeliveriesMarksOnlyTheFirstEntryIntoTheGoal) {
   EXPECT_TRUE(d.first(0, 1));
   EXPECT_THROW(d.Update(s, 1), std::invalid_argument);
   EXPECT_THROW(FirstDeliveries(1, 0), std::invalid_argument);
+  EXPECT_THROW(FirstDeliveries(1, 3).Update(s, 0), std::invalid_argument);  // 2 objects here
 }
 
 // The push point of target 0 at (1, 0) with its goal at (3, 0) lies at (1 - contact, 0),
