@@ -302,20 +302,25 @@ int Train(const TrainArgs& a, Session& s) {
   const RunFolder& f = s.folder;
   const long long total = s.config.total_env_steps;
   int checkpointed = trainer.iteration();
-  const int session_start = trainer.iteration();
   const InterruptGuard interrupt;
   try {
     std::ofstream log(f.Log(), std::ios::app | std::ios::binary);
     if (!log) throw std::runtime_error(f.Log() + ": cannot be opened for appending");
     TrainProgress progress(!a.quiet, trainer.env_steps(), total);
+    // policy.pt is always the policy that runs the next iteration's episodes: the COR of an
+    // iteration belongs to it, not to the policy after that iteration's update.
+    trainer.SavePolicy(f.Policy());
     while (trainer.env_steps() < total && interrupt.signal() == 0) {
       const policy::IterationLog l = trainer.RunIteration();
       log << policy::IterationLogCsvRow(l) << '\n';
       log.flush();
       if (!log) throw std::runtime_error(f.Log() + ": cannot append (disk full?)");
       s.estimate.Add(l.episodes, l.cor);
+      if (s.best.Offer(s.estimate, l.iteration)) {
+        // The policy that ran this iteration's episodes (saved before its update).
+        reports::WriteFileAtomic(f.BestPolicy(), ReadTextFile(f.Policy()));
+      }
       trainer.SavePolicy(f.Policy());
-      if (s.best.Offer(s.estimate, l.iteration)) trainer.SavePolicy(f.BestPolicy());
       if (l.iteration % s.config.checkpoint_every == 0) {
         trainer.SaveCheckpoint(f.Checkpoint());
         checkpointed = l.iteration;
@@ -326,7 +331,6 @@ int Train(const TrainArgs& a, Session& s) {
     if (checkpointed != trainer.iteration() || !std::filesystem::exists(f.Checkpoint())) {
       trainer.SaveCheckpoint(f.Checkpoint());
     }
-    if (trainer.iteration() == session_start) trainer.SavePolicy(f.Policy());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "\n%serror after %d iterations: %s\n", kPrefix, trainer.iteration(),
                  e.what());

@@ -10,8 +10,9 @@
 //   scenario.yaml      the scenario trained on, every field (model::SaveSpecToString)
 //   log.csv            one row per iteration (policy::IterationLogCsvHeader/Row), flushed
 //   checkpoint.pt      the full training state (every checkpoint_every iterations and at the end)
-//   policy.pt          the policy after the latest iteration
-//   best_policy.pt     the policy after the iteration with the best COR estimate (CorEstimate)
+//   policy.pt          the policy after the latest iteration (the one the next iteration runs)
+//   best_policy.pt     the policy that ran the iteration with the best COR estimate
+//                      (CorEstimate): policy.pt as it was before that iteration's update
 
 #include <cmath>
 #include <deque>

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "apps/train_run.h"
+#include "policy/learned/policy_file.h"
 #include "policy/learned/train_config.h"
 #include "policy/learned/trainer.h"
 #include "tests/apps/run_tihdp.h"
@@ -208,6 +210,24 @@ TEST(TrainCliTest, TinyRunWritesLogConfigScenarioCheckpointAndPolicy) {
   for (const auto& e : fs::directory_iterator(out)) {
     EXPECT_THAT(e.path().filename().string(), Not(HasSubstr(".tmp"))) << e.path();
   }
+}
+
+// best_policy.pt is the policy that ran the best iteration's episodes: policy.pt before that
+// iteration's update (it once was the policy after it).
+TEST(TrainCliTest, BestPolicyIsThePolicyThatRanTheBestIteration) {
+  const TinySetup t = MakeTiny("best");
+  const std::string out = t.dir + "/run";
+  const Result r = RunTihdp(TinyRun(t, out, 240));  // 3 iterations of 80 env-steps.
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::vector<std::string> lines = Lines(out + "/log.csv");
+  ASSERT_EQ(lines.size(), 4u);
+  apps::CorEstimate estimate;
+  apps::BestCor best;
+  best.min_episodes = 4;  // --envs 4
+  ASSERT_TRUE(apps::ReplayLog(lines[0], {lines.begin() + 1, lines.end()}, &estimate, &best));
+  ASSERT_GE(best.iteration, 1);
+  EXPECT_EQ(policy::ReadPolicyInfo(out + "/best_policy.pt").iteration, best.iteration - 1);
+  EXPECT_EQ(policy::ReadPolicyInfo(out + "/policy.pt").iteration, 3);
 }
 
 // Needs the real trainer (policy/learned/trainer.cpp).
