@@ -118,7 +118,6 @@ struct TrainerState {
     // generator; seeding it here makes the initial networks a function of the config).
     torch::manual_seed(cfg.seed);
     actors = nets::BuildActors(shapes);
-    if (!cfg.init_lower_from.empty()) InitLowerFrom(cfg.init_lower_from);
     critic[0] = nets::Critic(d_crit + shapes.higher_obs, cfg.critic_hidden);
     critic[1] = nets::Critic(d_crit + shapes.lower_obs, cfg.critic_hidden);
     const auto opts = torch::optim::AdamOptions(cfg.lr).eps(cfg.adam_eps);
@@ -148,7 +147,8 @@ struct TrainerState {
 
   nets::Actor& actor(int k) { return k == 0 ? actors.hi : actors.lo; }
 
-  // TrainConfig::init_lower_from: the file's lower actor, checked against this run's shape.
+  // TrainConfig::init_lower_from: the file's lower actor, checked against this run's shape
+  // (in place: the optimizers hold the same parameter tensors, with no state yet).
   void InitLowerFrom(const std::string& file) {
     const std::string what = "init_lower_from '" + file + "'";
     PolicyInfo src;
@@ -410,7 +410,11 @@ class TorchTrainer final : public Trainer {
 
 std::unique_ptr<Trainer> torch_backend::MakeTrainer(const model::Model& model,
                                                     const TrainConfig& config) {
-  return std::make_unique<TorchTrainer>(std::make_unique<TrainerState>(model, config));
+  auto impl = std::make_unique<TrainerState>(model, config);
+  // A new run only: a resumed one takes every weight from its checkpoint, and its start file
+  // need not exist any more.
+  if (!config.init_lower_from.empty()) impl->InitLowerFrom(config.init_lower_from);
+  return std::make_unique<TorchTrainer>(std::move(impl));
 }
 
 IterationLog TorchTrainer::RunIteration() {

@@ -74,6 +74,22 @@ TEST_F(InitLowerTest, TheRunStartsFromTheFilesLowerActor) {
   EXPECT_EQ(ReadPolicyInfo(dir_ / "warm.pt").config.init_lower_from, (dir_ / "one.pt").string());
 }
 
+// A resumed run takes its weights from the checkpoint: the start file may be gone (a run
+// folder copied to another machine).
+TEST_F(InitLowerTest, AResumedRunNeedsNoStartFile) {
+  const model::Model one = tihdp_testing::MakeModel(1, 1, 0, 0, 20);
+  MakeTrainer(one, Small(3))->SavePolicy(dir_ / "one.pt");
+  TrainConfig c = Small(5);
+  c.init_lower_from = (dir_ / "one.pt").string();
+  std::unique_ptr<Trainer> a = MakeTrainer(one, c);
+  a->RunIteration();
+  a->SaveCheckpoint(dir_ / "checkpoint.pt");
+  fs::remove(dir_ / "one.pt");
+  std::unique_ptr<Trainer> b = ResumeTrainer(one, dir_ / "checkpoint.pt");
+  EXPECT_EQ(b->iteration(), 1);
+  EXPECT_EQ(b->config().init_lower_from, c.init_lower_from);
+}
+
 TEST_F(InitLowerTest, AMismatchingOrMissingFileIsBadInputNamingWhatDiffers) {
   const model::Model m = tihdp_testing::MakeModel(1, 1, 0, 0, 20);
   MakeTrainer(m, Small(3))->SavePolicy(dir_ / "small.pt");
