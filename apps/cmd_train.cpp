@@ -37,12 +37,13 @@ struct TrainArgs {
   int threads = policy::TrainConfig{}.sim_threads;
   int torch_threads = policy::TrainConfig{}.torch_threads;
   std::string init_lower;
+  int imitate = 0;
   bool quiet = false;
   // Which flags the command line gave: they override the config file, and on --resume they
   // must agree with the run (except --env-steps, which sets a new budget).
   bool given_method = false, given_scenario = false, given_env_steps = false, given_envs = false,
        given_seed = false, given_threads = false, given_torch_threads = false,
-       given_init_lower = false;
+       given_init_lower = false, given_imitate = false;
 };
 
 /// A run ready to train: new or resumed.
@@ -93,7 +94,13 @@ std::optional<int> MakeNewConfig(const TrainArgs& a, policy::TrainConfig* c) {
   if (a.given_seed) c->seed = a.seed;
   if (a.given_threads) c->sim_threads = a.threads;
   if (a.given_torch_threads) c->torch_threads = a.torch_threads;
-  if (a.given_init_lower) c->init_lower_from = a.init_lower;
+  if (a.given_init_lower) {
+    if (a.init_lower.empty()) {
+      return BadInput("--init-lower: empty file name (leave the flag out for fresh weights)");
+    }
+    c->init_lower_from = a.init_lower;
+  }
+  if (a.given_imitate) c->imitation_iterations = a.imitate;
   try {
     policy::ValidateTrainConfig(*c);
   } catch (const std::invalid_argument& e) {
@@ -189,6 +196,10 @@ std::optional<int> PrepareResume(const TrainArgs& a, Session* s) {
   }
   if (!a.config_file.empty()) {
     return BadInput("--config cannot be combined with --resume: a resumed run keeps " + f.Config());
+  }
+  if (a.given_imitate) {
+    return BadInput("--imitate cannot be combined with --resume: the run's train_config.json "
+                    "keeps its imitation_iterations");
   }
   if (a.given_init_lower) {
     return BadInput("--init-lower cannot be combined with --resume: a resumed run takes its "
@@ -315,17 +326,30 @@ int Train(const TrainArgs& a, Session& s) {
       log << policy::IterationLogCsvRow(l) << '\n';
       log.flush();
       if (!log) throw std::runtime_error(f.Log() + ": cannot append (disk full?)");
-      s.estimate.Add(l.episodes, l.cor);
-      if (s.best.Offer(s.estimate, l.iteration)) {
-        // The policy that ran this iteration's episodes (saved before its update).
-        reports::WriteFileAtomic(f.BestPolicy(), ReadTextFile(f.Policy()));
+      // An imitation iteration's episodes were the scripted team's: its COR says nothing of
+      // the learned policy (ReplayLog skips those rows too).
+      if (!l.imitation) {
+        s.estimate.Add(l.episodes, l.cor);
+        if (s.best.Offer(s.estimate, l.iteration)) {
+          // The policy that ran this iteration's episodes (saved before its update).
+          reports::WriteFileAtomic(f.BestPolicy(), ReadTextFile(f.Policy()));
+        }
       }
       trainer.SavePolicy(f.Policy());
       if (l.iteration % s.config.checkpoint_every == 0) {
         trainer.SaveCheckpoint(f.Checkpoint());
         checkpointed = l.iteration;
       }
-      progress.Iteration(l.iteration, l.env_steps, s.estimate);
+      std::string note;
+      if (l.imitation) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf,
+                      "imitating the prioritized allocation (COR %.3f, target agreement %.3f, "
+                      "higher NLL %.3f)",
+                      l.cor, l.teacher_agreement, l.policy_loss[0]);
+        note = buf;
+      }
+      progress.Iteration(l.iteration, l.env_steps, s.estimate, note);
     }
     progress.Finish();
     if (checkpointed != trainer.iteration() || !std::filesystem::exists(f.Checkpoint())) {
@@ -416,6 +440,13 @@ void AddTrainCommand(CLI::App& app, int* exit_code) {
                   "Policy file whose robot-control (lower) actor starts this run's "
                   "(init_lower_from: a curriculum, e.g. a lower layer trained on one robot and "
                   "one object); same actor sizes required. Not with --resume");
+  cmd->add_option("--imitate", args->imitate,
+                  "Iterations, from the start, in which the scripted prioritized team's higher "
+                  "layer allocates the tasks and the higher actor learns its actions by maximum "
+                  "likelihood before PPO; the lower layer learns by PPO throughout "
+                  "(imitation_iterations; tihdp and tihdp-nocom only). Not with --resume")
+      ->transform(DecimalInRange(0, 1000000))
+      ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "No progress lines");
   cmd->footer(
       "Defaults are TrainConfig's (policy/learned/train_config.h); an iteration is one episode "
@@ -434,6 +465,7 @@ void AddTrainCommand(CLI::App& app, int* exit_code) {
     a.given_threads = cmd->count("--threads") > 0;
     a.given_torch_threads = cmd->count("--torch-threads") > 0;
     a.given_init_lower = cmd->count("--init-lower") > 0;
+    a.given_imitate = cmd->count("--imitate") > 0;
     *exit_code = RunTrain(a);
   });
 }

@@ -142,6 +142,7 @@ bool ReplayLog(const std::string& header, const std::vector<std::string>& rows,
   const int it_col = ColumnIndex(columns, "iteration");
   const int ep_col = ColumnIndex(columns, "episodes");
   const int cor_col = ColumnIndex(columns, "cor");
+  const int imitation_col = ColumnIndex(columns, "imitation");
   if (it_col < 0 || ep_col < 0 || cor_col < 0) return false;
   CorEstimate e = *estimate;
   BestCor b = *best;
@@ -154,6 +155,8 @@ bool ReplayLog(const std::string& header, const std::vector<std::string>& rows,
         !ParseDouble(f[cor_col], &cor)) {
       continue;
     }
+    // An imitation iteration's COR is the scripted team's, not the learned policy's.
+    if (imitation_col >= 0 && f[static_cast<std::size_t>(imitation_col)] == "1") continue;
     e.Add(static_cast<int>(episodes), cor);
     b.Offer(e, static_cast<int>(it));
   }
@@ -190,13 +193,15 @@ std::string ShellQuote(const std::string& s) {
 }
 
 std::string ProgressLine(int iteration, long long env_steps, long long total,
-                         double env_steps_per_s, const CorEstimate& cor) {
-  char buf[256];
+                         double env_steps_per_s, const CorEstimate& cor, std::string_view note) {
+  char buf[384];
   const double pct = total > 0 ? 100.0 * static_cast<double>(env_steps) / total : 100.0;
   const long long left = total > env_steps ? total - env_steps : 0;
   const double eta = env_steps_per_s > 0 ? left / env_steps_per_s : std::nan("");
-  char cor_text[64];
-  if (cor.episodes() > 0) {
+  char cor_text[160];
+  if (!note.empty()) {
+    std::snprintf(cor_text, sizeof cor_text, "%.*s", static_cast<int>(note.size()), note.data());
+  } else if (cor.episodes() > 0) {
     std::snprintf(cor_text, sizeof cor_text, "COR %.3f (%d episode%s)", cor.value(), cor.episodes(),
                   cor.episodes() == 1 ? "" : "s");
   } else {
@@ -218,12 +223,13 @@ TrainProgress::TrainProgress(bool enabled, long long start_env_steps, long long 
 
 TrainProgress::~TrainProgress() { Finish(); }
 
-void TrainProgress::Iteration(int iteration, long long env_steps, const CorEstimate& cor) {
+void TrainProgress::Iteration(int iteration, long long env_steps, const CorEstimate& cor,
+                              std::string_view note) {
   if (!enabled_) return;
   const double elapsed = NowSeconds() - start_s_;
   const double rate =
       elapsed > 0 ? static_cast<double>(env_steps - start_env_steps_) / elapsed : 0.0;
-  const std::string line = ProgressLine(iteration, env_steps, total_, rate, cor);
+  const std::string line = ProgressLine(iteration, env_steps, total_, rate, cor, note);
   if (tty_) {
     std::fprintf(stderr, "\r%s\033[K", line.c_str());
     open_line_ = true;

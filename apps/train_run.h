@@ -18,6 +18,7 @@
 #include <deque>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace apps {
@@ -110,7 +111,9 @@ class TrainProgress {
   ~TrainProgress();
   TrainProgress(const TrainProgress&) = delete;
   TrainProgress& operator=(const TrainProgress&) = delete;
-  void Iteration(int iteration, long long env_steps, const CorEstimate& cor);
+  /// `note`, if not empty, takes the COR estimate's place (e.g. an imitation iteration's).
+  void Iteration(int iteration, long long env_steps, const CorEstimate& cor,
+                 std::string_view note = {});
   /// Ends the line on a terminal (before other output).
   void Finish();
 
@@ -123,6 +126,7 @@ class TrainProgress {
 
 /// The line Iteration prints, without control characters (for tests).
 std::string ProgressLine(int iteration, long long env_steps, long long total,
-                         double env_steps_per_s, const CorEstimate& cor);
+                         double env_steps_per_s, const CorEstimate& cor,
+                         std::string_view note = {});
 
 }  // namespace apps

@@ -21,6 +21,7 @@ PrioritizedTeam::PrioritizedTeam(const model::Model& m, int num_envs,
   stall_.assign(robots, 0);
   c_.assign(robots, {});
   abandoned_.assign(robots * num_objects_, 0);
+  cbar_.assign(robots * num_objects_, 0);
   push_.assign(robots, {});
 }
 
@@ -38,6 +39,7 @@ void PrioritizedTeam::OnEpisodeStart(const model::Model& m, const sim::BatchStat
       alpha_[k] = beta_[k] = stall_[k] = 0;
       c_[k].clear();
       std::fill_n(&abandoned_[k * num_objects_], num_objects_, 0);
+      std::fill_n(&cbar_[k * num_objects_], num_objects_, 0);
       push_[k] = {};
     }
   }
@@ -133,6 +135,7 @@ void PrioritizedTeam::Act(const model::Model& m, const sim::BatchState& s, sim::
     for (int i = 0; i < N; ++i) {
       HigherLayer(m, s, e, i, row);
       std::copy(row.begin(), row.end(), &in.cbar[static_cast<std::size_t>(i) * M]);
+      std::copy(row.begin(), row.end(), &cbar_[Index(e, i) * M]);
       in.alpha[i] = alpha_[Index(e, i)];
       in.beta[i] = beta_[Index(e, i)];
     }

@@ -18,6 +18,7 @@
 // Robots do not know weights: a medium object stalls one robot and gets help through a
 // request; a heavy one stalls everyone and is eventually abandoned.
 
+#include <span>
 #include <vector>
 
 #include "policy/priority_layer.h"
@@ -45,6 +46,12 @@ class PrioritizedTeam final : public TeamPolicy {
   int Target(int env, int robot) const override { return target_[Index(env, robot)]; }
   bool HasInternals() const override { return true; }
   void GetInternals(int env, int robot, sim::RobotInternals& out) const override;
+  /// The higher layer's commands of the last Act mapped onto object ids (cbar_i, M values in
+  /// {-1, 0, 1}: 0 for an object out of its K-nearest view), e.g. to label the slots of a
+  /// learned higher layer that imitates this team (policy/learned/imitation.h).
+  std::span<const int> CommandsById(int env, int robot) const {
+    return {&cbar_[Index(env, robot) * num_objects_], static_cast<std::size_t>(num_objects_)};
+  }
 
  private:
   std::size_t Index(int env, int robot) const {
@@ -61,6 +68,7 @@ class PrioritizedTeam final : public TeamPolicy {
   std::vector<int> target_, alpha_, beta_, stall_;
   std::vector<std::vector<int>> c_;
   std::vector<unsigned char> abandoned_;
+  std::vector<int> cbar_;  // env x robot x object: the last Act's cbar rows
   std::vector<PushState> push_;
 };
 

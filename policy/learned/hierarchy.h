@@ -62,6 +62,10 @@ class Hierarchy {
   std::span<const double> phi(int env, int robot) const {
     return {&phi_[Row(env, robot) * num_objects_], static_cast<std::size_t>(num_objects_)};
   }
+  /// The object ids of the K slots of the last BuildHigher (-1: empty slot); TIHDP and local.
+  std::span<const int> slots(int env, int robot) const {
+    return {&ids_[Row(env, robot) * obs_.k_objects], static_cast<std::size_t>(obs_.k_objects)};
+  }
   int alpha(int env, int robot) const { return alpha_[Row(env, robot)]; }
   int beta(int env, int robot) const { return beta_[Row(env, robot)]; }
   /// c_i in {-1, 1}^K of the last Apply (TIHDP), empty otherwise.

@@ -248,6 +248,13 @@ void ValidateTrainConfig(const TrainConfig& c) {
   IntRange("torch_threads", c.torch_threads, 1, 256);
   IntRange("sim_threads", c.sim_threads, 1, 256);
   AtLeast("checkpoint_every", c.checkpoint_every, 1);
+  AtLeast("imitation_iterations", c.imitation_iterations, 0);
+  if (c.imitation_iterations > 0 && c.method != Method::kTihdp && c.method != Method::kTihdpNoCom) {
+    Fail("imitation_iterations = " + std::to_string(c.imitation_iterations) + " with method " +
+         std::string(ToString(c.method)) +
+         ": the scripted prioritized team acts in the TIHDP action space only (tihdp, "
+         "tihdp-nocom)");
+  }
 }
 
 std::string TrainConfigToJson(const TrainConfig& c) {
@@ -288,6 +295,7 @@ std::string TrainConfigToJson(const TrainConfig& c) {
   j["sim_threads"] = c.sim_threads;
   j["checkpoint_every"] = c.checkpoint_every;
   j["init_lower_from"] = c.init_lower_from;
+  j["imitation_iterations"] = c.imitation_iterations;
   return j.dump(2) + "\n";
 }
 
@@ -338,6 +346,7 @@ TrainConfig TrainConfigFromJson(std::string_view text, std::string_view source) 
   r.ReadInt("sim_threads", c.sim_threads);
   r.ReadInt("checkpoint_every", c.checkpoint_every);
   r.ReadString("init_lower_from", c.init_lower_from);
+  r.ReadInt("imitation_iterations", c.imitation_iterations);
   r.Finish();
   try {
     ValidateTrainConfig(c);

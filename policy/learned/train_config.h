@@ -81,6 +81,12 @@ struct TrainConfig {
   /// which scales its inputs); MakeTrainer checks. A resumed run takes its weights from the
   /// checkpoint, so this records where the run started.
   std::string init_lower_from;
+  /// Iterations, from the run's start, in which the scripted prioritized team's higher layer
+  /// chooses the higher actions and the higher actor learns them by maximum likelihood instead
+  /// of PPO (policy/learned/imitation.h; TIHDP methods only); the lower layer pushes and learns
+  /// by PPO as in every iteration. 0 = none. Their log rows have imitation = 1, and their COR
+  /// is that of the scripted allocation with the learned pushing.
+  int imitation_iterations = 0;
 };
 
 /// Checks every field: obs (ValidateObsConfig); k_phi, clip in (0, 1); gamma, gae_lambda in
@@ -89,7 +95,8 @@ struct TrainConfig {
 /// all (chunk, robot) sequences of an iteration at random); epochs, total_env_steps, checkpoint_every >= 1; chunk_length >= 1 (the
 /// trainer checks that it divides the scenario's episode_steps); torch_threads, sim_threads in [1, 256]; lr, adam_eps,
 /// value_clip, value_coef, huber_delta, max_grad_norm finite and > 0; entropy_coef finite and
-/// >= 0. seed and value_norm take any value.
+/// >= 0; imitation_iterations >= 0, and 0 unless the method is tihdp or tihdp-nocom. seed and
+/// value_norm take any value.
 /// @throws std::invalid_argument naming the field and the value, e.g.
 ///   "epochs = 0: must be >= 1".
 void ValidateTrainConfig(const TrainConfig& config);

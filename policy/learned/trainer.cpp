@@ -9,19 +9,21 @@ std::string IterationLogCsvHeader() {
   return "iteration,env_steps,episodes,return_hi,return_lo,cor,tocr,"
          "policy_loss_hi,value_loss_hi,entropy_hi,approx_kl_hi,clip_fraction_hi,"
          "explained_variance_hi,policy_loss_lo,value_loss_lo,entropy_lo,approx_kl_lo,"
-         "clip_fraction_lo,explained_variance_lo,env_steps_per_s,rollout_s,update_s";
+         "clip_fraction_lo,explained_variance_lo,env_steps_per_s,rollout_s,update_s,imitation,"
+         "teacher_agreement";
 }
 
 std::string IterationLogCsvRow(const IterationLog& l) {
   char buf[1024];
   std::snprintf(buf, sizeof buf,
                 "%d,%lld,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,"
-                "%.6g,%.6g,%.6g,%.6g,%.4f,%.4f",
+                "%.6g,%.6g,%.6g,%.6g,%.4f,%.4f,%d,%.6g",
                 l.iteration, l.env_steps, l.episodes, l.return_hi, l.return_lo, l.cor, l.tocr,
                 l.policy_loss[0], l.value_loss[0], l.entropy[0], l.approx_kl[0],
                 l.clip_fraction[0], l.explained_variance[0], l.policy_loss[1], l.value_loss[1],
                 l.entropy[1], l.approx_kl[1], l.clip_fraction[1], l.explained_variance[1],
-                l.env_steps_per_s, l.rollout_s, l.update_s);
+                l.env_steps_per_s, l.rollout_s, l.update_s, l.imitation ? 1 : 0,
+                l.teacher_agreement);
   return buf;
 }
 

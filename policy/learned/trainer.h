@@ -35,6 +35,15 @@ struct IterationLog {
   double env_steps_per_s = 0;       ///< Over the whole iteration.
   double rollout_s = 0;
   double update_s = 0;
+  /// An imitation iteration (TrainConfig::imitation_iterations): the scripted higher layer
+  /// chose the higher actions, so return and COR are those of its allocation (with the learned
+  /// lower layer); policy_loss[0] is the higher actor's negative log-likelihood of its actions,
+  /// approx_kl[0] and clip_fraction[0] are 0.
+  bool imitation = false;
+  /// Imitation only: the share of robot-steps in which the learned hierarchy, fed the scripted
+  /// team's higher actions, chose the same target as the scripted team (1 = exactly; 0 in PPO
+  /// iterations).
+  double teacher_agreement = 0;
 };
 
 /// The CSV header of log.csv and one row (same column order).

@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -39,6 +40,13 @@ std::vector<std::string> Lines(const std::string& path) {
   std::ifstream in(path);
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   return lines;
+}
+
+std::vector<std::string> Fields(const std::string& line) {
+  std::vector<std::string> f;
+  std::istringstream in(line);
+  for (std::string x; std::getline(in, x, ',');) f.push_back(x);
+  return f;
 }
 
 /// The iteration column (the first) of log.csv's rows.
@@ -94,6 +102,7 @@ TEST(TrainCliTest, HelpDocumentsEveryOptionWithItsDefault) {
                                           "--threads",
                                           "--torch-threads",
                                           "--init-lower",
+                                          "--imitate",
                                           "--quiet",
                                           "epochs " + std::to_string(d.epochs),
                                           "checkpoint_every " + std::to_string(d.checkpoint_every)};
@@ -228,6 +237,65 @@ TEST(TrainCliTest, BestPolicyIsThePolicyThatRanTheBestIteration) {
   ASSERT_GE(best.iteration, 1);
   EXPECT_EQ(policy::ReadPolicyInfo(out + "/best_policy.pt").iteration, best.iteration - 1);
   EXPECT_EQ(policy::ReadPolicyInfo(out + "/policy.pt").iteration, 3);
+}
+
+TEST(TrainCliTest, ImitationFlagsThatCannotWorkAreBadInput) {
+  const TinySetup t = MakeTiny("imitate_bad");
+  const std::string out = t.dir + "/run";
+  Result r = RunTihdp(TinyRun(t, out, 80) + " --method local --imitate 2");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("imitation_iterations = 2 with method local"));
+  r = RunTihdp(TinyRun(t, out, 80) + " --imitate -1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("--imitate"));
+  r = RunTihdp(TinyRun(t, out, 80) + " --init-lower ''");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("--init-lower: empty file name"));
+  EXPECT_FALSE(fs::exists(out));
+  r = RunTihdp("train --resume --imitate 3 --out " + t.dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("--imitate cannot be combined with --resume"));
+}
+
+// Imitation rows are marked, agree with the scripted targets, and never count for the COR
+// estimate or best_policy.pt: their episodes were allocated by the scripted team.
+TEST(TrainCliTest, ImitationIterationsAreLoggedAndKeptOutOfTheBestPolicy) {
+  const TinySetup t = MakeTiny("imitate");
+  const std::string out = t.dir + "/run";
+  const std::string cmd = "train --scenario " + t.scenario + " --config " + t.config +
+                          " --envs 4 --out " + out + " --env-steps 240 --imitate 2";
+  const Result r = RunTihdp(cmd);  // 3 iterations, the first 2 imitating.
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("iteration 1: 80/240 env-steps"));
+  EXPECT_THAT(r.output, HasSubstr("imitating the prioritized allocation (COR "));
+  EXPECT_THAT(r.output, HasSubstr("target agreement 1.000"));
+  const std::vector<std::string> lines = Lines(out + "/log.csv");
+  ASSERT_EQ(lines.size(), 4u);
+  const std::vector<std::string> columns = Fields(lines[0]);
+  const auto column = [&](const std::string& name) {
+    return std::find(columns.begin(), columns.end(), name) - columns.begin();
+  };
+  const std::size_t imitation = column("imitation"), agreement = column("teacher_agreement");
+  ASSERT_LT(imitation, columns.size());
+  ASSERT_LT(agreement, columns.size());
+  for (int row = 1; row <= 3; ++row) {
+    const std::vector<std::string> f = Fields(lines[row]);
+    ASSERT_EQ(f.size(), columns.size());
+    EXPECT_EQ(f[imitation], row <= 2 ? "1" : "0") << lines[row];
+    EXPECT_EQ(f[agreement], row <= 2 ? "1" : "0") << lines[row];
+  }
+  EXPECT_EQ(policy::TrainConfigFromJson(Read(out + "/train_config.json"), "c").imitation_iterations,
+            2);
+  // Only iteration 3 has a COR of the learned policy: the best policy is the one that ran it.
+  EXPECT_EQ(policy::ReadPolicyInfo(out + "/best_policy.pt").iteration, 2);
+  EXPECT_THAT(r.output, HasSubstr("final COR estimate: "));
+  EXPECT_THAT(r.output, HasSubstr("(4 episodes ended in the last"));
+  apps::CorEstimate estimate;
+  apps::BestCor best;
+  best.min_episodes = 4;
+  ASSERT_TRUE(apps::ReplayLog(lines[0], {lines.begin() + 1, lines.end()}, &estimate, &best));
+  EXPECT_EQ(best.iteration, 3);
+  EXPECT_EQ(estimate.episodes(), 4);
 }
 
 // Needs the real trainer (policy/learned/trainer.cpp).

@@ -17,6 +17,7 @@
 
 #include "policy/learned/gae.h"
 #include "policy/learned/hierarchy.h"
+#include "policy/learned/imitation.h"
 #include "policy/learned/torch_backend/nets.h"
 #include "policy/learned/value_norm.h"
 #include "sim/rng.h"
@@ -85,6 +86,8 @@ struct TrainerState {
   torch::Tensor env_of_row;
   std::vector<float> push_before;  // [B] push-point distance at the last target (ShapeLastStep)
   FirstDeliveries deliveries;      // the delivery bonus: once per object and episode
+  std::unique_ptr<Teacher> teacher;       // TrainConfig::imitation_iterations > 0
+  std::vector<int> teach_hi;              // its higher labels of one step, [B x (K + 2)]
 
   TrainerState(const model::Model& m, const TrainConfig& c)
       : model(m),
@@ -142,7 +145,11 @@ struct TrainerState {
     starts = torch::zeros({T, B});
     starts[0].fill_(1.0f);
     env_of_row = torch::arange(B, torch::kLong).div(N, "floor");
-    push_before.assign(B, -1.0f);
+    push_before.assign(B, 0.0f);
+    if (cfg.imitation_iterations > 0) {
+      teacher = std::make_unique<Teacher>(model, cfg.method, cfg.k_phi, state);
+      teach_hi.assign(std::size_t(B) * HigherActionWidth(cfg.method, cfg.obs), 0);
+    }
   }
 
   nets::Actor& actor(int k) { return k == 0 ? actors.hi : actors.lo; }
@@ -208,9 +215,12 @@ struct TrainerState {
 
   struct Outcome {
     double return_hi = 0, return_lo = 0, cor = 0, tocr = 0;
+    double agreement = 0;  // imitation: share of robot-steps with the teacher's target
   };
 
-  Outcome Rollout() {
+  // One episode of every environment. With `imitate` the teacher chooses the higher actions
+  // (stored as the actions taken; policy/learned/imitation.h) and the lower actor pushes.
+  Outcome Rollout(bool imitate) {
     torch::NoGradGuard no_grad;
     torch::set_num_threads(1);  // see TrainConfig::torch_threads
     sim::ResetAll(model, state);
@@ -222,6 +232,8 @@ struct TrainerState {
       deliveries.Reset(state, e);
     }
     hier.Reset(state, all);
+    if (imitate) teacher->Reset(model, state, all);
+    long long agree = 0;
     nets::LstmState hs = actors.hi->Zero(B);
     const torch::Tensor lo_mask = torch::ones({B, sim::kNumDiscreteActions});
     const bool bern = HigherIsBernoulli(cfg.method);
@@ -237,11 +249,25 @@ struct TrainerState {
       }
       torch::Tensor o_hi = obs[0][t], m_hi = mask[0][t];
       hier.BuildHigher(model, state, Span<float>(o_hi), Span<float>(m_hi));
+      // The higher actor steps in imitation too: its LSTM state at the chunk starts must be
+      // the one it has on these observations.
       const torch::Tensor lg_hi = actors.hi->Step(o_hi, starts[t], hs);
-      torch::Tensor a_hi = nets::Sample(bern, lg_hi, m_hi, false, gen).contiguous();
-      logp[0][t].copy_(nets::Evaluate(bern, lg_hi, m_hi, a_hi).log_prob);
-      act[0][t].copy_(a_hi);
+      torch::Tensor a_hi;
+      if (imitate) {
+        a_hi = act[0][t];
+        teacher->Act(model, state, hier, teach_hi);
+        std::copy(teach_hi.begin(), teach_hi.end(), a_hi.data_ptr<int>());
+      } else {
+        a_hi = nets::Sample(bern, lg_hi, m_hi, false, gen).contiguous();
+        logp[0][t].copy_(nets::Evaluate(bern, lg_hi, m_hi, a_hi).log_prob);
+        act[0][t].copy_(a_hi);
+      }
       hier.Apply(state, Span<int>(a_hi));
+      if (imitate) {
+        for (int e = 0; e < E; ++e) {
+          for (int i = 0; i < N; ++i) agree += hier.target(e, i) == teacher->target(e, i);
+        }
+      }
       ShapeLastStep(t);
 
       torch::Tensor o_lo = obs[1][t];
@@ -286,6 +312,7 @@ struct TrainerState {
     }
     out.cor /= E;
     out.tocr /= E;
+    out.agreement = imitate ? double(agree) / (double(T) * B) : 0.0;
     return out;
   }
 
@@ -293,8 +320,11 @@ struct TrainerState {
     return torch::cat({crit.index_select(1, env_of_row), obs[k]}, 2);  // [T, B, d]
   }
 
-  // PPO on layer k (0 higher, 1 lower); fills the layer's diagnostics in `log`.
-  void Update(int k, IterationLog& log) {
+  // PPO on layer k (0 higher, 1 lower), or (imitate, the higher layer in an imitation
+  // iteration) maximum likelihood of the stored actions for the actor; the critic learns the
+  // returns either way. Fills the layer's diagnostics in
+  // `log`.
+  void Update(int k, bool imitate, IterationLog& log) {
     const bool bern = k == 0 && HigherIsBernoulli(cfg.method);
     const torch::Tensor cin = CriticInput(k);
     torch::Tensor old_v_norm, adv, targets;
@@ -346,11 +376,17 @@ struct TrainerState {
             nets::Evaluate(bern, logits.reshape({rows, -1}),
                            mk.index_select(1, idx).reshape({rows, -1}),
                            ac.index_select(1, idx).reshape({rows, -1}));
-        const nets::PolicyLoss pl = nets::ClippedSurrogate(
-            d.log_prob, lp.index_select(1, idx).reshape({rows}),
-            av.index_select(1, idx).reshape({rows}), cfg.clip);
         const torch::Tensor entropy = d.entropy.mean();
-        const torch::Tensor actor_loss = pl.loss - cfg.entropy_coef * entropy;
+        nets::PolicyLoss pl;
+        torch::Tensor actor_loss;
+        if (imitate) {
+          pl.loss = -d.log_prob.mean();
+          actor_loss = pl.loss;
+        } else {
+          pl = nets::ClippedSurrogate(d.log_prob, lp.index_select(1, idx).reshape({rows}),
+                                      av.index_select(1, idx).reshape({rows}), cfg.clip);
+          actor_loss = pl.loss - cfg.entropy_coef * entropy;
+        }
         actor_opt[k]->zero_grad();
         actor_loss.backward();
         torch::nn::utils::clip_grad_norm_(a->parameters(), cfg.max_grad_norm);
@@ -420,12 +456,13 @@ std::unique_ptr<Trainer> torch_backend::MakeTrainer(const model::Model& model,
 IterationLog TorchTrainer::RunIteration() {
   TrainerState& m = *impl_;
   const auto t0 = Clock::now();
-  const TrainerState::Outcome out = m.Rollout();
+  const bool imitate = m.iteration < m.cfg.imitation_iterations;
+  const TrainerState::Outcome out = m.Rollout(imitate);
   const auto t1 = Clock::now();
   IterationLog log;
   torch::set_num_threads(m.cfg.torch_threads);
-  m.Update(0, log);
-  m.Update(1, log);
+  m.Update(0, imitate, log);
+  m.Update(1, false, log);
   const auto t2 = Clock::now();
   ++m.iteration;
   m.env_steps += static_cast<long long>(m.E) * m.T;
@@ -440,6 +477,8 @@ IterationLog TorchTrainer::RunIteration() {
   log.tocr = out.tocr;
   log.rollout_s = Seconds(t0, t1);
   log.update_s = Seconds(t1, t2);
+  log.imitation = imitate;
+  log.teacher_agreement = out.agreement;
   log.env_steps_per_s = static_cast<double>(m.E) * m.T / std::max(1e-9, Seconds(t0, t2));
   return log;
 }

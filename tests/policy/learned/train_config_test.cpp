@@ -40,7 +40,7 @@ std::string ParseMessage(const std::string& text) {
 // Every field differs from its default (and fits the bounds).
 TrainConfig NonDefault() {
   TrainConfig c;
-  c.method = Method::kGlobal;
+  c.method = Method::kTihdpNoCom;  // imitation_iterations needs a TIHDP method
   c.obs = {.j_robots = 4, .k_objects = 5, .pos_scale = 0.3f, .near_m = 0.35f,
            .approach_bonus = 0.25f,
            .push_shaping = 0.5f,
@@ -70,6 +70,7 @@ TrainConfig NonDefault() {
   c.sim_threads = 3;
   c.checkpoint_every = 9;
   c.init_lower_from = "runs/one/policy.pt";
+  c.imitation_iterations = 40;
   return c;
 }
 
@@ -107,6 +108,7 @@ void ExpectSameConfig(const TrainConfig& a, const TrainConfig& b) {
   EXPECT_EQ(a.sim_threads, b.sim_threads);
   EXPECT_EQ(a.checkpoint_every, b.checkpoint_every);
   EXPECT_EQ(a.init_lower_from, b.init_lower_from);
+  EXPECT_EQ(a.imitation_iterations, b.imitation_iterations);
 }
 
 TEST(MethodTest, NamesRoundTripAndUnknownListsKnown) {
@@ -130,8 +132,9 @@ TEST(TrainConfigJsonTest, RoundTripsEveryField) {
 TEST(TrainConfigJsonTest, WritesEveryFieldReadably) {
   const std::string text = TrainConfigToJson(NonDefault());
   const nlohmann::json j = nlohmann::json::parse(text);
-  EXPECT_EQ(j.size(), 27u);
-  EXPECT_EQ(j.at("method"), "global");
+  EXPECT_EQ(j.size(), 28u);
+  EXPECT_EQ(j.at("method"), "tihdp-nocom");
+  EXPECT_EQ(j.at("imitation_iterations"), 40);
   ASSERT_TRUE(j.at("obs").is_object());
   EXPECT_EQ(j.at("obs").size(), 7u);
   EXPECT_EQ(j.at("obs").at("k_objects"), 5);
@@ -253,6 +256,24 @@ TEST(ValidateTrainConfigTest, EveryBound) {
       {[](C c) { c.sim_threads = 257; }, "sim_threads = 257: must be in [1, 256]"},
       {[](C c) { c.sim_threads = 256; }, ""},
       {[](C c) { c.checkpoint_every = 0; }, "checkpoint_every = 0: must be >= 1"},
+      {[](C c) { c.imitation_iterations = -1; }, "imitation_iterations = -1: must be >= 0"},
+      {[](C c) { c.imitation_iterations = 5; }, ""},
+      {[](C c) {
+         c.method = Method::kTihdpNoCom;
+         c.imitation_iterations = 5;
+       },
+       ""},
+      {[](C c) {
+         c.method = Method::kLocal;
+         c.imitation_iterations = 5;
+       },
+       "imitation_iterations = 5 with method local: the scripted prioritized team acts in the "
+       "TIHDP action space only (tihdp, tihdp-nocom)"},
+      {[](C c) {
+         c.method = Method::kGlobal;
+         c.imitation_iterations = 0;
+       },
+       ""},
   };
   for (std::size_t q = 0; q < bounds.size(); ++q) {
     TrainConfig c;

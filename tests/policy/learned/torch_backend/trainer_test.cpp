@@ -1,5 +1,6 @@
-// The trainer's curriculum start (TrainConfig::init_lower_from): the lower actor of another
-// run's policy file, checked against this run's shape.
+// The trainer's curriculum starts: the lower actor of another run's policy file
+// (TrainConfig::init_lower_from), checked against this run's shape, and imitation of the
+// scripted allocation (TrainConfig::imitation_iterations).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <torch/torch.h>
@@ -7,6 +8,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "policy/learned/policy_file.h"
 #include "policy/learned/torch_backend/nets.h"
@@ -112,6 +114,35 @@ TEST_F(InitLowerTest, AMismatchingOrMissingFileIsBadInputNamingWhatDiffers) {
   c = Small(3);
   c.init_lower_from = (dir_ / "missing.pt").string();
   EXPECT_THAT(message(c), HasSubstr("init_lower_from '" + (dir_ / "missing.pt").string() + "'"));
+}
+
+// Imitation iterations fit the higher actor to the scripted allocation (its negative
+// log-likelihood falls well below that of the initial, near-uniform bits) while the hierarchy
+// follows the scripted targets exactly; PPO takes over after them.
+TEST(ImitationTest, TheHigherActorLearnsTheScriptedAllocationThenPpoTakesOver) {
+  const model::Model m = tihdp_testing::MakeModel(2, 2, 0, 0, 40);
+  TrainConfig c;
+  c.num_envs = 4;
+  c.minibatches = 2;
+  c.actor_hidden = {32, 32};
+  c.lstm_size = 16;
+  c.critic_hidden = {32};
+  c.imitation_iterations = 10;
+  std::unique_ptr<Trainer> t = MakeTrainer(m, c);
+  std::vector<IterationLog> logs;
+  for (int q = 0; q < 11; ++q) logs.push_back(t->RunIteration());
+  for (int q = 0; q < 10; ++q) {
+    EXPECT_TRUE(logs[q].imitation) << q;
+    EXPECT_EQ(logs[q].teacher_agreement, 1.0) << q;
+    EXPECT_EQ(logs[q].approx_kl[0], 0.0) << q;
+    EXPECT_GT(logs[q].approx_kl[1], 0.0) << q;  // the lower layer runs PPO throughout
+  }
+  // K + 2 = 5 bits near p = 0.5 at the start: about 5 ln 2 = 3.5 nats.
+  EXPECT_GT(logs[0].policy_loss[0], 2.5);
+  EXPECT_LT(logs[9].policy_loss[0], 0.6 * logs[0].policy_loss[0]);
+  EXPECT_FALSE(logs[10].imitation);
+  EXPECT_EQ(logs[10].teacher_agreement, 0.0);
+  EXPECT_GT(logs[10].approx_kl[0], 0.0);
 }
 
 }  // namespace
