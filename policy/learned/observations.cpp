@@ -389,13 +389,17 @@ std::size_t FirstDeliveries::Index(int env, int l) const {
   return static_cast<std::size_t>(env) * num_objects_ + l;
 }
 
-void FirstDeliveries::Reset(const sim::BatchState& state, int env) {
-  CheckIndex("FirstDeliveries::Reset", "env", env, std::min(num_envs_, state.num_envs()));
+void FirstDeliveries::CheckState(const char* fn, const sim::BatchState& state, int env) const {
+  CheckIndex(fn, "env", env, std::min(num_envs_, state.num_envs()));
   if (state.num_objects() != num_objects_) {
-    throw std::invalid_argument("FirstDeliveries::Reset: the state has " +
+    throw std::invalid_argument(std::string(fn) + ": the state has " +
                                 std::to_string(state.num_objects()) + " objects, not " +
                                 std::to_string(num_objects_));
   }
+}
+
+void FirstDeliveries::Reset(const sim::BatchState& state, int env) {
+  CheckState("FirstDeliveries::Reset", state, env);
   for (int l = 0; l < num_objects_; ++l) {
     ever_[Index(env, l)] = state.delivered(env, l) ? 1 : 0;
     first_[Index(env, l)] = 0;
@@ -403,12 +407,7 @@ void FirstDeliveries::Reset(const sim::BatchState& state, int env) {
 }
 
 void FirstDeliveries::Update(const sim::BatchState& state, int env) {
-  CheckIndex("FirstDeliveries::Update", "env", env, std::min(num_envs_, state.num_envs()));
-  if (state.num_objects() != num_objects_) {
-    throw std::invalid_argument("FirstDeliveries::Update: the state has " +
-                                std::to_string(state.num_objects()) + " objects, not " +
-                                std::to_string(num_objects_));
-  }
+  CheckState("FirstDeliveries::Update", state, env);
   for (int l = 0; l < num_objects_; ++l) {
     const std::size_t k = Index(env, l);
     const bool now = state.delivered(env, l);

@@ -154,6 +154,7 @@ class FirstDeliveries {
 
  private:
   std::size_t Index(int env, int l) const;
+  void CheckState(const char* fn, const sim::BatchState& state, int env) const;
   int num_envs_, num_objects_;
   std::vector<unsigned char> ever_, first_;
 };
