@@ -369,8 +369,8 @@ float PushPointDistance(const model::Model& model, const sim::BatchState& state,
 }
 
 float PushShaping(const ObsConfig& config, float distance_before, float distance_after,
-                  float dt_s) {
-  return config.push_shaping * (distance_before - distance_after) / dt_s;
+                  float dt_s, float gamma) {
+  return config.push_shaping * (distance_before - gamma * distance_after) / dt_s;
 }
 
 FirstDeliveries::FirstDeliveries(int num_envs, int num_objects)

@@ -171,22 +171,32 @@ class FirstDeliveries {
 /// pushing its object out of the goal and back).
 ///
 /// The training reward r_lo adds the shaping term (ObsConfig::push_shaping = w_s)
-///   F_t = w_s (d(s_t, l_t) - d(s_{t+1}, l_{t+1})) / dt
+///   F_t = gamma Phi(s_{t+1}, l_{t+1}) - Phi(s_t, l_t),  Phi = -w_s d / dt,
+///       = w_s (d(s_t, l_t) - gamma d(s_{t+1}, l_{t+1})) / dt
 /// to step t, d the distance to the push point of the robot's target, measured from the state
 /// and target of step t to those of step t + 1 (the trainer adds it once the next targets are
-/// applied; the last step uses its own targets). F is the change of the potential -w_s d / dt,
-/// so the terms of an episode telescope to w_s (d_0 - d_T) / dt and no loop of states and
-/// targets earns anything (Ng et al. 1999). Two earlier versions were farmed (measured on
-/// one robot and one object: the return rose by half or more while COR fell from 0.8 to
-/// 0.3): the closing speed on b relative to the object, which ignores the turning of the goal
-/// direction, and a difference taken with the step's own target at both ends, which paid a
-/// robot for re-approaching its object after pushing it out of its goal while it had no
-/// target. Divided by dt so that it has the units of r_l (m/s).
+/// applied; the last step uses its own targets), gamma the run's discount. Its discounted sum
+/// over any path is gamma^n Phi_n - Phi_0, fixed by the ends, so it changes no optimal policy
+/// (Ng et al. 1999) and no loop of states and targets earns anything.
+///
+/// The discount matters. A first version used gamma = 1 here (w_s (d_t - d_{t+1}) / dt) while
+/// PPO discounts with 0.99; its discounted sum then favoured states of small d, and the
+/// smallest is to stand at the push point of an object that is never delivered: a delivery
+/// switches the robot to its next target, d jumps from 0 to metres and the -w_s d / dt charged
+/// at once outweighed the later, discounted refund and the delivery bonus. Robots pushed light
+/// objects to 0.17-0.25 m of their goals on `train` and parked behind them (seen in rollouts;
+/// on one robot, whose target then becomes "none" with d = 0, it did not show).
+/// Two other earlier versions were farmed (measured on one robot and one object: the return
+/// rose by half or more while COR fell from 0.8 to 0.3): the closing speed on b relative to the
+/// object, which ignores the turning of the goal direction, and a difference taken with the
+/// step's own target at both ends, which paid a robot for re-approaching its object after
+/// pushing it out of its goal while it had no target. Divided by dt so that it has the units of
+/// r_l (m/s).
 float PushPointDistance(const model::Model& model, const sim::BatchState& state, int env,
                         int robot, int target);
 
-/// F above.
+/// F above, with discount `gamma` (TrainConfig::gamma).
 float PushShaping(const ObsConfig& config, float distance_before, float distance_after,
-                  float dt_s);
+                  float dt_s, float gamma);
 
 }  // namespace policy

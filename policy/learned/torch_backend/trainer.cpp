@@ -207,7 +207,10 @@ struct TrainerState {
       for (int i = 0; i < N; ++i) {
         const std::size_t b = std::size_t(e) * N + i;
         const float d = PushPointDistance(model, state, e, i, hier.target(e, i));
-        if (r != nullptr) r[b] += PushShaping(cfg.obs, push_before[b], d, model.control_dt_s);
+        if (r != nullptr) {
+          r[b] += PushShaping(cfg.obs, push_before[b], d, model.control_dt_s,
+                              static_cast<float>(cfg.gamma));
+        }
         push_before[b] = d;
       }
     }

@@ -479,20 +479,43 @@ TEST_F(RewardTest, PushPointDistanceIsMeasuredBehindTheTargetOnItsGoalLine) {
   EXPECT_THROW(PushPointDistance(m, s, 0, 1, 0), std::invalid_argument);
 }
 
-// F = w_s (d_before - d_after) / dt: a potential difference, so a loop earns nothing.
-TEST_F(RewardTest, PushShapingIsAPotentialDifference) {
+// The discounted sum of F over a path of push-point distances d_0..d_n.
+float DiscountedShaping(const ObsConfig& c, const std::vector<float>& d, float gamma) {
+  float sum = 0, discount = 1;
+  for (std::size_t t = 0; t + 1 < d.size(); ++t) {
+    sum += discount * PushShaping(c, d[t], d[t + 1], 0.1f, gamma);
+    discount *= gamma;
+  }
+  return sum;
+}
+
+// F = w_s (d_before - gamma d_after) / dt = gamma Phi' - Phi with Phi = -w_s d / dt.
+TEST_F(RewardTest, PushShapingIsADiscountedPotentialDifference) {
   const ObsConfig c{.push_shaping = 2.0f};
-  EXPECT_NEAR(PushShaping(c, 1.0f, 0.98f, 0.1f), 2.0f * 0.02f / 0.1f, 1e-5f);
-  EXPECT_NEAR(PushShaping(c, 0.98f, 1.0f, 0.1f), -2.0f * 0.02f / 0.1f, 1e-5f);
-  EXPECT_NEAR(PushShaping(c, 0.5f, 0.98f, 0.1f) + PushShaping(c, 0.98f, 0.7f, 0.1f) +
-                  PushShaping(c, 0.7f, 0.5f, 0.1f),
-              0.0f, 1e-5f);
-  // Delivering (the distance drops to 0) pays what the robot still was from the push point;
-  // pushing the object out again costs it back.
-  EXPECT_NEAR(PushShaping(c, 0.05f, 0.0f, 0.1f) + PushShaping(c, 0.0f, 0.6f, 0.1f) +
-                  PushShaping(c, 0.6f, 0.05f, 0.1f),
-              0.0f, 1e-5f);
-  EXPECT_EQ(PushShaping({.push_shaping = 0.0f}, 1.0f, 0.5f, 0.1f), 0.0f);
+  EXPECT_NEAR(PushShaping(c, 1.0f, 0.98f, 0.1f, 1.0f), 2.0f * 0.02f / 0.1f, 1e-5f);
+  EXPECT_NEAR(PushShaping(c, 0.98f, 1.0f, 0.1f, 1.0f), -2.0f * 0.02f / 0.1f, 1e-5f);
+  EXPECT_NEAR(PushShaping(c, 1.0f, 0.98f, 0.1f, 0.9f), 2.0f * (1.0f - 0.9f * 0.98f) / 0.1f, 1e-5f);
+  EXPECT_EQ(PushShaping({.push_shaping = 0.0f}, 1.0f, 0.5f, 0.1f, 0.99f), 0.0f);
+  // A loop earns nothing undiscounted.
+  EXPECT_NEAR(DiscountedShaping(c, {0.5f, 0.98f, 0.7f, 0.5f}, 1.0f), 0.0f, 1e-5f);
+  // Discounted, the sum is gamma^n Phi_n - Phi_0: paths with the same ends and length earn the
+  // same, whatever lies between.
+  const float g = 0.99f;
+  const float ends = (2.0f / 0.1f) * (0.4f - g * g * g * g * 0.1f);
+  EXPECT_NEAR(DiscountedShaping(c, {0.4f, 0.3f, 0.2f, 0.1f, 0.1f}, g), ends, 1e-4f);
+  EXPECT_NEAR(DiscountedShaping(c, {0.4f, 2.0f, 1.0f, 0.0f, 0.1f}, g), ends, 1e-4f);
+}
+
+// The regression of the gamma = 1 version: standing at the push point of an object that is
+// never delivered (d stays 0) must not earn more than delivering it, switching to a target
+// 2 m away (d jumps) and approaching that one to the same end point. Both earn the same.
+TEST_F(RewardTest, DeliveringAndSwitchingTargetEarnsWhatParkingEarns) {
+  const ObsConfig c{.push_shaping = 1.0f};
+  const float g = 0.99f;
+  std::vector<float> park(41, 0.0f), deliver = {0.0f, 0.0f};
+  for (int k = 0; k <= 38; ++k) deliver.push_back(2.0f - 2.0f * static_cast<float>(k) / 38.0f);
+  ASSERT_EQ(park.size(), deliver.size());
+  EXPECT_NEAR(DiscountedShaping(c, deliver, g), DiscountedShaping(c, park, g), 1e-3f);
 }
 
 }  // namespace
