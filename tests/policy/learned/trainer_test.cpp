@@ -69,11 +69,14 @@ TEST(TrainerTest, LowerLayerReturnRisesWellAboveTheRandomPolicy) {
   EXPECT_EQ(trainer->env_steps(), 41LL * 16 * 100);
 }
 
-// The shipped reward (ObsConfig defaults: push-point shaping, the delivery bonus once per
-// object) on one robot and one light object, with the layout of `train`: the random policy
-// delivers nothing, and within 45 iterations (288 k env-steps, ~20 s) the robot pushes its
-// object into the goal in most episodes (measured with this seed: COR 0.56-0.88 over
-// iterations 41-45; the paper's terms alone stay at 0, BENCHMARKS.md "Learning to push").
+// The shipped reward (ObsConfig defaults: discounted push-point shaping, the delivery bonus
+// once per object) on one robot and one light object, with the layout of `train`: the random
+// policy delivers nothing, and within 45 iterations (288 k env-steps, ~20 s) the robot pushes
+// its object into the goal in a quarter of the episodes (measured with this seed: COR 0.25
+// over iterations 41-45, rising to 0.7-0.9 by iteration 70 in a full-size run; the paper's
+// terms alone stay at 0, and with the shaping's sign flipped it stays at 0 too; BENCHMARKS.md
+// "Learning to push"). The undiscounted shaping learned faster here (0.56-0.88) but made
+// robots park behind undelivered objects once there were several (observations.h).
 TEST(TrainerTest, ShippedRewardLearnsToDeliverOnOneRobotAndOneObject) {
   const model::Model m = tihdp_testing::MakeModel(1, 1, 0, 0, 400);
   TrainConfig c = Tiny(Method::kTihdp);
@@ -87,7 +90,7 @@ TEST(TrainerTest, ShippedRewardLearnsToDeliverOnOneRobotAndOneObject) {
     if (k > 40) late += log.cor / 5;
   }
   EXPECT_LT(early, 0.1);
-  EXPECT_GT(late, 0.4) << "early " << early;
+  EXPECT_GT(late, 0.15) << "early " << early;
 }
 
 // A run resumed from a checkpoint continues bit for bit as the uninterrupted run.
