@@ -325,8 +325,7 @@ struct TrainerState {
 
   // PPO on layer k (0 higher, 1 lower), or (imitate, the higher layer in an imitation
   // iteration) maximum likelihood of the stored actions for the actor; the critic learns the
-  // returns either way. Fills the layer's diagnostics in
-  // `log`.
+  // returns either way. Fills the layer's diagnostics in `log`.
   void Update(int k, bool imitate, IterationLog& log) {
     const bool bern = k == 0 && HigherIsBernoulli(cfg.method);
     const torch::Tensor cin = CriticInput(k);
