@@ -61,11 +61,7 @@ void PrioritizedTeam::HigherLayer(const model::Model& m, const sim::BatchState& 
 
   // Stall bookkeeping on the current target.
   const int t = target_[k];
-  const float contact = m.robot_radius_m + m.object_radius_m + params_.contact_margin_m;
-  const bool pushing =
-      t >= 0 && (params_.stall_on_contact
-                     ? std::hypot(s.object_x(e, t) - x, s.object_y(e, t) - y) < contact
-                     : push_[k].pushing);
+  const bool pushing = t >= 0 && push_[k].pushing;
   const bool moving = t >= 0 && std::hypot(s.object_vx(e, t), s.object_vy(e, t)) >= params_.stall_speed_mps;
   stall_[k] = pushing && !moving ? stall_[k] + 1 : 0;
   if (t >= 0 && stall_[k] >= params_.stall_abandon_steps) {

@@ -32,14 +32,6 @@ struct PrioritizedParams {
   float stall_speed_mps = 0.02f;    ///< Target slower than this while pushed: stalled.
   int stall_request_steps = 10;     ///< 1 s stalled: request help.
   int stall_abandon_steps = 120;    ///< 12 s stalled: give up on the object.
-  /// What "pushing" means for the stall bookkeeping: false (the scripted team) the push
-  /// controller's push mode, which needs the robot on the object-goal line within 20 deg of
-  /// it; true, the robot touching its target (centre distance below robot + object radius +
-  /// contact_margin_m), whatever drives it. A learned lower layer that imitates this team's
-  /// allocation (policy/learned/imitation.h) pushes from other angles, so its robots were never
-  /// "pushing" a heavy object, never requested help and never gave up on it.
-  bool stall_on_contact = false;
-  float contact_margin_m = 0.05f;
   PushParams push;
 };
 

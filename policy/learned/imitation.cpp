@@ -22,9 +22,7 @@ PriorityConfig TeacherPriority(Method method, double k_phi) {
 
 Teacher::Teacher(const model::Model& model, Method method, double k_phi,
                  const sim::BatchState& state)
-    : team_(model, state.num_envs(), TeacherPriority(method, k_phi),
-            PrioritizedParams{.stall_on_contact = true}),
-      unused_(state) {}
+    : team_(model, state.num_envs(), TeacherPriority(method, k_phi)), unused_(state) {}
 
 void Teacher::Reset(const model::Model& model, const sim::BatchState& state,
                     std::span<const int> envs) {

@@ -9,9 +9,7 @@
 // (policy/prioritized_team.h), so its higher actions exist in the learned action space:
 // c_k = its command for the object in the learned layer's slot k (Hierarchy::slots; an object
 // the scripted layer does not see counts as -1), alpha and beta as it sets them (masked without
-// communication). Its stall bookkeeping counts a robot touching its target as pushing
-// (PrioritizedParams::stall_on_contact), since the learned pushes come from other angles than
-// the scripted controller's. Only its push controller is not imitated: its continuous commands, rounded
+// communication). Only its push controller is not imitated: its continuous commands, rounded
 // to the nine discrete actions, delivered 0.08-0.17 of the objects on `train` (against 0.63
 // continuous), since the rounding drops its small heading corrections. The scripted layer
 // watches the objects move under the learned pushes (stall, request, abandon) as it would

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <numeric>
 
 #include "sim/step.h"
@@ -88,46 +87,6 @@ TEST(PrioritizedTeamTest, PaperVariantGoesNegativeWithoutCrashing) {
     sim::Step(m, s, a, nullptr, {.auto_reset = false});
   }
   EXPECT_TRUE(negative) << "with c = -1 the paper's update drives priorities below zero";
-}
-
-// A robot driven by something else (e.g. a learned lower layer) that pushes a heavy object from
-// its side: the push controller is never in push mode there, so by default the team never sees
-// a stall; with stall_on_contact touching counts as pushing, and it requests help after
-// stall_request_steps.
-int FirstRequest(const PrioritizedParams& params) {
-  const model::Model m = MakeModel(1, 0, 0, 1);
-  sim::BatchState s(m, {.num_envs = 1, .seed = 1});
-  sim::Configuration c;
-  c.robot_x = {0.0};
-  c.robot_y = {-0.32};
-  c.robot_theta = {std::numbers::pi / 2};  // facing the object's centre, across its goal line
-  c.object_x = {0.0};
-  c.object_y = {0.0};
-  c.goal_x = {1.5};
-  c.goal_y = {0.0};
-  c.classes = {model::WeightClass::kHeavy};
-  sim::SetConfiguration(m, s, 0, c);
-  PrioritizedTeam team(m, 1, PriorityConfig{}, params);
-  const std::vector<int> env = {0};
-  team.OnEpisodeStart(m, s, env);
-  sim::Actions scripted(s), forward(s);
-  forward.SetDiscrete(0, 0, 3);  // forward, into the object
-  for (int t = 0; t < 60; ++t) {
-    team.Act(m, s, scripted);
-    sim::RobotInternals in;
-    team.GetInternals(0, 0, in);
-    if (in.alpha == 1) return t;
-    sim::Step(m, s, forward, nullptr, {.auto_reset = false});
-  }
-  return -1;
-}
-
-TEST(PrioritizedTeamTest, StallOnContactSeesARobotPushingFromAnyAngle) {
-  EXPECT_EQ(FirstRequest(PrioritizedParams{}), -1);
-  const PrioritizedParams contact{.stall_on_contact = true};
-  const int t = FirstRequest(contact);
-  // It touches the object from the first step, which counts as the first stalled one.
-  EXPECT_EQ(t, contact.stall_request_steps - 1);
 }
 
 }  // namespace

@@ -30,7 +30,7 @@ Agreement RunAgainstDriver(Method method, bool communication) {
   sim::ResetAll(m, s);
   const PriorityConfig priority{.variant = PriorityVariant::kProjected, .k_phi = 0.1,
                                 .communication = communication};
-  PrioritizedTeam driver(m, E, priority, PrioritizedParams{.stall_on_contact = true});
+  PrioritizedTeam driver(m, E, priority);
   Teacher teacher(m, method, 0.1, s);
   Hierarchy hier(method, ObsConfig{}, priority, E, N, m.num_objects);
   const std::vector<int> all = {0, 1, 2, 3};
