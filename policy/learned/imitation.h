@@ -13,7 +13,10 @@
 // to the nine discrete actions, delivered 0.08-0.17 of the objects on `train` (against 0.63
 // continuous), since the rounding drops its small heading corrections. The scripted layer
 // watches the objects move under the learned pushes (stall, request, abandon) as it would
-// under its own.
+// under its own; its stall test is its push controller's push mode, which learned robots often
+// do not meet (they push from other angles), so they rarely request help or give up a heavy
+// object. A teacher that counted any contact as pushing did worse: training COR 0.22 against
+// 0.45 after 175 iterations on `train` (it requested and gave up while robots lined up).
 #include <span>
 
 #include "model/model.h"
