@@ -1,5 +1,6 @@
 #include "reports/report_document.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -497,6 +498,9 @@ LearningCurve ReadTrainingLog(const std::string& path, const std::string& run,
   const int it = column("iteration"), steps = column("env_steps"), cor = column("cor"),
             rh = column("return_hi"), rl = column("return_lo"), rs = column("rollout_s"),
             us = column("update_s");
+  const auto imitation_col = std::find(header.begin(), header.end(), "imitation");
+  const int im = imitation_col == header.end() ? -1 : int(imitation_col - header.begin());
+  bool imitated = false;
   double wall = 0;
   for (int n = 2; std::getline(in, line); ++n) {
     if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF files
@@ -522,9 +526,11 @@ LearningCurve ReadTrainingLog(const std::string& path, const std::string& run,
       }
     };
     wall += value(rs) + value(us);
+    imitated = imitated || (im >= 0 && value(im) == 1.0);
     c.points.push_back({static_cast<int>(value(it)), static_cast<long long>(value(steps)), wall,
                         value(cor), value(rh), value(rl)});
   }
+  if (imitated) c.run += " (imitation)";
   return c;
 }
 

@@ -43,7 +43,10 @@ struct LearningCurve {
   std::vector<Point> points;
 };
 
-/// Reads a training log. @throws std::runtime_error naming the file, line and column for a
+/// Reads a training log. A log whose optional `imitation` column marks rows (1) gets
+/// " (imitation)" after its run name: those rows' COR is the scripted allocation's with the
+/// learned lower layer (policy/learned/imitation.h), not the learned policy's.
+/// @throws std::runtime_error naming the file, line and column for a
 /// file that cannot be read, a missing column or a value that is not a finite number.
 LearningCurve ReadTrainingLog(const std::string& path, const std::string& run,
                               const std::string& method);

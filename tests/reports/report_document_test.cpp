@@ -223,6 +223,13 @@ TEST(TrainingLog, ReadsTheCurveAndNamesBadLines) {
   EXPECT_THAT([&] { ReadTrainingLog(path, "r", "m"); },
               ::testing::ThrowsMessage<std::runtime_error>(HasSubstr("has no column 'cor'")));
   EXPECT_THROW(ReadTrainingLog(dir + "/none.csv", "r", "m"), std::runtime_error);
+  // Imitation rows (tihdp train --imitate) name the run as such; a log without them does not.
+  std::ofstream(path) << "iteration,env_steps,return_hi,return_lo,cor,rollout_s,update_s,imitation\n"
+                         "1,100,0.5,1.5,0.1,2,3,1\n2,200,0.75,2,0.2,2,4,0\n";
+  EXPECT_EQ(ReadTrainingLog(path, "run", "tihdp").run, "run (imitation)");
+  std::ofstream(path) << "iteration,env_steps,return_hi,return_lo,cor,rollout_s,update_s,imitation\n"
+                         "1,100,0.5,1.5,0.1,2,3,0\n";
+  EXPECT_EQ(ReadTrainingLog(path, "run", "tihdp").run, "run");
 }
 
 TEST(ReportHtml, InlinesEverythingAndTheDataCannotCloseItsTag) {
