@@ -302,7 +302,10 @@ void PrintCor(const char* label, const CorEstimate& e) {
     std::printf("%s%.3f (%d episodes ended in the last %d iterations)\n", label, e.value(),
                 e.episodes(), e.window());
   } else {
-    std::printf("%s- (no episode ended in the last %d iterations)\n", label, e.window());
+    // Imitation iterations never enter the estimate: their episodes ran the scripted allocation.
+    std::printf("%s- (no episode of the learned policy ended in the last %d iterations; "
+                "imitation iterations do not count)\n",
+                label, e.window());
   }
 }
 
