@@ -37,13 +37,15 @@ struct TrainArgs {
   int threads = policy::TrainConfig{}.sim_threads;
   int torch_threads = policy::TrainConfig{}.torch_threads;
   std::string init_lower;
+  std::string init_from;
   int imitate = 0;
   bool quiet = false;
   // Which flags the command line gave: they override the config file, and on --resume they
   // must agree with the run (except --env-steps, which sets a new budget).
   bool given_method = false, given_scenario = false, given_env_steps = false, given_envs = false,
        given_seed = false, given_threads = false, given_torch_threads = false,
-       given_init_lower = false, given_imitate = false;
+       given_init_lower = false, given_imitate = false,
+       given_init_from = false;
 };
 
 /// A run ready to train: new or resumed.
@@ -99,6 +101,12 @@ std::optional<int> MakeNewConfig(const TrainArgs& a, policy::TrainConfig* c) {
       return BadInput("--init-lower: empty file name (leave the flag out for fresh weights)");
     }
     c->init_lower_from = a.init_lower;
+  }
+  if (a.given_init_from) {
+    if (a.init_from.empty()) {
+      return BadInput("--init-from: empty file name (leave the flag out for fresh weights)");
+    }
+    c->init_from = a.init_from;
   }
   if (a.given_imitate) c->imitation_iterations = a.imitate;
   try {
@@ -201,9 +209,10 @@ std::optional<int> PrepareResume(const TrainArgs& a, Session* s) {
     return BadInput("--imitate cannot be combined with --resume: the run's train_config.json "
                     "keeps its imitation_iterations");
   }
-  if (a.given_init_lower) {
-    return BadInput("--init-lower cannot be combined with --resume: a resumed run takes its "
-                    "weights from " + f.Checkpoint());
+  if (a.given_init_lower || a.given_init_from) {
+    return BadInput(std::string(a.given_init_lower ? "--init-lower" : "--init-from") +
+                    " cannot be combined with --resume: a resumed run takes its weights from " +
+                    f.Checkpoint());
   }
   if (!std::filesystem::exists(f.Config(), ec)) {
     return BadInput("--resume: " + a.out + " is not a run folder (no train_config.json)");
@@ -443,6 +452,12 @@ void AddTrainCommand(CLI::App& app, int* exit_code) {
                   "Policy file whose robot-control (lower) actor starts this run's "
                   "(init_lower_from: a curriculum, e.g. a lower layer trained on one robot and "
                   "one object); same actor sizes required. Not with --resume");
+  cmd->add_option("--init-from", args->init_from,
+                  "Training checkpoint (another run's checkpoint.pt) whose networks, optimizers "
+                  "and value normalizers start this run, which counts from iteration 0 with its "
+                  "own seed (init_from: a warm start, e.g. to imitate another teacher); same "
+                  "scenario, method, network sizes and obs required; with --init-lower, that "
+                  "file's lower actor replaces the checkpoint's. Not with --resume");
   cmd->add_option("--imitate", args->imitate,
                   "Iterations, from the start, in which the scripted prioritized team's higher "
                   "layer allocates the tasks and the higher actor learns its actions by maximum "
@@ -469,6 +484,7 @@ void AddTrainCommand(CLI::App& app, int* exit_code) {
     a.given_torch_threads = cmd->count("--torch-threads") > 0;
     a.given_init_lower = cmd->count("--init-lower") > 0;
     a.given_imitate = cmd->count("--imitate") > 0;
+    a.given_init_from = cmd->count("--init-from") > 0;
     *exit_code = RunTrain(a);
   });
 }

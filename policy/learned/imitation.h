@@ -16,7 +16,10 @@
 // under its own; its stall test is its push controller's push mode, which learned robots often
 // do not meet (they push from other angles), so they rarely request help or give up a heavy
 // object. A teacher that counted any contact as pushing did worse: training COR 0.22 against
-// 0.45 after 175 iterations on `train` (it requested and gave up while robots lined up).
+// 0.45 after 175 iterations on `train` (it requested and gave up while robots lined up); one
+// that also counted a robot driving into its target (in contact, heading within 60 degrees,
+// forward command) did not help either: warm-started from policies/tihdp, 0.600 against 0.620
+// over the same 58 iterations' layouts.
 #include <span>
 
 #include "model/model.h"

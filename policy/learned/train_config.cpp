@@ -295,6 +295,7 @@ std::string TrainConfigToJson(const TrainConfig& c) {
   j["sim_threads"] = c.sim_threads;
   j["checkpoint_every"] = c.checkpoint_every;
   j["init_lower_from"] = c.init_lower_from;
+  j["init_from"] = c.init_from;
   j["imitation_iterations"] = c.imitation_iterations;
   return j.dump(2) + "\n";
 }
@@ -346,6 +347,7 @@ TrainConfig TrainConfigFromJson(std::string_view text, std::string_view source) 
   r.ReadInt("sim_threads", c.sim_threads);
   r.ReadInt("checkpoint_every", c.checkpoint_every);
   r.ReadString("init_lower_from", c.init_lower_from);
+  r.ReadString("init_from", c.init_from);
   r.ReadInt("imitation_iterations", c.imitation_iterations);
   r.Finish();
   try {

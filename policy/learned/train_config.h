@@ -81,6 +81,15 @@ struct TrainConfig {
   /// which scales its inputs); MakeTrainer checks. A resumed run takes its weights from the
   /// checkpoint, so this records where the run started.
   std::string init_lower_from;
+  /// A training checkpoint (another run's checkpoint.pt) whose actors, critics, optimizer
+  /// states and value normalizers start this run ("" = fresh): a warm start, e.g. to go on
+  /// from a trained run with another imitation teacher or PPO setting. A new run all the same:
+  /// its iterations, env-steps and random streams start from 0 and this config's seed. The
+  /// checkpoint must be of this scenario and of this run's method, actor_hidden, lstm_size,
+  /// critic_hidden and obs (MakeTrainer checks and names what differs). With init_lower_from
+  /// as well, that file's lower actor replaces the checkpoint's (e.g. one trained further on a
+  /// curriculum scenario), and the checkpoint gives the rest.
+  std::string init_from;
   /// Iterations, from the run's start, in which the scripted prioritized team's higher layer
   /// chooses the higher actions and the higher actor learns them by maximum likelihood instead
   /// of PPO (policy/learned/imitation.h; TIHDP methods only); the lower layer pushes and learns

@@ -257,6 +257,22 @@ TEST(TrainCliTest, ImitationFlagsThatCannotWorkAreBadInput) {
   EXPECT_THAT(r.output, HasSubstr("--imitate cannot be combined with --resume"));
 }
 
+// A warm start names what is wrong with its file and leaves no run folder behind.
+TEST(TrainCliTest, WarmStartFlagsThatCannotWorkAreBadInput) {
+  const TinySetup t = MakeTiny("init_from_bad");
+  const std::string out = t.dir + "/run";
+  Result r = RunTihdp(TinyRun(t, out, 80) + " --init-from ''");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("--init-from: empty file name"));
+  r = RunTihdp(TinyRun(t, out, 80) + " --init-from " + t.dir + "/missing.pt");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("init_from '" + t.dir + "/missing.pt'"));
+  EXPECT_FALSE(fs::exists(out));
+  r = RunTihdp("train --resume --init-from a.pt --out " + t.dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("--init-from cannot be combined with --resume"));
+}
+
 // Imitation rows are marked, agree with the scripted targets, and never count for the COR
 // estimate or best_policy.pt: their episodes were allocated by the scripted team.
 TEST(TrainCliTest, ImitationIterationsAreLoggedAndKeptOutOfTheBestPolicy) {

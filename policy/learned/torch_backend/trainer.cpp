@@ -446,11 +446,86 @@ class TorchTrainer final : public Trainer {
 
 }  // namespace
 
+// Loads a checkpoint's networks, optimizers and value normalizers into `st`; unless `warm`
+// (TrainConfig::init_from), also its counters and random stream, so the run continues exactly.
+void ResumeInto(TrainerState& st, const std::filesystem::path& checkpoint,
+                const std::string& what, const nets::PolicyNetworks& actors,
+                const PolicyInfo& info, bool warm = false);
+
+namespace {
+
+// TrainConfig::init_from: the checkpoint must match this run in scenario, method and every
+// shape; it is bad input (std::invalid_argument) otherwise, naming what differs.
+void WarmStart(TrainerState& st, const std::string& file) {
+  const std::string what = "init_from '" + file + "'";
+  PolicyInfo info;
+  nets::PolicyNetworks actors;
+  try {
+    actors = nets::ReadPolicy(file, info);
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(what + ": " + e.what());
+  } catch (const c10::Error& e) {
+    throw std::invalid_argument(what + ": malformed (" + std::string(e.what_without_backtrace()) +
+                                ")");
+  }
+  const TrainConfig& a = info.config;
+  const TrainConfig& b = st.cfg;
+  auto differs = [&](const std::string& field, const std::string& theirs,
+                     const std::string& ours) {
+    throw std::invalid_argument(what + ": its " + field + " is " + theirs + ", this run's " + ours);
+  };
+  auto list = [](const std::vector<int>& v) {
+    std::string s = "[";
+    for (std::size_t q = 0; q < v.size(); ++q) s += (q ? ", " : "") + std::to_string(v[q]);
+    return s + "]";
+  };
+  if (info.scenario != st.model.spec.name) differs("scenario", info.scenario, st.model.spec.name);
+  if (a.method != b.method) {
+    differs("method", std::string(ToString(a.method)), std::string(ToString(b.method)));
+  }
+  if (a.actor_hidden != b.actor_hidden) {
+    differs("actor_hidden", list(a.actor_hidden), list(b.actor_hidden));
+  }
+  if (a.lstm_size != b.lstm_size) {
+    differs("lstm_size", std::to_string(a.lstm_size), std::to_string(b.lstm_size));
+  }
+  if (a.critic_hidden != b.critic_hidden) {
+    differs("critic_hidden", list(a.critic_hidden), list(b.critic_hidden));
+  }
+  const std::pair<const char*, std::pair<double, double>> obs[] = {
+      {"j_robots", {a.obs.j_robots, b.obs.j_robots}},
+      {"k_objects", {a.obs.k_objects, b.obs.k_objects}},
+      {"pos_scale", {a.obs.pos_scale, b.obs.pos_scale}},
+      {"near_m", {a.obs.near_m, b.obs.near_m}},
+      {"approach_bonus", {a.obs.approach_bonus, b.obs.approach_bonus}},
+      {"push_shaping", {a.obs.push_shaping, b.obs.push_shaping}},
+      {"delivery_bonus", {a.obs.delivery_bonus, b.obs.delivery_bonus}}};
+  for (const auto& [name, v] : obs) {  // observations and rewards: the critics' meaning
+    if (v.first != v.second) {
+      differs(std::string("obs.") + name, std::to_string(v.first), std::to_string(v.second));
+    }
+  }
+  try {
+    ResumeInto(st, file, what, actors, info, /*warm=*/true);
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(e.what());
+  } catch (const c10::Error& e) {
+    throw std::invalid_argument(what + ": an entry is missing or malformed (a policy file, or "
+                                "written by another version?): " +
+                                std::string(e.what_without_backtrace()));
+  }
+}
+
+}  // namespace
+
 std::unique_ptr<Trainer> torch_backend::MakeTrainer(const model::Model& model,
                                                     const TrainConfig& config) {
   auto impl = std::make_unique<TrainerState>(model, config);
   // A new run only: a resumed one takes every weight from its checkpoint, and its start file
   // need not exist any more.
+  // The warm start first, so that init_lower_from replaces its lower actor (the optimizer
+  // keeps the checkpoint's moments for it: the same parameter tensors, overwritten in place).
+  if (!config.init_from.empty()) WarmStart(*impl, config.init_from);
   if (!config.init_lower_from.empty()) impl->InitLowerFrom(config.init_lower_from);
   return std::make_unique<TorchTrainer>(std::move(impl));
 }
@@ -515,10 +590,6 @@ void TorchTrainer::SaveCheckpoint(const std::filesystem::path& path) const {
   nets::SaveArchiveAtomically(archive, path);
 }
 
-void ResumeInto(TrainerState& st, const std::filesystem::path& checkpoint,
-                const std::string& what, const nets::PolicyNetworks& actors,
-                const PolicyInfo& info);
-
 std::unique_ptr<Trainer> torch_backend::ResumeTrainer(const model::Model& model,
                                                       const std::filesystem::path& checkpoint) {
   const std::string what = "checkpoint '" + checkpoint.string() + "'";
@@ -544,7 +615,7 @@ std::unique_ptr<Trainer> torch_backend::ResumeTrainer(const model::Model& model,
 
 void ResumeInto(TrainerState& st, const std::filesystem::path& checkpoint,
                 const std::string& what, const nets::PolicyNetworks& actors,
-                const PolicyInfo& info) {
+                const PolicyInfo& info, bool warm) {
   TrainerState* impl = &st;
   torch::serialize::InputArchive archive;
   archive.load_from(checkpoint.string());
@@ -562,12 +633,12 @@ void ResumeInto(TrainerState& st, const std::filesystem::path& checkpoint,
   impl->actors = actors;
   impl->actor_opt[0] =
       std::make_unique<torch::optim::Adam>(impl->actors.hi->parameters(),
-                                           torch::optim::AdamOptions(info.config.lr)
-                                               .eps(info.config.adam_eps));
+                                           torch::optim::AdamOptions(st.cfg.lr)
+                                               .eps(st.cfg.adam_eps));
   impl->actor_opt[1] =
       std::make_unique<torch::optim::Adam>(impl->actors.lo->parameters(),
-                                           torch::optim::AdamOptions(info.config.lr)
-                                               .eps(info.config.adam_eps));
+                                           torch::optim::AdamOptions(st.cfg.lr)
+                                               .eps(st.cfg.adam_eps));
   const char* names[2] = {"hi", "lo"};
   for (int k = 0; k < 2; ++k) {
     torch::serialize::InputArchive c, ao, co;
@@ -584,6 +655,7 @@ void ResumeInto(TrainerState& st, const std::filesystem::path& checkpoint,
     }
     impl->value_norm[k].set_state({s[0].item<double>(), s[1].item<double>(), s[2].item<double>()});
   }
+  if (warm) return;
   torch::Tensor g;
   archive.read("generator", g);
   impl->gen.set_state(g);

@@ -70,6 +70,7 @@ TrainConfig NonDefault() {
   c.sim_threads = 3;
   c.checkpoint_every = 9;
   c.init_lower_from = "runs/one/policy.pt";
+  c.init_from = "runs/a/checkpoint.pt";
   c.imitation_iterations = 40;
   return c;
 }
@@ -109,6 +110,7 @@ void ExpectSameConfig(const TrainConfig& a, const TrainConfig& b) {
   EXPECT_EQ(a.checkpoint_every, b.checkpoint_every);
   EXPECT_EQ(a.init_lower_from, b.init_lower_from);
   EXPECT_EQ(a.imitation_iterations, b.imitation_iterations);
+  EXPECT_EQ(a.init_from, b.init_from);
 }
 
 TEST(MethodTest, NamesRoundTripAndUnknownListsKnown) {
@@ -132,7 +134,8 @@ TEST(TrainConfigJsonTest, RoundTripsEveryField) {
 TEST(TrainConfigJsonTest, WritesEveryFieldReadably) {
   const std::string text = TrainConfigToJson(NonDefault());
   const nlohmann::json j = nlohmann::json::parse(text);
-  EXPECT_EQ(j.size(), 28u);
+  EXPECT_EQ(j.size(), 29u);
+  EXPECT_EQ(j.at("init_from"), "runs/a/checkpoint.pt");
   EXPECT_EQ(j.at("method"), "tihdp-nocom");
   EXPECT_EQ(j.at("imitation_iterations"), 40);
   ASSERT_TRUE(j.at("obs").is_object());
@@ -256,6 +259,12 @@ TEST(ValidateTrainConfigTest, EveryBound) {
       {[](C c) { c.sim_threads = 257; }, "sim_threads = 257: must be in [1, 256]"},
       {[](C c) { c.sim_threads = 256; }, ""},
       {[](C c) { c.checkpoint_every = 0; }, "checkpoint_every = 0: must be >= 1"},
+      {[](C c) {
+         c.init_from = "a/checkpoint.pt";
+         c.init_lower_from = "b/policy.pt";
+       },
+       ""},
+      {[](C c) { c.init_from = "a/checkpoint.pt"; }, ""},
       {[](C c) { c.imitation_iterations = -1; }, "imitation_iterations = -1: must be >= 0"},
       {[](C c) { c.imitation_iterations = 5; }, ""},
       {[](C c) {

@@ -1,6 +1,7 @@
 // The trainer's curriculum starts: the lower actor of another run's policy file
-// (TrainConfig::init_lower_from), checked against this run's shape, and imitation of the
-// scripted allocation (TrainConfig::imitation_iterations).
+// (TrainConfig::init_lower_from), checked against this run's shape, a warm start from another
+// run's checkpoint (TrainConfig::init_from), and imitation of the scripted allocation
+// (TrainConfig::imitation_iterations).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <torch/torch.h>
@@ -114,6 +115,117 @@ TEST_F(InitLowerTest, AMismatchingOrMissingFileIsBadInputNamingWhatDiffers) {
   c = Small(3);
   c.init_lower_from = (dir_ / "missing.pt").string();
   EXPECT_THAT(message(c), HasSubstr("init_lower_from '" + (dir_ / "missing.pt").string() + "'"));
+}
+
+// Every tensor of a serialized archive (entries and sub-archives, in key order), flat.
+torch::Tensor Flat(torch::serialize::InputArchive& a) {
+  std::vector<torch::Tensor> all;
+  for (const std::string& key : a.keys()) {
+    torch::Tensor t;
+    torch::serialize::InputArchive sub;
+    if (a.try_read(key, t)) {
+      all.push_back(t.flatten().to(torch::kDouble));
+    } else if (a.try_read(key, sub)) {
+      all.push_back(Flat(sub));
+    }
+  }
+  return all.empty() ? torch::zeros({0}, torch::kDouble) : torch::cat(all);
+}
+
+torch::Tensor Entry(const fs::path& checkpoint, const std::string& key) {
+  torch::serialize::InputArchive a, sub;
+  a.load_from(checkpoint.string());
+  torch::Tensor t;
+  if (a.try_read(key, t)) return t.flatten().to(torch::kDouble);
+  a.read(key, sub);
+  return Flat(sub);
+}
+
+// A warm start takes the checkpoint's actors, critics, optimizer states and value normalizers,
+// and nothing of its progress: iteration and env-steps start at 0.
+TEST_F(InitLowerTest, AWarmStartTakesEveryNetworkOfTheCheckpointButNotItsCounters) {
+  const model::Model m = tihdp_testing::MakeModel(2, 1, 1, 0, 20);
+  std::unique_ptr<Trainer> a = MakeTrainer(m, Small(3));
+  for (int k = 0; k < 3; ++k) a->RunIteration();
+  a->SaveCheckpoint(dir_ / "a.pt");
+  a->SavePolicy(dir_ / "a_policy.pt");
+
+  TrainConfig c = Small(5);
+  c.init_from = (dir_ / "a.pt").string();
+  c.imitation_iterations = 2;  // a setting of the new run's own
+  std::unique_ptr<Trainer> b = MakeTrainer(m, c);
+  EXPECT_EQ(b->iteration(), 0);
+  EXPECT_EQ(b->env_steps(), 0);
+  b->SaveCheckpoint(dir_ / "b.pt");
+  b->SavePolicy(dir_ / "b_policy.pt");
+  EXPECT_TRUE(torch::equal(LowerWeights(dir_ / "b_policy.pt"), LowerWeights(dir_ / "a_policy.pt")));
+  for (const char* key : {"actor_hi", "actor_lo", "critic_hi", "critic_lo", "actor_opt_hi",
+                          "actor_opt_lo", "critic_opt_hi", "critic_opt_lo", "value_norm_hi",
+                          "value_norm_lo"}) {
+    SCOPED_TRACE(key);
+    const torch::Tensor ta = Entry(dir_ / "a.pt", key), tb = Entry(dir_ / "b.pt", key);
+    ASSERT_GT(ta.numel(), 0);
+    // libtorch keys an optimizer's per-parameter state by the tensor's address, so its entries
+    // come back in another order: compare the optimizers' values as sorted sets.
+    const bool optimizer = std::string(key).find("_opt_") != std::string::npos;
+    EXPECT_TRUE(optimizer ? torch::equal(std::get<0>(ta.sort()), std::get<0>(tb.sort()))
+                          : torch::equal(ta, tb));
+  }
+  // A fresh run of the same config differs (so the comparison above can fail).
+  c.init_from.clear();
+  MakeTrainer(m, c)->SaveCheckpoint(dir_ / "cold.pt");
+  EXPECT_FALSE(torch::equal(Entry(dir_ / "a.pt", "critic_hi"), Entry(dir_ / "cold.pt", "critic_hi")));
+  EXPECT_FALSE(torch::equal(Entry(dir_ / "a.pt", "value_norm_lo"),
+                            Entry(dir_ / "cold.pt", "value_norm_lo")));
+  // It trains on from there.
+  EXPECT_NO_THROW(b->RunIteration());
+  EXPECT_EQ(b->iteration(), 1);
+
+  // With init_lower_from too, that file's lower actor replaces the checkpoint's, and the
+  // checkpoint gives the rest.
+  MakeTrainer(m, Small(7))->SavePolicy(dir_ / "other.pt");
+  c.init_from = (dir_ / "a.pt").string();
+  c.init_lower_from = (dir_ / "other.pt").string();
+  MakeTrainer(m, c)->SaveCheckpoint(dir_ / "both.pt");
+  EXPECT_TRUE(torch::equal(Entry(dir_ / "both.pt", "actor_lo"), Entry(dir_ / "other.pt", "actor_lo")));
+  EXPECT_FALSE(torch::equal(Entry(dir_ / "both.pt", "actor_lo"), Entry(dir_ / "a.pt", "actor_lo")));
+  EXPECT_TRUE(torch::equal(Entry(dir_ / "both.pt", "actor_hi"), Entry(dir_ / "a.pt", "actor_hi")));
+  EXPECT_TRUE(torch::equal(Entry(dir_ / "both.pt", "critic_lo"), Entry(dir_ / "a.pt", "critic_lo")));
+}
+
+TEST_F(InitLowerTest, AWarmStartFromAMismatchingFileIsBadInputNamingWhatDiffers) {
+  const model::Model m = tihdp_testing::MakeModel(2, 1, 1, 0, 20);
+  std::unique_ptr<Trainer> a = MakeTrainer(m, Small(3));
+  a->SaveCheckpoint(dir_ / "a.pt");
+  a->SavePolicy(dir_ / "a_policy.pt");
+  auto message = [&](const model::Model& model, TrainConfig c) -> std::string {
+    try {
+      MakeTrainer(model, c);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "(no throw)";
+  };
+  const std::string what = "init_from '" + (dir_ / "a.pt").string() + "': ";
+  TrainConfig c = Small(3);
+  c.init_from = (dir_ / "a.pt").string();
+  c.method = Method::kTihdpNoCom;
+  EXPECT_THAT(message(m, c), HasSubstr(what + "its method is tihdp, this run's tihdp-nocom"));
+  c = Small(3);
+  c.init_from = (dir_ / "a.pt").string();
+  c.critic_hidden = {32};
+  EXPECT_THAT(message(m, c), HasSubstr(what + "its critic_hidden is [16], this run's [32]"));
+  c = Small(3);
+  c.init_from = (dir_ / "a.pt").string();
+  c.obs.delivery_bonus = 1.0f;
+  EXPECT_THAT(message(m, c), HasSubstr(what + "its obs.delivery_bonus is"));
+  c = Small(3);
+  c.init_from = (dir_ / "a.pt").string();
+  EXPECT_THAT(message(tihdp_testing::MakeModel(3, 1, 1, 0, 20), c), HasSubstr(what));
+  c.init_from = (dir_ / "a_policy.pt").string();
+  EXPECT_THAT(message(m, c), HasSubstr("a policy file, not a training checkpoint"));
+  c.init_from = (dir_ / "missing.pt").string();
+  EXPECT_THAT(message(m, c), HasSubstr("init_from '" + (dir_ / "missing.pt").string() + "'"));
 }
 
 // Imitation iterations fit the higher actor to the scripted allocation (its negative
