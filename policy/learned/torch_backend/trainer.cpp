@@ -655,6 +655,8 @@ void ResumeInto(TrainerState& st, const std::filesystem::path& checkpoint,
     }
     impl->value_norm[k].set_state({s[0].item<double>(), s[1].item<double>(), s[2].item<double>()});
   }
+  // A warm start keeps this run's lr and eps: libtorch's Optimizer::load restores the
+  // per-parameter state only, not the options the optimizer was built with (tested).
   if (warm) return;
   torch::Tensor g;
   archive.read("generator", g);

@@ -152,7 +152,8 @@ TEST_F(InitLowerTest, AWarmStartTakesEveryNetworkOfTheCheckpointButNotItsCounter
 
   TrainConfig c = Small(5);
   c.init_from = (dir_ / "a.pt").string();
-  c.imitation_iterations = 2;  // a setting of the new run's own
+  c.imitation_iterations = 2;  // settings of the new run's own
+  c.lr = 3e-4;
   std::unique_ptr<Trainer> b = MakeTrainer(m, c);
   EXPECT_EQ(b->iteration(), 0);
   EXPECT_EQ(b->env_steps(), 0);
@@ -170,6 +171,22 @@ TEST_F(InitLowerTest, AWarmStartTakesEveryNetworkOfTheCheckpointButNotItsCounter
     const bool optimizer = std::string(key).find("_opt_") != std::string::npos;
     EXPECT_TRUE(optimizer ? torch::equal(std::get<0>(ta.sort()), std::get<0>(tb.sort()))
                           : torch::equal(ta, tb));
+  }
+  // The optimizers keep this run's learning rate, not the checkpoint's (libtorch 1.13's
+  // Optimizer::load restores only the per-parameter state; this guards a later version).
+  for (const char* key : {"actor_opt_hi", "actor_opt_lo", "critic_opt_hi", "critic_opt_lo"}) {
+    for (const fs::path& file : {dir_ / "a.pt", dir_ / "b.pt"}) {
+      torch::serialize::InputArchive archive, opt, group, options;
+      archive.load_from(file.string());
+      archive.read(key, opt);
+      torch::serialize::InputArchive groups;
+      opt.read("param_groups", groups);  // libtorch nests "param_groups/0" in "param_groups"
+      groups.read("param_groups/0", group);
+      group.read("options", options);
+      c10::IValue lr;
+      options.read("lr", lr);
+      EXPECT_EQ(lr.toDouble(), file == dir_ / "a.pt" ? Small(3).lr : 3e-4) << key << " " << file;
+    }
   }
   // A fresh run of the same config differs (so the comparison above can fail).
   c.init_from.clear();
