@@ -66,9 +66,12 @@ struct TrainConfig {
 
   // Budget and machine.
   long long total_env_steps = 20'000'000;  ///< Stop after this many env-steps.
-  /// torch intra-op threads of the update phase (set explicitly). The rollout always runs
-  /// torch on one thread: its per-step batches are small, and with two threads OpenMP's
-  /// spinning workers made it 17x slower on this 2-core machine (measured).
+  /// Threads of the update phase. 1: the two layers' PPO updates run one after the other on
+  /// one thread; n >= 2: side by side on two threads, each with n / 2 torch intra-op threads
+  /// (their GEMMs are too small for intra-op threads: 2 of them sped the update up by 6 %,
+  /// BENCHMARKS.md). The result does not depend on it. The rollout always runs torch on one
+  /// thread: its per-step batches are small, and with two threads OpenMP's spinning workers
+  /// made it 17x slower on this 2-core machine (measured).
   int torch_threads = 1;
   int sim_threads = 1;          ///< Simulator threads.
   int checkpoint_every = 1;     ///< Iterations between checkpoints.

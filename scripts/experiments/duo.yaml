@@ -1,6 +1,6 @@
 version: 1
 name: "duo"
-description: "The training scenario with 2 robots and 1 medium object, which needs both: a curriculum stage in which the lower layer learns to push together (policies/lower_duo/)."
+description: "The training scenario with 2 robots and 1 medium object, which needs both: the lower layer pushing together (the curriculum experiment of policies/README.md)."
 robots:
   count: 2
   max_speed_mps: 0.26

@@ -12,7 +12,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "policy/learned/gae.h"
@@ -323,9 +325,22 @@ struct TrainerState {
     return torch::cat({crit.index_select(1, env_of_row), obs[k]}, 2);  // [T, B, d]
   }
 
+  // The minibatch orders of both layers' updates (one permutation of the (chunk, robot)
+  // sequences per epoch), drawn from `gen` in the order the updates use them, so that the two
+  // layers can then update side by side without sharing the generator.
+  std::vector<torch::Tensor> perms[2];
+  void DrawPermutations() {
+    const int64_t S = static_cast<int64_t>(T / L) * B;
+    for (auto& p : perms) {
+      p.clear();
+      for (int epoch = 0; epoch < cfg.epochs; ++epoch) p.push_back(torch::randperm(S, gen, torch::kLong));
+    }
+  }
+
   // PPO on layer k (0 higher, 1 lower), or (imitate, the higher layer in an imitation
   // iteration) maximum likelihood of the stored actions for the actor; the critic learns the
-  // returns either way. Fills the layer's diagnostics in `log`.
+  // returns either way. Fills the layer's diagnostics in `log`. Touches only layer k's
+  // networks, optimizers, normalizer and log fields, and perms[k] (DrawPermutations first).
   void Update(int k, bool imitate, IterationLog& log) {
     const bool bern = k == 0 && HigherIsBernoulli(cfg.method);
     const torch::Tensor cin = CriticInput(k);
@@ -366,7 +381,7 @@ struct TrainerState {
     double sums[5] = {0, 0, 0, 0, 0};  // policy, value, entropy, kl, clip
     int updates = 0;
     for (int epoch = 0; epoch < cfg.epochs; ++epoch) {
-      const torch::Tensor perm = torch::randperm(S, gen, torch::kLong);
+      const torch::Tensor& perm = perms[k][epoch];
       const int64_t per = (S + cfg.minibatches - 1) / cfg.minibatches;
       for (int64_t lo = 0; lo < S; lo += per) {
         const torch::Tensor idx = perm.slice(0, lo, std::min(S, lo + per));
@@ -537,9 +552,35 @@ IterationLog TorchTrainer::RunIteration() {
   const TrainerState::Outcome out = m.Rollout(imitate);
   const auto t1 = Clock::now();
   IterationLog log;
-  torch::set_num_threads(m.cfg.torch_threads);
-  m.Update(0, imitate, log);
-  m.Update(1, false, log);
+  m.DrawPermutations();
+  if (m.cfg.torch_threads == 1) {
+    torch::set_num_threads(1);
+    m.Update(0, imitate, log);
+    m.Update(1, false, log);
+  } else {
+    // The two layers side by side (TrainConfig::torch_threads), each on torch_threads / 2
+    // intra-op threads; the result is the same as one after the other.
+    const int each = m.cfg.torch_threads / 2;
+    std::exception_ptr lower_error;
+    std::thread lower([&] {
+      try {
+        torch::set_num_threads(each);
+        m.Update(1, false, log);
+      } catch (...) {
+        lower_error = std::current_exception();
+      }
+    });
+    std::exception_ptr higher_error;
+    try {
+      torch::set_num_threads(each);
+      m.Update(0, imitate, log);
+    } catch (...) {
+      higher_error = std::current_exception();
+    }
+    lower.join();
+    if (higher_error) std::rethrow_exception(higher_error);
+    if (lower_error) std::rethrow_exception(lower_error);
+  }
   const auto t2 = Clock::now();
   ++m.iteration;
   m.env_steps += static_cast<long long>(m.E) * m.T;

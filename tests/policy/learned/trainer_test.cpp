@@ -115,6 +115,34 @@ TEST(TrainerTest, ResumeContinuesExactlyAsTheUninterruptedRun) {
   fs::remove_all(dir);
 }
 
+// With torch_threads >= 2 the two layers update side by side; every number comes out as one
+// after the other on one thread (each layer's update touches only its own networks, and the
+// minibatch orders are drawn before either starts).
+TEST(TrainerTest, UpdatingTheLayersSideBySideChangesNoResult) {
+  const model::Model m = tihdp_testing::MakeModel(2, 1, 1, 0, 40);
+  for (const Method method : {Method::kTihdp, Method::kLocal}) {
+    SCOPED_TRACE(std::string(ToString(method)));
+    TrainConfig c = Tiny(method);
+    c.num_envs = 4;
+    c.minibatches = 2;
+    std::unique_ptr<Trainer> one = MakeTrainer(m, c);
+    c.torch_threads = 2;
+    std::unique_ptr<Trainer> two = MakeTrainer(m, c);
+    for (int it = 0; it < 3; ++it) {
+      const IterationLog a = one->RunIteration(), b = two->RunIteration();
+      for (int k = 0; k < 2; ++k) {
+        EXPECT_EQ(a.policy_loss[k], b.policy_loss[k]) << "iteration " << it << " layer " << k;
+        EXPECT_EQ(a.value_loss[k], b.value_loss[k]);
+        EXPECT_EQ(a.entropy[k], b.entropy[k]);
+        EXPECT_EQ(a.approx_kl[k], b.approx_kl[k]);
+        EXPECT_EQ(a.explained_variance[k], b.explained_variance[k]);
+      }
+      EXPECT_EQ(a.return_hi, b.return_hi);
+      EXPECT_EQ(a.return_lo, b.return_lo);
+    }
+  }
+}
+
 TEST(TrainerTest, ResumeRejectsAnotherScenario) {
   const model::Model m = tihdp_testing::MakeModel(2, 1, 1, 0, 40);
   const fs::path dir = TempDir("other");
