@@ -445,7 +445,9 @@ void AddTrainCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("-j,--threads", args->threads, "Simulator threads (sim_threads)")
       ->transform(DecimalInRange(1, 256))
       ->capture_default_str();
-  cmd->add_option("--torch-threads", args->torch_threads, "torch intra-op threads")
+  cmd->add_option("--torch-threads", args->torch_threads,
+                  "Update threads: 1 updates the two layers one after the other, n >= 2 side by "
+                  "side with n / 2 torch intra-op threads each (same results)")
       ->transform(DecimalInRange(1, 256))
       ->capture_default_str();
   cmd->add_option("--init-lower", args->init_lower,
