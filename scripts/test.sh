@@ -33,8 +33,13 @@ if [ "${SKIP_SANITIZE:-0}" != 1 ]; then
   stage "sanitizer build (ASan + UBSan) + tests"
   BUILD_DIR=build-asan scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTIHDP_SANITIZE=ON \
     -DTIHDP_BENCHMARKS=OFF
+  # Every test but one learning test: it took 212 s under the sanitizers (18 s in release, where
+  # it runs and must pass above), which put the two stages over the 10-minute budget; its code
+  # (MakeTrainer, RunIteration on one robot) runs here in the other trainer tests, e.g.
+  # TrainerTest.LowerLayerReturnRisesWellAboveTheRandomPolicy.
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    run_ctest asan ctest --test-dir build-asan -j "$JOBS" --output-on-failure --timeout 600
+    run_ctest asan ctest --test-dir build-asan -j "$JOBS" --output-on-failure --timeout 600 \
+    -E '^TrainerTest[.]ShippedRewardLearnsToDeliverOnOneRobotAndOneObject$'
 fi
 
 if [ "${SKIP_FUZZ:-0}" != 1 ]; then
