@@ -14,6 +14,7 @@
 #include <cmath>
 #include <exception>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -51,6 +52,27 @@ torch::Tensor ToChunks(const torch::Tensor& x, int L) {
   std::vector<int64_t> out = {L, C * B};
   for (int64_t d = 2; d < x.dim(); ++d) out.push_back(x.size(d));
   return y.reshape(out);
+}
+
+// "[256, 128, 64]": a list of sizes for error messages.
+std::string SizeList(const std::vector<int>& v) {
+  std::string s = "[";
+  for (std::size_t q = 0; q < v.size(); ++q) s += (q ? ", " : "") + std::to_string(v[q]);
+  return s + "]";
+}
+
+// A policy or checkpoint file that starts a run (`what`: "init_from 'FILE'", ...); a file
+// that cannot be read is bad input (std::invalid_argument) naming `what`.
+nets::PolicyNetworks ReadStartFile(const std::string& file, const std::string& what,
+                                   PolicyInfo& info) {
+  try {
+    return nets::ReadPolicy(file, info);
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(what + ": " + e.what());
+  } catch (const c10::Error& e) {
+    throw std::invalid_argument(what + ": malformed (" + std::string(e.what_without_backtrace()) +
+                                ")");
+  }
 }
 
 double ExplainedVariance(const torch::Tensor& pred, const torch::Tensor& target) {
@@ -161,23 +183,10 @@ struct TrainerState {
   void InitLowerFrom(const std::string& file) {
     const std::string what = "init_lower_from '" + file + "'";
     PolicyInfo src;
-    nets::PolicyNetworks from;
-    try {
-      from = nets::ReadPolicy(file, src);
-    } catch (const std::runtime_error& e) {
-      throw std::invalid_argument(what + ": " + e.what());
-    } catch (const c10::Error& e) {
-      throw std::invalid_argument(what + ": malformed (" + std::string(e.what_without_backtrace()) +
-                                  ")");
-    }
-    auto list = [](const std::vector<int>& v) {
-      std::string s = "[";
-      for (std::size_t q = 0; q < v.size(); ++q) s += (q ? ", " : "") + std::to_string(v[q]);
-      return s + "]";
-    };
+    nets::PolicyNetworks from = ReadStartFile(file, what, src);
     if (src.config.actor_hidden != cfg.actor_hidden) {
-      throw std::invalid_argument(what + ": its actors are " + list(src.config.actor_hidden) +
-                                  ", this run's " + list(cfg.actor_hidden));
+      throw std::invalid_argument(what + ": its actors are " + SizeList(src.config.actor_hidden) +
+                                  ", this run's " + SizeList(cfg.actor_hidden));
     }
     if (src.lower_obs != shapes.lower_obs || src.lower_outputs != shapes.lower_outputs) {
       throw std::invalid_argument(what + ": its lower layer maps " + std::to_string(src.lower_obs) +
@@ -333,7 +342,9 @@ struct TrainerState {
     const int64_t S = static_cast<int64_t>(T / L) * B;
     for (auto& p : perms) {
       p.clear();
-      for (int epoch = 0; epoch < cfg.epochs; ++epoch) p.push_back(torch::randperm(S, gen, torch::kLong));
+      for (int epoch = 0; epoch < cfg.epochs; ++epoch) {
+        p.push_back(torch::randperm(S, gen, torch::kLong));
+      }
     }
   }
 
@@ -474,38 +485,25 @@ namespace {
 void WarmStart(TrainerState& st, const std::string& file) {
   const std::string what = "init_from '" + file + "'";
   PolicyInfo info;
-  nets::PolicyNetworks actors;
-  try {
-    actors = nets::ReadPolicy(file, info);
-  } catch (const std::runtime_error& e) {
-    throw std::invalid_argument(what + ": " + e.what());
-  } catch (const c10::Error& e) {
-    throw std::invalid_argument(what + ": malformed (" + std::string(e.what_without_backtrace()) +
-                                ")");
-  }
+  const nets::PolicyNetworks actors = ReadStartFile(file, what, info);
   const TrainConfig& a = info.config;
   const TrainConfig& b = st.cfg;
   auto differs = [&](const std::string& field, const std::string& theirs,
                      const std::string& ours) {
     throw std::invalid_argument(what + ": its " + field + " is " + theirs + ", this run's " + ours);
   };
-  auto list = [](const std::vector<int>& v) {
-    std::string s = "[";
-    for (std::size_t q = 0; q < v.size(); ++q) s += (q ? ", " : "") + std::to_string(v[q]);
-    return s + "]";
-  };
   if (info.scenario != st.model.spec.name) differs("scenario", info.scenario, st.model.spec.name);
   if (a.method != b.method) {
     differs("method", std::string(ToString(a.method)), std::string(ToString(b.method)));
   }
   if (a.actor_hidden != b.actor_hidden) {
-    differs("actor_hidden", list(a.actor_hidden), list(b.actor_hidden));
+    differs("actor_hidden", SizeList(a.actor_hidden), SizeList(b.actor_hidden));
   }
   if (a.lstm_size != b.lstm_size) {
     differs("lstm_size", std::to_string(a.lstm_size), std::to_string(b.lstm_size));
   }
   if (a.critic_hidden != b.critic_hidden) {
-    differs("critic_hidden", list(a.critic_hidden), list(b.critic_hidden));
+    differs("critic_hidden", SizeList(a.critic_hidden), SizeList(b.critic_hidden));
   }
   const std::pair<const char*, std::pair<double, double>> obs[] = {
       {"j_robots", {a.obs.j_robots, b.obs.j_robots}},
