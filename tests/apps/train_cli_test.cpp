@@ -239,38 +239,31 @@ TEST(TrainCliTest, BestPolicyIsThePolicyThatRanTheBestIteration) {
   EXPECT_EQ(policy::ReadPolicyInfo(out + "/policy.pt").iteration, 3);
 }
 
-TEST(TrainCliTest, ImitationFlagsThatCannotWorkAreBadInput) {
-  const TinySetup t = MakeTiny("imitate_bad");
+// Flags that say how a run starts (imitation, a start file, a warm start) and cannot work are
+// bad input naming the flag, the field or the file, and leave no run folder behind.
+TEST(TrainCliTest, StartFlagsThatCannotWorkAreBadInput) {
+  const TinySetup t = MakeTiny("start_bad");
   const std::string out = t.dir + "/run";
-  Result r = RunTihdp(TinyRun(t, out, 80) + " --method local --imitate 2");
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.output, HasSubstr("imitation_iterations = 2 with method local"));
-  r = RunTihdp(TinyRun(t, out, 80) + " --imitate -1");
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.output, HasSubstr("--imitate"));
-  r = RunTihdp(TinyRun(t, out, 80) + " --init-lower ''");
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.output, HasSubstr("--init-lower: empty file name"));
-  EXPECT_FALSE(fs::exists(out));
-  r = RunTihdp("train --resume --imitate 3 --out " + t.dir);
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.output, HasSubstr("--imitate cannot be combined with --resume"));
-}
-
-// A warm start names what is wrong with its file and leaves no run folder behind.
-TEST(TrainCliTest, WarmStartFlagsThatCannotWorkAreBadInput) {
-  const TinySetup t = MakeTiny("init_from_bad");
-  const std::string out = t.dir + "/run";
-  Result r = RunTihdp(TinyRun(t, out, 80) + " --init-from ''");
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.output, HasSubstr("--init-from: empty file name"));
-  r = RunTihdp(TinyRun(t, out, 80) + " --init-from " + t.dir + "/missing.pt");
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.output, HasSubstr("init_from '" + t.dir + "/missing.pt'"));
-  EXPECT_FALSE(fs::exists(out));
-  r = RunTihdp("train --resume --init-from a.pt --out " + t.dir);
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.output, HasSubstr("--init-from cannot be combined with --resume"));
+  const std::string missing = t.dir + "/missing.pt";
+  const struct {
+    std::string command, message;
+  } cases[] = {
+      {TinyRun(t, out, 80) + " --method local --imitate 2", "imitation_iterations = 2 with method local"},
+      {TinyRun(t, out, 80) + " --imitate -1", "--imitate"},
+      {TinyRun(t, out, 80) + " --init-lower ''", "--init-lower: empty file name"},
+      {TinyRun(t, out, 80) + " --init-from ''", "--init-from: empty file name"},
+      {TinyRun(t, out, 80) + " --init-from " + missing, "init_from '" + missing + "'"},
+      {"train --resume --imitate 3 --out " + t.dir, "--imitate cannot be combined with --resume"},
+      {"train --resume --init-from a.pt --out " + t.dir,
+       "--init-from cannot be combined with --resume"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.command);
+    const Result r = RunTihdp(c.command);
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.output, HasSubstr(c.message));
+    EXPECT_FALSE(fs::exists(out));
+  }
 }
 
 // Imitation rows are marked, agree with the scripted targets, and never count for the COR
