@@ -403,6 +403,11 @@ int Train(const TrainArgs& a, Session& s) {
 }
 
 int RunTrain(const TrainArgs& a) {
+  if (!policy::KeepFreedMemoryForReuse()) {
+    std::fprintf(stderr,
+                 "tihdp train: warning: the allocator refused to keep freed memory for reuse; "
+                 "training works but its update runs slower\n");
+  }
   Session s;
   s.folder.dir = a.out;
   s.best.min_episodes = 1;

@@ -2,6 +2,10 @@
 #include "policy/learned/trainer.h"
 
 #include <cstdio>
+#include <limits>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 namespace policy {
 
@@ -25,6 +29,19 @@ std::string IterationLogCsvRow(const IterationLog& l) {
                 l.env_steps_per_s, l.rollout_s, l.update_s, l.imitation ? 1 : 0,
                 l.teacher_agreement);
   return buf;
+}
+
+bool KeepFreedMemoryForReuse() {
+#if defined(__GLIBC__)
+  // Setting either value also turns off glibc's own adjustment of both (which raises the mmap
+  // threshold only after a large block has been unmapped once).
+  constexpr int kMmapThreshold = 32 << 20;  // glibc refuses more than HEAP_MAX_SIZE / 2
+  const bool mmap_ok = mallopt(M_MMAP_THRESHOLD, kMmapThreshold) == 1;
+  const bool trim_ok = mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max()) == 1;
+  return mmap_ok && trim_ok;
+#else
+  return false;
+#endif
 }
 
 }  // namespace policy

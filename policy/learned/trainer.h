@@ -70,6 +70,17 @@ class Trainer {
   virtual long long env_steps() const = 0;
 };
 
+/// Makes this process's allocator (glibc malloc) keep the memory it frees for reuse instead of
+/// giving it back to the system: blocks up to 32 MiB (the most glibc allows) come from the heap
+/// rather than from their own mmap, and the heap is not trimmed until 2 GiB of it are free.
+/// The PPO update allocates and frees the same few-MiB tensors at every minibatch; with glibc's
+/// defaults many of them went back to the system and returned as page faults (8 % of the
+/// update's time in the kernel, measured with perf). Process-wide, so a program calls it once at
+/// start: `tihdp train` and the training benchmark do (BENCHMARKS.md, "Training throughput").
+/// Only speed changes, never a result. @returns false if the allocator refused a setting (or is
+/// not glibc's); training then still works, slower.
+bool KeepFreedMemoryForReuse();
+
 /// A new run. @throws std::invalid_argument for a bad config or a model the method cannot
 /// train on (e.g. chunk_length not dividing episode_steps); std::runtime_error if the torch
 /// backend cannot be loaded.

@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 #include <torch/torch.h>
 
+#include <cstdio>
 #include <memory>
 #include <vector>
 
@@ -122,4 +123,15 @@ BENCHMARK(BM_MlpForwardBackwardAdam)
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// As `tihdp train` runs: with the allocator keeping freed memory (policy/learned/trainer.h).
+int main(int argc, char** argv) {
+  if (!policy::KeepFreedMemoryForReuse()) {
+    std::fprintf(stderr, "train_bench: the allocator refused KeepFreedMemoryForReuse\n");
+    return 1;
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -3,11 +3,14 @@
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <numeric>
-#include <unistd.h>
 #include <string>
 
 #include "policy/learned/learned_team.h"
@@ -47,6 +50,50 @@ TrainConfig Tiny(Method method) {
 // toward the target (e_i) and pushing it goalward. A fresh actor is near-uniform (head gain
 // 0.01), so iteration 1 measures the random policy; after 40 iterations (~15 s) the return must
 // be far above it. A sign flip in the surrogate or the advantages drives it down instead.
+long MinorPageFaults() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_minflt;
+}
+
+// Touches every page of [p, p + bytes) through a volatile pointer (so the writes stay).
+void TouchPages(void* p, std::size_t bytes) {
+  volatile char* c = static_cast<volatile char*>(p);
+  for (std::size_t i = 0; i < bytes; i += 4096) c[i] = 1;
+}
+
+#if defined(__SANITIZE_ADDRESS__)
+// The sanitizer stage: ASan's allocator replaces glibc's and refuses its settings (mallopt
+// returns 0), which the function must report rather than claim.
+TEST(KeepFreedMemoryTest, ReportsThatTheSanitizersAllocatorRefuses) {
+  EXPECT_FALSE(KeepFreedMemoryForReuse());
+}
+#else
+// After KeepFreedMemoryForReuse a freed 24 MiB block serves the next allocation of that size
+// without page faults. With glibc's defaults (in a fresh process, as here: the block is its own
+// mmap, unmapped on free) all of its 6144 pages fault again. In a child process, since the
+// setting is process-wide.
+TEST(KeepFreedMemoryTest, AFreedLargeBlockIsReusedWithoutPageFaults) {
+  EXPECT_EXIT(
+      {
+        if (!KeepFreedMemoryForReuse()) std::_Exit(2);
+        constexpr std::size_t kBytes = 24u << 20;
+        void* first = std::malloc(kBytes);
+        if (first == nullptr) std::_Exit(3);
+        TouchPages(first, kBytes);
+        std::free(first);
+        void* again = std::malloc(kBytes);
+        if (again == nullptr) std::_Exit(3);
+        const long before = MinorPageFaults();
+        TouchPages(again, kBytes);
+        const long faults = MinorPageFaults() - before;
+        std::free(again);
+        std::_Exit(faults < 600 ? 0 : 1);  // a tenth of the block's pages
+      },
+      ::testing::ExitedWithCode(0), "");
+}
+#endif
+
 TEST(TrainerTest, LowerLayerReturnRisesWellAboveTheRandomPolicy) {
   const model::Model m = tihdp_testing::MakeModel(1, 1, 0, 0, 100);
   TrainConfig c = Tiny(Method::kTihdp);
