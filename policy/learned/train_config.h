@@ -66,10 +66,11 @@ struct TrainConfig {
 
   // Budget and machine.
   long long total_env_steps = 20'000'000;  ///< Stop after this many env-steps.
-  /// Threads of the update phase. 1: the two layers' PPO updates run one after the other on
-  /// one thread; n >= 2: side by side on two threads, each with n / 2 torch intra-op threads
-  /// (their GEMMs are too small for intra-op threads: 2 of them sped the update up by 6 %,
-  /// BENCHMARKS.md). The result does not depend on it. The rollout always runs torch on one
+  /// Threads of the update phase. 1: the four networks' PPO updates run one after the other
+  /// on one thread; n >= 2: on two worker threads, each with n / 2 torch intra-op threads,
+  /// each taking the next network's update (the higher actor first, then the lower actor, then
+  /// the critics; their GEMMs are too small for intra-op threads: 2 of them sped the update up
+  /// by 6 %, BENCHMARKS.md). The result does not depend on it. The rollout always runs torch on one
   /// thread: its per-step batches are small, and with two threads OpenMP's spinning workers
   /// made it 17x slower on this 2-core machine (measured).
   int torch_threads = 1;

@@ -10,9 +10,11 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -348,12 +350,16 @@ struct TrainerState {
     }
   }
 
-  // PPO on layer k (0 higher, 1 lower), or (imitate, the higher layer in an imitation
-  // iteration) maximum likelihood of the stored actions for the actor; the critic learns the
-  // returns either way. Fills the layer's diagnostics in `log`. Touches only layer k's
-  // networks, optimizers, normalizer and log fields, and perms[k] (DrawPermutations first).
-  void Update(int k, bool imitate, IterationLog& log) {
-    const bool bern = k == 0 && HigherIsBernoulli(cfg.method);
+  // One layer's update data, in chunk layout [L, S] with S = (T / L) * B sequences: what
+  // Prepare computes once and the layer's actor and critic updates then only read.
+  struct Prepared {
+    torch::Tensor x, mk, ac, lp, st, cx, av, tg, ov, hh, cc;
+  };
+  Prepared prepared[2];
+
+  // The advantages (GAE, normalized) and value targets of layer k from the critic's values
+  // before the update; updates the layer's value normalizer and log.explained_variance[k].
+  void Prepare(int k, IterationLog& log) {
     const torch::Tensor cin = CriticInput(k);
     torch::Tensor old_v_norm, adv, targets;
     {
@@ -380,68 +386,97 @@ struct TrainerState {
       // Population std: defined for a single row too (T * B = 1), where the unbiased one is NaN.
       adv = (adv - adv.mean()) / (adv.std(/*unbiased=*/false) + 1e-5);
     }
-    // Chunk layout [L, S] with S = (T / L) * B sequences.
-    const torch::Tensor x = ToChunks(obs[k], L), mk = ToChunks(mask[k], L);
-    const torch::Tensor ac = ToChunks(act[k], L), lp = ToChunks(logp[k], L);
-    const torch::Tensor st = ToChunks(starts, L), cx = ToChunks(cin, L);
-    const torch::Tensor av = ToChunks(adv, L), tg = ToChunks(targets, L);
-    const torch::Tensor ov = ToChunks(old_v_norm, L);
-    const torch::Tensor hh = h0.reshape({-1, cfg.lstm_size}), cc = c0.reshape({-1, cfg.lstm_size});
-    const int64_t S = x.size(1);
-    nets::Actor& a = actor(k);
-    double sums[5] = {0, 0, 0, 0, 0};  // policy, value, entropy, kl, clip
-    int updates = 0;
+    Prepared& p = prepared[k];
+    p.x = ToChunks(obs[k], L);
+    p.mk = ToChunks(mask[k], L);
+    p.ac = ToChunks(act[k], L);
+    p.lp = ToChunks(logp[k], L);
+    p.st = ToChunks(starts, L);
+    p.cx = ToChunks(cin, L);
+    p.av = ToChunks(adv, L);
+    p.tg = ToChunks(targets, L);
+    p.ov = ToChunks(old_v_norm, L);
+    p.hh = h0.reshape({-1, cfg.lstm_size});
+    p.cc = c0.reshape({-1, cfg.lstm_size});
+  }
+
+  // Calls f(idx) for every minibatch of every epoch of layer k, in perms[k]'s order.
+  template <typename F>
+  void ForEachMinibatch(int k, F&& f) const {
+    const int64_t S = prepared[k].x.size(1);
+    const int64_t per = (S + cfg.minibatches - 1) / cfg.minibatches;
     for (int epoch = 0; epoch < cfg.epochs; ++epoch) {
       const torch::Tensor& perm = perms[k][epoch];
-      const int64_t per = (S + cfg.minibatches - 1) / cfg.minibatches;
-      for (int64_t lo = 0; lo < S; lo += per) {
-        const torch::Tensor idx = perm.slice(0, lo, std::min(S, lo + per));
-        nets::LstmState s0;
-        if (a->recurrent()) s0 = {hh.index_select(0, idx), cc.index_select(0, idx)};
-        const torch::Tensor logits = a->Sequence(x.index_select(1, idx), st.index_select(1, idx), s0);
-        const int64_t rows = logits.size(0) * logits.size(1);
-        const nets::Dist d =
-            nets::Evaluate(bern, logits.reshape({rows, -1}),
-                           mk.index_select(1, idx).reshape({rows, -1}),
-                           ac.index_select(1, idx).reshape({rows, -1}));
-        const torch::Tensor entropy = d.entropy.mean();
-        nets::PolicyLoss pl;
-        torch::Tensor actor_loss;
-        if (imitate) {
-          pl.loss = -d.log_prob.mean();
-          actor_loss = pl.loss;
-        } else {
-          pl = nets::ClippedSurrogate(d.log_prob, lp.index_select(1, idx).reshape({rows}),
-                                      av.index_select(1, idx).reshape({rows}), cfg.clip);
-          actor_loss = pl.loss - cfg.entropy_coef * entropy;
-        }
-        actor_opt[k]->zero_grad();
-        actor_loss.backward();
-        torch::nn::utils::clip_grad_norm_(a->parameters(), cfg.max_grad_norm);
-        actor_opt[k]->step();
-
-        const torch::Tensor v = critic[k]->forward(cx.index_select(1, idx).reshape({rows, -1}));
-        const torch::Tensor vl = nets::ClippedValueLoss(
-            v, ov.index_select(1, idx).reshape({rows}), tg.index_select(1, idx).reshape({rows}),
-            cfg.value_clip, cfg.huber_delta);
-        critic_opt[k]->zero_grad();
-        (cfg.value_coef * vl).backward();
-        torch::nn::utils::clip_grad_norm_(critic[k]->parameters(), cfg.max_grad_norm);
-        critic_opt[k]->step();
-
-        sums[0] += pl.loss.item<double>();
-        sums[1] += vl.item<double>();
-        sums[2] += entropy.item<double>();
-        sums[3] += pl.approx_kl;
-        sums[4] += pl.clip_fraction;
-        ++updates;
-      }
+      for (int64_t lo = 0; lo < S; lo += per) f(perm.slice(0, lo, std::min(S, lo + per)));
     }
+  }
+
+  // PPO on layer k's actor (0 higher, 1 lower), or (imitate, the higher layer in an imitation
+  // iteration) maximum likelihood of the stored actions. Prepare(k) first; touches only that
+  // actor, its optimizer and its log fields, so it can run beside any other layer's or
+  // network's update (DrawPermutations first).
+  void UpdateActor(int k, bool imitate, IterationLog& log) {
+    const bool bern = k == 0 && HigherIsBernoulli(cfg.method);
+    const Prepared& p = prepared[k];
+    nets::Actor& a = actor(k);
+    double sums[4] = {0, 0, 0, 0};  // policy, entropy, kl, clip
+    int updates = 0;
+    ForEachMinibatch(k, [&](const torch::Tensor& idx) {
+      nets::LstmState s0;
+      if (a->recurrent()) s0 = {p.hh.index_select(0, idx), p.cc.index_select(0, idx)};
+      const torch::Tensor logits =
+          a->Sequence(p.x.index_select(1, idx), p.st.index_select(1, idx), s0);
+      const int64_t rows = logits.size(0) * logits.size(1);
+      const nets::Dist d = nets::Evaluate(bern, logits.reshape({rows, -1}),
+                                          p.mk.index_select(1, idx).reshape({rows, -1}),
+                                          p.ac.index_select(1, idx).reshape({rows, -1}));
+      const torch::Tensor entropy = d.entropy.mean();
+      nets::PolicyLoss pl;
+      torch::Tensor actor_loss;
+      if (imitate) {
+        pl.loss = -d.log_prob.mean();
+        actor_loss = pl.loss;
+      } else {
+        pl = nets::ClippedSurrogate(d.log_prob, p.lp.index_select(1, idx).reshape({rows}),
+                                    p.av.index_select(1, idx).reshape({rows}), cfg.clip);
+        actor_loss = pl.loss - cfg.entropy_coef * entropy;
+      }
+      actor_opt[k]->zero_grad();
+      actor_loss.backward();
+      torch::nn::utils::clip_grad_norm_(a->parameters(), cfg.max_grad_norm);
+      actor_opt[k]->step();
+      sums[0] += pl.loss.item<double>();
+      sums[1] += entropy.item<double>();
+      sums[2] += pl.approx_kl;
+      sums[3] += pl.clip_fraction;
+      ++updates;
+    });
     log.policy_loss[k] = sums[0] / updates;
-    log.value_loss[k] = sums[1] / updates;
-    log.entropy[k] = sums[2] / updates;
-    log.approx_kl[k] = sums[3] / updates;
-    log.clip_fraction[k] = sums[4] / updates;
+    log.entropy[k] = sums[1] / updates;
+    log.approx_kl[k] = sums[2] / updates;
+    log.clip_fraction[k] = sums[3] / updates;
+  }
+
+  // Layer k's critic learns the value targets (clipped value loss). Prepare(k) first; touches
+  // only that critic, its optimizer and log.value_loss[k].
+  void UpdateCritic(int k, IterationLog& log) {
+    const Prepared& p = prepared[k];
+    double sum = 0;
+    int updates = 0;
+    ForEachMinibatch(k, [&](const torch::Tensor& idx) {
+      const int64_t rows = idx.size(0) * L;
+      const torch::Tensor v = critic[k]->forward(p.cx.index_select(1, idx).reshape({rows, -1}));
+      const torch::Tensor vl = nets::ClippedValueLoss(
+          v, p.ov.index_select(1, idx).reshape({rows}), p.tg.index_select(1, idx).reshape({rows}),
+          cfg.value_clip, cfg.huber_delta);
+      critic_opt[k]->zero_grad();
+      (cfg.value_coef * vl).backward();
+      torch::nn::utils::clip_grad_norm_(critic[k]->parameters(), cfg.max_grad_norm);
+      critic_opt[k]->step();
+      sum += vl.item<double>();
+      ++updates;
+    });
+    log.value_loss[k] = sum / updates;
   }
 
   PolicyInfo Info() const {
@@ -543,6 +578,34 @@ std::unique_ptr<Trainer> torch_backend::MakeTrainer(const model::Model& model,
   return std::make_unique<TorchTrainer>(std::move(impl));
 }
 
+namespace {
+
+// Runs `jobs` on two threads (this one and one more), each with `intra_op` torch threads: each
+// thread takes the next job not yet taken until none is left. Rethrows the first job's
+// exception (in job order) after both threads are done.
+void RunOnTwoWorkers(int intra_op, const std::vector<std::function<void()>>& jobs) {
+  std::atomic<std::size_t> next{0};
+  std::vector<std::exception_ptr> errors(jobs.size());
+  const auto work = [&] {
+    torch::set_num_threads(intra_op);
+    for (std::size_t j = next++; j < jobs.size(); j = next++) {
+      try {
+        jobs[j]();
+      } catch (...) {
+        errors[j] = std::current_exception();
+      }
+    }
+  };
+  std::thread other(work);
+  work();
+  other.join();
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+}
+
+}  // namespace
+
 IterationLog TorchTrainer::RunIteration() {
   TrainerState& m = *impl_;
   const auto t0 = Clock::now();
@@ -553,32 +616,23 @@ IterationLog TorchTrainer::RunIteration() {
   m.DrawPermutations();
   if (m.cfg.torch_threads == 1) {
     torch::set_num_threads(1);
-    m.Update(0, imitate, log);
-    m.Update(1, false, log);
-  } else {
-    // The two layers side by side (TrainConfig::torch_threads), each on torch_threads / 2
-    // intra-op threads; the result is the same as one after the other.
-    const int each = m.cfg.torch_threads / 2;
-    std::exception_ptr lower_error;
-    std::thread lower([&] {
-      try {
-        torch::set_num_threads(each);
-        m.Update(1, false, log);
-      } catch (...) {
-        lower_error = std::current_exception();
-      }
-    });
-    std::exception_ptr higher_error;
-    try {
-      torch::set_num_threads(each);
-      m.Update(0, imitate, log);
-    } catch (...) {
-      higher_error = std::current_exception();
+    for (int k = 0; k < 2; ++k) {
+      m.Prepare(k, log);
+      m.UpdateActor(k, imitate && k == 0, log);
+      m.UpdateCritic(k, log);
     }
-    lower.join();
-    if (higher_error) std::rethrow_exception(higher_error);
-    if (lower_error) std::rethrow_exception(lower_error);
+  } else {
+    // Two workers, each on torch_threads / 2 intra-op threads: first both layers' Prepare, then
+    // the four networks' updates, longest first (the higher actor with its LSTM, then the lower
+    // actor, then the critics), each taken by the next free worker. The jobs touch disjoint
+    // networks, so the result is the same as one after the other.
+    const int each = m.cfg.torch_threads / 2;
+    RunOnTwoWorkers(each, {[&] { m.Prepare(0, log); }, [&] { m.Prepare(1, log); }});
+    RunOnTwoWorkers(each, {[&] { m.UpdateActor(0, imitate, log); },
+                           [&] { m.UpdateActor(1, false, log); },
+                           [&] { m.UpdateCritic(0, log); }, [&] { m.UpdateCritic(1, log); }});
   }
+  for (auto& p : m.prepared) p = {};  // the next rollout overwrites what they point into
   const auto t2 = Clock::now();
   ++m.iteration;
   m.env_steps += static_cast<long long>(m.E) * m.T;
