@@ -24,8 +24,10 @@ constexpr TeamKind kTeams[] = {
      .description = "scripted higher layer + TIHDP priority layer + push controller",
      .priority_layer = true},
     {.name = "learned",
-     .description = "a trained policy file (tihdp train; --policy FILE)",
+     .description = "a trained policy file (tihdp train; --policy FILE); its robot control "
+                    "samples its commands from the team seed",
      .priority_layer = true,
+     .stochastic = true,
      .needs_policy_file = true},
     {.name = "random",
      .description = "uniform random discrete actions",

@@ -1,8 +1,20 @@
 #pragma once
 // A trained policy file as a TeamPolicy (torch-free interface): the same layers as in training
-// (policy/learned/hierarchy.h), the actors taking their most likely action (deterministic), the
-// higher layer's LSTM state kept per robot and reset per environment when its episode starts.
-// `check`, `rollout`, `eval` and every audit run on it unchanged.
+// (policy/learned/hierarchy.h), the higher layer's LSTM state kept per robot and reset per
+// environment when its episode starts. `check`, `rollout`, `eval` and every audit run on it
+// unchanged.
+//
+// The task-allocation (higher) layer takes its most likely action: its outputs are decisions
+// (which object, request, respond), and imitation trained it to reproduce the scripted layer's
+// deterministic ones. The robot-control (lower) layer samples its command from the actor's
+// probabilities, as PPO trained it: its nine discrete commands stand for a continuous steering
+// command, and a sampled mixture of them carries the small heading corrections that the most
+// likely one drops (the scripted push controller's continuous commands rounded to the nine
+// delivered 0.08-0.17 of the objects on `train` against 0.63, imitation.h). The draws come from
+// per-episode streams seeded from (TeamSpec::seed, the episode's seed) (policy/learned/sampling.h),
+// so an episode acts the same in any batch and on any thread. Measured on Table III with
+// policies/tihdp as shipped on 2026-12-21 (128 episodes per row): COR 0.656 / 0.629 / 0.406 /
+// 0.525 sampled against 0.583 / 0.584 / 0.388 / 0.516 with the most likely command.
 #include <memory>
 
 #include "model/model.h"

@@ -5,6 +5,7 @@
 #include "policy/learned/hierarchy.h"
 #include "policy/learned/torch_backend/nets.h"
 #include "policy/learned/policy_file.h"
+#include "policy/learned/sampling.h"
 
 namespace policy {
 namespace {
@@ -23,7 +24,8 @@ class LearnedTeam final : public TeamPolicy {
         lo_obs_(torch::zeros({std::int64_t(num_envs) * N_, info.lower_obs})),
         lo_mask_(torch::ones({std::int64_t(num_envs) * N_, info.lower_outputs})),
         starts_(torch::ones({std::int64_t(num_envs) * N_})),
-        gen_(at::detail::createCPUGenerator(0)) {
+        gen_(at::detail::createCPUGenerator(0)),
+        streams_(num_envs, spec.seed) {
     nets_.hi->eval();
     nets_.lo->eval();
     lstm_ = nets_.hi->Zero(std::int64_t(num_envs) * N_);
@@ -37,6 +39,7 @@ class LearnedTeam final : public TeamPolicy {
     float* s = starts_.data_ptr<float>();
     for (int e : envs) {
       for (int i = 0; i < N_; ++i) s[e * N_ + i] = 1.0f;
+      streams_.Reset(e, state.episode_seed(e));
     }
   }
 
@@ -62,11 +65,18 @@ class LearnedTeam final : public TeamPolicy {
     hier_.BuildLower(model, state, {o_lo.data_ptr<float>(), std::size_t(o_lo.numel())});
     nets::LstmState none;
     const torch::Tensor lg_lo = nets_.lo->Step(o_lo, starts_.slice(0, 0, rows), none);
-    const torch::Tensor a_lo =
-        nets::Sample(false, lg_lo, lo_mask_.slice(0, 0, rows), true, gen_).contiguous();
-    const int* a = a_lo.data_ptr<int>();
+    // Robot control samples its command as in training (learned_team.h says why), from the
+    // env's episode stream, robot by robot.
+    const torch::Tensor probs =
+        torch::softmax(lg_lo.masked_fill(lo_mask_.slice(0, 0, rows) <= 0, -1e9), -1)
+            .contiguous();
+    const float* p = probs.data_ptr<float>();
+    const auto width = static_cast<std::size_t>(probs.size(1));
     for (int e = 0; e < state.num_envs(); ++e) {
-      for (int i = 0; i < N_; ++i) actions.SetDiscrete(e, i, a[e * N_ + i]);
+      for (int i = 0; i < N_; ++i) {
+        const float* row = p + (static_cast<std::size_t>(e) * N_ + i) * width;
+        actions.SetDiscrete(e, i, streams_.Draw(e, {row, width}));
+      }
     }
   }
 
@@ -90,7 +100,8 @@ class LearnedTeam final : public TeamPolicy {
   int N_;
   torch::Tensor hi_obs_, hi_mask_, lo_obs_, lo_mask_, starts_;
   nets::LstmState lstm_;
-  torch::Generator gen_;  // unused by deterministic actions; Sample's signature needs one
+  torch::Generator gen_;  // unused by the higher layer's most likely actions; Sample needs one
+  ActionStreams streams_;  // the lower layer's draws, one stream per env and episode
 };
 
 }  // namespace

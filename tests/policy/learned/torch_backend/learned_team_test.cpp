@@ -1,5 +1,6 @@
 // The learned team (policy/learned/torch_backend/learned_team.cpp) through the public API:
-// its recurrent state and its layers' state are reset per environment on OnEpisodeStart.
+// its recurrent state, its layers' state and its random streams are reset per environment on
+// OnEpisodeStart, and its team seed draws its robot-control commands.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -87,6 +88,44 @@ TEST(LearnedTeamTest, OnEpisodeStartResetsTheRecurrentStateOfThoseEnvsOnly) {
     // The replay is not trivially constant.
     EXPECT_GT(std::set<std::vector<int>>(first0.begin(), first0.end()).size(), 1u) << name;
   }
+  fs::remove_all(dir);
+}
+
+// The robot-control layer samples its commands from the team seed's streams: the same seed acts
+// the same, another seed otherwise (with the same networks, layouts and targets to start).
+TEST(LearnedTeamTest, TheTeamSeedDrawsTheRobotControlCommands) {
+  const model::Model m = tihdp_testing::MakeModel(3, 2, 1, 1, 200);
+  const fs::path dir = fs::temp_directory_path() /
+                       ("tihdp_learned_team_seed_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  TrainConfig c;
+  c.num_envs = 2;
+  c.minibatches = 1;
+  c.actor_hidden = {32, 32};
+  c.lstm_size = 16;
+  c.critic_hidden = {32};
+  MakeTrainer(m, c)->SavePolicy(dir / "policy.pt");
+  const auto run = [&](std::uint64_t team_seed) {
+    TeamSpec spec;
+    spec.name = "learned";
+    spec.policy_file = (dir / "policy.pt").string();
+    spec.seed = team_seed;
+    std::unique_ptr<TeamPolicy> team = MakeTeam(spec, m, 1);
+    sim::BatchState s(m, {.num_envs = 1, .seed = 5});
+    sim::ResetAll(m, s);
+    team->OnEpisodeStart(m, s, std::vector<int>{0});
+    sim::Actions act(s);
+    Trace trace;
+    for (int step = 0; step < 20; ++step) {
+      team->Act(m, s, act);
+      Record(*team, s, act, 0, 3, trace);
+      sim::Step(m, s, act, nullptr, {.auto_reset = false});
+    }
+    return trace;
+  };
+  const Trace a = run(1);
+  EXPECT_EQ(run(1), a);
+  EXPECT_NE(run(2), a);
   fs::remove_all(dir);
 }
 
