@@ -370,6 +370,15 @@ float PushPointDistance(const model::Model& model, const sim::BatchState& state,
 
 float PushShaping(const ObsConfig& config, float distance_before, float distance_after,
                   float dt_s, float gamma) {
+  // NaN fails both comparisons, so it is caught too.
+  if (!(gamma >= 0.0f && gamma <= 1.0f)) {
+    throw std::invalid_argument("PushShaping: gamma = " + std::to_string(gamma) +
+                                ": must lie in [0, 1]");
+  }
+  if (!(dt_s > 0.0f) || !std::isfinite(dt_s)) {
+    throw std::invalid_argument("PushShaping: dt_s = " + std::to_string(dt_s) +
+                                ": must be positive and finite");
+  }
   return config.push_shaping * (distance_before - gamma * distance_after) / dt_s;
 }
 

@@ -196,6 +196,7 @@ float PushPointDistance(const model::Model& model, const sim::BatchState& state,
                         int robot, int target);
 
 /// F above, with discount `gamma` (TrainConfig::gamma).
+/// @throws std::invalid_argument for gamma outside [0, 1] or dt_s not positive and finite.
 float PushShaping(const ObsConfig& config, float distance_before, float distance_after,
                   float dt_s, float gamma);
 

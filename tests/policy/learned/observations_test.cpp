@@ -506,6 +506,23 @@ TEST_F(RewardTest, PushShapingIsADiscountedPotentialDifference) {
   EXPECT_NEAR(DiscountedShaping(c, {0.4f, 2.0f, 1.0f, 0.0f, 0.1f}, g), ends, 1e-4f);
 }
 
+TEST_F(RewardTest, PushShapingRejectsADiscountOrStepThatIsNoneAndNamesIt) {
+  const ObsConfig c{.push_shaping = 2.0f};
+  for (float gamma : {-0.1f, 1.5f, std::numeric_limits<float>::quiet_NaN()}) {
+    try {
+      PushShaping(c, 1.0f, 0.9f, 0.1f, gamma);
+      ADD_FAILURE() << "gamma " << gamma << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("gamma"), std::string::npos) << e.what();
+    }
+  }
+  for (float dt : {0.0f, -0.1f, std::numeric_limits<float>::infinity()}) {
+    EXPECT_THROW(PushShaping(c, 1.0f, 0.9f, dt, 0.99f), std::invalid_argument) << dt;
+  }
+  EXPECT_NO_THROW(PushShaping(c, 1.0f, 0.9f, 0.1f, 0.0f));
+  EXPECT_NO_THROW(PushShaping(c, 1.0f, 0.9f, 0.1f, 1.0f));
+}
+
 // The regression of the gamma = 1 version: standing at the push point of an object that is
 // never delivered (d stays 0) must not earn more than delivering it, switching to a target
 // 2 m away (d jumps) and approaching that one to the same end point. Both earn the same.
