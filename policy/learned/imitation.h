@@ -18,8 +18,8 @@
 // object. A teacher that counted any contact as pushing did worse: training COR 0.22 against
 // 0.45 after 175 iterations on `train` (it requested and gave up while robots lined up); one
 // that also counted a robot driving into its target (in contact, heading within 60 degrees,
-// forward command) did not help either: warm-started from policies/tihdp, 0.602 against 0.621
-// over the same 58 iterations' layouts.
+// forward command) did not help either: warm-started from policies/tihdp_imitation, 0.602
+// against 0.621 over the same 58 iterations' layouts.
 #include <span>
 
 #include "model/model.h"

@@ -13,7 +13,7 @@
 // delivered 0.08-0.17 of the objects on `train` against 0.63, imitation.h). The draws come from
 // per-episode streams seeded from (TeamSpec::seed, the episode's seed) (policy/learned/sampling.h),
 // so an episode acts the same in any batch and on any thread. Measured on Table III with
-// policies/tihdp as shipped on 2026-12-21 (128 episodes per row): COR 0.656 / 0.629 / 0.406 /
+// policies/tihdp_imitation (128 episodes per row): COR 0.656 / 0.629 / 0.406 /
 // 0.525 sampled against 0.583 / 0.584 / 0.388 / 0.516 with the most likely command.
 #include <memory>
 
