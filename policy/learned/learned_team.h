@@ -12,9 +12,10 @@
 // likely one drops (the scripted push controller's continuous commands rounded to the nine
 // delivered 0.08-0.17 of the objects on `train` against 0.63, imitation.h). The draws come from
 // per-episode streams seeded from (TeamSpec::seed, the episode's seed) (policy/learned/sampling.h),
-// so an episode acts the same in any batch and on any thread. Measured on Table III with
-// policies/tihdp_imitation (128 episodes per row): COR 0.656 / 0.629 / 0.406 /
-// 0.525 sampled against 0.583 / 0.584 / 0.388 / 0.516 with the most likely command.
+// so an episode acts the same in any batch and on any thread. Measured on Table III (128
+// episodes per row), COR sampled against the most likely command: policies/tihdp 0.727 /
+// 0.703 / 0.567 / 0.608 against 0.625 / 0.566 / 0.472 / 0.530; policies/tihdp_imitation
+// 0.656 / 0.629 / 0.406 / 0.525 against 0.583 / 0.584 / 0.388 / 0.516.
 #include <memory>
 
 #include "model/model.h"
