@@ -32,6 +32,18 @@ void Record(TeamPolicy& team, const sim::BatchState& s, const sim::Actions& act,
   out.push_back(row);
 }
 
+// An untrained policy of small networks (its file is written in well under a second).
+TrainConfig SmallConfig(Method method) {
+  TrainConfig c;
+  c.method = method;
+  c.num_envs = 2;
+  c.minibatches = 1;
+  c.actor_hidden = {32, 32};
+  c.lstm_size = 16;
+  c.critic_hidden = {32};
+  return c;
+}
+
 // Env 1 is restarted (ResetEnvWithSeed to env 0's first episode + OnEpisodeStart({1})) after
 // K steps: its next K actions must replay env 0's first K exactly (the LSTM rows of env 1
 // start from zero again), while env 0 acts as in a run without the restart.
@@ -41,14 +53,7 @@ TEST(LearnedTeamTest, OnEpisodeStartResetsTheRecurrentStateOfThoseEnvsOnly) {
                        ("tihdp_learned_team_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   for (Method method : {Method::kTihdp, Method::kLocal}) {
-    TrainConfig c;
-    c.method = method;
-    c.num_envs = 2;
-    c.minibatches = 1;
-    c.actor_hidden = {32, 32};
-    c.lstm_size = 16;
-    c.critic_hidden = {32};
-    std::unique_ptr<Trainer> trainer = MakeTrainer(m, c);
+    std::unique_ptr<Trainer> trainer = MakeTrainer(m, SmallConfig(method));
     trainer->SavePolicy(dir / "policy.pt");
     TeamSpec spec;
     spec.name = "learned";
@@ -98,13 +103,7 @@ TEST(LearnedTeamTest, TheTeamSeedDrawsTheRobotControlCommands) {
   const fs::path dir = fs::temp_directory_path() /
                        ("tihdp_learned_team_seed_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  TrainConfig c;
-  c.num_envs = 2;
-  c.minibatches = 1;
-  c.actor_hidden = {32, 32};
-  c.lstm_size = 16;
-  c.critic_hidden = {32};
-  MakeTrainer(m, c)->SavePolicy(dir / "policy.pt");
+  MakeTrainer(m, SmallConfig(Method::kTihdp))->SavePolicy(dir / "policy.pt");
   const auto run = [&](std::uint64_t team_seed) {
     TeamSpec spec;
     spec.name = "learned";
