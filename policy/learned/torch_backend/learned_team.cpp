@@ -68,8 +68,7 @@ class LearnedTeam final : public TeamPolicy {
     // Robot control samples its command as in training (learned_team.h says why), from the
     // env's episode stream, robot by robot.
     const torch::Tensor probs =
-        torch::softmax(lg_lo.masked_fill(lo_mask_.slice(0, 0, rows) <= 0, -1e9), -1)
-            .contiguous();
+        nets::CategoricalProbabilities(lg_lo, lo_mask_.slice(0, 0, rows)).contiguous();
     const float* p = probs.data_ptr<float>();
     const auto width = static_cast<std::size_t>(probs.size(1));
     for (int e = 0; e < state.num_envs(); ++e) {

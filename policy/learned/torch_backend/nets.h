@@ -65,6 +65,9 @@ struct Dist {
 };
 Dist Evaluate(bool bernoulli, const torch::Tensor& logits, const torch::Tensor& mask,
               const torch::Tensor& actions);
+/// Categorical: the probabilities [B, A] of logits/mask [B, A] (masked categories 0), as
+/// Evaluate and Sample use them.
+torch::Tensor CategoricalProbabilities(const torch::Tensor& logits, const torch::Tensor& mask);
 /// Samples actions ([B, A] bits or [B, 1] index), or takes the mode if `deterministic`.
 torch::Tensor Sample(bool bernoulli, const torch::Tensor& logits, const torch::Tensor& mask,
                      bool deterministic, torch::Generator& gen);

@@ -106,6 +106,15 @@ torch::Tensor CriticImpl::forward(torch::Tensor x) {
   return head->forward(base->forward(x)).squeeze(-1);
 }
 
+namespace {
+
+// Masked categories get a logit so low that their probability is 0.
+torch::Tensor MaskedLogits(const torch::Tensor& logits, const torch::Tensor& mask) {
+  return logits.masked_fill(mask <= 0, -1e9);
+}
+
+}  // namespace
+
 Dist Evaluate(bool bernoulli, const torch::Tensor& logits, const torch::Tensor& mask,
               const torch::Tensor& actions) {
   if (bernoulli) {
@@ -117,8 +126,7 @@ Dist Evaluate(bool bernoulli, const torch::Tensor& logits, const torch::Tensor& 
     const torch::Tensor ent = -(p1 * lp1 + (1 - p1) * lp0) * mask;
     return {lp.sum(-1), ent.sum(-1)};
   }
-  const torch::Tensor masked = logits.masked_fill(mask <= 0, -1e9);
-  const torch::Tensor logp = torch::log_softmax(masked, -1);
+  const torch::Tensor logp = torch::log_softmax(MaskedLogits(logits, mask), -1);
   const torch::Tensor lp = logp.gather(-1, actions.to(torch::kLong)).squeeze(-1);
   const torch::Tensor ent = -(logp.exp() * logp * mask).sum(-1);
   return {lp, ent};
@@ -132,10 +140,13 @@ torch::Tensor Sample(bool bernoulli, const torch::Tensor& logits, const torch::T
     torch::Tensor a = deterministic ? (p > 0.5).to(torch::kFloat) : torch::bernoulli(p, gen);
     return (a * (mask > 0)).to(torch::kInt);
   }
-  const torch::Tensor masked = logits.masked_fill(mask <= 0, -1e9);
-  if (deterministic) return masked.argmax(-1, true).to(torch::kInt);
-  const torch::Tensor probs = torch::softmax(masked, -1);
-  return torch::multinomial(probs, 1, false, gen).to(torch::kInt);
+  if (deterministic) return MaskedLogits(logits, mask).argmax(-1, true).to(torch::kInt);
+  return torch::multinomial(CategoricalProbabilities(logits, mask), 1, false, gen)
+      .to(torch::kInt);
+}
+
+torch::Tensor CategoricalProbabilities(const torch::Tensor& logits, const torch::Tensor& mask) {
+  return torch::softmax(MaskedLogits(logits, mask), -1);
 }
 
 PolicyLoss ClippedSurrogate(const torch::Tensor& new_log_prob, const torch::Tensor& old_log_prob,
