@@ -77,7 +77,7 @@ endif()
 
 # Build provenance (commit, build type) recorded in results, reports and rollout headers. The
 # header is regenerated at every build but rewritten only when its content changes, so a new
-# commit recompiles the one file that includes it (sim/rollout_producer.cpp).
+# commit recompiles the one file that includes it (sim/provenance.cpp).
 set(TIHDP_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
 set(TIHDP_BUILD_INFO_H ${TIHDP_GENERATED_DIR}/tihdp_build_info.h)
 file(WRITE ${CMAKE_BINARY_DIR}/tihdp_build_info.cmake [=[

@@ -1,20 +1,24 @@
 # analysis/: one room (subfolder, library) per concern. Dependencies only downward:
-#   run        (episodes, metrics)            <- policy
-#   monitors   (runtime monitors, feeding)    <- run (its public RunEpisodes, for live checks)
+#   trace      (trace records, the observer interface, file formats, feeding from files) <- policy
+#   run        (episodes, metrics, the one driver of observers: fresh run or file) <- trace
+#   monitors   (runtime monitors: observers)  <- run
 #   proofs     (Z3 proofs of the priority layer) <- policy
 #   properties (RapidCheck property suite)    <- policy
 #   optimality (assignment, coalition ILP, time-extended plan, team sizes, oracle, gap) <- run
 #   collisions (FCL collision audit of rollouts) <- run
 #   specifications (STL safety specifications, robustness per episode) <- run
-# The room to come (falsification) joins the same way.
+#   falsification (search for violating starts) <- specifications
 function(tihdp_analysis_room name)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
   add_library(tihdp_analysis_${name} ${srcs})
   target_include_directories(tihdp_analysis_${name} PUBLIC ${PROJECT_SOURCE_DIR})
 endfunction()
 
+tihdp_analysis_room(trace)
+target_link_libraries(tihdp_analysis_trace PUBLIC tihdp_policy PRIVATE nlohmann_json::nlohmann_json)
+
 tihdp_analysis_room(run)
-target_link_libraries(tihdp_analysis_run PUBLIC tihdp_policy)
+target_link_libraries(tihdp_analysis_run PUBLIC tihdp_analysis_trace)
 
 tihdp_analysis_room(monitors)
 target_link_libraries(tihdp_analysis_monitors PUBLIC tihdp_analysis_run)
@@ -71,7 +75,8 @@ add_subdirectory(properties)
 
 # Everything above, for the layers that use all of analysis (reports, apps).
 add_library(tihdp_analysis INTERFACE)
-target_link_libraries(tihdp_analysis INTERFACE tihdp_analysis_run tihdp_analysis_monitors
+target_link_libraries(tihdp_analysis INTERFACE tihdp_analysis_trace tihdp_analysis_run
+                      tihdp_analysis_monitors
                       tihdp_analysis_proofs tihdp_analysis_optimality
                       tihdp_analysis_collisions tihdp_analysis_specifications
                       tihdp_analysis_falsification)

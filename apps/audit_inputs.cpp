@@ -88,7 +88,7 @@ std::optional<int> GuardRun(const char* prefix, const std::function<void()>& wor
   } catch (const Interrupted& e) {
     std::fprintf(stderr, "\n%sinterrupted: nothing written\n", prefix);
     return 128 + e.signal();
-  } catch (const sim::RolloutError& e) {
+  } catch (const analysis::trace::RolloutError& e) {
     std::fprintf(stderr, "%s%s\n", prefix, e.what());
     return 2;
   } catch (const model::SpecError& e) {

@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <functional>
+#include <memory>
+#include <type_traits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -18,8 +20,9 @@
 #include "apps/commands.h"
 #include "apps/interrupt.h"
 #include "apps/progress.h"
+#include "analysis/run/drive.h"
+#include "analysis/trace/jsonl.h"
 #include "model/error.h"
-#include "sim/rollout_io.h"
 
 namespace apps {
 
@@ -61,27 +64,33 @@ std::optional<AuditInputs> ResolveAuditInputs(const AuditInputArgs& args,
 /// one mapping every command that runs episodes shares.
 std::optional<int> GuardRun(const char* prefix, const std::function<void()>& work);
 
-/// Runs `file(path)` for every rollout and `fresh(model, spec, options)` for every (scenario,
-/// team), with a progress bar and Ctrl-C; bad input (a corrupt rollout, a bad scenario, an
-/// invalid record, named with its file) prints "<prefix><reason>". @return the results, or the
-/// exit code: 2 bad input, 1 a run that stopped ("<prefix>the run stopped: <reason>"),
-/// 128 + signal.
-template <typename Result>
-std::variant<std::vector<Result>, int> RunAudit(
-    const AuditInputArgs& args, const AuditInputs& in, const char* prefix, const std::string& what,
-    const std::function<Result(const std::string&)>& file,
-    const std::function<Result(const model::Model&, const policy::TeamSpec&, analysis::RunOptions)>& fresh) {
+/// Drives a fresh observer from `make()` over every rollout file and every fresh run of every
+/// (scenario, team) (analysis::Drive), with a progress bar and Ctrl-C, and collects each
+/// observer's Result(). A trace that stopped is an exit code: bad input (a corrupt rollout, a
+/// bad scenario, an invalid record, named with its file) prints "<prefix><reason>" and gives
+/// 2, a run that stopped "<prefix>the run stopped: <reason>" and 1; a trace without a single
+/// step record gives 2 (no evidence is not a pass). @return the results, or the exit code.
+template <typename Observer>
+auto RunAudit(const AuditInputArgs& args, const AuditInputs& in, const char* prefix,
+              const std::string& what, const std::function<std::unique_ptr<Observer>()>& make)
+    -> std::variant<std::vector<std::decay_t<decltype(make()->Result())>>, int> {
+  using Result = std::decay_t<decltype(make()->Result())>;
   const InterruptGuard interrupt;
   std::vector<Result> results;
+  const auto drive = [&](const analysis::TraceSource& source) {
+    const std::unique_ptr<Observer> observer = make();
+    const analysis::DriveResult r = analysis::Drive(source, {observer.get()});
+    analysis::trace::ThrowIfFailed(r.end);
+    if (r.end.steps == 0) {
+      throw analysis::trace::RolloutError(
+          r.source, 0, "holds no step records: nothing to audit (no evidence is not a pass)");
+    }
+    results.push_back(observer->Result());
+  };
   const std::optional<int> failed = GuardRun(prefix, [&] {
     for (const std::string& path : in.rollouts) {
       if (!args.quiet) std::fprintf(stderr, "%s %s ...\n", what.c_str(), path.c_str());
-      try {
-        results.push_back(file(path));
-      } catch (const std::invalid_argument& e) {  // a malformed record: name the file
-        const std::string why = e.what();
-        throw std::invalid_argument(why.rfind(path, 0) == 0 ? why : path + ": " + why);
-      }
+      drive(analysis::RecordedTrace{path, {}});
       interrupt.ThrowIfInterrupted();
     }
     for (const model::Model& m : in.models) {
@@ -92,7 +101,7 @@ std::variant<std::vector<Result>, int> RunAudit(
           interrupt.ThrowIfInterrupted();
           bar.Update(f);
         };
-        results.push_back(fresh(m, spec, o));
+        drive(analysis::FreshRun{&m, spec, o});
         bar.Finish();
       }
     }

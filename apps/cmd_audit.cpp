@@ -66,12 +66,9 @@ int RunOptimality(const OptimalityArgs& a) {
   gap.ilp.time_limit_s = a.ilp_time_limit;
   const std::optional<AuditInputs> in = ResolveAuditInputs(a.in, {"greedy", "prioritized", "oracle"}, kPrefix);
   if (!in || !JsonWritable(a.json, kPrefix)) return 2;
-  auto run = RunAudit<opt::GapReport>(
-      a.in, *in, kPrefix, "optimality",
-      [&](const std::string& path) { return opt::AnalyzeRolloutFile(path, gap); },
-      [&](const model::Model& m, const policy::TeamSpec& s, analysis::RunOptions o) {
-        return opt::AnalyzeTeam(m, s, std::move(o), gap);
-      });
+  auto run = RunAudit<opt::GapAnalyzer>(a.in, *in, kPrefix, "optimality", [&] {
+    return std::make_unique<opt::GapAnalyzer>(gap);
+  });
   if (const int* rc = std::get_if<int>(&run)) return *rc;
   const auto& results = std::get<std::vector<opt::GapReport>>(run);
   std::cout << reports::FormatGapSummary(results);
@@ -94,12 +91,9 @@ int RunCollisions(const CollisionArgs& a) {
   }
   const std::optional<AuditInputs> in = ResolveAuditInputs(a.in, {"greedy", "prioritized", "oracle"}, kPrefix);
   if (!in || !JsonWritable(a.json, kPrefix)) return 2;
-  auto run = RunAudit<col::CollisionReport>(
-      a.in, *in, kPrefix, "collisions",
-      [&](const std::string& path) { return col::AnalyzeRolloutFile(path, options); },
-      [&](const model::Model& m, const policy::TeamSpec& s, analysis::RunOptions o) {
-        return col::AnalyzeTeam(m, s, std::move(o), options);
-      });
+  auto run = RunAudit<col::CollisionAuditor>(a.in, *in, kPrefix, "collisions", [&] {
+    return std::make_unique<col::CollisionAuditor>(options);
+  });
   if (const int* rc = std::get_if<int>(&run)) return *rc;
   const auto& results = std::get<std::vector<col::CollisionReport>>(run);
   std::cout << reports::FormatCollisionSummary(results);
@@ -124,18 +118,15 @@ int RunSpecs(const SpecArgs& a) {
   }
   const std::optional<AuditInputs> in = ResolveAuditInputs(a.in, {"greedy", "prioritized", "oracle"}, kPrefix);
   if (!in || !JsonWritable(a.json, kPrefix)) return 2;
-  auto run = RunAudit<spec::SpecReport>(
-      a.in, *in, kPrefix, "specs",
-      [&](const std::string& path) { return spec::CheckRolloutFile(path, specs); },
-      [&](const model::Model& m, const policy::TeamSpec& s, analysis::RunOptions o) {
-        return spec::CheckTeam(m, s, std::move(o), specs);
-      });
+  auto run = RunAudit<spec::SpecificationChecker>(a.in, *in, kPrefix, "specs", [&] {
+    return std::make_unique<spec::SpecificationChecker>(specs);
+  });
   if (const int* rc = std::get_if<int>(&run)) return *rc;
   const auto& results = std::get<std::vector<spec::SpecReport>>(run);
   std::cout << reports::FormatSpecSummary(results);
   if (!WriteAuditJson(a.json, reports::SpecReportsToJson(results, {a.command, NowUtc()}), kPrefix)) return 2;
   for (const spec::SpecReport& r : results) {
-    if (r.total_violations() > 0) return 1;
+    if (!r.Passed()) return 1;
   }
   return 0;
 }

@@ -9,7 +9,8 @@
 #include <iostream>
 #include <memory>
 
-#include "analysis/monitors/feed.h"
+#include "analysis/monitors/monitors.h"
+#include "analysis/run/drive.h"
 #include "apps/commands.h"
 #include "apps/progress.h"
 #include "model/builtin_scenarios.h"
@@ -62,6 +63,27 @@ bool WriteText(const std::string& path, const std::string& text, const char* wha
     return false;
   }
   return true;
+}
+
+// One input through the monitors (analysis::Drive). What stops a trace after it began is in the
+// check's error (the monitors' results cover the records before it); an input that cannot be
+// opened or whose header or scenario is bad is a check with only that error.
+analysis::RolloutCheck CheckTrace(const analysis::TraceSource& source, analysis::MonitorSuite& suite) {
+  try {
+    analysis::Drive(source, {&suite});
+    return suite.Result();
+  } catch (const analysis::trace::RolloutError& e) {
+    analysis::RolloutCheck failed;
+    failed.source = e.source();
+    failed.error = e.what();
+    return failed;
+  } catch (const std::invalid_argument& e) {  // a fresh run that cannot start
+    analysis::RolloutCheck failed;
+    const auto* fresh = std::get_if<analysis::FreshRun>(&source);
+    failed.source = fresh ? analysis::FreshSource(*fresh->model, fresh->team, fresh->options.seed) : "";
+    failed.error = failed.source + ": " + e.what();
+    return failed;
+  }
 }
 
 int RunCheck(const CheckArgs& a) {
@@ -122,7 +144,9 @@ int RunCheck(const CheckArgs& a) {
   std::vector<analysis::RolloutCheck> checks;
   for (const std::string& path : a.files) {
     Progress bar("check " + std::filesystem::path(path).filename().string(), !a.quiet);
-    checks.push_back(analysis::CheckRolloutFile(path, *suite, [&bar](double f) { bar.Update(f); }));
+    analysis::trace::FeedOptions feed;
+    feed.progress = [&bar](double f) { bar.Update(f); };
+    checks.push_back(CheckTrace(analysis::RecordedTrace{path, feed}, *suite));
     bar.Finish();
     if (!checks.back().error.empty())
       std::fprintf(stderr, "%s%s\n", kPrefix, checks.back().error.c_str());
@@ -132,7 +156,7 @@ int RunCheck(const CheckArgs& a) {
         MakeRunOptions(a.episodes, a.seed, a.threads, a.batch);
     Progress bar("check " + label + " on " + model.spec.name, !a.quiet);
     o.progress = [&bar](double f) { bar.Update(f); };
-    checks.push_back(analysis::CheckFreshRollouts(model, spec, o, *suite));
+    checks.push_back(CheckTrace(analysis::FreshRun{&model, spec, o}, *suite));
     bar.Finish();
     if (!checks.back().error.empty())
       std::fprintf(stderr, "%s%s\n", kPrefix, checks.back().error.c_str());
@@ -173,7 +197,7 @@ void AddCheckCommand(CLI::App& app, const std::string& command_line, int* exit_c
       "  tihdp check run.jsonl --monitor I1 --monitor physics\n"
       "  tihdp check --policy runs/tihdp-1/policy.pt -s eval_3L2M1H_4R -n 4\n"
       "Exit codes: 0 every invariant held, 1 a violation, 2 bad input.");
-  cmd->add_option("files", args->files, "Rollout files (JSON Lines, sim/rollout_format.md)");
+  cmd->add_option("files", args->files, "Rollout files (JSON Lines, analysis/trace/format.md)");
   cmd->add_option("-t,--team", args->team,
                   "Check fresh rollouts of this team (default greedy when --scenario is given "
                   "without --policy)");

@@ -13,7 +13,7 @@
 #include "model/error.h"
 #include "reports/eval_report.h"
 #include "reports/output.h"
-#include "sim/rollout_producer.h"
+#include "sim/provenance.h"
 
 namespace apps {
 namespace {
@@ -129,7 +129,7 @@ int RunEval(const EvalArgs& a) {
       std::cout << "  " << r.scenario << " / " << r.Column() << ": " << r.layout_fallbacks << "\n";
     }
   }
-  reports::EvalMeta meta{a.command, a.seed, a.episodes, NowUtc(), sim::ThisProducer()};
+  reports::EvalMeta meta{a.command, a.seed, a.episodes, NowUtc(), sim::ThisBuild()};
   std::vector<std::string> paths;
   try {
     paths = reports::WriteEvalReport(a.out, rows, meta);

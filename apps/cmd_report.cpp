@@ -15,10 +15,11 @@
 
 #include "analysis/collisions/audit.h"
 #include "analysis/falsification/falsifier.h"
-#include "analysis/monitors/feed.h"
+#include "analysis/monitors/monitors.h"
 #include "analysis/optimality/gap.h"
 #include "analysis/proofs/priority_proofs.h"
-#include "analysis/run/observers.h"
+#include "analysis/run/drive.h"
+#include "analysis/trace/observers.h"
 #include "analysis/specifications/checker.h"
 #include "apps/audit_inputs.h"
 #include "model/builtin_scenarios.h"
@@ -26,7 +27,7 @@
 #include "reports/output.h"
 #include "reports/report_document.h"
 #include "reports/report_html.h"
-#include "sim/rollout_producer.h"
+#include "sim/provenance.h"
 
 namespace apps {
 namespace {
@@ -152,7 +153,7 @@ int RunReport(ReportArgs& a) {
     return 2;
   }
   reports::ReportInputs in;
-  in.meta = {a.command, NowUtc(), sim::ThisProducer().tool + " (" + sim::ThisProducer().commit + ")",
+  in.meta = {a.command, NowUtc(), sim::ThisBuild().tool + " (" + sim::ThisBuild().commit + ")",
              a.episodes, a.seed};
   in.candidate = candidate.label;
   for (const model::Model& m : models) in.scenarios.push_back(m.spec.name);
@@ -195,35 +196,31 @@ int RunReport(ReportArgs& a) {
             continue;
           }
         }
-        analysis::optimality::GapAnalyzer gap(m, {});
-        analysis::collisions::CollisionAuditor collisions(m, {});
-        analysis::specifications::SpecificationChecker checker(m, specs);
-        analysis::EpisodeRecorder recorder(mi == 0 ? std::set<int>{0} : std::set<int>{}, 2);
-        analysis::FanOut fan({&gap, &collisions, &checker, &recorder});
+        analysis::optimality::GapAnalyzer gap({});
+        analysis::collisions::CollisionAuditor collisions({});
+        analysis::specifications::SpecificationChecker checker(specs);
+        analysis::trace::EpisodeRecorder recorder(mi == 0 ? std::set<int>{0} : std::set<int>{}, 2);
+        analysis::MonitorSuite suite;
+        std::vector<analysis::trace::TraceObserver*> observers{&gap, &collisions, &checker, &recorder};
+        if (t.candidate) observers.push_back(&suite);  // the runtime monitors watch the candidate
         Progress bar(m.spec.name + " / " + row.Column(), !a.quiet);
         analysis::RunOptions o = MakeRunOptions(a.episodes, a.seed, a.threads, a.batch);
         o.progress = [&bar, &interrupt](double f) {
           interrupt.ThrowIfInterrupted();
           bar.Update(f);
         };
-        o.observer = &fan;
-        analysis::RunResult run;
-        if (t.candidate) {
-          analysis::MonitorSuite suite;
-          cell.monitors = analysis::CheckFreshRollouts(m, t.spec, o, suite, &run);
-          if (!cell.monitors->error.empty()) throw std::runtime_error(cell.monitors->error);
-        } else {
-          run = analysis::RunEpisodes(m, t.spec, o);
-        }
+        const analysis::DriveResult driven = analysis::Drive(analysis::FreshRun{&m, t.spec, o}, observers);
+        analysis::trace::ThrowIfFailed(driven.end);
+        const analysis::RunResult& run = *driven.run;
         bar.Finish();
+        if (t.candidate) cell.monitors = suite.Result();
         row.metrics = analysis::ComputeMetrics(run.outcomes);
         row.wall_seconds = run.wall_seconds;
         row.layout_fallbacks = run.layout_fallbacks;
-        cell.gap = gap.Finish();
-        cell.collisions = collisions.Finish();
-        cell.collisions->scenario = m.spec.name;
-        cell.specs = checker.Finish();
-        for (sim::Episode& e : recorder.Episodes()) {
+        cell.gap = gap.Result();
+        cell.collisions = collisions.Result();
+        cell.specs = checker.Result();
+        for (analysis::trace::Episode& e : recorder.Episodes()) {
           in.trajectories.push_back({m.spec.name, row.Column(), m.control_dt_s, m.arena_half_extent_m,
                                      m.robot_radius_m, m.object_radius_m, m.goal_radius_m,
                                      m.episode_steps, std::move(e)});

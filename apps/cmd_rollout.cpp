@@ -1,5 +1,5 @@
 // `tihdp rollout`: run episodes of a team on a scenario and write every step to a rollout
-// file (sim/rollout_format.md).
+// file (analysis/trace/format.md).
 
 #include <cstdio>
 #include <iostream>
@@ -12,7 +12,7 @@
 #include "model/builtin_scenarios.h"
 #include "model/error.h"
 #include "reports/output.h"
-#include "sim/record.h"
+#include "analysis/trace/observers.h"
 
 namespace apps {
 namespace {
@@ -76,21 +76,17 @@ int RunRollout(const RolloutArgs& a) {
   const InterruptGuard interrupt;
   try {
     reports::StreamedFile file(path);
-    sim::RolloutHeader header = sim::MakeRolloutHeader(m);
-    header.team = policy::ToRolloutTeam(*spec);
-    header.seed = a.seed;
-    sim::RolloutWriter writer(file.stream(), header);
+    analysis::trace::TraceWriter writer(file.stream());
     Progress bar("rollout " + m.spec.name + " / " + name, !a.quiet);
     analysis::RunOptions o =
         MakeRunOptions(a.episodes, a.seed, a.threads, analysis::RunOptions{}.max_batch);
-    o.writer = &writer;
+    o.observer = &writer;
     o.progress = [&bar, &interrupt](double f) {
       interrupt.ThrowIfInterrupted();
       bar.Update(f);
     };
     const analysis::RunResult r = analysis::RunEpisodes(m, *spec, o);
     bar.Finish();
-    writer.Flush();
     file.Commit();
     const analysis::TransportMetrics metrics = analysis::ComputeMetrics(r.outcomes);
     std::printf("%d episode(s) of %s on %s: COR %.3f, TOCR %.3f, layout fallbacks %lld\n",

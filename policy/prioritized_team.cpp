@@ -178,7 +178,7 @@ void PrioritizedTeam::Act(const model::Model& m, const sim::BatchState& s, sim::
   }
 }
 
-void PrioritizedTeam::GetInternals(int env, int robot, sim::RobotInternals& out) const {
+void PrioritizedTeam::GetInternals(int env, int robot, policy::RobotInternals& out) const {
   const std::size_t k = Index(env, robot);
   out.priority.assign(&phi_[k * num_objects_], &phi_[k * num_objects_] + num_objects_);
   out.target = target_[k];

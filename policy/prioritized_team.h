@@ -45,7 +45,7 @@ class PrioritizedTeam final : public TeamPolicy {
   void Act(const model::Model& model, const sim::BatchState& state, sim::Actions& actions) override;
   int Target(int env, int robot) const override { return target_[Index(env, robot)]; }
   bool HasInternals() const override { return true; }
-  void GetInternals(int env, int robot, sim::RobotInternals& out) const override;
+  void GetInternals(int env, int robot, policy::RobotInternals& out) const override;
   /// The higher layer's commands of the last Act mapped onto object ids (cbar_i, M values in
   /// {-1, 0, 1}: 0 for an object out of its K-nearest view), e.g. to label the slots of a
   /// learned higher layer that imitates this team (policy/learned/imitation.h).

@@ -9,10 +9,10 @@
 #include <vector>
 
 #include "model/model.h"
+#include "policy/internals.h"
 #include "policy/priority_layer.h"
 #include "sim/actions.h"
 #include "sim/batch_state.h"
-#include "sim/rollout.h"
 
 // TeamSpec, the table of team names and MakeTeam: policy/team_spec.h.
 #include "policy/team_spec.h"
@@ -47,8 +47,8 @@ class TeamPolicy {
   virtual bool HasInternals() const { return false; }
 
   /// Policy internals of one robot after the last Act, for rollouts and monitors.
-  virtual void GetInternals(int env, int robot, sim::RobotInternals& out) const {
-    out = sim::RobotInternals{};
+  virtual void GetInternals(int env, int robot, policy::RobotInternals& out) const {
+    out = policy::RobotInternals{};
     out.target = Target(env, robot);
   }
 };

@@ -2,8 +2,9 @@
 // One description of a team, from the command line to the rollout header (MuJoCo's mjSpec for
 // teams): which team, its seed, its priority-layer settings, and (for the learned policies of
 // the next issues) the policy file it loads. A spec is validated once (ValidateTeamSpec), built
-// into a team once (MakeTeam), and recorded whole in every rollout it produces (ToRolloutTeam),
-// so that a file tells exactly which team acted, a `--no-com` run included.
+// into a team once (MakeTeam), and recorded whole in every rollout it produces (the trace
+// header, analysis/trace/rollout.h, holds the spec itself), so that a file tells exactly which
+// team acted, a `--no-com` run included.
 //
 // The known teams are one table (TeamKinds): names are checked there and nowhere else.
 
@@ -16,7 +17,6 @@
 
 #include "model/model.h"
 #include "policy/priority_layer.h"
-#include "sim/rollout.h"
 
 namespace policy {
 
@@ -67,10 +67,6 @@ void ValidateTeamSpec(const TeamSpec& spec);
 ///   knows weights (TeamKind::knows_weights: analysis::optimality::MakeAnyTeam builds those).
 std::unique_ptr<TeamPolicy> MakeTeam(const TeamSpec& spec, const model::Model& model,
                                      int num_envs);
-
-/// The spec as rollout headers record it (the priority settings only for teams with a layer).
-/// @pre ValidateTeamSpec(spec) passes.
-sim::RolloutTeam ToRolloutTeam(const TeamSpec& spec);
 
 /// One line for terminals and reports: "prioritized (projected, k_phi 0.1, communication off)".
 std::string Describe(const TeamSpec& spec);

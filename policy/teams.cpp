@@ -103,19 +103,6 @@ std::unique_ptr<TeamPolicy> MakeTeam(const TeamSpec& spec, const model::Model& m
   throw std::logic_error("MakeTeam: no constructor for team '" + spec.name + "'");
 }
 
-sim::RolloutTeam ToRolloutTeam(const TeamSpec& spec) {
-  sim::RolloutTeam t;
-  t.name = spec.name;
-  t.seed = spec.seed;
-  t.policy_file = spec.policy_file;
-  const TeamKind* kind = FindTeamKind(spec.name);
-  if (kind != nullptr && kind->priority_layer) {
-    t.priority = sim::RolloutPriority{std::string(ToString(spec.priority.variant)),
-                                      spec.priority.k_phi, spec.priority.communication};
-  }
-  return t;
-}
-
 std::string Describe(const TeamSpec& spec) {
   std::string s = spec.name;
   const TeamKind* kind = FindTeamKind(spec.name);

@@ -25,9 +25,10 @@ std::string Plural(long long n, const char* word) {
 }
 
 std::string VerdictLine(const std::vector<RolloutCheck>& checks) {
-  long long violations = 0, violated_monitors = 0, errors = 0;
+  long long violations = 0, violated_monitors = 0, errors = 0, empty = 0;
   for (const RolloutCheck& c : checks) {
     errors += !c.error.empty();
+    empty += c.error.empty() && c.steps == 0;
     for (const MonitorResult& m : c.monitors) {
       violations += m.violations;
       violated_monitors += m.violations > 0;
@@ -41,6 +42,10 @@ std::string VerdictLine(const std::vector<RolloutCheck>& checks) {
   if (errors > 0) {
     line += std::string(line.empty() ? "BAD INPUT: " : "; bad input: ") + Plural(errors, "input") +
             " could not be read completely";
+  }
+  if (empty > 0) {
+    line += std::string(line.empty() ? "BAD INPUT: " : "; bad input: ") + Plural(empty, "input") +
+            " without a single step record (no evidence is not a pass)";
   }
   return line.empty()
              ? "PASS: no violations in " + Plural(static_cast<long long>(checks.size()), "input")
@@ -60,7 +65,8 @@ std::string Short(const Violation& v) {
 CheckVerdict Verdict(const std::vector<RolloutCheck>& checks) {
   bool violated = false;
   for (const RolloutCheck& c : checks) {
-    if (!c.error.empty()) return CheckVerdict::kBadInput;
+    // No step records: nothing was checked, and no evidence is not a pass.
+    if (!c.error.empty() || c.steps == 0) return CheckVerdict::kBadInput;
     violated = violated || c.TotalViolations() > 0;
   }
   return violated ? CheckVerdict::kViolated : CheckVerdict::kPassed;

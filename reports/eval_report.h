@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "analysis/run/metrics.h"
-#include "sim/rollout.h"
+#include "analysis/trace/rollout.h"
 
 namespace reports {
 
@@ -39,7 +39,7 @@ struct EvalMeta {
   std::uint64_t seed = 0;
   int episodes = 0;
   std::string date_utc;     ///< ISO 8601.
-  sim::RolloutProducer producer;  ///< Version, commit, build type, CPU model.
+  sim::Provenance producer;  ///< Version, commit, build type, CPU model.
 };
 
 /// Fixed-width table for a terminal: one block of two rows (COR, TOCR) per scenario, one

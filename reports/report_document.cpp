@@ -211,7 +211,7 @@ json CurvesJson(const ReportInputs& in) {
 json TrajectoriesJson(const ReportInputs& in) {
   json out = json::array();
   for (const ReportTrajectory& tr : in.trajectories) {
-    const sim::Episode& e = tr.episode;
+    const analysis::trace::Episode& e = tr.episode;
     const int N = e.steps.empty() ? 0 : static_cast<int>(e.steps[0].robots.size());
     const int M = static_cast<int>(e.info.classes.size());
     json objects = json::array();
@@ -223,14 +223,14 @@ json TrajectoriesJson(const ReportInputs& in) {
                          {"goal_y", e.info.goal_y.at(l)}});
     }
     json robots_f = json::array(), objects_f = json::array();
-    for (const sim::StepRecord& s : e.steps) {
+    for (const analysis::trace::StepRecord& s : e.steps) {
       const double time = s.t * tr.dt_s;
       for (int i = 0; i < N; ++i) {
-        const sim::RobotFrame& r = s.robots[i];
+        const analysis::trace::RobotFrame& r = s.robots[i];
         int target = -1;
         json priority = nullptr;
         if (!s.internals.empty()) {
-          const sim::RobotInternals& q = s.internals[i];
+          const policy::RobotInternals& q = s.internals[i];
           target = q.target;
           if (target >= 0 && static_cast<std::size_t>(target) < q.priority.size()) {
             priority = Num(q.priority[target]);
@@ -240,7 +240,7 @@ json TrajectoriesJson(const ReportInputs& in) {
                             {"theta", r.theta}, {"target", target}, {"priority", priority}});
       }
       for (int l = 0; l < M; ++l) {
-        const sim::ObjectFrame& o = s.objects[l];
+        const analysis::trace::ObjectFrame& o = s.objects[l];
         objects_f.push_back({{"t", s.t}, {"time_s", time}, {"object", l}, {"x", o.x}, {"y", o.y},
                              {"delivered", o.delivered}});
       }
@@ -318,9 +318,10 @@ json CollisionsJson(const ReportInputs& in) {
                         {"relative_speed_mps", Num(e.relative_speed_mps)},
                         {"severity", col::ToString(e.severity)}});
     }
-    // Minimum over episodes per frame and pair class, every 5th frame (enough for a curve).
+    // Minimum over episodes per frame and pair class (the audit's profile covers every
+    // episode), every 5th frame (enough for a curve).
     std::map<int, std::array<double, col::kNumPairClasses>> by_t;
-    for (const col::ClearanceSeries& s : r.series) {
+    for (const col::ClearanceSeries& s : {r.profile}) {
       for (std::size_t k = 0; k < s.t.size(); ++k) {
         if (s.t[k] % 5 != 0) continue;
         auto [it, fresh] = by_t.try_emplace(s.t[k]);

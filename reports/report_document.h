@@ -15,7 +15,7 @@
 #include "analysis/proofs/priority_proofs.h"
 #include "analysis/specifications/checker.h"
 #include "reports/eval_report.h"
-#include "sim/rollout.h"
+#include "analysis/trace/rollout.h"
 
 namespace reports {
 
@@ -57,7 +57,7 @@ struct ReportTrajectory {
   double dt_s = 0.1, arena_half_extent_m = 4, robot_radius_m = 0.16, object_radius_m = 0.15;
   double goal_radius_m = 0.1;
   int episode_steps = 0;
-  sim::Episode episode;  ///< Possibly subsampled records.
+  analysis::trace::Episode episode;  ///< Possibly subsampled records.
 };
 
 struct ReportFalsification {

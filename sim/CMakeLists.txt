@@ -2,7 +2,7 @@ file(GLOB TIHDP_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp 
 list(REMOVE_ITEM TIHDP_SIM_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cpu_check.cpp)
 add_library(tihdp_sim ${TIHDP_SIM_SOURCES})
 target_include_directories(tihdp_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(tihdp_sim PUBLIC tihdp_model Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(tihdp_sim PUBLIC tihdp_model Threads::Threads)
 # kLanes (sim/batch_state.h) must be the same in every translation unit that sees it.
 target_compile_definitions(tihdp_sim PUBLIC TIHDP_LANES=${TIHDP_LANES})
 # The hot loops are written per lane and rely on the auto-vectorizer.

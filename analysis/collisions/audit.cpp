@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "analysis/collisions/detail/fcl_world.h"
+#include "policy/team_spec.h"
 
 namespace analysis::collisions {
 
@@ -47,14 +48,31 @@ struct PairState {
 
 struct CollisionAuditor::Impl {
   struct Open {
-    sim::EpisodeInfo info;
+    analysis::trace::EpisodeInfo info;
     std::vector<PairState> pairs;
     int last_t = -1;
     std::vector<Pose2> robots, objects;  // previous frame
     std::vector<int> targets;            // previous frame's, -1: none
     std::vector<double> d;               // previous frame's signed distance per pair
+    bool keep_series = false;            // one of the first max_series_episodes episodes
     ClearanceSeries series;
   };
+
+  // The profile (min over episodes per frame), its frames in increasing t.
+  void AddToProfile(int t, const std::array<double, kNumPairClasses>& class_min) {
+    ClearanceSeries& p = report.profile;
+    auto it = std::lower_bound(p.t.begin(), p.t.end(), t);
+    const auto k = static_cast<std::size_t>(it - p.t.begin());
+    if (it == p.t.end() || *it != t) {
+      p.t.insert(it, t);
+      for (int c = 0; c < kNumPairClasses; ++c) {
+        p.min_clearance_m[c].insert(p.min_clearance_m[c].begin() + static_cast<long>(k), kInf);
+      }
+    }
+    for (int c = 0; c < kNumPairClasses; ++c) {
+      p.min_clearance_m[c][k] = std::min(p.min_clearance_m[c][k], class_min[c]);
+    }
+  }
 
   const model::Model& model;
   CollisionOptions o;
@@ -65,6 +83,7 @@ struct CollisionAuditor::Impl {
   CollisionReport report;
   std::map<std::pair<int, int>, Open> open;
   long long dropped = 0;
+  int series_begun = 0;
   bool warned_no_targets = false;
   std::vector<detail::PairDistance> pairs, disc_pairs;
 
@@ -115,7 +134,7 @@ struct CollisionAuditor::Impl {
   }
 
   // Closing speed (m/s) along the line of centres, or towards the wall.
-  double ClosingSpeed(int a, int b, const sim::StepRecord& s) const {
+  double ClosingSpeed(int a, int b, const analysis::trace::StepRecord& s) const {
     const auto vel = [&](int e) -> std::pair<double, double> {
       if (e < N) return {s.robots[e].vx, s.robots[e].vy};
       return {s.objects[e - N].vx, s.objects[e - N].vy};
@@ -166,7 +185,7 @@ struct CollisionAuditor::Impl {
     st.near_open = st.near_touched = false;
   }
 
-  void Validate(const Open& ep, int env, int episode, const sim::StepRecord& s) const {
+  void Validate(const Open& ep, int env, int episode, const analysis::trace::StepRecord& s) const {
     const std::string where = Where(env, episode, s.t);
     if (static_cast<int>(s.robots.size()) != N || static_cast<int>(s.objects.size()) != M) {
       throw std::invalid_argument(where + ": " + std::to_string(s.robots.size()) + " robots and " +
@@ -191,11 +210,11 @@ struct CollisionAuditor::Impl {
       }
     };
     for (int i = 0; i < N; ++i) {
-      const sim::RobotFrame& r = s.robots[i];
+      const analysis::trace::RobotFrame& r = s.robots[i];
       finite(Name(i), r.x, r.y, r.theta, r.vx, r.vy);
     }
     for (int l = 0; l < M; ++l) {
-      const sim::ObjectFrame& b = s.objects[l];
+      const analysis::trace::ObjectFrame& b = s.objects[l];
       finite(Name(N + l), b.x, b.y, b.theta, b.vx, b.vy);
     }
     for (int i = 0; i < static_cast<int>(s.internals.size()); ++i) {
@@ -273,10 +292,10 @@ struct CollisionAuditor::Impl {
     return 2;
   }
 
-  void Frame(Open& ep, int env, const sim::StepRecord& s);
+  void Frame(Open& ep, int env, const analysis::trace::StepRecord& s);
 };
 
-void CollisionAuditor::Impl::Frame(Open& ep, int env, const sim::StepRecord& s) {
+void CollisionAuditor::Impl::Frame(Open& ep, int env, const analysis::trace::StepRecord& s) {
   const int t = s.t;
   std::vector<Pose2> r(N), ob(M);
   for (int i = 0; i < N; ++i) r[i] = {s.robots[i].x, s.robots[i].y, s.robots[i].theta};
@@ -436,8 +455,11 @@ void CollisionAuditor::Impl::Frame(Open& ep, int env, const sim::StepRecord& s) 
       }
     }
   }
-  ep.series.t.push_back(t);
-  for (int c = 0; c < kNumPairClasses; ++c) ep.series.min_clearance_m[c].push_back(class_min[c]);
+  if (ep.keep_series) {
+    ep.series.t.push_back(t);
+    for (int c = 0; c < kNumPairClasses; ++c) ep.series.min_clearance_m[c].push_back(class_min[c]);
+  }
+  AddToProfile(t, class_min);
   ep.last_t = t;
   ep.robots = std::move(r);
   ep.objects = std::move(ob);
@@ -448,7 +470,7 @@ void CollisionAuditor::Impl::Frame(Open& ep, int env, const sim::StepRecord& s) 
 
 namespace {
 
-detail::WorldGeometry Geometry(const model::Model& m, const CollisionOptions& o) {
+void CheckOptions(const CollisionOptions& o) {
   const auto bad = [](const std::string& field, double v, const std::string& why) {
     throw std::invalid_argument("collision options: " + field + " = " + std::to_string(v) + ": " + why);
   };
@@ -463,6 +485,10 @@ detail::WorldGeometry Geometry(const model::Model& m, const CollisionOptions& o)
     bad("broadphase_margin_m", o.broadphase_margin_m, "must be finite and >= near_miss_m");
   }
   if (o.max_events < 0) bad("max_events", o.max_events, "must be >= 0");
+  if (o.max_series_episodes < 0) bad("max_series_episodes", o.max_series_episodes, "must be >= 0");
+}
+
+detail::WorldGeometry Geometry(const model::Model& m, const CollisionOptions& o) {
   detail::WorldGeometry g;
   g.robots = m.num_robots;
   g.objects = m.num_objects;
@@ -477,19 +503,32 @@ detail::WorldGeometry Geometry(const model::Model& m, const CollisionOptions& o)
 
 }  // namespace
 
-CollisionAuditor::CollisionAuditor(const model::Model& model, CollisionOptions options)
-    : impl_(std::make_unique<Impl>(model, options, Geometry(model, options))) {
-  CollisionReport& r = impl_->report;
-  r.scenario = model.spec.name;
-  r.footprint = options.footprint;
-  r.options = options;
-  r.summary.min_clearance_m.fill(kInf);
+CollisionAuditor::CollisionAuditor(CollisionOptions options) : options_(options) {
+  CheckOptions(options_);
 }
 
 CollisionAuditor::~CollisionAuditor() = default;
 
-void CollisionAuditor::BeginEpisode(const sim::EpisodeInfo& info) {
-  Impl& w = *impl_;
+void CollisionAuditor::BeginTrace(const trace::RolloutHeader& header, const model::Model& model,
+                                  const std::string& source) {
+  impl_ = std::make_unique<Impl>(model, options_, Geometry(model, options_));
+  CollisionReport& r = impl_->report;
+  r.scenario = model.spec.name;
+  r.team = policy::Describe(header.team);
+  r.source = source;
+  r.footprint = options_.footprint;
+  r.options = options_;
+  r.summary.min_clearance_m.fill(kInf);
+  has_result_ = false;
+}
+
+CollisionAuditor::Impl& CollisionAuditor::Active(const char* what) {
+  if (!impl_) throw std::logic_error(std::string("CollisionAuditor::") + what + " outside a trace");
+  return *impl_;
+}
+
+void CollisionAuditor::BeginEpisode(const analysis::trace::EpisodeInfo& info, std::int64_t) {
+  Impl& w = Active("BeginEpisode");
   if (w.open.count({info.env, info.episode})) {
     throw std::invalid_argument("episode " + std::to_string(info.episode) + " (env " +
                                 std::to_string(info.env) + "): begun twice");
@@ -497,13 +536,16 @@ void CollisionAuditor::BeginEpisode(const sim::EpisodeInfo& info) {
   Impl::Open ep;
   ep.info = info;
   ep.pairs.resize(static_cast<std::size_t>(w.P) * w.P);
+  ep.keep_series = w.series_begun < w.o.max_series_episodes;
+  w.series_begun += ep.keep_series;
   ep.series.episode = info.episode;
   ep.series.env = info.env;
   w.open[{info.env, info.episode}] = std::move(ep);
 }
 
-void CollisionAuditor::Step(int env, int episode, const sim::StepRecord& step) {
-  Impl& w = *impl_;
+void CollisionAuditor::Step(int env, int episode, const analysis::trace::StepRecord& step,
+                            std::int64_t) {
+  Impl& w = Active("Step");
   const auto it = w.open.find({env, episode});
   if (it == w.open.end()) {
     throw std::invalid_argument(Where(env, episode, step.t) + ": step of an episode never begun");
@@ -512,31 +554,38 @@ void CollisionAuditor::Step(int env, int episode, const sim::StepRecord& step) {
   w.Frame(it->second, env, step);
 }
 
-void CollisionAuditor::EndEpisode(int env, int episode, int) {
-  Impl& w = *impl_;
+void CollisionAuditor::EndEpisode(int env, int episode, int, std::int64_t) {
+  Impl& w = Active("EndEpisode");
   const auto it = w.open.find({env, episode});
   if (it == w.open.end()) {
     throw std::invalid_argument("episode " + std::to_string(episode) + " (env " + std::to_string(env) +
                                 "): ended but never begun");
   }
   for (PairState& st : it->second.pairs) w.FlushNear(st);
-  w.report.series.push_back(std::move(it->second.series));
+  if (it->second.keep_series) w.report.series.push_back(std::move(it->second.series));
   ++w.report.summary.episodes;
   w.open.erase(it);
 }
 
-CollisionReport CollisionAuditor::Finish() {
-  Impl& w = *impl_;
+void CollisionAuditor::EndTrace(const trace::TraceEnd& end) {
+  Impl& w = Active("EndTrace");
   while (!w.open.empty()) {
     const auto [env, episode] = w.open.begin()->first;
     w.report.warnings.push_back("episode " + std::to_string(episode) + " (env " + std::to_string(env) +
                                 ") incomplete: audited up to its last record");
-    EndEpisode(env, episode, 0);
+    EndEpisode(env, episode, 0, 0);
   }
   CollisionReport& r = w.report;
+  r.warnings.insert(r.warnings.begin(), end.warnings.begin(), end.warnings.end());
+  r.error = end.error;
   if (w.dropped > 0) {
     r.warnings.push_back(std::to_string(w.dropped) + " events beyond max_events = " +
                          std::to_string(w.o.max_events) + " not kept (counted in the summary)");
+  }
+  if (r.summary.episodes > static_cast<int>(r.series.size())) {
+    r.warnings.push_back("clearance series kept for the first " + std::to_string(r.series.size()) +
+                         " of " + std::to_string(r.summary.episodes) +
+                         " episodes (max_series_episodes); the profile and the summary cover all");
   }
   std::stable_sort(r.events.begin(), r.events.end(), [](const CollisionEvent& a, const CollisionEvent& b) {
     if (a.episode != b.episode) return a.episode < b.episode;
@@ -545,14 +594,19 @@ CollisionReport CollisionAuditor::Finish() {
   std::stable_sort(r.series.begin(), r.series.end(),
                    [](const ClearanceSeries& a, const ClearanceSeries& b) { return a.episode < b.episode; });
   r.summary.min_clearance_m.fill(kInf);
-  for (const ClearanceSeries& s : r.series) {
-    for (int c = 0; c < kNumPairClasses; ++c) {
-      for (double v : s.min_clearance_m[c]) {
-        r.summary.min_clearance_m[c] = std::min(r.summary.min_clearance_m[c], v);
-      }
+  for (int c = 0; c < kNumPairClasses; ++c) {
+    for (double v : r.profile.min_clearance_m[c]) {
+      r.summary.min_clearance_m[c] = std::min(r.summary.min_clearance_m[c], v);
     }
   }
-  return r;
+  result_ = std::move(r);
+  has_result_ = true;
+  impl_.reset();
+}
+
+const CollisionReport& CollisionAuditor::Result() const {
+  if (!has_result_) throw std::logic_error("CollisionAuditor::Result before a trace ended");
+  return result_;
 }
 
 }  // namespace analysis::collisions

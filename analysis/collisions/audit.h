@@ -22,8 +22,11 @@
 // radius) are cross-checked against FCL's for every pair FCL computes on the disc geometry;
 // disagreements beyond 1e-6 m and FCL exceptions (caught per pair) are findings of their own.
 //
-// Input is the record stream of a run (analysis::RunObserver): a fresh run and a rollout file
-// of the same episodes give the same report.
+// The auditor is a trace observer (analysis/trace/observer.h), fed by analysis::Drive: a fresh
+// run and a rollout file of the same episodes give the same report. Memory stays flat in the
+// number of episodes but for what the report keeps: events (up to max_events), the per-episode
+// clearance series of the first max_series_episodes episodes, and the profile (one value per
+// frame and pair class, over all episodes).
 
 #include <array>
 #include <limits>
@@ -33,9 +36,9 @@
 #include <utility>
 #include <vector>
 
-#include "analysis/run/runner.h"
+#include "analysis/trace/observer.h"
+#include "analysis/trace/rollout.h"
 #include "model/model.h"
-#include "sim/rollout.h"
 
 namespace analysis::collisions {
 
@@ -59,6 +62,9 @@ struct CollisionOptions {
   bool ccd = true;  ///< Continuous collision between consecutive frames.
   /// Events kept in the report (counts go on beyond it, with a warning).
   int max_events = 10000;
+  /// Episodes whose whole clearance series the report keeps (the first ones begun; each is
+  /// about 18 KB for 400 steps). The profile covers every episode whatever this is.
+  int max_series_episodes = 64;
 };
 
 enum class EventKind {
@@ -137,53 +143,60 @@ struct CollisionSummary {
 };
 
 struct CollisionReport {
-  std::string scenario, team, source;
+  std::string scenario;
+  std::string team;    ///< policy::Describe of the header's team spec.
+  std::string source;  ///< The rollout file, or analysis::FreshSource of a fresh run.
   Footprint footprint = Footprint::kDisc;
   CollisionOptions options;
   std::vector<CollisionEvent> events;    ///< In (episode, time) order.
-  std::vector<ClearanceSeries> series;   ///< In episode order.
+  /// The first CollisionOptions::max_series_episodes episodes, in episode order.
+  std::vector<ClearanceSeries> series;
+  /// Per frame t, the smallest clearance of each pair class over all episodes (episode, env:
+  /// 0); what the report plots.
+  ClearanceSeries profile;
   CollisionSummary summary;
   CrossCheck cross_check;
   std::vector<FclFinding> fcl_errors;
   std::vector<std::string> warnings;
-  /// True if nothing of warning or critical severity was found, no cross-check disagreed and
-  /// FCL never threw: what an exit code reports.
+  /// Why the trace ended early (analysis::trace::TraceEnd::error), or empty.
+  std::string error;
+  /// True if nothing of warning or critical severity was found, no cross-check disagreed,
+  /// FCL never threw, the trace was whole and at least one frame was audited (no evidence is
+  /// not a pass): what an exit code reports.
   bool clean() const;
 };
 
-/// Accumulates a CollisionReport from a record stream (fresh or from a file).
-class CollisionAuditor final : public RunObserver {
+/// Accumulates a CollisionReport from one trace at a time (an observer: analysis::Drive).
+class CollisionAuditor final : public trace::TraceObserver {
  public:
   /// @throws std::invalid_argument for a negative tolerance, near_miss_m > broadphase_margin_m,
-  ///   or max_events < 0, naming the field and the value.
-  CollisionAuditor(const model::Model& model, CollisionOptions options);
+  ///   max_events < 0 or max_series_episodes < 0, naming the field and the value.
+  explicit CollisionAuditor(CollisionOptions options);
   ~CollisionAuditor() override;
   CollisionAuditor(const CollisionAuditor&) = delete;
   CollisionAuditor& operator=(const CollisionAuditor&) = delete;
+  void BeginTrace(const trace::RolloutHeader& header, const model::Model& model,
+                  const std::string& source) override;
   /// @throws std::invalid_argument if the episode is already open.
-  void BeginEpisode(const sim::EpisodeInfo& info) override;
+  void BeginEpisode(const trace::EpisodeInfo& info, std::int64_t line) override;
   /// @throws std::invalid_argument if the episode was never begun, sizes differ from the model,
   ///   t does not increase, a pose or velocity is not finite, or a target is out of range,
   ///   naming the episode and step.
-  void Step(int env, int episode, const sim::StepRecord& step) override;
+  void Step(int env, int episode, const trace::StepRecord& step, std::int64_t line) override;
   /// @throws std::invalid_argument if the episode was never begun.
-  void EndEpisode(int env, int episode, int steps) override;
-  /// The report so far. Episodes never ended are reported with a warning.
-  CollisionReport Finish();
+  void EndEpisode(int env, int episode, int steps, std::int64_t line) override;
+  /// Ends the report: episodes never ended are reported with a warning.
+  void EndTrace(const trace::TraceEnd& end) override;
+  /// The report of the last trace. @throws std::logic_error before a trace ended.
+  const CollisionReport& Result() const;
 
  private:
   struct Impl;
+  Impl& Active(const char* what);
+  CollisionOptions options_;
   std::unique_ptr<Impl> impl_;
+  CollisionReport result_;
+  bool has_result_ = false;
 };
-
-/// Runs `options.episodes` fresh episodes of `team` (options.make_team as given) and audits
-/// them. @throws std::invalid_argument for bad options or an invalid team spec.
-CollisionReport AnalyzeTeam(const model::Model& model, const policy::TeamSpec& team,
-                            RunOptions options, const CollisionOptions& collision_options);
-
-/// Audits a recorded rollout; its scenario is compiled from the header's YAML.
-/// @throws sim::RolloutError (file unreadable or corrupt), model::SpecError (its scenario), or
-///   std::invalid_argument (malformed records).
-CollisionReport AnalyzeRolloutFile(const std::string& path, const CollisionOptions& options);
 
 }  // namespace analysis::collisions

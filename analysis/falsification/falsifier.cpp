@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "analysis/run/drive.h"
 #include "analysis/specifications/checker.h"
 #include "model/spec_yaml.h"
 
@@ -54,10 +55,12 @@ double EpisodeRobustness(const model::ScenarioSpec& spec, const policy::TeamSpec
   RunOptions o = run;
   o.episodes = 1;
   o.seed = seed;
-  o.writer = nullptr;
   o.observer = nullptr;
   o.progress = nullptr;
-  const specifications::SpecReport report = specifications::CheckTeam(model, team, o, one);
+  specifications::SpecificationChecker checker(std::move(one));
+  const DriveResult driven = Drive(FreshRun{&model, team, o}, {&checker});
+  trace::ThrowIfFailed(driven.end);
+  const specifications::SpecReport& report = checker.Result();
   if (report.results.size() != 1) {
     throw std::logic_error("falsifier: expected one specification result, got " +
                            std::to_string(report.results.size()));

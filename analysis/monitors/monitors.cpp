@@ -1,5 +1,6 @@
 // MonitorSuite and monitor selection. The monitors themselves are in monitors_priority.cpp
-// (I1..I5) and monitors_physics.cpp (P1..P4, T1, T2); feeding a suite is in feed.cpp.
+// (I1..I5) and monitors_physics.cpp (P1..P4, T1, T2). A suite is fed by analysis::Drive
+// (analysis/run/drive.h) like every other observer.
 
 #include "analysis/monitors/monitors.h"
 
@@ -9,7 +10,6 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "model/spec_yaml.h"
 
 namespace analysis {
 
@@ -61,7 +61,7 @@ Violation StepContext::At(std::string monitor, int robot, int object, std::strin
   return v;
 }
 
-void Monitor::ObserveEpisode(const RolloutContext&, const sim::EpisodeInfo&,
+void Monitor::ObserveEpisode(const RolloutContext&, const analysis::trace::EpisodeInfo&,
                              std::vector<Violation>&) {}
 
 std::string_view ToString(Applicability a) {
@@ -77,6 +77,13 @@ long long RolloutCheck::TotalViolations() const {
   long long n = 0;
   for (const MonitorResult& m : monitors) n += m.violations;
   return n;
+}
+
+std::string RolloutCheck::FailureReason() const {
+  if (!error.empty()) return error;
+  if (const long long n = TotalViolations(); n > 0) return std::to_string(n) + " violation(s)";
+  if (steps == 0) return "no step records: nothing was checked (no evidence is not a pass)";
+  return {};
 }
 
 // --- Selection. ---
@@ -157,60 +164,16 @@ MonitorSuite::~MonitorSuite() = default;
 MonitorSuite::MonitorSuite(MonitorSuite&&) noexcept = default;
 MonitorSuite& MonitorSuite::operator=(MonitorSuite&&) noexcept = default;
 
-namespace {
-
-// Header geometry that disagrees with the scenario it embeds: the physics monitors use the
-// header's radii (what the file claims) and the model's limits, so say so when they differ.
-void CompareHeader(const sim::RolloutHeader& h, const model::Model& m, const std::string& source,
-                   std::vector<std::string>& warnings) {
-  auto check = [&](const char* field, double header, double model) {
-    if (std::abs(header - model) > 1e-9 * std::max(1.0, std::abs(model))) {
-      warnings.push_back(source + ": header " + field + " = " + std::to_string(header) +
-                         " differs from its scenario's " + std::to_string(model) +
-                         " (monitors use the header's value)");
-    }
-  };
-  check("robot_radius_m", h.robot_radius_m, m.robot_radius_m);
-  check("object_radius_m", h.object_radius_m, m.object_radius_m);
-  check("goal_radius_m", h.goal_radius_m, m.goal_radius_m);
-  check("arena_half_extent_m", h.arena_half_extent_m, m.arena_half_extent_m);
-  if (h.num_robots != m.num_robots || h.num_objects != m.num_objects) {
-    warnings.push_back(source + ": header has " + std::to_string(h.num_robots) + " robots and " +
-                       std::to_string(h.num_objects) + " objects, its scenario " +
-                       std::to_string(m.num_robots) + " and " + std::to_string(m.num_objects) +
-                       "; the scenario is not used");
-  }
-}
-
-}  // namespace
-
-void MonitorSuite::BeginRollout(const sim::RolloutHeader& header, std::string source) {
-  header_ = std::make_unique<sim::RolloutHeader>(header);
-  model_.reset();
-  warnings_.clear();
+void MonitorSuite::BeginTrace(const trace::RolloutHeader& header, const model::Model& model,
+                              const std::string& source) {
+  header_ = std::make_unique<trace::RolloutHeader>(header);
   open_.clear();
   episodes_ = steps_ = 0;
+  has_result_ = false;
   context_ = RolloutContext{};
   context_.header = header_.get();
-  context_.source = std::move(source);
-  if (header_->scenario_yaml.empty()) {
-    context_.model_error = "the header holds no scenario_yaml";
-  } else {
-    try {
-      model_ = std::make_unique<model::Model>(model::Compile(model::LoadSpecFromString(
-          header_->scenario_yaml, context_.source + " (header scenario_yaml)")));
-      CompareHeader(*header_, *model_, context_.source, warnings_);
-      if (model_->num_robots != header_->num_robots ||
-          model_->num_objects != header_->num_objects) {
-        model_.reset();
-        context_.model_error = "the header's scenario has other robot/object counts";
-      }
-    } catch (const std::exception& e) {
-      context_.model_error =
-          std::string("the header's scenario_yaml does not compile: ") + e.what();
-    }
-  }
-  context_.model = model_.get();
+  context_.model = &model;
+  context_.source = source;
   tally_.assign(monitors_.size(), Tally{});
   for (std::size_t k = 0; k < monitors_.size(); ++k) {
     tally_[k].begin_reason = monitors_[k]->Begin(context_);
@@ -228,7 +191,7 @@ void MonitorSuite::Record(std::size_t k, std::vector<Violation>& found) {
   found.clear();
 }
 
-void MonitorSuite::BeginEpisode(const sim::EpisodeInfo& info) {
+void MonitorSuite::BeginEpisode(const analysis::trace::EpisodeInfo& info, std::int64_t) {
   if (!active_) throw std::logic_error("MonitorSuite::BeginEpisode outside a rollout");
   const auto M = static_cast<std::size_t>(header_->num_objects);
   if (info.goal_x.size() != M || info.goal_y.size() != M || info.classes.size() != M ||
@@ -255,7 +218,7 @@ void MonitorSuite::BeginEpisode(const sim::EpisodeInfo& info) {
 
 namespace {
 
-void CheckShape(const sim::RolloutHeader& h, int env, int episode, const sim::StepRecord& s) {
+void CheckShape(const analysis::trace::RolloutHeader& h, int env, int episode, const analysis::trace::StepRecord& s) {
   auto fail = [&](const std::string& what) {
     throw std::invalid_argument("MonitorSuite: step env=" + std::to_string(env) +
                                 " episode=" + std::to_string(episode) +
@@ -269,7 +232,7 @@ void CheckShape(const sim::RolloutHeader& h, int env, int episode, const sim::St
     fail("objects has " + std::to_string(s.objects.size()) + " entries, M = " + std::to_string(M));
   if (!s.internals.empty() && s.internals.size() != N)
     fail("internals must be empty or have N entries");
-  for (const sim::RobotInternals& in : s.internals) {
+  for (const policy::RobotInternals& in : s.internals) {
     if (!in.priority.empty() && in.priority.size() != M)
       fail("a priority vector must be empty or have M entries");
   }
@@ -277,8 +240,8 @@ void CheckShape(const sim::RolloutHeader& h, int env, int episode, const sim::St
 
 }  // namespace
 
-void MonitorSuite::ObserveStep(int env, int episode, const sim::StepRecord& step,
-                               std::int64_t line) {
+void MonitorSuite::Step(int env, int episode, const analysis::trace::StepRecord& step,
+                        std::int64_t line) {
   if (!active_) throw std::logic_error("MonitorSuite::ObserveStep outside a rollout");
   const auto it = open_.find({env, episode});
   if (it == open_.end()) {
@@ -311,7 +274,7 @@ void MonitorSuite::ObserveStep(int env, int episode, const sim::StepRecord& step
   ep.has_previous = true;
 }
 
-void MonitorSuite::EndEpisode(int env, int episode) {
+void MonitorSuite::EndEpisode(int env, int episode, int, std::int64_t) {
   if (!active_) throw std::logic_error("MonitorSuite::EndEpisode outside a rollout");
   if (open_.erase({env, episode}) == 0) {
     throw std::invalid_argument("MonitorSuite: end of episode env=" + std::to_string(env) +
@@ -319,26 +282,19 @@ void MonitorSuite::EndEpisode(int env, int episode) {
   }
 }
 
-void MonitorSuite::Observe(const sim::RolloutRecord& r) {
-  switch (r.kind) {
-    case sim::RolloutRecord::Kind::kEpisodeBegin: BeginEpisode(r.info); break;
-    case sim::RolloutRecord::Kind::kStep: ObserveStep(r.env, r.episode, r.step, r.line); break;
-    case sim::RolloutRecord::Kind::kEpisodeEnd: EndEpisode(r.env, r.episode); break;
-  }
-}
-
-RolloutCheck MonitorSuite::EndRollout(std::vector<std::string> warnings) {
-  if (!active_) throw std::logic_error("MonitorSuite::EndRollout outside a rollout");
+void MonitorSuite::EndTrace(const trace::TraceEnd& end) {
+  if (!active_) throw std::logic_error("MonitorSuite::EndTrace outside a trace");
   RolloutCheck out;
   out.source = context_.source;
   out.scenario = header_->scenario_name;
   out.team = header_->team.name;
-  out.priority_variant = header_->team.priority ? header_->team.priority->variant : "";
+  out.priority_variant =
+      header_->team_priority.layer ? std::string(policy::ToString(header_->team.priority.variant)) : "";
   out.header_team = header_->team;
   out.episodes = episodes_;
   out.steps = steps_;
-  out.warnings = std::move(warnings);
-  out.warnings.insert(out.warnings.end(), warnings_.begin(), warnings_.end());
+  out.warnings = end.warnings;
+  out.error = end.error;
   for (std::size_t k = 0; k < monitors_.size(); ++k) {
     const Monitor& m = *monitors_[k];
     Tally& t = tally_[k];
@@ -365,7 +321,14 @@ RolloutCheck MonitorSuite::EndRollout(std::vector<std::string> warnings) {
   }
   active_ = false;
   open_.clear();
-  return out;
+  context_.model = nullptr;  // valid only until the trace ended
+  result_ = std::move(out);
+  has_result_ = true;
+}
+
+const RolloutCheck& MonitorSuite::Result() const {
+  if (!has_result_) throw std::logic_error("MonitorSuite::Result before a trace ended");
+  return result_;
 }
 
 }  // namespace analysis

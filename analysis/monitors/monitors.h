@@ -4,7 +4,8 @@
 //
 // A monitor reads step records one at a time (live, as a run produces them, or streamed from
 // a rollout file) and records violations; it never changes the data and never stops a run. A
-// MonitorSuite runs a selected set of monitors over one rollout at a time, counts every
+// MonitorSuite is a trace observer (analysis/trace/observer.h; fed by analysis::Drive from a
+// fresh run or a file) that runs a selected set of monitors over one trace at a time, counts every
 // violation but keeps only the first few per monitor (a long bad rollout must not exhaust
 // memory), and ends each rollout with one MonitorResult per monitor. A monitor that had
 // nothing to check (a team that records no priorities, a scenario that does not compile)
@@ -37,9 +38,9 @@
 #include <utility>
 #include <vector>
 
+#include "analysis/trace/observer.h"
+#include "analysis/trace/rollout.h"
 #include "model/model.h"
-#include "sim/rollout.h"
-#include "sim/rollout_io.h"
 
 namespace analysis {
 
@@ -123,20 +124,19 @@ std::string FormatValue(double x);
 
 /// What a monitor knows about the rollout it runs on.
 struct RolloutContext {
-  const sim::RolloutHeader* header = nullptr;
-  /// Compiled from header->scenario_yaml; nullptr if that is empty or does not compile.
+  const analysis::trace::RolloutHeader* header = nullptr;
+  /// The scenario the trace ran on (the driver compiled it once, or the run's own model).
   const model::Model* model = nullptr;
-  std::string model_error;  ///< Why model is nullptr.
   std::string source;
 };
 
 /// One step, with what a monitor may need around it.
 struct StepContext {
   const RolloutContext* rollout = nullptr;
-  const sim::EpisodeInfo* episode = nullptr;
-  const sim::StepRecord* step = nullptr;
+  const analysis::trace::EpisodeInfo* episode = nullptr;
+  const analysis::trace::StepRecord* step = nullptr;
   /// The episode's previous record, or nullptr at its first record.
-  const sim::StepRecord* previous = nullptr;
+  const analysis::trace::StepRecord* previous = nullptr;
   std::int64_t line = 0;
 
   /// A violation at this step, with location filled in.
@@ -166,7 +166,7 @@ class Monitor {
   /// Starts a rollout. @return empty if the monitor can run on it, else why not.
   virtual std::string Begin(const RolloutContext& rollout) = 0;
   /// Checks the static facts of an episode (default: nothing to check).
-  virtual void ObserveEpisode(const RolloutContext& rollout, const sim::EpisodeInfo& info,
+  virtual void ObserveEpisode(const RolloutContext& rollout, const analysis::trace::EpisodeInfo& info,
                               std::vector<Violation>& out);
   /// Checks one step, appending violations to `out`.
   virtual Coverage Observe(const StepContext& ctx, std::vector<Violation>& out) = 0;
@@ -209,7 +209,7 @@ struct MonitorResult {
 struct RolloutCheck {
   std::string source;
   std::string scenario, team, priority_variant;
-  sim::RolloutTeam header_team;  ///< The whole team spec the input's header records.
+  policy::TeamSpec header_team;  ///< The whole team spec the input's header records.
   long long episodes = 0;
   long long steps = 0;
   std::vector<MonitorResult> monitors;
@@ -220,14 +220,20 @@ struct RolloutCheck {
   std::string error;
 
   long long TotalViolations() const;
-  /// No error and no violation.
-  bool Passed() const { return error.empty() && TotalViolations() == 0; }
+  /// No error, no violation, and evidence: at least one step record was checked (a trace with
+  /// a header and no steps proves nothing, so it does not pass).
+  bool Passed() const { return error.empty() && TotalViolations() == 0 && steps > 0; }
+  /// Why Passed() is false, in one line ("" if it passed): the error, the violation count, or
+  /// "no step records: nothing was checked".
+  std::string FailureReason() const;
 };
 
-/// Runs monitors over rollouts, one rollout at a time:
-///   BeginRollout, then BeginEpisode / ObserveStep / EndEpisode in stream order (episodes
-///   may interleave), then EndRollout; then the suite can take the next rollout.
-class MonitorSuite {
+/// Runs monitors over traces, one trace at a time, as an observer: BeginTrace, then the records
+/// in stream order (episodes may interleave), then EndTrace; Result() then holds the outcome,
+/// and the suite can take the next trace. Records that do not fit the header (sizes, a step of
+/// an episode not begun, t not increasing) are rejected with std::invalid_argument, which the
+/// driver reports as bad input of the trace; records from RolloutReader always fit.
+class MonitorSuite final : public trace::TraceObserver {
  public:
   /// @throws std::invalid_argument if `monitors` is empty or holds a null pointer.
   explicit MonitorSuite(std::vector<std::unique_ptr<Monitor>> monitors,
@@ -235,29 +241,27 @@ class MonitorSuite {
   /// SelectMonitors(selectors, config). @throws std::invalid_argument as SelectMonitors.
   explicit MonitorSuite(const std::vector<std::string>& selectors = {},
                         const MonitorConfig& config = {});
-  ~MonitorSuite();
+  ~MonitorSuite() override;
   MonitorSuite(MonitorSuite&&) noexcept;
   MonitorSuite& operator=(MonitorSuite&&) noexcept;
 
   const std::vector<std::unique_ptr<Monitor>>& monitors() const { return monitors_; }
 
-  /// Starts a rollout: compiles header.scenario_yaml (a failure makes the monitors that need
-  /// the model not applicable) and calls every monitor's Begin. Discards any unfinished one.
-  void BeginRollout(const sim::RolloutHeader& header, std::string source);
+  /// Starts a trace on `model` and calls every monitor's Begin. Discards any unfinished one.
+  void BeginTrace(const trace::RolloutHeader& header, const model::Model& model,
+                  const std::string& source) override;
   /// @throws std::invalid_argument if the episode is already open or its per-object vectors
-  ///   do not have M entries; std::logic_error outside a rollout.
-  void BeginEpisode(const sim::EpisodeInfo& info);
+  ///   do not have M entries; std::logic_error outside a trace.
+  void BeginEpisode(const trace::EpisodeInfo& info, std::int64_t line) override;
   /// @throws std::invalid_argument if the episode is not open, t does not increase, or a
-  ///   vector has the wrong size (robots N, objects M, internals 0 or N, priority 0 or M):
-  ///   records from RolloutReader always pass; hand-made ones are a programming error.
-  void ObserveStep(int env, int episode, const sim::StepRecord& step, std::int64_t line = 0);
+  ///   vector has the wrong size (robots N, objects M, internals 0 or N, priority 0 or M).
+  void Step(int env, int episode, const trace::StepRecord& step, std::int64_t line) override;
   /// @throws std::invalid_argument if the episode is not open.
-  void EndEpisode(int env, int episode);
-  /// Dispatches a reader record to BeginEpisode / ObserveStep / EndEpisode.
-  void Observe(const sim::RolloutRecord& record);
-  /// Ends the rollout and returns the results; `warnings` are added to them.
-  /// @throws std::logic_error outside a rollout.
-  RolloutCheck EndRollout(std::vector<std::string> warnings = {});
+  void EndEpisode(int env, int episode, int steps, std::int64_t line) override;
+  /// Ends the trace: its warnings and error go into the result.
+  void EndTrace(const trace::TraceEnd& end) override;
+  /// The outcome of the last trace. @throws std::logic_error before a trace ended.
+  const RolloutCheck& Result() const;
 
  private:
   struct Tally {
@@ -266,8 +270,8 @@ class MonitorSuite {
     std::vector<Violation> first;
   };
   struct OpenEpisode {
-    sim::EpisodeInfo info;
-    sim::StepRecord previous;
+    analysis::trace::EpisodeInfo info;
+    analysis::trace::StepRecord previous;
     bool has_previous = false;
   };
   void Record(std::size_t monitor, std::vector<Violation>& found);
@@ -275,17 +279,16 @@ class MonitorSuite {
   std::vector<std::unique_ptr<Monitor>> monitors_;
   MonitorConfig config_;
   bool active_ = false;
-  // On the heap, like the model: context_ points at both, and a moved suite keeps them valid.
-  std::unique_ptr<sim::RolloutHeader> header_;
-  std::unique_ptr<model::Model> model_;
+  bool has_result_ = false;
+  // On the heap: context_ points at it, and a moved suite keeps it valid.
+  std::unique_ptr<analysis::trace::RolloutHeader> header_;
   RolloutContext context_;
   std::vector<Tally> tally_;
   std::map<std::pair<int, int>, OpenEpisode> open_;
-  std::vector<std::string> warnings_;
   std::vector<Violation> scratch_;
   long long episodes_ = 0, steps_ = 0;
+  RolloutCheck result_;
 };
 
-// Feeding a suite from a stream, a file or a fresh run: analysis/monitors/feed.h.
 
 }  // namespace analysis

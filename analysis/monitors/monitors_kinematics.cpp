@@ -54,7 +54,7 @@ class KinematicsMonitor final : public Monitor {
   }
   std::string Begin(const RolloutContext& r) override {
     ratio_ = 0;
-    if (r.model == nullptr) return "needs the scenario (" + r.model_error + ")";
+    if (r.model == nullptr) return "needs the scenario";
     m_ = r.model;
     return {};
   }
@@ -67,8 +67,8 @@ class KinematicsMonitor final : public Monitor {
 
   Coverage Observe(const StepContext& ctx, std::vector<Violation>& out) override {
     if (ctx.previous == nullptr) return Coverage::kNone;
-    const sim::StepRecord& s = *ctx.step;
-    const sim::StepRecord& p = *ctx.previous;
+    const analysis::trace::StepRecord& s = *ctx.step;
+    const analysis::trace::StepRecord& p = *ctx.previous;
     const double h = static_cast<double>(m_->control_dt_s) * (s.t - p.t);
     const double vmax = c_.kinematic_speed_factor * m_->max_speed_mps;
     const double wmax_robot = c_.kinematic_speed_factor * m_->max_yaw_rate_radps;
@@ -111,14 +111,14 @@ class KinematicsMonitor final : public Monitor {
       }
     };
     for (std::size_t i = 0; i < s.robots.size() && i < p.robots.size(); ++i) {
-      const sim::RobotFrame& a = p.robots[i];
-      const sim::RobotFrame& b = s.robots[i];
+      const analysis::trace::RobotFrame& a = p.robots[i];
+      const analysis::trace::RobotFrame& b = s.robots[i];
       check(static_cast<int>(i), -1, a.x, a.y, a.theta, a.vx, a.vy, a.omega, b.x, b.y, b.theta,
             b.vx, b.vy, b.omega, wmax_robot);
     }
     for (std::size_t l = 0; l < s.objects.size() && l < p.objects.size(); ++l) {
-      const sim::ObjectFrame& a = p.objects[l];
-      const sim::ObjectFrame& b = s.objects[l];
+      const analysis::trace::ObjectFrame& a = p.objects[l];
+      const analysis::trace::ObjectFrame& b = s.objects[l];
       check(-1, static_cast<int>(l), a.x, a.y, a.theta, a.vx, a.vy, a.omega, b.x, b.y, b.theta,
             b.vx, b.vy, b.omega, wmax_object);
     }

@@ -51,7 +51,7 @@ class FiniteStateMonitor final : public Monitor {
   std::string NotApplicableReason() const override { return "no robots or objects"; }
 
   Coverage Observe(const StepContext& ctx, std::vector<Violation>& out) override {
-    const sim::StepRecord& s = *ctx.step;
+    const analysis::trace::StepRecord& s = *ctx.step;
     auto check = [&](const char* kind, int robot, int object, int index, double x, double y,
                      double theta, double vx, double vy, double omega) {
       const double v[6] = {x, y, theta, vx, vy, omega};
@@ -69,11 +69,11 @@ class FiniteStateMonitor final : public Monitor {
                            std::move(values)));
     };
     for (int i = 0; i < static_cast<int>(s.robots.size()); ++i) {
-      const sim::RobotFrame& r = s.robots[i];
+      const analysis::trace::RobotFrame& r = s.robots[i];
       check("robot", i, -1, i, r.x, r.y, r.theta, r.vx, r.vy, r.omega);
     }
     for (int l = 0; l < static_cast<int>(s.objects.size()); ++l) {
-      const sim::ObjectFrame& o = s.objects[l];
+      const analysis::trace::ObjectFrame& o = s.objects[l];
       check("object", -1, l, l, o.x, o.y, o.theta, o.vx, o.vy, o.omega);
     }
     return s.robots.empty() && s.objects.empty() ? Coverage::kNone : Coverage::kFull;
@@ -82,22 +82,22 @@ class FiniteStateMonitor final : public Monitor {
 
 // Smallest gap between robot i's disc and any other disc or wall of the record (negative:
 // overlap). NaN if a position involved is not finite.
-double RobotClearance(const sim::RolloutHeader& h, const sim::StepRecord& s, int i) {
+double RobotClearance(const analysis::trace::RolloutHeader& h, const analysis::trace::StepRecord& s, int i) {
   const double rr = h.robot_radius_m, ro = h.object_radius_m, L = h.arena_half_extent_m;
-  const sim::RobotFrame& me = s.robots[i];
+  const analysis::trace::RobotFrame& me = s.robots[i];
   double c = std::min({L - rr - me.x, L - rr + me.x, L - rr - me.y, L - rr + me.y});
   for (int j = 0; j < static_cast<int>(s.robots.size()); ++j) {
     if (j == i) continue;
     c = std::min(c, std::hypot(s.robots[j].x - me.x, s.robots[j].y - me.y) - 2 * rr);
   }
-  for (const sim::ObjectFrame& o : s.objects) {
+  for (const analysis::trace::ObjectFrame& o : s.objects) {
     c = std::min(c, std::hypot(o.x - me.x, o.y - me.y) - rr - ro);
   }
   // std::min drops a NaN second argument: look at the inputs instead.
   bool finite = std::isfinite(me.x) && std::isfinite(me.y);
-  for (const sim::RobotFrame& r : s.robots)
+  for (const analysis::trace::RobotFrame& r : s.robots)
     finite = finite && std::isfinite(r.x) && std::isfinite(r.y);
-  for (const sim::ObjectFrame& o : s.objects)
+  for (const analysis::trace::ObjectFrame& o : s.objects)
     finite = finite && std::isfinite(o.x) && std::isfinite(o.y);
   return finite ? c : std::nan("");
 }
@@ -108,8 +108,8 @@ double RobotClearance(const sim::RolloutHeader& h, const sim::StepRecord& s, int
 class FreeRobots {
  public:
   void Compute(const StepContext& ctx, double threshold) {
-    const sim::StepRecord& s = *ctx.step;
-    const sim::RolloutHeader& h = *ctx.rollout->header;
+    const analysis::trace::StepRecord& s = *ctx.step;
+    const analysis::trace::RolloutHeader& h = *ctx.rollout->header;
     const int N = static_cast<int>(s.robots.size());
     free_.assign(N, 0);
     clearance_.assign(N, 0.0);
@@ -159,7 +159,7 @@ class SpeedLimitMonitor final : public Monitor {
     model_ = r.model;
     exempt_ = measured_ = 0;
     fastest_exempt_ = fastest_spin_exempt_ = 0;
-    return model_ ? std::string() : "needs the scenario's limits: " + r.model_error;
+    return model_ ? std::string() : "needs the scenario's limits";
   }
   std::string NotApplicableReason() const override { return "no robots"; }
   std::string Note() const override {
@@ -173,12 +173,12 @@ class SpeedLimitMonitor final : public Monitor {
 
   Coverage Observe(const StepContext& ctx, std::vector<Violation>& out) override {
     const model::Model& m = *model_;
-    const sim::StepRecord& s = *ctx.step;
+    const analysis::trace::StepRecord& s = *ctx.step;
     const double vmax = m.max_speed_mps, wmax = m.max_yaw_rate_radps, ht = m.half_track_m;
     const double slack = 1.0 + c_.command_rel_tol;
     free_.Compute(ctx, FreeThreshold(m, c_));
     for (int i = 0; i < static_cast<int>(s.robots.size()); ++i) {
-      const sim::RobotFrame& r = s.robots[i];
+      const analysis::trace::RobotFrame& r = s.robots[i];
       std::string msg;
       Values values;
       auto fail = [&](const std::string& text, const char* name, double value, double limit) {
@@ -250,7 +250,7 @@ class NoSlipMonitor final : public Monitor {
     model_ = r.model;
     checked_ = 0;
     worst_ = 0;
-    return model_ ? std::string() : "needs the scenario's model: " + r.model_error;
+    return model_ ? std::string() : "needs the scenario's model";
   }
   std::string NotApplicableReason() const override { return "no robot was recorded"; }
   std::string Note() const override {
@@ -259,10 +259,10 @@ class NoSlipMonitor final : public Monitor {
   }
 
   Coverage Observe(const StepContext& ctx, std::vector<Violation>& out) override {
-    const sim::StepRecord& s = *ctx.step;
+    const analysis::trace::StepRecord& s = *ctx.step;
     bool any = false;
     for (int i = 0; i < static_cast<int>(s.robots.size()); ++i) {
-      const sim::RobotFrame& r = s.robots[i];
+      const analysis::trace::RobotFrame& r = s.robots[i];
       const double lateral = -std::sin(r.theta) * r.vx + std::cos(r.theta) * r.vy;
       any = true;
       ++checked_;
@@ -310,8 +310,8 @@ class PenetrationMonitor final : public Monitor {
   }
 
   Coverage Observe(const StepContext& ctx, std::vector<Violation>& out) override {
-    const sim::StepRecord& s = *ctx.step;
-    const sim::RolloutHeader& h = *ctx.rollout->header;
+    const analysis::trace::StepRecord& s = *ctx.step;
+    const analysis::trace::RolloutHeader& h = *ctx.rollout->header;
     const int N = static_cast<int>(s.robots.size()), B = N + static_cast<int>(s.objects.size());
     if (B == 0) return Coverage::kNone;
     auto x = [&](int b) { return b < N ? s.robots[b].x : s.objects[b - N].x; };
@@ -417,11 +417,11 @@ class DeliveryMonitor final : public Monitor {
   }
 
   Coverage Observe(const StepContext& ctx, std::vector<Violation>& out) override {
-    const sim::StepRecord& s = *ctx.step;
-    const sim::EpisodeInfo& e = *ctx.episode;
+    const analysis::trace::StepRecord& s = *ctx.step;
+    const analysis::trace::EpisodeInfo& e = *ctx.episode;
     const double D = ctx.rollout->header->goal_radius_m;
     for (int l = 0; l < static_cast<int>(s.objects.size()); ++l) {
-      const sim::ObjectFrame& o = s.objects[l];
+      const analysis::trace::ObjectFrame& o = s.objects[l];
       const double d = std::hypot(e.goal_x[l] - o.x, e.goal_y[l] - o.y);
       if (std::abs(d - D) <= c_.delivery_band_m) {
         ++in_band_;
@@ -463,12 +463,12 @@ class RewardMonitor final : public Monitor {
   std::string NotApplicableReason() const override { return "no objects"; }
 
   Coverage Observe(const StepContext& ctx, std::vector<Violation>& out) override {
-    const sim::StepRecord& s = *ctx.step;
-    const sim::EpisodeInfo& e = *ctx.episode;
+    const analysis::trace::StepRecord& s = *ctx.step;
+    const analysis::trace::EpisodeInfo& e = *ctx.episode;
     // The simulator's cut-off (d > 1e-9f, in float): near it both 0 and the formula pass.
     constexpr double kCentre = 1e-9, kCentreBand = 1e-8;
     for (int l = 0; l < static_cast<int>(s.objects.size()); ++l) {
-      const sim::ObjectFrame& o = s.objects[l];
+      const analysis::trace::ObjectFrame& o = s.objects[l];
       const double dx = e.goal_x[l] - o.x, dy = e.goal_y[l] - o.y;
       const double d = std::hypot(dx, dy);
       const double formula = (o.vx * dx + o.vy * dy) / d;

@@ -19,9 +19,9 @@ std::string Idx(const char* name, int i) {
   return std::string(name) + "[" + std::to_string(i) + "]";
 }
 
-int CountUndelivered(const sim::StepRecord& s) {
+int CountUndelivered(const analysis::trace::StepRecord& s) {
   int n = 0;
-  for (const sim::ObjectFrame& o : s.objects) n += !o.delivered;
+  for (const analysis::trace::ObjectFrame& o : s.objects) n += !o.delivered;
   return n;
 }
 
@@ -62,12 +62,12 @@ class SimplexMonitor final : public PriorityMonitorBase {
   }
 
   Coverage Observe(const StepContext& ctx, std::vector<Violation>& out) override {
-    const sim::StepRecord& s = *ctx.step;
+    const analysis::trace::StepRecord& s = *ctx.step;
     const int M = static_cast<int>(s.objects.size());
     const bool all_delivered = CountUndelivered(s) == 0;
     Coverage cov = Coverage::kNone;
     for (int i = 0; i < static_cast<int>(s.internals.size()); ++i) {
-      const sim::RobotInternals& in = s.internals[i];
+      const policy::RobotInternals& in = s.internals[i];
       if (in.priority.empty() || M == 0) continue;
       cov = Coverage::kFull;
       std::string msg;
@@ -129,11 +129,11 @@ class DeliveredZeroMonitor final : public PriorityMonitorBase {
   }
 
   Coverage Observe(const StepContext& ctx, std::vector<Violation>& out) override {
-    const sim::StepRecord& s = *ctx.step;
+    const analysis::trace::StepRecord& s = *ctx.step;
     const int M = static_cast<int>(s.objects.size());
     Coverage cov = Coverage::kNone;
     for (int i = 0; i < static_cast<int>(s.internals.size()); ++i) {
-      const sim::RobotInternals& in = s.internals[i];
+      const policy::RobotInternals& in = s.internals[i];
       if (in.priority.empty() || M == 0) continue;
       cov = Coverage::kFull;
       for (int l = 0; l < M; ++l) {
@@ -176,12 +176,12 @@ class TargetMonitor final : public PriorityMonitorBase {
   }
 
   Coverage Observe(const StepContext& ctx, std::vector<Violation>& out) override {
-    const sim::StepRecord& s = *ctx.step;
+    const analysis::trace::StepRecord& s = *ctx.step;
     const int M = static_cast<int>(s.objects.size());
     const bool any_undelivered = CountUndelivered(s) > 0;
     bool full = false, partial = false;
     for (int i = 0; i < static_cast<int>(s.internals.size()); ++i) {
-      const sim::RobotInternals& in = s.internals[i];
+      const policy::RobotInternals& in = s.internals[i];
       const int target = in.target;
       const bool has_phi = !in.priority.empty() && M > 0;
       if (!has_phi && target == -1) continue;  // nothing recorded for this robot
@@ -262,7 +262,7 @@ class FiniteMonitor final : public Monitor {
   std::string Begin(const RolloutContext&) override { return {}; }
   std::string NotApplicableReason() const override { return "no step records"; }
 
-  void ObserveEpisode(const RolloutContext& rollout, const sim::EpisodeInfo& info,
+  void ObserveEpisode(const RolloutContext& rollout, const analysis::trace::EpisodeInfo& info,
                       std::vector<Violation>& out) override {
     for (std::size_t l = 0; l < info.goal_x.size(); ++l) {
       Fields f;
@@ -283,9 +283,9 @@ class FiniteMonitor final : public Monitor {
   }
 
   Coverage Observe(const StepContext& ctx, std::vector<Violation>& out) override {
-    const sim::StepRecord& s = *ctx.step;
+    const analysis::trace::StepRecord& s = *ctx.step;
     for (int i = 0; i < static_cast<int>(s.robots.size()); ++i) {
-      const sim::RobotFrame& r = s.robots[i];
+      const analysis::trace::RobotFrame& r = s.robots[i];
       Fields f;
       f.Add("x", r.x);
       f.Add("y", r.y);
@@ -305,7 +305,7 @@ class FiniteMonitor final : public Monitor {
       }
     }
     for (int l = 0; l < static_cast<int>(s.objects.size()); ++l) {
-      const sim::ObjectFrame& o = s.objects[l];
+      const analysis::trace::ObjectFrame& o = s.objects[l];
       Fields f;
       f.Add("x", o.x);
       f.Add("y", o.y);
@@ -351,7 +351,7 @@ class DomainMonitor final : public Monitor {
   std::string NotApplicableReason() const override { return "no step records"; }
 
   Coverage Observe(const StepContext& ctx, std::vector<Violation>& out) override {
-    const sim::StepRecord& s = *ctx.step;
+    const analysis::trace::StepRecord& s = *ctx.step;
     for (int i = 0; i < static_cast<int>(s.robots.size()); ++i) {
       std::string msg;
       Values values;
@@ -361,7 +361,7 @@ class DomainMonitor final : public Monitor {
         values.emplace_back("cmd_discrete", d);
       }
       if (i < static_cast<int>(s.internals.size())) {
-        const sim::RobotInternals& in = s.internals[i];
+        const policy::RobotInternals& in = s.internals[i];
         auto signal = [&](const char* name, int x) {
           if (x >= -1 && x <= 1) return;
           msg += (msg.empty() ? "" : "; ") + std::string(name) + " = " + std::to_string(x) +

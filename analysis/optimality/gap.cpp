@@ -7,13 +7,13 @@
 #include "analysis/optimality/team_sizes.h"
 #include "analysis/optimality/teams.h"
 #include "model/spec_yaml.h"
-#include "sim/rollout_io.h"
+#include "policy/team_spec.h"
 #include "sim/step.h"
 
 namespace analysis::optimality {
 
 struct GapAnalyzer::Open {
-  sim::EpisodeInfo info;
+  analysis::trace::EpisodeInfo info;
   EpisodeGap gap;
   std::vector<int> k;  ///< Per object: k_l if the team can move it (1 <= k_l <= N), else 0.
   std::vector<model::WeightClass> classes;
@@ -41,7 +41,7 @@ model::WeightClass ParseClass(const std::string& name, int env, int episode, int
 
 // Distance (m) from a robot to the pushing position of an object: behind it on the line from
 // its goal through it, as the push controller and the time model place it.
-double ApproachDistance(const TimeModel& tm, const sim::RobotFrame& r, const sim::ObjectFrame& o,
+double ApproachDistance(const TimeModel& tm, const analysis::trace::RobotFrame& r, const analysis::trace::ObjectFrame& o,
                         double goal_x, double goal_y) {
   double ux = goal_x - o.x, uy = goal_y - o.y;
   const double n = std::hypot(ux, uy);
@@ -69,12 +69,26 @@ Interval MeanOrNaN(const std::vector<double>& v) {
 
 }  // namespace
 
-GapAnalyzer::GapAnalyzer(const model::Model& model, GapOptions options)
-    : model_(model), options_(options) {
+GapAnalyzer::GapAnalyzer(GapOptions options) : options_(options) {
   if (options_.decision_period_steps < 1) {
     throw std::invalid_argument("decision period = " + std::to_string(options_.decision_period_steps) +
                                 " steps: must be >= 1");
   }
+  if (options_.max_kept_decisions < 0) {
+    throw std::invalid_argument("max_kept_decisions = " + std::to_string(options_.max_kept_decisions) +
+                                ": must be >= 0");
+  }
+}
+
+void GapAnalyzer::BeginTrace(const trace::RolloutHeader& header, const model::Model& model,
+                             const std::string& source) {
+  model_ = &model;
+  open_.clear();
+  totals_ = Totals{};
+  has_result_ = false;
+  report_ = GapReport{};
+  report_.team = policy::Describe(header.team);
+  report_.source = source;
   report_.scenario = model.spec.name;
   report_.num_robots = model.num_robots;
   report_.num_objects = model.num_objects;
@@ -86,8 +100,9 @@ GapAnalyzer::GapAnalyzer(const model::Model& model, GapOptions options)
 
 GapAnalyzer::~GapAnalyzer() = default;
 
-void GapAnalyzer::BeginEpisode(const sim::EpisodeInfo& info) {
-  const int M = model_.num_objects;
+void GapAnalyzer::BeginEpisode(const analysis::trace::EpisodeInfo& info, std::int64_t) {
+  if (model_ == nullptr) throw std::logic_error("GapAnalyzer: BeginEpisode outside a trace");
+  const int M = model_->num_objects;
   for (std::size_t l = 0; l < info.goal_x.size() && l < info.goal_y.size(); ++l) {
     if (!std::isfinite(info.goal_x[l]) || !std::isfinite(info.goal_y[l])) {
       throw std::invalid_argument("episode " + std::to_string(info.episode) + ": goal of object " +
@@ -108,19 +123,19 @@ void GapAnalyzer::BeginEpisode(const sim::EpisodeInfo& info) {
     const model::WeightClass c = ParseClass(info.classes[l], info.env, info.episode, l);
     ep.classes.push_back(c);
     const int k = report_.robots_needed[static_cast<int>(c)];
-    ep.k.push_back(k >= 1 && k <= model_.num_robots ? k : 0);
+    ep.k.push_back(k >= 1 && k <= model_->num_robots ? k : 0);
     ep.gap.transportable += ep.k.back() > 0;
   }
   open_[{info.env, info.episode}] = std::move(ep);
 }
 
-void GapAnalyzer::Step(int env, int episode, const sim::StepRecord& step) {
+void GapAnalyzer::Step(int env, int episode, const analysis::trace::StepRecord& step, std::int64_t) {
   const auto it = open_.find({env, episode});
   if (it == open_.end()) {
     throw std::invalid_argument(Where(env, episode, step.t) + ": step of an episode never begun");
   }
   Open& ep = it->second;
-  const int N = model_.num_robots, M = model_.num_objects;
+  const int N = model_->num_robots, M = model_->num_objects;
   if (static_cast<int>(step.robots.size()) != N || static_cast<int>(step.objects.size()) != M) {
     throw std::invalid_argument(Where(env, episode, step.t) + ": " + std::to_string(step.robots.size()) +
                                 " robots and " + std::to_string(step.objects.size()) +
@@ -156,12 +171,12 @@ void GapAnalyzer::Step(int env, int episode, const sim::StepRecord& step) {
     finite(step.objects[l].x, "object", l);
     finite(step.objects[l].y, "object", l);
   }
-  const double dt = model_.control_dt_s;
+  const double dt = model_->control_dt_s;
   if (step.t == 0) {
     // The oracle's plan from the initial state, through the same builder the oracle uses.
-    sim::BatchState s(model_, {.num_envs = 1, .seed = 0});
+    sim::BatchState s(*model_, {.num_envs = 1, .seed = 0});
     sim::Configuration c;
-    for (const sim::RobotFrame& r : step.robots) {
+    for (const analysis::trace::RobotFrame& r : step.robots) {
       c.robot_x.push_back(r.x);
       c.robot_y.push_back(r.y);
       c.robot_theta.push_back(r.theta);
@@ -173,10 +188,10 @@ void GapAnalyzer::Step(int env, int episode, const sim::StepRecord& step) {
     c.goal_x = ep.info.goal_x;
     c.goal_y = ep.info.goal_y;
     c.classes = ep.classes;
-    sim::SetConfiguration(model_, s, 0, c);
+    sim::SetConfiguration(*model_, s, 0, c);
     Plan plan;
     try {
-      plan = SolveTimeExtendedPlan(BuildPlanProblem(time_model_, model_, s, 0, report_.robots_needed),
+      plan = SolveTimeExtendedPlan(BuildPlanProblem(time_model_, *model_, s, 0, report_.robots_needed),
                                    options_.plan);
     } catch (const std::invalid_argument& e) {  // e.g. more robots than the plan handles
       plan.info.status = SolveStatus::kError;
@@ -201,7 +216,7 @@ void GapAnalyzer::Step(int env, int episode, const sim::StepRecord& step) {
     ep.gap.completion_s = step.t * dt;
   }
   // The terminal record (t = episode_steps) holds no decision that acts.
-  if (step.t >= model_.episode_steps) return;
+  if (step.t >= model_->episode_steps) return;
   std::vector<int> count(M, 0);
   for (int i = 0; i < N; ++i) {
     const int l = step.internals[i].target;
@@ -221,8 +236,8 @@ void GapAnalyzer::Step(int env, int episode, const sim::StepRecord& step) {
   if (step.t % options_.decision_period_steps == 0) Decide(ep, step);
 }
 
-void GapAnalyzer::Decide(Open& ep, const sim::StepRecord& step) {
-  const int N = model_.num_robots, M = model_.num_objects;
+void GapAnalyzer::Decide(Open& ep, const analysis::trace::StepRecord& step) {
+  const int N = model_->num_robots, M = model_->num_objects;
   CoalitionProblem problem;
   problem.distance.resize(N, M);
   problem.robots_needed.assign(M, 0);
@@ -265,10 +280,30 @@ void GapAnalyzer::Decide(Open& ep, const sim::StepRecord& step) {
   ++ep.gap.decisions;
   ep.gap.optimal_decisions += d.team_optimal;
   ep.gap.robots_agreeing += d.robots_agreeing;
-  report_.decisions.push_back(d);
+  totals_.Add(d);
+  if (static_cast<int>(report_.decisions.size()) < options_.max_kept_decisions) {
+    report_.decisions.push_back(d);
+  } else {
+    ++totals_.dropped;
+  }
 }
 
-void GapAnalyzer::EndEpisode(int env, int episode, int) {
+void GapAnalyzer::Totals::Add(const DecisionGap& d) {
+  ++decisions;
+  if (static_cast<int>(ilp_seconds.size()) < kMaxTimedDecisions) ilp_seconds.push_back(d.solve.seconds);
+  ilp_max_s = std::max(ilp_max_s, d.solve.seconds);
+  if (d.solve.status != SolveStatus::kOptimal) {
+    ++ilp_not_optimal;  // no proven optimum to compare with: counted, not compared
+    return;
+  }
+  ++compared;
+  served.Add(d.optimal_served - d.team_served);
+  if (d.team_served == d.optimal_served) dist.Add(d.team_distance_m - d.optimal_distance_m);
+  agree += d.robots_agreeing;
+  optimal += d.team_optimal;
+}
+
+void GapAnalyzer::EndEpisode(int env, int episode, int, std::int64_t) {
   const auto it = open_.find({env, episode});
   if (it == open_.end()) {
     throw std::invalid_argument("episode " + std::to_string(episode) + " (env " + std::to_string(env) +
@@ -278,7 +313,10 @@ void GapAnalyzer::EndEpisode(int env, int episode, int) {
   open_.erase(it);
 }
 
-GapReport GapAnalyzer::Finish() {
+void GapAnalyzer::EndTrace(const trace::TraceEnd& end) {
+  if (model_ == nullptr) throw std::logic_error("GapAnalyzer: EndTrace outside a trace");
+  report_.warnings.insert(report_.warnings.begin(), end.warnings.begin(), end.warnings.end());
+  report_.error = end.error;
   for (auto& [key, ep] : open_) {
     report_.warnings.push_back("episode " + std::to_string(key.second) + " (env " +
                                std::to_string(key.first) +
@@ -286,6 +324,13 @@ GapReport GapAnalyzer::Finish() {
     report_.episodes.push_back(ep.gap);
   }
   open_.clear();
+  if (totals_.dropped > 0) {
+    report_.warnings.push_back(std::to_string(totals_.dropped) + " of " +
+                               std::to_string(totals_.decisions) +
+                               " decisions not listed (max_kept_decisions = " +
+                               std::to_string(options_.max_kept_decisions) +
+                               "); the summary covers all");
+  }
   // Records of a batch arrive interleaved across environments, those of a file episode after
   // episode: in (episode, t) order the report does not depend on where its records came from.
   std::stable_sort(report_.decisions.begin(), report_.decisions.end(),
@@ -294,38 +339,30 @@ GapReport GapAnalyzer::Finish() {
                    });
   std::stable_sort(report_.episodes.begin(), report_.episodes.end(),
                    [](const EpisodeGap& a, const EpisodeGap& b) { return a.episode < b.episode; });
-  report_.summary = Summarize(report_);
+  report_.summary = Summarize(totals_, report_);
+  model_ = nullptr;
+  has_result_ = true;
+}
+
+const GapReport& GapAnalyzer::Result() const {
+  if (!has_result_) throw std::logic_error("GapAnalyzer::Result before a trace ended");
   return report_;
 }
 
-GapSummary Summarize(const GapReport& r) {
+GapSummary GapAnalyzer::Summarize(const Totals& t, const GapReport& r) {
   GapSummary s;
   s.episodes = static_cast<int>(r.episodes.size());
-  s.decisions = static_cast<int>(r.decisions.size());
-  std::vector<double> served, dist, ilp;
-  long long agree = 0;
-  int compared = 0;
-  for (const DecisionGap& d : r.decisions) {
-    ilp.push_back(d.solve.seconds);
-    if (d.solve.status != SolveStatus::kOptimal) {
-      ++s.ilp_not_optimal;  // no proven optimum to compare with: counted, not compared
-      continue;
-    }
-    ++compared;
-    served.push_back(d.optimal_served - d.team_served);
-    if (d.team_served == d.optimal_served) dist.push_back(d.team_distance_m - d.optimal_distance_m);
-    agree += d.robots_agreeing;
-    s.optimal_rate += d.team_optimal;
+  s.decisions = static_cast<int>(t.decisions);
+  s.ilp_not_optimal = static_cast<int>(t.ilp_not_optimal);
+  if (t.compared > 0) {
+    s.optimal_rate = static_cast<double>(t.optimal) / static_cast<double>(t.compared);
+    s.agreement_rate = static_cast<double>(t.agree) / (static_cast<double>(t.compared) * r.num_robots);
   }
-  if (compared > 0) {
-    s.optimal_rate /= compared;
-    s.agreement_rate = static_cast<double>(agree) / (static_cast<double>(compared) * r.num_robots);
-  }
-  s.served_gap = MeanOrNaN(served);
-  s.distance_gap_m = MeanOrNaN(dist);
-  s.distance_gap_decisions = static_cast<int>(dist.size());
-  s.ilp_median_s = Median(ilp);
-  s.ilp_max_s = ilp.empty() ? 0 : *std::max_element(ilp.begin(), ilp.end());
+  s.served_gap = t.served.CI95();
+  s.distance_gap_m = t.dist.CI95();
+  s.distance_gap_decisions = static_cast<int>(t.dist.count());
+  s.ilp_median_s = Median(t.ilp_seconds);
+  s.ilp_max_s = t.ilp_max_s;
   std::vector<double> heavy, under, idle, frac, plan, completion, makespan;
   for (const EpisodeGap& e : r.episodes) {
     heavy.push_back(e.heavy_robot_s);
@@ -351,29 +388,6 @@ GapSummary Summarize(const GapReport& r) {
   s.plan_median_s = Median(plan);
   s.plan_max_s = plan.empty() ? 0 : *std::max_element(plan.begin(), plan.end());
   return s;
-}
-
-GapReport AnalyzeTeam(const model::Model& model, const policy::TeamSpec& team, RunOptions options,
-                      const GapOptions& gap_options) {
-  GapAnalyzer analyzer(model, gap_options);
-  if (!options.make_team) options.make_team = MakeAnyTeam;
-  RunObserved(model, team, std::move(options), analyzer);
-  GapReport report = analyzer.Finish();
-  report.team = policy::Describe(team);
-  report.source = "fresh run";
-  return report;
-}
-
-GapReport AnalyzeRolloutFile(const std::string& path, const GapOptions& gap_options) {
-  const sim::Rollout rollout = sim::ReadRolloutFile(path);
-  const model::Model model = CompileRolloutScenario(rollout, path);
-  GapAnalyzer analyzer(model, gap_options);
-  FeedRollout(rollout, analyzer);
-  GapReport report = analyzer.Finish();
-  report.team = rollout.header.team.name;
-  report.source = path;
-  for (const std::string& w : rollout.warnings) report.warnings.push_back(w);
-  return report;
 }
 
 }  // namespace analysis::optimality

@@ -13,8 +13,11 @@
 // delivered and the completion time, against the oracle's time-extended plan from the
 // episode's initial state (plan.h).
 //
-// Input is the record stream of a run (analysis::RunObserver): a fresh run and a rollout file
-// of the same episodes give the same result. Coalition sizes k_l come from team_sizes.h.
+// The analyzer is a trace observer (analysis/trace/observer.h, fed by analysis::Drive): a fresh
+// run and a rollout file of the same episodes give the same result. Coalition sizes k_l come
+// from team_sizes.h. Memory: the report keeps one EpisodeGap per episode (it grows with the
+// episodes, ~150 bytes each) and the first max_kept_decisions decisions; the summary covers
+// every decision.
 
 #include <array>
 #include <limits>
@@ -27,8 +30,8 @@
 #include "analysis/optimality/plan.h"
 #include "analysis/optimality/time_model.h"
 #include "analysis/run/metrics.h"
-#include "analysis/run/runner.h"
-#include "sim/rollout.h"
+#include "analysis/trace/observer.h"
+#include "analysis/trace/rollout.h"
 
 namespace analysis::optimality {
 
@@ -37,6 +40,9 @@ struct GapOptions {
   int decision_period_steps = 10;
   CoalitionOptions ilp;
   PlanOptions plan;  ///< The oracle's plan per episode.
+  /// Decisions listed in the report (the first ones in stream order; about 40 per episode).
+  /// The summary counts all of them.
+  int max_kept_decisions = 20000;
 };
 
 /// One decision: the team's allocation against the optimal one from the same state.
@@ -97,7 +103,7 @@ struct GapSummary {
 struct GapReport {
   std::string scenario;
   std::string team;               ///< Team description (policy::Describe or the rollout's).
-  std::string source;             ///< "fresh run" or the rollout file.
+  std::string source;             ///< The rollout file, or analysis::FreshSource of a fresh run.
   int num_robots = 0, num_objects = 0;
   std::array<int, model::kNumWeightClasses> robots_needed{};  ///< k per class, 0: immovable.
   int decision_period_steps = 0;
@@ -106,46 +112,53 @@ struct GapReport {
   std::vector<EpisodeGap> episodes;    ///< In episode order.
   GapSummary summary;
   std::vector<std::string> warnings;
+  std::string error;  ///< Why the trace ended early, or empty.
 };
 
-/// Accumulates a GapReport from a record stream (fresh or from a file).
-class GapAnalyzer final : public RunObserver {
+/// Accumulates a GapReport from one trace at a time.
+class GapAnalyzer final : public trace::TraceObserver {
  public:
-  /// @throws std::invalid_argument if options.decision_period_steps < 1.
-  GapAnalyzer(const model::Model& model, GapOptions options);
+  /// @throws std::invalid_argument if options.decision_period_steps < 1 or
+  ///   max_kept_decisions < 0.
+  explicit GapAnalyzer(GapOptions options);
   ~GapAnalyzer() override;
   GapAnalyzer(const GapAnalyzer&) = delete;
   GapAnalyzer& operator=(const GapAnalyzer&) = delete;
-  void BeginEpisode(const sim::EpisodeInfo& info) override;
+  void BeginTrace(const trace::RolloutHeader& header, const model::Model& model,
+                  const std::string& source) override;
+  void BeginEpisode(const trace::EpisodeInfo& info, std::int64_t line) override;
   /// @throws std::invalid_argument if the record has no targets (internals), sizes differ
   ///   from the model, a position is not finite, or a class name is unknown, naming the
   ///   episode and step.
-  void Step(int env, int episode, const sim::StepRecord& step) override;
-  void EndEpisode(int env, int episode, int steps) override;
-  /// The report so far, with its summary. Episodes never ended are reported with a warning.
-  GapReport Finish();
+  void Step(int env, int episode, const trace::StepRecord& step, std::int64_t line) override;
+  void EndEpisode(int env, int episode, int steps, std::int64_t line) override;
+  /// Ends the report, with its summary. Episodes never ended are reported with a warning.
+  void EndTrace(const trace::TraceEnd& end) override;
+  /// The report of the last trace. @throws std::logic_error before a trace ended.
+  const GapReport& Result() const;
 
  private:
   struct Open;  // an episode being analysed (gap.cpp)
-  void Decide(Open& ep, const sim::StepRecord& step);
-  const model::Model& model_;
+  /// The decisions' part of the summary, accumulated as they come.
+  struct Totals {
+    /// ILP solve times kept for the median (the first ones; the maximum covers all).
+    static constexpr int kMaxTimedDecisions = 100000;
+    long long decisions = 0, compared = 0, ilp_not_optimal = 0, agree = 0, optimal = 0;
+    long long dropped = 0;  ///< Decisions beyond max_kept_decisions.
+    RunningMean served, dist;
+    std::vector<double> ilp_seconds;
+    double ilp_max_s = 0;
+    void Add(const DecisionGap& d);
+  };
+  static GapSummary Summarize(const Totals& totals, const GapReport& report);
+  void Decide(Open& ep, const trace::StepRecord& step);
+  const model::Model* model_ = nullptr;  ///< During a trace only.
   GapOptions options_;
   TimeModel time_model_;
   GapReport report_;
+  Totals totals_;
+  bool has_result_ = false;
   std::map<std::pair<int, int>, Open> open_;
 };
-
-/// Runs `options.episodes` fresh episodes of `team` (the oracle included) and analyses them.
-/// @throws std::invalid_argument for bad options or an invalid team spec.
-GapReport AnalyzeTeam(const model::Model& model, const policy::TeamSpec& team, RunOptions options,
-                      const GapOptions& gap_options);
-
-/// Analyses a recorded rollout; its scenario is compiled from the header's YAML.
-/// @throws sim::RolloutError (file unreadable or corrupt), model::SpecError (its scenario), or
-///   std::invalid_argument (no targets recorded).
-GapReport AnalyzeRolloutFile(const std::string& path, const GapOptions& gap_options);
-
-/// The summary of `report`'s decisions and episodes.
-GapSummary Summarize(const GapReport& report);
 
 }  // namespace analysis::optimality

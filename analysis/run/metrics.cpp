@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -33,6 +34,26 @@ Interval MeanWithCI95(std::span<const double> x) {
   for (double v : x) ss += (v - mean) * (v - mean);
   const double sd = std::sqrt(ss / (n - 1));
   const double half = StudentT975(static_cast<int>(x.size()) - 1) * sd / std::sqrt(n);
+  return {mean, mean - half, mean + half};
+}
+
+void RunningMean::Add(double x) {
+  ++n_;
+  sum_ += x;
+  const double delta = x - welford_mean_;
+  welford_mean_ += delta / static_cast<double>(n_);
+  m2_ += delta * (x - welford_mean_);
+}
+
+Interval RunningMean::CI95() const {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (n_ == 0) return {nan, nan, nan};
+  const double n = static_cast<double>(n_);
+  const double mean = sum_ / n;
+  if (n_ == 1) return {mean, mean, mean};
+  const double sd = std::sqrt(std::max(0.0, m2_) / (n - 1));
+  const double half = StudentT975(static_cast<int>(std::min<long long>(n_ - 1, 1 << 30))) * sd /
+                      std::sqrt(n);
   return {mean, mean - half, mean + half};
 }
 

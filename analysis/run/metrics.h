@@ -25,6 +25,21 @@ struct Interval {
 /// One sample gives a degenerate interval at the value. @throws std::invalid_argument if empty.
 Interval MeanWithCI95(std::span<const double> samples);
 
+/// The mean and its 95 % Student-t interval of a stream of samples, without keeping them
+/// (Welford's update for the spread; the mean is the plain sum over the count, as
+/// MeanWithCI95 computes it). For analyses whose memory must stay flat in the episodes.
+class RunningMean {
+ public:
+  void Add(double x);
+  long long count() const { return n_; }
+  /// As MeanWithCI95 on the samples added (up to rounding in the spread); all NaN if none.
+  Interval CI95() const;
+
+ private:
+  long long n_ = 0;
+  double sum_ = 0, welford_mean_ = 0, m2_ = 0;
+};
+
 /// Proportion successes / n with the 95 % Wilson score interval. @pre 0 <= successes <= n, n > 0.
 Interval WilsonCI95(int successes, int n);
 

@@ -4,54 +4,30 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "model/spec_yaml.h"
-#include "sim/record.h"
+#include "analysis/trace/capture.h"
 #include "sim/step.h"
 
 namespace analysis {
 
-RunResult RunObserved(const model::Model& m, const policy::TeamSpec& team, RunOptions options,
-                      RunObserver& observer) {
-  if (options.observer != nullptr) {
-    throw std::invalid_argument("RunObserved: options.observer must be null (the analysis is it)");
-  }
-  options.observer = &observer;
-  return RunEpisodes(m, team, options);
-}
-
-void FeedRollout(const sim::Rollout& rollout, RunObserver& observer) {
-  for (const sim::Episode& ep : rollout.episodes) {
-    observer.BeginEpisode(ep.info);
-    for (const sim::StepRecord& step : ep.steps) observer.Step(ep.info.env, ep.info.episode, step);
-    if (ep.complete) observer.EndEpisode(ep.info.env, ep.info.episode, static_cast<int>(ep.steps.size()));
-  }
-}
-
-model::Model CompileRolloutScenario(const sim::Rollout& rollout, const std::string& source) {
-  return model::Compile(model::LoadSpecFromString(rollout.header.scenario_yaml, source + " (header)"));
+std::string FreshSource(const model::Model& m, const policy::TeamSpec& team, std::uint64_t seed) {
+  return "fresh:" + team.name + "@" + m.spec.name + "/seed" + std::to_string(seed);
 }
 
 std::uint64_t EpisodeSeed(std::uint64_t run_seed, int episode) {
   return sim::DeriveSeed(run_seed, static_cast<std::uint64_t>(episode));
 }
 
-RunResult RunEpisodes(const model::Model& m, const policy::TeamSpec& spec,
-                      const RunOptions& o) {
-  if (o.episodes < 1) throw std::invalid_argument("episodes must be >= 1");
-  if (o.max_batch < 1) throw std::invalid_argument("max_batch must be >= 1");
-  if (o.num_threads < 1) throw std::invalid_argument("threads must be >= 1");
-  const auto start = std::chrono::steady_clock::now();
+namespace {
+
+// The batches of a run, after its checks; records go to `observer` (may be null).
+void RunBatches(const model::Model& m, const RunOptions& o, policy::TeamPolicy& team_ref,
+                int batch_size, trace::TraceObserver* observer, RunResult& result,
+                trace::TraceEnd& counts) {
+  policy::TeamPolicy* const team = &team_ref;
   sim::ThreadPool pool(o.num_threads);
-  RunResult result;
-  const int batch_size = std::min(o.episodes, o.max_batch);
   const int batches = (o.episodes + batch_size - 1) / batch_size;
   const double total_steps = static_cast<double>(batches) * m.episode_steps;
-  // One team for the whole run: OnEpisodeStart resets its per-environment memory (and seeds a
-  // stochastic team's streams from the episode seeds) at the start of every batch.
-  const std::unique_ptr<policy::TeamPolicy> team =
-      o.make_team ? o.make_team(spec, m, batch_size) : policy::MakeTeam(spec, m, batch_size);
-  if (!team) throw std::logic_error("RunEpisodes: the team factory returned no team");
-  const bool recording = o.writer != nullptr || o.observer != nullptr;
+  const bool recording = observer != nullptr;
   for (int b = 0; b < batches; ++b) {
     const int envs = std::min(batch_size, o.episodes - b * batch_size);
     const int first = b * batch_size;
@@ -79,17 +55,16 @@ RunResult RunEpisodes(const model::Model& m, const policy::TeamSpec& spec,
     // policy internals after it observed state t (the decision for step t + 1). The terminal
     // state gets one more Act so that its internals are recorded too.
     auto record = [&](int e) {
-      sim::StepRecord rec = sim::CaptureStep(state, e);
+      trace::StepRecord rec = trace::CaptureStep(state, e);
       rec.internals.resize(m.num_robots);
       for (int i = 0; i < m.num_robots; ++i) team->GetInternals(e, i, rec.internals[i]);
-      if (o.writer) o.writer->WriteStep(e, first + e, rec);
-      if (o.observer) o.observer->Step(e, first + e, rec);
+      observer->Step(e, first + e, rec, 0);
+      ++counts.steps;
     };
     if (recording) {
       for (int e = 0; e < envs; ++e) {
-        const sim::EpisodeInfo info = sim::CaptureEpisodeInfo(m, state, e, first + e);
-        if (o.writer) o.writer->BeginEpisode(info);
-        if (o.observer) o.observer->BeginEpisode(info);
+        observer->BeginEpisode(trace::CaptureEpisodeInfo(m, state, e, first + e), 0);
+        ++counts.episodes;
       }
     }
     for (int t = 0; t < m.episode_steps; ++t) {
@@ -123,10 +98,44 @@ RunResult RunEpisodes(const model::Model& m, const policy::TeamSpec& spec,
       result.outcomes.push_back(out);
       result.episode_seeds.push_back(state.episode_seed(e));
       result.layout_fallbacks += state.layout_fallbacks(e);
-      if (o.writer) o.writer->EndEpisode(e, first + e, m.episode_steps + 1);
-      if (o.observer) o.observer->EndEpisode(e, first + e, m.episode_steps + 1);
+      if (recording) observer->EndEpisode(e, first + e, m.episode_steps + 1, 0);
     }
     result.env_steps += static_cast<long long>(envs) * m.episode_steps;
+  }
+}
+
+}  // namespace
+
+RunResult RunEpisodes(const model::Model& m, const policy::TeamSpec& spec,
+                      const RunOptions& o) {
+  if (o.episodes < 1) throw std::invalid_argument("episodes must be >= 1");
+  if (o.max_batch < 1) throw std::invalid_argument("max_batch must be >= 1");
+  if (o.num_threads < 1) throw std::invalid_argument("threads must be >= 1");
+  const auto start = std::chrono::steady_clock::now();
+  RunResult result;
+  const int batch_size = std::min(o.episodes, o.max_batch);
+  // One team for the whole run: OnEpisodeStart resets its per-environment memory (and seeds a
+  // stochastic team's streams from the episode seeds) at the start of every batch. Built
+  // before the trace begins: a team that cannot be built is bad input, not a stopped run.
+  const std::unique_ptr<policy::TeamPolicy> team =
+      o.make_team ? o.make_team(spec, m, batch_size) : policy::MakeTeam(spec, m, batch_size);
+  if (!team) throw std::logic_error("RunEpisodes: the team factory returned no team");
+  if (o.observer == nullptr) {
+    trace::TraceEnd unused;
+    RunBatches(m, o, *team, batch_size, nullptr, result, unused);
+  } else {
+    const std::string source = FreshSource(m, spec, o.seed);
+    o.observer->BeginTrace(trace::MakeRolloutHeader(m, spec, o.seed), m, source);
+    trace::TraceEnd end;
+    try {
+      RunBatches(m, o, *team, batch_size, o.observer, result, end);
+    } catch (const std::exception& e) {
+      end.error_kind = trace::TraceError::kRunStopped;
+      end.error = source + ": the run stopped: " + e.what();
+      end.failure = std::current_exception();
+    }
+    o.observer->EndTrace(end);
+    if (end.failure) std::rethrow_exception(end.failure);
   }
   result.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -4,8 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "model/spec_yaml.h"
-#include "sim/rollout_io.h"
+#include "policy/team_spec.h"
 
 namespace analysis::specifications {
 
@@ -15,13 +14,22 @@ int SpecReport::total_violations() const {
   return n;
 }
 
-SpecificationChecker::SpecificationChecker(const model::Model& model, SpecificationSet specs,
-                                           SignalOptions options)
-    : model_(model), specs_(std::move(specs)), options_(options) {
+SpecificationChecker::SpecificationChecker(SpecificationSet specs, SignalOptions options)
+    : specs_(std::move(specs)), options_(options) {
   if (specs_.specs.empty()) {
     throw std::invalid_argument("SpecificationChecker: no specifications (from '" + specs_.source + "')");
   }
+}
+
+void SpecificationChecker::BeginTrace(const trace::RolloutHeader& header,
+                                      const model::Model& model, const std::string& source) {
+  model_ = &model;
+  open_.clear();
+  has_result_ = false;
+  report_ = SpecReport{};
   report_.scenario = model.spec.name;
+  report_.team = policy::Describe(header.team);
+  report_.source = source;
   report_.spec_source = specs_.source;
   for (const Specification& s : specs_.specs) {
     SpecSummary sum;
@@ -31,19 +39,21 @@ SpecificationChecker::SpecificationChecker(const model::Model& model, Specificat
   }
 }
 
-void SpecificationChecker::BeginEpisode(const sim::EpisodeInfo& info) {
+void SpecificationChecker::BeginEpisode(const analysis::trace::EpisodeInfo& info, std::int64_t) {
+  if (model_ == nullptr) throw std::logic_error("SpecificationChecker: BeginEpisode outside a trace");
   Open ep;
   ep.info = info;
   open_[{info.env, info.episode}] = std::move(ep);
 }
 
-void SpecificationChecker::Step(int env, int episode, const sim::StepRecord& step) {
+void SpecificationChecker::Step(int env, int episode, const analysis::trace::StepRecord& step,
+                                std::int64_t) {
   const auto it = open_.find({env, episode});
   if (it == open_.end()) {
     throw std::invalid_argument("episode " + std::to_string(episode) + " (env " + std::to_string(env) +
                                 "), step " + std::to_string(step.t) + ": step of an episode never begun");
   }
-  const Sample s = ComputeSignals(model_, it->second.info, step, options_);
+  const Sample s = ComputeSignals(*model_, it->second.info, step, options_);
   it->second.trace.Append(s[static_cast<int>(Signal::kTime)], s);
 }
 
@@ -67,7 +77,7 @@ void SpecificationChecker::Close(const Open& ep) {
   }
 }
 
-void SpecificationChecker::EndEpisode(int env, int episode, int) {
+void SpecificationChecker::EndEpisode(int env, int episode, int, std::int64_t) {
   const auto it = open_.find({env, episode});
   if (it == open_.end()) {
     throw std::invalid_argument("episode " + std::to_string(episode) + " (env " + std::to_string(env) +
@@ -77,7 +87,10 @@ void SpecificationChecker::EndEpisode(int env, int episode, int) {
   open_.erase(it);
 }
 
-SpecReport SpecificationChecker::Finish() {
+void SpecificationChecker::EndTrace(const trace::TraceEnd& end) {
+  if (model_ == nullptr) throw std::logic_error("SpecificationChecker: EndTrace outside a trace");
+  report_.warnings.insert(report_.warnings.begin(), end.warnings.begin(), end.warnings.end());
+  report_.error = end.error;
   for (const auto& [key, ep] : open_) {
     report_.warnings.push_back("episode " + std::to_string(key.second) + " (env " +
                                std::to_string(key.first) + ") incomplete: checked up to its last record");
@@ -108,38 +121,22 @@ SpecReport SpecificationChecker::Finish() {
   for (std::size_t k = 0; k < report_.specs.size(); ++k) {
     if (finite[k] > 0) report_.specs[k].mean_robustness = sum[k] / finite[k];
   }
+  model_ = nullptr;
+  has_result_ = true;
+}
+
+const SpecReport& SpecificationChecker::Result() const {
+  if (!has_result_) throw std::logic_error("SpecificationChecker::Result before a trace ended");
   return report_;
 }
 
-Trace MakeTrace(const model::Model& model, const sim::Episode& episode, const SignalOptions& options) {
+Trace MakeTrace(const model::Model& model, const analysis::trace::Episode& episode, const SignalOptions& options) {
   Trace trace;
-  for (const sim::StepRecord& step : episode.steps) {
+  for (const analysis::trace::StepRecord& step : episode.steps) {
     const Sample s = ComputeSignals(model, episode.info, step, options);
     trace.Append(s[static_cast<int>(Signal::kTime)], s);
   }
   return trace;
-}
-
-SpecReport CheckTeam(const model::Model& model, const policy::TeamSpec& team, RunOptions options,
-                     const SpecificationSet& specs) {
-  SpecificationChecker checker(model, specs);
-  RunObserved(model, team, std::move(options), checker);
-  SpecReport report = checker.Finish();
-  report.team = policy::Describe(team);
-  report.source = "fresh run";
-  return report;
-}
-
-SpecReport CheckRolloutFile(const std::string& path, const SpecificationSet& specs) {
-  const sim::Rollout rollout = sim::ReadRolloutFile(path);
-  const model::Model model = CompileRolloutScenario(rollout, path);
-  SpecificationChecker checker(model, specs);
-  FeedRollout(rollout, checker);
-  SpecReport report = checker.Finish();
-  report.team = rollout.header.team.name;
-  report.source = path;
-  for (const std::string& w : rollout.warnings) report.warnings.push_back(w);
-  return report;
 }
 
 }  // namespace analysis::specifications

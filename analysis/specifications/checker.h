@@ -1,8 +1,10 @@
 #pragma once
-// Checking safety specifications on the record stream of a run (analysis::RunObserver): each
-// episode's signals (signals.h) are collected into a trace, and at the episode's end every
-// specification is evaluated on it (formula.h). A fresh run and a rollout file of the same
-// episodes give the same report.
+// Checking safety specifications on a trace (an observer, analysis/trace/observer.h, fed by
+// analysis::Drive): each episode's signals (signals.h) are collected into a signal trace, and at
+// the episode's end every specification is evaluated on it (formula.h) and the signals are
+// dropped. A fresh run and a rollout file of the same episodes give the same report. The report
+// keeps one SpecResult per (episode, specification): it grows with the episodes (about 60 bytes
+// each).
 
 #include <limits>
 #include <map>
@@ -10,12 +12,12 @@
 #include <utility>
 #include <vector>
 
-#include "analysis/run/runner.h"
+#include "analysis/trace/observer.h"
 #include "analysis/specifications/formula.h"
 #include "analysis/specifications/signals.h"
 #include "analysis/specifications/spec_file.h"
 #include "model/model.h"
-#include "sim/rollout.h"
+#include "analysis/trace/rollout.h"
 
 namespace analysis::specifications {
 
@@ -44,51 +46,50 @@ struct SpecSummary {
 struct SpecReport {
   std::string scenario;
   std::string team;
-  std::string source;        ///< "fresh run" or the rollout file.
+  std::string source;        ///< The rollout file, or analysis::FreshSource of a fresh run.
   std::string spec_source;   ///< The specification file.
   std::vector<SpecSummary> specs;
   std::vector<SpecResult> results;  ///< In (episode, spec) order.
   std::vector<std::string> warnings;
+  std::string error;         ///< Why the trace ended early, or empty.
   int total_violations() const;
+  /// No violation, a whole trace, and evidence: at least one (episode, specification) checked.
+  bool Passed() const { return error.empty() && total_violations() == 0 && !results.empty(); }
 };
 
-/// Accumulates a SpecReport from a record stream.
-class SpecificationChecker final : public RunObserver {
+/// Accumulates a SpecReport from one trace at a time.
+class SpecificationChecker final : public trace::TraceObserver {
  public:
   /// @throws std::invalid_argument if `specs` holds no specification.
-  SpecificationChecker(const model::Model& model, SpecificationSet specs, SignalOptions options = {});
-  void BeginEpisode(const sim::EpisodeInfo& info) override;
+  explicit SpecificationChecker(SpecificationSet specs, SignalOptions options = {});
+  void BeginTrace(const trace::RolloutHeader& header, const model::Model& model,
+                  const std::string& source) override;
+  void BeginEpisode(const trace::EpisodeInfo& info, std::int64_t line) override;
   /// @throws std::invalid_argument for a step of an episode never begun or records that do not
   ///   fit the model (ComputeSignals).
-  void Step(int env, int episode, const sim::StepRecord& step) override;
-  void EndEpisode(int env, int episode, int steps) override;
-  /// The report; episodes never ended are evaluated on what was recorded, with a warning.
-  SpecReport Finish();
+  void Step(int env, int episode, const trace::StepRecord& step, std::int64_t line) override;
+  void EndEpisode(int env, int episode, int steps, std::int64_t line) override;
+  /// Ends the report; episodes never ended are evaluated on what was recorded, with a warning.
+  void EndTrace(const trace::TraceEnd& end) override;
+  /// The report of the last trace. @throws std::logic_error before a trace ended.
+  const SpecReport& Result() const;
 
  private:
   struct Open {
-    sim::EpisodeInfo info;
+    analysis::trace::EpisodeInfo info;
     Trace trace;
   };
   void Close(const Open& ep);
-  const model::Model& model_;
+  const model::Model* model_ = nullptr;  ///< During a trace only.
   SpecificationSet specs_;
   SignalOptions options_;
   SpecReport report_;
+  bool has_result_ = false;
   std::map<std::pair<int, int>, Open> open_;
 };
 
 /// The trace of one recorded episode (e.g. for a falsifier that runs one episode itself).
 /// @throws std::invalid_argument as ComputeSignals, or if times do not increase.
-Trace MakeTrace(const model::Model& model, const sim::Episode& episode, const SignalOptions& options = {});
-
-/// Runs `options.episodes` fresh episodes of `team` and checks them.
-/// @throws std::invalid_argument for bad options (options.observer must be null).
-SpecReport CheckTeam(const model::Model& model, const policy::TeamSpec& team, RunOptions options,
-                     const SpecificationSet& specs);
-
-/// Checks a recorded rollout; its scenario is compiled from the header's YAML.
-/// @throws sim::RolloutError, model::SpecError, std::invalid_argument.
-SpecReport CheckRolloutFile(const std::string& path, const SpecificationSet& specs);
+Trace MakeTrace(const model::Model& model, const analysis::trace::Episode& episode, const SignalOptions& options = {});
 
 }  // namespace analysis::specifications

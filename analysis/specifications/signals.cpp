@@ -15,7 +15,7 @@ constexpr std::array<std::string_view, kNumSignals> kNames = {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string Where(const sim::EpisodeInfo& info, const sim::StepRecord& step) {
+std::string Where(const analysis::trace::EpisodeInfo& info, const analysis::trace::StepRecord& step) {
   return "episode " + std::to_string(info.episode) + " (env " + std::to_string(info.env) +
          "), step " + std::to_string(step.t);
 }
@@ -56,8 +56,8 @@ void Trace::Append(double t, const Sample& s) {
   samples.push_back(s);
 }
 
-Sample ComputeSignals(const model::Model& model, const sim::EpisodeInfo& info,
-                      const sim::StepRecord& step, const SignalOptions& options) {
+Sample ComputeSignals(const model::Model& model, const analysis::trace::EpisodeInfo& info,
+                      const analysis::trace::StepRecord& step, const SignalOptions& options) {
   const int N = model.num_robots, M = model.num_objects;
   if (static_cast<int>(step.robots.size()) != N || static_cast<int>(step.objects.size()) != M) {
     throw std::invalid_argument(Where(info, step) + ": " + std::to_string(step.robots.size()) +
@@ -73,8 +73,8 @@ Sample ComputeSignals(const model::Model& model, const sim::EpisodeInfo& info,
   const double rr = model.robot_radius_m, ro = model.object_radius_m;
   std::vector<Body> bodies;
   bodies.reserve(static_cast<std::size_t>(N + M));
-  for (const sim::RobotFrame& r : step.robots) bodies.push_back({r.x, r.y, r.vx, r.vy, rr});
-  for (const sim::ObjectFrame& o : step.objects) bodies.push_back({o.x, o.y, o.vx, o.vy, ro});
+  for (const analysis::trace::RobotFrame& r : step.robots) bodies.push_back({r.x, r.y, r.vx, r.vy, rr});
+  for (const analysis::trace::ObjectFrame& o : step.objects) bodies.push_back({o.x, o.y, o.vx, o.vy, ro});
   // A NaN would vanish inside min/max and let a specification pass: refused, named.
   for (std::size_t k = 0; k < bodies.size(); ++k) {
     const Body& b = bodies[k];

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "model/model.h"
-#include "sim/rollout.h"
+#include "analysis/trace/rollout.h"
 
 namespace analysis::specifications {
 
@@ -65,7 +65,7 @@ struct Trace {
 /// @throws std::invalid_argument if the record's sizes differ from the model, a position or
 ///   velocity is not finite, a class name is
 ///   unknown or a target is out of range, naming the episode and step.
-Sample ComputeSignals(const model::Model& model, const sim::EpisodeInfo& info,
-                      const sim::StepRecord& step, const SignalOptions& options = {});
+Sample ComputeSignals(const model::Model& model, const analysis::trace::EpisodeInfo& info,
+                      const analysis::trace::StepRecord& step, const SignalOptions& options = {});
 
 }  // namespace analysis::specifications

@@ -52,7 +52,7 @@ class Teacher {
  private:
   PrioritizedTeam team_;
   sim::Actions unused_;  // the scripted push commands, which the learned lower layer replaces
-  sim::RobotInternals internals_;
+  policy::RobotInternals internals_;
 };
 
 }  // namespace policy

@@ -22,7 +22,7 @@ TEST(AuditCliTest, OptimalityOfScriptedTeamsAndTheOracle) {
   const auto r = RunTihdp("audit optimality -q -n 4 -t greedy,oracle -s eval_2L1M1H_3R --json " +
                           dir + "/o.json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("optimality gap: greedy on eval_2L1M1H_3R (fresh run), 4 episodes, "
+  EXPECT_THAT(r.output, HasSubstr("optimality gap: greedy on eval_2L1M1H_3R (fresh:greedy@eval_2L1M1H_3R/seed1), 4 episodes, "
                                   "160 decisions (every 10 steps)"));
   EXPECT_THAT(r.output, HasSubstr("robots needed (contact mechanics): light 1, medium 2, heavy immovable"));
   EXPECT_THAT(r.output, HasSubstr("optimality gap: oracle on eval_2L1M1H_3R"));
@@ -49,7 +49,7 @@ TEST(AuditCliTest, OptimalityOfARolloutFileAndOfAPolicyFile) {
   ASSERT_EQ(RunTihdp("rollout -q -s eval_3L1M1H_3R -t prioritized -n 2 -o " + rollout).exit_code, 0);
   auto r = RunTihdp("audit optimality -q --rollouts " + rollout + " --json ''");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("optimality gap: prioritized on eval_3L1M1H_3R (" + rollout +
+  EXPECT_THAT(r.output, HasSubstr("optimality gap: prioritized (projected, k_phi 0.1, communication on) on eval_3L1M1H_3R (" + rollout +
                                   "), 2 episodes, 80 decisions"));
   EXPECT_THAT(r.output, ::testing::Not(HasSubstr("json:")));
   r = RunTihdp(std::string("audit optimality -q -n 2 -s eval_3L1M1H_3R --policy ") + TIHDP_SOURCE_DIR +
@@ -105,7 +105,7 @@ TEST(AuditCliTest, CollisionsOfARunAndARolloutWithExitCodes) {
   // Greedy robots on the 4-robot scenario touch each other and non-target objects: exit 1.
   auto r = RunTihdp("audit collisions -q -n 2 -t greedy -s eval_3L2M1H_4R --json " + dir + "/c.json");
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("collisions: greedy on eval_3L2M1H_4R (fresh run), 2 episodes, 802 frames, "
+  EXPECT_THAT(r.output, HasSubstr("collisions: greedy on eval_3L2M1H_4R (fresh:greedy@eval_3L2M1H_4R/seed1), 2 episodes, 802 frames, "
                                   "footprint disc, CCD on"));
   EXPECT_THAT(r.output, HasSubstr("FCL vs simulator distances: "));
   EXPECT_THAT(r.output, HasSubstr(" 0 over 1e-06 m"));

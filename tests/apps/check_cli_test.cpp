@@ -12,8 +12,8 @@
 #include <sstream>
 
 #include "model/builtin_scenarios.h"
-#include "sim/record.h"
-#include "sim/rollout_io.h"
+#include "analysis/trace/capture.h"
+#include "analysis/trace/jsonl.h"
 #include "tests/apps/run_tihdp.h"
 
 namespace {
@@ -40,11 +40,12 @@ std::string ReadFile(const std::string& path) {
 // the overlap is wrong) and overlaps it by 5 cm at t = 2.
 std::string CraftedRollout(bool plant_overlap) {
   const model::Model m = model::Compile(model::LoadScenario("train"));
-  sim::RolloutHeader header = sim::MakeRolloutHeader(m);
-  header.team.name = "crafted";
+  policy::TeamSpec crafted;
+  crafted.name = "crafted";
+  analysis::trace::RolloutHeader header = analysis::trace::MakeRolloutHeader(m, crafted, 1);
   std::ostringstream out;
-  sim::RolloutWriter writer(out, header);
-  sim::EpisodeInfo info;
+  analysis::trace::RolloutWriter writer(out, header);
+  analysis::trace::EpisodeInfo info;
   info.env = 1;
   info.episode = 4;
   for (int l = 0; l < m.num_objects; ++l) {
@@ -55,7 +56,7 @@ std::string CraftedRollout(bool plant_overlap) {
   }
   writer.BeginEpisode(info);
   for (int t = 0; t < 3; ++t) {
-    sim::StepRecord s;
+    analysis::trace::StepRecord s;
     s.t = t;
     s.robots.resize(m.num_robots);
     for (int i = 0; i < m.num_robots; ++i) {

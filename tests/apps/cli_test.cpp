@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "sim/rollout_io.h"
+#include "analysis/trace/jsonl.h"
 #include "tests/apps/run_tihdp.h"
 
 namespace {
@@ -67,7 +67,7 @@ TEST(CliTest, RolloutWritesAReadableFile) {
   const Result r = RunTihdp("rollout -s eval_3L2M1H_4R -n 2 -q -o " + path);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("rollout: " + path));
-  const sim::Rollout ro = sim::ReadRolloutFile(path);
+  const analysis::trace::Rollout ro = analysis::trace::ReadRolloutFile(path);
   EXPECT_EQ(ro.header.scenario_name, "eval_3L2M1H_4R");
   EXPECT_EQ(ro.header.num_robots, 4);
   EXPECT_EQ(ro.header.team.name, "greedy");

@@ -18,7 +18,7 @@
 #include <sstream>
 #include <thread>
 
-#include "sim/rollout_io.h"
+#include "analysis/trace/jsonl.h"
 #include "tests/apps/run_tihdp.h"
 
 extern char** environ;
@@ -80,13 +80,13 @@ TEST(PromisesCliTest, SeedMustBeAnUnsigned64BitInteger) {
   }
   const Result ok = RunTihdp("rollout -n 1 -q --seed 18446744073709551615 -o " + dir + "/max.jsonl");
   ASSERT_EQ(ok.exit_code, 0) << ok.output;
-  EXPECT_EQ(sim::ReadRolloutFile(dir + "/max.jsonl").header.seed, 18446744073709551615ull);
+  EXPECT_EQ(analysis::trace::ReadRolloutFile(dir + "/max.jsonl").header.seed, 18446744073709551615ull);
   // Leading zeros are decimal too (CLI11 alone would read "010" as octal 8, "08" not at all).
   for (const auto& [text, value] : {std::pair{"010", 10ull}, std::pair{"08", 8ull}}) {
     const std::string file = dir + "/zeros" + text + ".jsonl";
     const Result z = RunTihdp("rollout -n 1 -q --seed " + std::string(text) + " -o " + file);
     ASSERT_EQ(z.exit_code, 0) << text << "\n" << z.output;
-    EXPECT_EQ(sim::ReadRolloutFile(file).header.seed, value) << text;
+    EXPECT_EQ(analysis::trace::ReadRolloutFile(file).header.seed, value) << text;
   }
 }
 
@@ -232,14 +232,14 @@ TEST(PromisesCliTest, NoComRolloutIsToldApartByItsHeader) {
   ASSERT_EQ(RunTihdp("rollout -n 1 -q -t prioritized -o " + dir + "/com.jsonl").exit_code, 0);
   ASSERT_EQ(RunTihdp("rollout -n 1 -q -t prioritized --no-com --k-phi 0.2 -o " + dir +
                      "/nocom.jsonl").exit_code, 0);
-  const sim::RolloutHeader com = sim::ReadRolloutFile(dir + "/com.jsonl").header;
-  const sim::RolloutHeader nocom = sim::ReadRolloutFile(dir + "/nocom.jsonl").header;
-  ASSERT_TRUE(com.team.priority && nocom.team.priority);
-  EXPECT_EQ(com.team.priority->communication, true);
-  EXPECT_EQ(nocom.team.priority->communication, false);
-  EXPECT_EQ(com.team.priority->k_phi, 0.1);
-  EXPECT_EQ(nocom.team.priority->k_phi, 0.2);
-  EXPECT_EQ(com.team.priority->variant, "projected");
+  const analysis::trace::RolloutHeader com = analysis::trace::ReadRolloutFile(dir + "/com.jsonl").header;
+  const analysis::trace::RolloutHeader nocom = analysis::trace::ReadRolloutFile(dir + "/nocom.jsonl").header;
+  ASSERT_TRUE(com.team_priority.layer && nocom.team_priority.layer);
+  EXPECT_EQ(com.team.priority.communication, true);
+  EXPECT_EQ(nocom.team.priority.communication, false);
+  EXPECT_EQ(com.team.priority.k_phi, 0.1);
+  EXPECT_EQ(nocom.team.priority.k_phi, 0.2);
+  EXPECT_EQ(com.team.priority.variant, policy::PriorityVariant::kProjected);
   const Result bad = RunTihdp("rollout -n 1 -q -t prioritized --k-phi 1 -o " + dir + "/x.jsonl");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_THAT(bad.output, HasSubstr("k_phi = 1: must lie in (0, 1)"));
@@ -288,7 +288,7 @@ TEST(PromisesCliTest, ResultsRecordCommitCpuBuildTypeAndFallbacks) {
   const Result ro = RunTihdp("rollout -n 1 -q -o " + dir + "/r.jsonl");
   ASSERT_EQ(ro.exit_code, 0) << ro.output;
   EXPECT_THAT(ro.output, HasSubstr("layout fallbacks 0"));
-  const sim::RolloutHeader h = sim::ReadRolloutFile(dir + "/r.jsonl").header;
+  const analysis::trace::RolloutHeader h = analysis::trace::ReadRolloutFile(dir + "/r.jsonl").header;
   EXPECT_EQ(h.producer.commit, j.at("meta").at("commit").get<std::string>());
   EXPECT_EQ(h.producer.cpu, j.at("meta").at("cpu").get<std::string>());
   EXPECT_FALSE(h.producer.build_type.empty());

@@ -8,11 +8,15 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "analysis/collisions/audit.h"
 #include "analysis/run/runner.h"
+#include "analysis/trace/capture.h"
+#include "analysis/trace/feed.h"
+#include "analysis/trace/observers.h"
 #include "model/builtin_scenarios.h"
 
 namespace {
@@ -22,40 +26,18 @@ using analysis::collisions::CollisionOptions;
 using analysis::collisions::CollisionReport;
 using analysis::collisions::Footprint;
 
-struct Recorded {
-  struct Episode {
-    sim::EpisodeInfo info;
-    std::vector<sim::StepRecord> steps;
-  };
-  std::vector<Episode> episodes;
-};
-
-// Keeps a run's records, in the order they came.
-class Keep final : public analysis::RunObserver {
- public:
-  explicit Keep(Recorded& r) : r_(r) {}
-  void BeginEpisode(const sim::EpisodeInfo& info) override {
-    if (static_cast<int>(r_.episodes.size()) <= info.episode) r_.episodes.resize(info.episode + 1);
-    r_.episodes[info.episode].info = info;
-  }
-  void Step(int, int episode, const sim::StepRecord& step) override {
-    r_.episodes[episode].steps.push_back(step);
-  }
-  void EndEpisode(int, int, int) override {}
-
- private:
-  Recorded& r_;
-};
+// A run's records, kept in memory with the episode recorder (every step of every episode).
 
 const model::Model& Model() {
   static const model::Model m = model::Compile(model::LoadScenario("eval_3L2M1H_4R"));
   return m;
 }
 
-const Recorded& Run() {
-  static const Recorded rec = [] {
-    Recorded r;
-    Keep keep(r);
+const analysis::trace::Rollout& Run() {
+  static const analysis::trace::Rollout rec = [] {
+    std::set<int> all;
+    for (int k = 0; k < 128; ++k) all.insert(k);
+    analysis::trace::EpisodeRecorder keep(all, 1);
     analysis::RunOptions o;
     o.episodes = 128;
     o.seed = 1;
@@ -63,25 +45,24 @@ const Recorded& Run() {
     policy::TeamSpec team;
     team.name = "greedy";
     analysis::RunEpisodes(Model(), team, o);
+    analysis::trace::Rollout r;
+    r.header = analysis::trace::MakeRolloutHeader(Model(), team, o.seed);
+    r.episodes = keep.Episodes();
     return r;
   }();
   return rec;
 }
 
 void Audit(benchmark::State& state, Footprint footprint, bool ccd) {
-  const Recorded& rec = Run();
+  const analysis::trace::Rollout& rec = Run();
   CollisionOptions o;
   o.footprint = footprint;
   o.ccd = ccd;
   CollisionReport report;
   for (auto _ : state) {
-    CollisionAuditor a(Model(), o);
-    for (const Recorded::Episode& ep : rec.episodes) {
-      a.BeginEpisode(ep.info);
-      for (const sim::StepRecord& s : ep.steps) a.Step(ep.info.env, ep.info.episode, s);
-      a.EndEpisode(ep.info.env, ep.info.episode, static_cast<int>(ep.steps.size()));
-    }
-    report = a.Finish();
+    CollisionAuditor a(o);
+    analysis::trace::FeedRollout(rec, Model(), "bench", a);
+    report = a.Result();
   }
   state.counters["frames"] = static_cast<double>(report.summary.frames);
   state.counters["frames/s"] = benchmark::Counter(

@@ -19,7 +19,7 @@
 #include <sstream>
 #include <string>
 
-#include "sim/rollout_io.h"
+#include "analysis/trace/jsonl.h"
 
 namespace {
 
@@ -43,21 +43,21 @@ long CountRecordsInTwoPieces(const std::string& text, std::size_t cut) {
   std::stringstream io;
   io << text.substr(0, pos);
   try {
-    sim::RolloutReader reader(io, "fuzz");
-    sim::RolloutRecord rec;
+    analysis::trace::RolloutReader reader(io, "fuzz");
+    analysis::trace::RolloutRecord rec;
     long n = 0;
     while (reader.Next(&rec)) ++n;
     io << text.substr(pos);
     while (reader.Next(&rec)) ++n;
     return n;
-  } catch (const sim::RolloutError&) {
+  } catch (const analysis::trace::RolloutError&) {
     return -1;
   }
 }
 
-long CountRecords(const sim::Rollout& r) {
+long CountRecords(const analysis::trace::Rollout& r) {
   long n = 0;
-  for (const sim::Episode& ep : r.episodes) {
+  for (const analysis::trace::Episode& ep : r.episodes) {
     n += 1 + static_cast<long>(ep.steps.size()) + (ep.complete ? 1 : 0);
   }
   return n;
@@ -68,30 +68,30 @@ long CountRecords(const sim::Rollout& r) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string text(reinterpret_cast<const char*>(data), size);
   if (!text.empty() && text[0] == 'H') text = kCannedHeader + text.substr(1);
-  sim::Rollout first;
+  analysis::trace::Rollout first;
   try {
     std::istringstream in(text);
-    first = sim::ReadRollout(in, "fuzz");
-  } catch (const sim::RolloutError&) {
+    first = analysis::trace::ReadRollout(in, "fuzz");
+  } catch (const analysis::trace::RolloutError&) {
     return 0;  // Corrupt input, reported as such: the expected outcome for most inputs.
   }
 
   // The writer writes the current version only; a version 1 file converts to it without loss
   // (the fields version 1 lacks are written as null / empty).
-  first.header.version = sim::kRolloutFormatVersion;
+  first.header.version = analysis::trace::kRolloutFormatVersion;
   std::ostringstream out;
-  sim::WriteRollout(out, first);  // Must not throw (property 2).
-  sim::Rollout second;
+  analysis::trace::WriteRollout(out, first);  // Must not throw (property 2).
+  analysis::trace::Rollout second;
   try {
     std::istringstream in(out.str());
-    second = sim::ReadRollout(in, "rewritten");
-  } catch (const sim::RolloutError& e) {
+    second = analysis::trace::ReadRollout(in, "rewritten");
+  } catch (const analysis::trace::RolloutError& e) {
     Die("re-reading the written rollout failed", e.what());
   }
   std::string why;
-  if (!sim::SameRolloutData(first, second, &why)) Die("round trip changed the data", why);
+  if (!analysis::trace::SameRolloutData(first, second, &why)) Die("round trip changed the data", why);
   std::ostringstream again;
-  sim::WriteRollout(again, second);
+  analysis::trace::WriteRollout(again, second);
   if (again.str() != out.str()) Die("second write differs from the first", "");
 
   const long streamed = CountRecordsInTwoPieces(text, text.size() / 2);

@@ -28,7 +28,7 @@ TEST(PrioritizedTeamTest, ProjectedInternalsStayOnTheSimplexAndTargetIsArgmax) {
       std::vector<unsigned char> delivered(m.num_objects);
       for (int l = 0; l < m.num_objects; ++l) delivered[l] = s.delivered(e, l);
       for (int i = 0; i < 3; ++i) {
-        sim::RobotInternals in;
+        policy::RobotInternals in;
         team.GetInternals(e, i, in);
         ASSERT_EQ(in.priority.size(), 4u);
         ASSERT_EQ(in.c.size(), 3u);  // K = 3 nearest
@@ -81,7 +81,7 @@ TEST(PrioritizedTeamTest, PaperVariantGoesNegativeWithoutCrashing) {
   bool negative = false;
   for (int t = 0; t < 200; ++t) {
     ASSERT_NO_THROW(team.Act(m, s, a));
-    sim::RobotInternals in;
+    policy::RobotInternals in;
     team.GetInternals(0, 0, in);
     for (double p : in.priority) negative = negative || p < 0;
     sim::Step(m, s, a, nullptr, {.auto_reset = false});

@@ -92,23 +92,12 @@ TEST(TeamSpecTest, ScriptedTeamsTakeNoPolicyFile) {
                   HasSubstr("team 'greedy' is scripted and takes no policy file (got 'policy.pt')")));
 }
 
-TEST(TeamSpecTest, RolloutTeamRecordsTheWholeSpec) {
+TEST(TeamSpecTest, DescribeNamesThePrioritySettingsOfTeamsThatHaveThem) {
   TeamSpec s = Spec("prioritized");
-  s.seed = 42;
   s.priority.variant = PriorityVariant::kPaper;
   s.priority.k_phi = 0.25;
   s.priority.communication = false;
-  const sim::RolloutTeam t = ToRolloutTeam(s);
-  EXPECT_EQ(t.name, "prioritized");
-  EXPECT_EQ(t.seed, 42u);
-  ASSERT_TRUE(t.priority.has_value());
-  EXPECT_EQ(t.priority->variant, "paper");
-  EXPECT_EQ(t.priority->k_phi, 0.25);
-  EXPECT_EQ(t.priority->communication, false);
-  EXPECT_EQ(t.policy_file, "");
   EXPECT_EQ(Describe(s), "prioritized (paper, k_phi 0.25, communication off)");
-  // A team without a priority layer records none (its settings would be meaningless).
-  EXPECT_FALSE(ToRolloutTeam(Spec("greedy")).priority.has_value());
   EXPECT_EQ(Describe(Spec("greedy")), "greedy");
 }
 
@@ -127,7 +116,7 @@ TEST(TeamSpecTest, BuiltTeamUsesTheSpecsPrioritySettings) {
     for (int t = 0; t < 60; ++t) {
       team->Act(m, s, a);
       sim::Step(m, s, a);
-      sim::RobotInternals in;
+      policy::RobotInternals in;
       team->GetInternals(0, 0, in);
       phi.insert(phi.end(), in.priority.begin(), in.priority.end());
     }

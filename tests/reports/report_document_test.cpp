@@ -36,6 +36,7 @@ ReportInputs Clean() {
     c.row.metrics.completion_s = {NAN, NAN, NAN};
     c.collisions.emplace();
     c.collisions->summary.episodes = 2;
+    c.collisions->summary.frames = 802;
     c.specs.emplace();
     c.specs->specs.push_back({"clear", "always (x >= 0)", 2, 0, 0.1, 0, 0.2});
     c.monitors.emplace();
@@ -143,7 +144,7 @@ TEST(ReportJson, CarriesTheTableTheGatesAndTheTrajectories) {
   tr.episode.info.goal_x = {3, -3};
   tr.episode.info.goal_y = {0, 0};
   for (int t = 0; t < 3; ++t) {
-    sim::StepRecord s;
+    analysis::trace::StepRecord s;
     s.t = t;
     s.robots.resize(2);
     s.robots[1].x = 0.5 * t;
@@ -158,7 +159,7 @@ TEST(ReportJson, CarriesTheTableTheGatesAndTheTrajectories) {
   analysis::collisions::ClearanceSeries series;
   series.t = {0, 5, 7};
   for (auto& v : series.min_clearance_m) v = {1.0, 0.5, 0.25};
-  in.cells[1].collisions->series.push_back(series);
+  in.cells[1].collisions->profile = series;
   const json j = json::parse(ReportToJson(in, ComputeVerdict(in)));
   // Every 5th frame per pair class, on the scenario's own clock.
   ASSERT_EQ(j["collisions"]["clearance"].size(), 2u * 5u);

@@ -81,8 +81,8 @@ class LearnedTeam final : public TeamPolicy {
 
   int Target(int env, int robot) const override { return hier_.target(env, robot); }
   bool HasInternals() const override { return HigherIsBernoulli(info_.config.method); }
-  void GetInternals(int env, int robot, sim::RobotInternals& out) const override {
-    out = sim::RobotInternals{};
+  void GetInternals(int env, int robot, policy::RobotInternals& out) const override {
+    out = policy::RobotInternals{};
     out.target = hier_.target(env, robot);
     if (!HasInternals()) return;
     const auto phi = hier_.phi(env, robot);

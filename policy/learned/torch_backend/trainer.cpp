@@ -26,7 +26,7 @@
 #include "policy/learned/torch_backend/nets.h"
 #include "policy/learned/value_norm.h"
 #include "sim/rng.h"
-#include "sim/rollout_producer.h"
+#include "sim/provenance.h"
 #include "sim/step.h"
 #include "sim/thread_pool.h"
 
@@ -482,7 +482,7 @@ struct TrainerState {
   PolicyInfo Info() const {
     PolicyInfo info = shapes;
     info.scenario = model.spec.name;
-    info.code_version = sim::ThisProducer().commit;
+    info.code_version = sim::ThisBuild().commit;
     info.iteration = iteration;
     info.env_steps = env_steps;
     return info;

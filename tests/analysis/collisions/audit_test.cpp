@@ -12,9 +12,9 @@
 #include <fstream>
 #include <unistd.h>
 
+#include "analysis/run/drive.h"
+#include "analysis/trace/capture.h"
 #include "model/builtin_scenarios.h"
-#include "sim/record.h"
-#include "sim/rollout_io.h"
 #include "tests/common/model_fixtures.h"
 
 namespace analysis::collisions {
@@ -27,8 +27,8 @@ struct Body {
   double x = 0, y = 0, theta = 0, vx = 0, vy = 0;
 };
 
-sim::EpisodeInfo Info(int objects, int episode = 0, int env = 0) {
-  sim::EpisodeInfo info;
+analysis::trace::EpisodeInfo Info(int objects, int episode = 0, int env = 0) {
+  analysis::trace::EpisodeInfo info;
   info.episode = episode;
   info.env = env;
   info.classes.assign(objects, "light");
@@ -38,17 +38,17 @@ sim::EpisodeInfo Info(int objects, int episode = 0, int env = 0) {
   return info;
 }
 
-sim::StepRecord Record(int t, const std::vector<Body>& robots, const std::vector<Body>& objects,
+analysis::trace::StepRecord Record(int t, const std::vector<Body>& robots, const std::vector<Body>& objects,
                        const std::vector<int>& targets) {
-  sim::StepRecord r;
+  analysis::trace::StepRecord r;
   r.t = t;
   for (const Body& b : robots) {
-    sim::RobotFrame f;
+    analysis::trace::RobotFrame f;
     f.x = b.x, f.y = b.y, f.theta = b.theta, f.vx = b.vx, f.vy = b.vy;
     r.robots.push_back(f);
   }
   for (const Body& b : objects) {
-    sim::ObjectFrame f;
+    analysis::trace::ObjectFrame f;
     f.x = b.x, f.y = b.y, f.theta = b.theta, f.vx = b.vx, f.vy = b.vy;
     r.objects.push_back(f);
   }
@@ -57,14 +57,23 @@ sim::StepRecord Record(int t, const std::vector<Body>& robots, const std::vector
   return r;
 }
 
+// Begins a trace of `m` (a crafted team) on the auditor.
+void Begin(CollisionAuditor& a, const model::Model& m) {
+  policy::TeamSpec crafted;
+  crafted.name = "crafted";
+  a.BeginTrace(analysis::trace::MakeRolloutHeader(m, crafted, 1), m, "crafted.jsonl");
+}
+
 // Runs one episode of the given frames (t = 0, 1, ...) and returns the report.
-CollisionReport Audit(const model::Model& m, const std::vector<sim::StepRecord>& frames,
+CollisionReport Audit(const model::Model& m, const std::vector<analysis::trace::StepRecord>& frames,
                       CollisionOptions o = {}) {
-  CollisionAuditor a(m, o);
-  a.BeginEpisode(Info(m.num_objects));
-  for (const sim::StepRecord& f : frames) a.Step(0, 0, f);
-  a.EndEpisode(0, 0, static_cast<int>(frames.size()));
-  return a.Finish();
+  CollisionAuditor a(o);
+  Begin(a, m);
+  a.BeginEpisode(Info(m.num_objects), 0);
+  for (const analysis::trace::StepRecord& f : frames) a.Step(0, 0, f, 0);
+  a.EndEpisode(0, 0, static_cast<int>(frames.size()), 0);
+  a.EndTrace({});
+  return a.Result();
 }
 
 std::vector<const CollisionEvent*> OfKind(const CollisionReport& r, EventKind k) {
@@ -76,8 +85,8 @@ std::vector<const CollisionEvent*> OfKind(const CollisionReport& r, EventKind k)
 }
 
 // Two robots and one far object (their target); robot 1 sits at x = gap[t] from robot 0.
-std::vector<sim::StepRecord> Approach(const std::vector<double>& centre_distance) {
-  std::vector<sim::StepRecord> frames;
+std::vector<analysis::trace::StepRecord> Approach(const std::vector<double>& centre_distance) {
+  std::vector<analysis::trace::StepRecord> frames;
   for (std::size_t t = 0; t < centre_distance.size(); ++t) {
     frames.push_back(Record(static_cast<int>(t),
                             {{0, 0, 0, 0.2, 0}, {centre_distance[t], 0, 0, -0.1, 0}},
@@ -177,7 +186,7 @@ TEST(CollisionAuditTest, ANearMissReportsItsClearanceAndNoContact) {
 
 // Robot 0 runs along x and robot 1 along y at 10 m/s through the origin; both frames are
 // 0.39 m apart, the middle of the step overlaps.
-std::vector<sim::StepRecord> Crossing() {
+std::vector<analysis::trace::StepRecord> Crossing() {
   return {Record(0, {{-0.5, 0, 0, 10, 0}, {0, -0.5, M_PI / 2, 0, 10}}, {{0, 3, 0, 0, 0}}, {0, 0}),
           Record(1, {{0.5, 0, 0, 10, 0}, {0, 0.5, M_PI / 2, 0, 10}}, {{0, 3, 0, 0, 0}}, {0, 0})};
 }
@@ -235,7 +244,7 @@ TEST(CollisionAuditTest, ObjectObjectContactIsAnEvent) {
 TEST(CollisionAuditTest, WallContactPenetrationAndLeavingTheArena) {
   const model::Model m = tihdp_testing::MakeModel(1, 1, 0, 0, 20);
   const double h = m.arena_half_extent_m, rr = m.robot_radius_m;
-  std::vector<sim::StepRecord> frames;
+  std::vector<analysis::trace::StepRecord> frames;
   const double xs[4] = {h - rr - 0.5, h - rr, h - rr + 0.06, h + 0.1};  // apart, touch, 6 cm, out
   for (int t = 0; t < 4; ++t) frames.push_back(Record(t, {{xs[t], 0, 0, 0.5, 0}}, {{-3, 0, 0, 0, 0}}, {0}));
   const CollisionReport r = Audit(m, frames);
@@ -268,7 +277,7 @@ TEST(CollisionAuditTest, TheFootprintBoxIsStricterThanTheDiscAtItsCorners) {
   // reaches (L/2 + W/2) / sqrt(2) along -x); the discs are 2.3 cm apart.
   const double corner = 0.5 * (m.spec.robots.footprint_length_m + m.spec.robots.footprint_width_m) / std::sqrt(2.0);
   const double x = half_l + corner - 0.005;
-  const std::vector<sim::StepRecord> frames = {
+  const std::vector<analysis::trace::StepRecord> frames = {
       Record(0, {{0, 0, 0, 0, 0}, {x, 0, M_PI / 4, 0, 0}}, {{0, 3, 0, 0, 0}}, {0, 0})};
   EXPECT_TRUE(OfKind(Audit(m, frames), EventKind::kRobotRobot).empty());
   CollisionOptions box;
@@ -309,7 +318,10 @@ TEST(CollisionAuditTest, AFreshScriptedRunAgreesWithTheSimulatorsDistances) {
   RunOptions o;
   o.episodes = 4;
   o.seed = 3;
-  const CollisionReport r = AnalyzeTeam(m, team, o, {});
+  CollisionAuditor auditor({});
+  const DriveResult driven = Drive(FreshRun{&m, team, o}, {&auditor});
+  ASSERT_EQ(driven.end.error, "");
+  const CollisionReport& r = auditor.Result();
   EXPECT_EQ(r.summary.episodes, 4);
   EXPECT_EQ(r.summary.frames, 4 * 151);
   ASSERT_EQ(r.series.size(), 4u);
@@ -319,58 +331,72 @@ TEST(CollisionAuditTest, AFreshScriptedRunAgreesWithTheSimulatorsDistances) {
   EXPECT_LT(r.cross_check.max_abs_diff_m, 1e-6);
   for (const std::string& f : r.cross_check.findings) ADD_FAILURE() << f;
   EXPECT_TRUE(r.fcl_errors.empty());
-  EXPECT_EQ(r.source, "fresh run");
+  EXPECT_EQ(r.source, FreshSource(m, team, o.seed));
+  EXPECT_EQ(r.team, "greedy");
   // The simulator keeps overlaps below its 1 cm bound: no penetration, nobody leaves.
   EXPECT_EQ(r.summary.events[static_cast<int>(EventKind::kPenetration)], 0);
   EXPECT_EQ(r.summary.events[static_cast<int>(EventKind::kOutsideArena)], 0);
+  // The profile is the minimum of the series over episodes, frame by frame.
+  ASSERT_EQ(r.profile.t.size(), 151u);
+  for (int c = 0; c < kNumPairClasses; ++c) {
+    for (std::size_t k = 0; k < r.profile.t.size(); k += 10) {
+      double lowest = std::numeric_limits<double>::infinity();
+      for (const ClearanceSeries& s : r.series) lowest = std::min(lowest, s.min_clearance_m[c][k]);
+      EXPECT_EQ(r.profile.min_clearance_m[c][k], lowest) << c << " " << k;
+    }
+  }
+}
 
-  // The same episodes from a rollout file give the same report.
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("collision_test_" + std::to_string(::getpid()) + ".jsonl")).string();
-  {
-    std::ofstream file(path);
-    sim::RolloutHeader header = sim::MakeRolloutHeader(m);
-    header.team = policy::ToRolloutTeam(team);
-    sim::RolloutWriter writer(file, header);
-    RunOptions w = o;
-    w.writer = &writer;
-    RunEpisodes(m, team, w);
-    writer.Flush();
-  }
-  const CollisionReport file = AnalyzeRolloutFile(path, {});
-  std::filesystem::remove(path);
-  ASSERT_EQ(file.events.size(), r.events.size());
-  for (std::size_t k = 0; k < r.events.size(); ++k) {
-    EXPECT_EQ(file.events[k].kind, r.events[k].kind) << k;
-    EXPECT_EQ(file.events[k].t, r.events[k].t) << k;
-    EXPECT_EQ(file.events[k].a, r.events[k].a) << k;
-  }
-  EXPECT_EQ(file.cross_check.pairs, r.cross_check.pairs);
+// Memory stays flat in the episodes: the series of the first max_series_episodes episodes are
+// kept, the profile and the summary still cover all of them, and the report says so.
+TEST(CollisionAuditTest, SeriesBeyondTheCapAreCoveredByTheProfileAndSaidSo) {
+  model::ScenarioSpec spec = model::LoadScenario("eval_2L1M1H_3R");
+  spec.task.episode_steps = 30;
+  const model::Model m = model::Compile(spec);
+  policy::TeamSpec team;
+  team.name = "greedy";
+  RunOptions o;
+  o.episodes = 5;
+  CollisionOptions capped;
+  capped.max_series_episodes = 2;
+  CollisionAuditor all({}), few(capped);
+  Drive(FreshRun{&m, team, o}, {&all, &few});
+  EXPECT_EQ(all.Result().series.size(), 5u);
+  ASSERT_EQ(few.Result().series.size(), 2u);
+  EXPECT_EQ(few.Result().summary.episodes, 5);
+  EXPECT_EQ(few.Result().profile.min_clearance_m, all.Result().profile.min_clearance_m);
+  EXPECT_EQ(few.Result().summary.min_clearance_m, all.Result().summary.min_clearance_m);
+  bool said = false;
+  for (const std::string& w : few.Result().warnings) said = said || w.find("first 2 of 5") != std::string::npos;
+  EXPECT_TRUE(said);
 }
 
 TEST(CollisionAuditTest, MalformedRecordsNameTheEpisodeAndStep) {
   const model::Model m = tihdp_testing::MakeModel(2, 1, 0, 0, 20);
-  CollisionAuditor a(m, {});
-  a.BeginEpisode(Info(1, 3, 1));
-  EXPECT_THAT([&] { a.Step(1, 3, Record(0, {{0, 0, 0, 0, 0}}, {{0, 3, 0, 0, 0}}, {})); },
+  CollisionAuditor a({});
+  EXPECT_THROW(a.BeginEpisode(Info(1, 3, 1), 0), std::logic_error);  // outside a trace
+  Begin(a, m);
+  a.BeginEpisode(Info(1, 3, 1), 0);
+  EXPECT_THAT([&] { a.Step(1, 3, Record(0, {{0, 0, 0, 0, 0}}, {{0, 3, 0, 0, 0}}, {}), 0); },
               ThrowsMessage<std::invalid_argument>(
                   HasSubstr("episode 3 (env 1), step 0: 1 robots and 1 objects, the scenario has 2 and 1")));
-  EXPECT_THAT([&] { a.Step(1, 3, Record(0, {{0, 0, 0, 0, 0}, {1, 0, 0, 0, 0}}, {{0, 3, 0, 0, 0}}, {0})); },
+  EXPECT_THAT([&] { a.Step(1, 3, Record(0, {{0, 0, 0, 0, 0}, {1, 0, 0, 0, 0}}, {{0, 3, 0, 0, 0}}, {0}), 0); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("internals for 1 robots, the scenario has 2")));
-  EXPECT_THAT([&] { a.Step(1, 3, Record(0, {{NAN, 0, 0, 0, 0}, {1, 0, 0, 0, 0}}, {{0, 3, 0, 0, 0}}, {0, 0})); },
+  EXPECT_THAT([&] { a.Step(1, 3, Record(0, {{NAN, 0, 0, 0, 0}, {1, 0, 0, 0, 0}}, {{0, 3, 0, 0, 0}}, {0, 0}), 0); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("step 0: robot 0 has a non-finite pose")));
-  EXPECT_THAT([&] { a.Step(1, 3, Record(0, {{0, 0, 0, 0, 0}, {1, 0, 0, 0, 0}}, {{0, 3, 0, 0, 0}}, {0, 4})); },
+  EXPECT_THAT([&] { a.Step(1, 3, Record(0, {{0, 0, 0, 0, 0}, {1, 0, 0, 0, 0}}, {{0, 3, 0, 0, 0}}, {0, 4}), 0); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("robot 1 has target 4, not in [-1, 1)")));
-  a.Step(1, 3, Record(2, {{0, 0, 0, 0, 0}, {1, 0, 0, 0, 0}}, {{0, 3, 0, 0, 0}}, {0, 0}));
-  EXPECT_THAT([&] { a.Step(1, 3, Record(2, {{0, 0, 0, 0, 0}, {1, 0, 0, 0, 0}}, {{0, 3, 0, 0, 0}}, {0, 0})); },
+  a.Step(1, 3, Record(2, {{0, 0, 0, 0, 0}, {1, 0, 0, 0, 0}}, {{0, 3, 0, 0, 0}}, {0, 0}), 0);
+  EXPECT_THAT([&] { a.Step(1, 3, Record(2, {{0, 0, 0, 0, 0}, {1, 0, 0, 0, 0}}, {{0, 3, 0, 0, 0}}, {0, 0}), 0); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("step 2: t = 2 does not increase")));
-  EXPECT_THAT([&] { a.Step(0, 7, Record(0, {}, {}, {})); },
+  EXPECT_THAT([&] { a.Step(0, 7, Record(0, {}, {}, {}), 0); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("episode 7 (env 0), step 0: step of an episode never begun")));
-  EXPECT_THAT([&] { a.EndEpisode(0, 7, 1); },
+  EXPECT_THAT([&] { a.EndEpisode(0, 7, 1, 0); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("episode 7 (env 0): ended but never begun")));
-  EXPECT_THAT([&] { a.BeginEpisode(Info(1, 3, 1)); },
+  EXPECT_THAT([&] { a.BeginEpisode(Info(1, 3, 1), 0); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("episode 3 (env 1): begun twice")));
-  const CollisionReport r = a.Finish();
+  a.EndTrace({});
+  const CollisionReport& r = a.Result();
   ASSERT_EQ(r.warnings.size(), 1u);
   EXPECT_THAT(r.warnings[0], HasSubstr("episode 3 (env 1) incomplete"));
 }
@@ -379,11 +405,11 @@ TEST(CollisionAuditTest, BadOptionsNameTheField) {
   const model::Model m = tihdp_testing::MakeModel(2, 1, 0, 0, 20);
   CollisionOptions o;
   o.near_miss_m = 0.5;
-  EXPECT_THAT([&] { CollisionAuditor(m, o); },
+  EXPECT_THAT([&] { CollisionAuditor{o}; },
               ThrowsMessage<std::invalid_argument>(HasSubstr("broadphase_margin_m = 0.300000: must be finite and >= near_miss_m")));
   o = {};
   o.penetration_tolerance_m = -1;
-  EXPECT_THAT([&] { CollisionAuditor(m, o); },
+  EXPECT_THAT([&] { CollisionAuditor{o}; },
               ThrowsMessage<std::invalid_argument>(HasSubstr("penetration_tolerance_m = -1.000000: must be >= 0")));
 }
 

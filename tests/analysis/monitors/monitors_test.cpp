@@ -15,7 +15,7 @@
 
 #include "model/builtin_scenarios.h"
 #include "policy/priority_layer.h"
-#include "sim/record.h"
+#include "analysis/trace/capture.h"
 
 namespace analysis {
 namespace {
@@ -30,8 +30,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 class MonitorsTest : public ::testing::Test {
  protected:
   MonitorsTest() : model_(model::Compile(model::LoadScenario("train"))) {
-    header_ = sim::MakeRolloutHeader(model_);
-    header_.team.name = "crafted";
+    policy::TeamSpec crafted;
+    crafted.name = "crafted";
+    header_ = analysis::trace::MakeRolloutHeader(model_, crafted, 1);
     info_.env = kEnv;
     info_.episode = kEpisode;
     for (int l = 0; l < 4; ++l) {
@@ -44,8 +45,8 @@ class MonitorsTest : public ::testing::Test {
 
   // A state at rest, far from every contact and goal, with uniform priorities and targets
   // consistent with the delivered flags.
-  sim::StepRecord Clean(int t) const {
-    sim::StepRecord s;
+  analysis::trace::StepRecord Clean(int t) const {
+    analysis::trace::StepRecord s;
     s.t = t;
     s.robots.resize(3);
     for (int i = 0; i < 3; ++i) {
@@ -63,7 +64,7 @@ class MonitorsTest : public ::testing::Test {
   }
 
   // phi uniform over the undelivered objects (0 elsewhere), target = their lowest index.
-  static void ConsistentPriorities(sim::StepRecord& s) {
+  static void ConsistentPriorities(analysis::trace::StepRecord& s) {
     std::vector<unsigned char> delivered;
     for (const auto& o : s.objects) delivered.push_back(o.delivered);
     const policy::PriorityOutput init = policy::InitialPriorities(3, delivered);
@@ -78,10 +79,10 @@ class MonitorsTest : public ::testing::Test {
   // P5 on a trajectory: robot 0 drives along +x at 0.2 m/s (0.02 m per 0.1 s step); robot 1
   // turns in place at 0.5 rad/s through heading +-pi (theta wraps from ~3.1 to ~-3.1);
   // everything else at rest. `edit` doctors record 2; `gap` spaces the records' t.
-  RolloutCheck MovingRobot(const std::function<void(sim::StepRecord&)>& edit, int gap = 1) {
-    std::vector<sim::StepRecord> steps;
+  RolloutCheck MovingRobot(const std::function<void(analysis::trace::StepRecord&)>& edit, int gap = 1) {
+    std::vector<analysis::trace::StepRecord> steps;
     for (int k = 0; k < 4; ++k) {
-      sim::StepRecord s = Clean(k * gap);
+      analysis::trace::StepRecord s = Clean(k * gap);
       s.robots[0].x = -2.0 + 0.02 * k * gap;
       s.robots[0].vx = s.robots[0].cmd_v = k > 0 ? 0.2 : 0.0;
       s.robots[1].theta = std::remainder(3.1 + 0.05 * k * gap, 2 * std::numbers::pi);
@@ -93,7 +94,7 @@ class MonitorsTest : public ::testing::Test {
   }
 
   // Puts object l on its goal and marks it delivered.
-  void Deliver(sim::StepRecord& s, int l) const {
+  void Deliver(analysis::trace::StepRecord& s, int l) const {
     s.objects[l].x = info_.goal_x[l];
     s.objects[l].y = info_.goal_y[l];
     s.objects[l].delivered = true;
@@ -102,26 +103,27 @@ class MonitorsTest : public ::testing::Test {
   // Runs steps t = 0, 1 (clean) and then `planted` as step 2. A planted record moves bodies
   // from the clean poses at once (onto a goal, into a wall), which is a teleport to P5: P5 is
   // left out here and has its own tests on consistent trajectories (CheckSteps).
-  RolloutCheck Check(const sim::StepRecord& planted, const MonitorConfig& config = {}) {
-    std::vector<sim::StepRecord> steps = {Clean(0), Clean(1), planted};
+  RolloutCheck Check(const analysis::trace::StepRecord& planted, const MonitorConfig& config = {}) {
+    std::vector<analysis::trace::StepRecord> steps = {Clean(0), Clean(1), planted};
     steps[2].t = 2;
     return CheckSteps(steps, config, /*kinematics=*/false);
   }
 
-  RolloutCheck CheckSteps(const std::vector<sim::StepRecord>& steps,
+  RolloutCheck CheckSteps(const std::vector<analysis::trace::StepRecord>& steps,
                           const MonitorConfig& config = {}, bool kinematics = true) {
     std::vector<std::unique_ptr<Monitor>> monitors = MakeAllMonitors(config);
     if (!kinematics) {
       std::erase_if(monitors, [](const auto& m) { return m->id() == "P5"; });
     }
     MonitorSuite suite(std::move(monitors), config);
-    suite.BeginRollout(header_, "crafted.jsonl");
-    suite.BeginEpisode(info_);
+    suite.BeginTrace(header_, model_, "crafted.jsonl");
+    suite.BeginEpisode(info_, 9);
     for (std::size_t k = 0; k < steps.size(); ++k) {
-      suite.ObserveStep(kEnv, kEpisode, steps[k], static_cast<std::int64_t>(10 + k));
+      suite.Step(kEnv, kEpisode, steps[k], static_cast<std::int64_t>(10 + k));
     }
-    suite.EndEpisode(kEnv, kEpisode);
-    return suite.EndRollout();
+    suite.EndEpisode(kEnv, kEpisode, static_cast<int>(steps.size()), 0);
+    suite.EndTrace({});
+    return suite.Result();
   }
 
   static const MonitorResult& Result(const RolloutCheck& c, const std::string& id) {
@@ -162,12 +164,12 @@ class MonitorsTest : public ::testing::Test {
   }
 
   model::Model model_;
-  sim::RolloutHeader header_;
-  sim::EpisodeInfo info_;
+  analysis::trace::RolloutHeader header_;
+  analysis::trace::EpisodeInfo info_;
 };
 
 TEST_F(MonitorsTest, CleanCraftedRolloutHasNoViolationAndEveryMonitorApplies) {
-  sim::StepRecord s = Clean(2);
+  analysis::trace::StepRecord s = Clean(2);
   Deliver(s, 3);
   ConsistentPriorities(s);
   const RolloutCheck c = Check(s);
@@ -183,7 +185,7 @@ TEST_F(MonitorsTest, CleanCraftedRolloutHasNoViolationAndEveryMonitorApplies) {
 }
 
 TEST_F(MonitorsTest, I1FindsANegativePriority) {
-  sim::StepRecord s = Clean(2);
+  analysis::trace::StepRecord s = Clean(2);
   s.internals[1].priority = {-0.1, 0.5, 0.3, 0.3};
   s.internals[1].target = 1;
   const RolloutCheck c = Check(s);
@@ -193,7 +195,7 @@ TEST_F(MonitorsTest, I1FindsANegativePriority) {
 }
 
 TEST_F(MonitorsTest, I1FindsASumOfPointNine) {
-  sim::StepRecord s = Clean(2);
+  analysis::trace::StepRecord s = Clean(2);
   s.internals[0].priority = {0.3, 0.2, 0.2, 0.2};
   const RolloutCheck c = Check(s);
   const Violation& v = ExpectOne(c, "I1", 0, -1);
@@ -202,7 +204,7 @@ TEST_F(MonitorsTest, I1FindsASumOfPointNine) {
 }
 
 TEST_F(MonitorsTest, I1ToleranceIsOneNanoAbsolute) {
-  sim::StepRecord s = Clean(2);
+  analysis::trace::StepRecord s = Clean(2);
   s.internals[0].priority = {0.25 + 5e-10, 0.25, 0.25, 0.25};  // within 1e-9
   s.internals[1].priority = {0.25 + 2e-9, 0.25, 0.25, 0.25};   // beyond
   const RolloutCheck c = Check(s);
@@ -211,7 +213,7 @@ TEST_F(MonitorsTest, I1ToleranceIsOneNanoAbsolute) {
 }
 
 TEST_F(MonitorsTest, I1WantsZeroPrioritiesAndNoTargetOnceEverythingIsDelivered) {
-  sim::StepRecord s = Clean(2);
+  analysis::trace::StepRecord s = Clean(2);
   for (int l = 0; l < 4; ++l) Deliver(s, l);
   ConsistentPriorities(s);
   EXPECT_TRUE(Check(s).Passed());
@@ -223,7 +225,7 @@ TEST_F(MonitorsTest, I1WantsZeroPrioritiesAndNoTargetOnceEverythingIsDelivered) 
 }
 
 TEST_F(MonitorsTest, I2FindsADeliveredObjectWithPriority) {
-  sim::StepRecord s = Clean(2);
+  analysis::trace::StepRecord s = Clean(2);
   Deliver(s, 3);
   ConsistentPriorities(s);
   s.internals[0].priority = {0.3, 0.3, 0.2, 0.2};
@@ -234,7 +236,7 @@ TEST_F(MonitorsTest, I2FindsADeliveredObjectWithPriority) {
 }
 
 TEST_F(MonitorsTest, I3FindsATargetThatIsDelivered) {
-  sim::StepRecord s = Clean(2);
+  analysis::trace::StepRecord s = Clean(2);
   Deliver(s, 0);
   ConsistentPriorities(s);
   s.internals[2].priority = {0.0, 0.5, 0.25, 0.25};
@@ -247,7 +249,7 @@ TEST_F(MonitorsTest, I3FindsATargetThatIsDelivered) {
 }
 
 TEST_F(MonitorsTest, I3FindsATargetThatIsNotTheArgmaxAndBreaksTiesLow) {
-  sim::StepRecord s = Clean(2);
+  analysis::trace::StepRecord s = Clean(2);
   s.internals[0].priority = {0.1, 0.6, 0.2, 0.1};
   s.internals[0].target = 2;
   RolloutCheck c = Check(s);
@@ -271,7 +273,7 @@ TEST_F(MonitorsTest, I3AgreesWithPolicyArgmaxTargetIncludingTiesAndNaN) {
                                                  {0.4, 0.1, 0.4, 0.1}};
   for (int delivered_mask = 0; delivered_mask < 15; ++delivered_mask) {
     for (const auto& row : rows) {
-      sim::StepRecord s = Clean(2);
+      analysis::trace::StepRecord s = Clean(2);
       std::vector<unsigned char> delivered(4);
       for (int l = 0; l < 4; ++l) {
         if (delivered_mask >> l & 1) Deliver(s, l);
@@ -295,7 +297,7 @@ TEST_F(MonitorsTest, I3AgreesWithPolicyArgmaxTargetIncludingTiesAndNaN) {
 }
 
 TEST_F(MonitorsTest, I4FindsANaNInAFrameAndInAPriority) {
-  sim::StepRecord s = Clean(2);
+  analysis::trace::StepRecord s = Clean(2);
   s.robots[0].vx = kNaN;
   s.internals[1].priority[2] = kNaN;
   s.objects[3].reward = std::numeric_limits<double>::infinity();
@@ -329,7 +331,7 @@ TEST_F(MonitorsTest, I4ChecksTheEpisodeFacts) {
 }
 
 TEST_F(MonitorsTest, I5FindsSignalsOutsideTheirSets) {
-  sim::StepRecord s = Clean(2);
+  analysis::trace::StepRecord s = Clean(2);
   s.internals[1].alpha = 2;
   s.internals[2].c = {1, 0, -1};
   s.robots[0].cmd_discrete = 9;
@@ -342,14 +344,14 @@ TEST_F(MonitorsTest, I5FindsSignalsOutsideTheirSets) {
 }
 
 TEST_F(MonitorsTest, P2FindsASpeedAboveTheLimitAndABadCommand) {
-  sim::StepRecord s = Clean(2);
+  analysis::trace::StepRecord s = Clean(2);
   s.robots[2].vx = 0.4;  // theta = 0: forward, no slip
   const RolloutCheck c = Check(s);
   const Violation& v = ExpectOne(c, "P2", 2, -1);
   EXPECT_THAT(v.message, HasSubstr("speed 0.4 m/s exceeds max_speed 0.26 m/s"));
   ExpectOnly(c, {"P2"});
 
-  sim::StepRecord cmd = Clean(2);
+  analysis::trace::StepRecord cmd = Clean(2);
   cmd.robots[1].cmd_v = 0.2;
   cmd.robots[1].cmd_omega = 1.0;  // wheel 0.2 + 0.1435 > 0.26
   const RolloutCheck c2 = Check(cmd);
@@ -360,7 +362,7 @@ TEST_F(MonitorsTest, P2ExemptsRobotsInContactButP3DoesNot) {
   // Robot 0 is in object 1's neighbourhood at t = 1 and 2: shoved faster than its motors may
   // drive it (P2 exempts it), but the solver keeps no-slip in contact too, so sliding sideways
   // is still a P3 violation.
-  std::vector<sim::StepRecord> steps = {Clean(0), Clean(1), Clean(2)};
+  std::vector<analysis::trace::StepRecord> steps = {Clean(0), Clean(1), Clean(2)};
   for (int t = 1; t < 3; ++t) {
     steps[t].robots[0].x = 1.0 - 0.31;
     steps[t].robots[0].y = -0.5;
@@ -375,7 +377,7 @@ TEST_F(MonitorsTest, P2ExemptsRobotsInContactButP3DoesNot) {
 }
 
 TEST_F(MonitorsTest, P3FindsARobotSlidingSideways) {
-  sim::StepRecord s = Clean(2);
+  analysis::trace::StepRecord s = Clean(2);
   s.robots[1].theta = M_PI / 2;  // facing +y ...
   s.robots[1].vx = 0.1;          // ... moving +x: all of it lateral
   const RolloutCheck c = Check(s);
@@ -385,7 +387,7 @@ TEST_F(MonitorsTest, P3FindsARobotSlidingSideways) {
 }
 
 TEST_F(MonitorsTest, P4FindsTwoRobotsOverlappingByFiveCentimetres) {
-  sim::StepRecord s = Clean(2);
+  analysis::trace::StepRecord s = Clean(2);
   s.robots[1].x = -2.0;
   s.robots[1].y = -1.0 + 0.32 - 0.05;
   const RolloutCheck c = Check(s);
@@ -397,7 +399,7 @@ TEST_F(MonitorsTest, P4FindsTwoRobotsOverlappingByFiveCentimetres) {
 }
 
 TEST_F(MonitorsTest, P4FindsARobotThroughAWallAndOverlappingObjects) {
-  sim::StepRecord s = Clean(2);
+  analysis::trace::StepRecord s = Clean(2);
   s.robots[2].x = 4.0 - 0.16 + 0.05;
   RolloutCheck c = Check(s);
   EXPECT_THAT(ExpectOne(c, "P4", 2, -1).message, HasSubstr("0.05 m through the +x wall"));
@@ -417,7 +419,7 @@ TEST_F(MonitorsTest, P4FindsARobotThroughAWallAndOverlappingObjects) {
 }
 
 TEST_F(MonitorsTest, P5AcceptsMotionConsistentWithTheRecordedVelocities) {
-  const RolloutCheck c = MovingRobot([](sim::StepRecord&) {});
+  const RolloutCheck c = MovingRobot([](analysis::trace::StepRecord&) {});
   EXPECT_EQ(Result(c, "P5").violations, 0);
   EXPECT_EQ(Result(c, "P5").applicability, Applicability::kApplicable);
   EXPECT_EQ(Result(c, "P5").steps_checked, 3);  // the first record has nothing before it
@@ -427,7 +429,7 @@ TEST_F(MonitorsTest, P5AcceptsMotionConsistentWithTheRecordedVelocities) {
 }
 
 TEST_F(MonitorsTest, P5FindsARobotThatMovedThreeMetresInOneStep) {
-  const RolloutCheck c = MovingRobot([](sim::StepRecord& s) { s.robots[0].y += 3.0; });
+  const RolloutCheck c = MovingRobot([](analysis::trace::StepRecord& s) { s.robots[0].y += 3.0; });
   // P2 reads the recorded velocity (0.2 m/s) and passes; only P5 sees the jump.
   EXPECT_EQ(Result(c, "P2").violations, 0);
   EXPECT_EQ(Result(c, "P4").violations, 0);
@@ -443,7 +445,7 @@ TEST_F(MonitorsTest, P5FindsARobotThatMovedThreeMetresInOneStep) {
 TEST_F(MonitorsTest, P5BoundIsTwiceTheStepTimesTheSpeedBound) {
   // Just inside and just outside 2 h V with V = 2 * 0.26 m/s: 0.104 m (+1e-5).
   auto shifted = [&](double dy) {
-    return Result(MovingRobot([dy](sim::StepRecord& s) {
+    return Result(MovingRobot([dy](analysis::trace::StepRecord& s) {
                     for (int t = 0; t < 1; ++t) s.robots[1].y += dy;
                   }),
                   "P5")
@@ -452,21 +454,21 @@ TEST_F(MonitorsTest, P5BoundIsTwiceTheStepTimesTheSpeedBound) {
   EXPECT_EQ(shifted(0.1039), 0);
   EXPECT_GT(shifted(0.1042), 0);
   // After a gap of 3 steps in t the bound is three times as large.
-  const RolloutCheck gap = MovingRobot([](sim::StepRecord& s) { s.robots[1].y += 0.2; }, 3);
+  const RolloutCheck gap = MovingRobot([](analysis::trace::StepRecord& s) { s.robots[1].y += 0.2; }, 3);
   EXPECT_EQ(Result(gap, "P5").violations, 0);
 }
 
 TEST_F(MonitorsTest, P5FindsAHeadingJumpAndANaN) {
-  RolloutCheck c = MovingRobot([](sim::StepRecord& s) { s.robots[0].theta += 1.0; });
+  RolloutCheck c = MovingRobot([](analysis::trace::StepRecord& s) { s.robots[0].theta += 1.0; });
   ASSERT_GE(Result(c, "P5").violations, 1);
   EXPECT_THAT(Result(c, "P5").first[0].message, HasSubstr("robot 0 turned 1 rad in 0.1 s"));
-  c = MovingRobot([](sim::StepRecord& s) { s.objects[2].x = kNaN; });
+  c = MovingRobot([](analysis::trace::StepRecord& s) { s.objects[2].x = kNaN; });
   EXPECT_GE(Result(c, "P5").violations, 1);
   EXPECT_EQ(Result(c, "P5").first[0].object, 2);
 }
 
 TEST_F(MonitorsTest, T1FindsDeliveryFlagsThatContradictGeometry) {
-  sim::StepRecord s = Clean(2);
+  analysis::trace::StepRecord s = Clean(2);
   s.objects[2].delivered = true;  // 2 m from its goal
   ConsistentPriorities(s);
   RolloutCheck c = Check(s);
@@ -491,7 +493,7 @@ TEST_F(MonitorsTest, T1FindsDeliveryFlagsThatContradictGeometry) {
 }
 
 TEST_F(MonitorsTest, T2FindsARewardThatContradictsEquationOne) {
-  sim::StepRecord s = Clean(2);
+  analysis::trace::StepRecord s = Clean(2);
   s.objects[1].vx = 0.1;  // straight at its goal (+x): r = 0.1
   s.objects[1].reward = 0.1;
   s.objects[2].vx = 0.1;
@@ -503,7 +505,7 @@ TEST_F(MonitorsTest, T2FindsARewardThatContradictsEquationOne) {
 }
 
 TEST_F(MonitorsTest, PriorityMonitorsAreNotApplicableWithoutInternals) {
-  std::vector<sim::StepRecord> steps = {Clean(0), Clean(1)};
+  std::vector<analysis::trace::StepRecord> steps = {Clean(0), Clean(1)};
   for (auto& s : steps) s.internals.clear();
   const RolloutCheck c = CheckSteps(steps);
   for (const char* id : {"I1", "I2", "I3"}) {
@@ -515,7 +517,7 @@ TEST_F(MonitorsTest, PriorityMonitorsAreNotApplicableWithoutInternals) {
 }
 
 TEST_F(MonitorsTest, TargetsWithoutPrioritiesArePartiallyChecked) {
-  std::vector<sim::StepRecord> steps = {Clean(0), Clean(1), Clean(2)};
+  std::vector<analysis::trace::StepRecord> steps = {Clean(0), Clean(1), Clean(2)};
   for (auto& s : steps) {
     for (auto& in : s.internals) in.priority.clear();
   }
@@ -529,20 +531,10 @@ TEST_F(MonitorsTest, TargetsWithoutPrioritiesArePartiallyChecked) {
   EXPECT_EQ(Result(c, "I1").applicability, Applicability::kNotApplicable);
 }
 
-TEST_F(MonitorsTest, PhysicsLimitsNeedTheScenario) {
-  header_.scenario_yaml.clear();
-  const RolloutCheck c = Check(Clean(2));
-  EXPECT_EQ(Result(c, "P2").applicability, Applicability::kNotApplicable);
-  EXPECT_THAT(Result(c, "P2").note, HasSubstr("no scenario_yaml"));
-  EXPECT_EQ(Result(c, "P4").applicability, Applicability::kApplicable);
-  header_.scenario_yaml = "version: 1\nname: x\nrobots: {count: 0}\n";
-  EXPECT_THAT(Result(Check(Clean(2)), "P3").note, HasSubstr("does not compile"));
-}
-
 TEST_F(MonitorsTest, StorageIsCappedButEveryViolationIsCounted) {
   MonitorConfig config;
   config.max_kept_violations = 5;
-  std::vector<sim::StepRecord> steps;
+  std::vector<analysis::trace::StepRecord> steps;
   for (int t = 0; t < 400; ++t) {
     steps.push_back(Clean(t));
     steps.back().internals[0].priority = {0.3, 0.2, 0.2, 0.2};
@@ -555,34 +547,54 @@ TEST_F(MonitorsTest, StorageIsCappedButEveryViolationIsCounted) {
 
 TEST_F(MonitorsTest, SuiteRejectsMalformedHandMadeRecords) {
   MonitorSuite suite;
-  EXPECT_THROW(suite.BeginEpisode(info_), std::logic_error);
-  suite.BeginRollout(header_, "x");
-  EXPECT_THROW(suite.ObserveStep(kEnv, kEpisode, Clean(0)), std::invalid_argument);
-  suite.BeginEpisode(info_);
-  EXPECT_THROW(suite.BeginEpisode(info_), std::invalid_argument);
-  sim::StepRecord bad = Clean(0);
+  EXPECT_THROW(suite.BeginEpisode(info_, 0), std::logic_error);
+  EXPECT_THROW(suite.Result(), std::logic_error);
+  suite.BeginTrace(header_, model_, "x");
+  EXPECT_THROW(suite.Step(kEnv, kEpisode, Clean(0), 0), std::invalid_argument);
+  suite.BeginEpisode(info_, 0);
+  EXPECT_THROW(suite.BeginEpisode(info_, 0), std::invalid_argument);
+  analysis::trace::StepRecord bad = Clean(0);
   bad.robots.pop_back();
   try {
-    suite.ObserveStep(kEnv, kEpisode, bad);
+    suite.Step(kEnv, kEpisode, bad, 0);
     ADD_FAILURE() << "no throw";
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr("robots has 2 entries, N = 3"));
   }
-  suite.ObserveStep(kEnv, kEpisode, Clean(3));
-  EXPECT_THROW(suite.ObserveStep(kEnv, kEpisode, Clean(3)), std::invalid_argument);
-  EXPECT_EQ(suite.EndRollout().steps, 1);
+  suite.Step(kEnv, kEpisode, Clean(3), 0);
+  EXPECT_THROW(suite.Step(kEnv, kEpisode, Clean(3), 0), std::invalid_argument);
+  suite.EndTrace({});
+  EXPECT_EQ(suite.Result().steps, 1);
+}
+
+// No evidence is not a pass: a trace with a header and no step records fails, and says why.
+TEST_F(MonitorsTest, ATraceWithoutStepRecordsDoesNotPass) {
+  MonitorSuite suite;
+  suite.BeginTrace(header_, model_, "empty.jsonl");
+  suite.EndTrace({});
+  const RolloutCheck& c = suite.Result();
+  EXPECT_EQ(c.TotalViolations(), 0);
+  EXPECT_FALSE(c.Passed());
+  EXPECT_THAT(c.FailureReason(), HasSubstr("no step records"));
+  // With one clean step it passes.
+  suite.BeginTrace(header_, model_, "one.jsonl");
+  suite.BeginEpisode(info_, 2);
+  suite.Step(kEnv, kEpisode, Clean(0), 3);
+  suite.EndTrace({});
+  EXPECT_TRUE(suite.Result().Passed()) << suite.Result().FailureReason();
 }
 
 TEST_F(MonitorsTest, SuiteCanMoveMidRollout) {
   MonitorSuite first;
-  first.BeginRollout(header_, "moved.jsonl");
-  first.BeginEpisode(info_);
-  first.ObserveStep(kEnv, kEpisode, Clean(0));
+  first.BeginTrace(header_, model_, "moved.jsonl");
+  first.BeginEpisode(info_, 0);
+  first.Step(kEnv, kEpisode, Clean(0), 0);
   MonitorSuite second = std::move(first);
-  sim::StepRecord s = Clean(1);
+  analysis::trace::StepRecord s = Clean(1);
   s.robots[2].x = 4.0;  // 0.16 m through the wall
-  second.ObserveStep(kEnv, kEpisode, s);
-  const RolloutCheck c = second.EndRollout();
+  second.Step(kEnv, kEpisode, s, 0);
+  second.EndTrace({});
+  const RolloutCheck c = second.Result();
   EXPECT_EQ(c.steps, 2);
   EXPECT_EQ(Result(c, "P4").violations, 1);
   EXPECT_EQ(Result(c, "P2").applicability, Applicability::kApplicable);

@@ -6,7 +6,8 @@
 
 #include <string>
 
-#include "analysis/monitors/feed.h"
+#include "analysis/monitors/monitors.h"
+#include "analysis/run/drive.h"
 #include "model/builtin_scenarios.h"
 #include "policy/learned/policy_file.h"
 
@@ -36,7 +37,8 @@ TEST(ShippedPolicyTest, EveryMonitorHoldsOnTrainingAndLargerScenarios) {
     o.episodes = 4;
     o.seed = 5;
     MonitorSuite suite;
-    const RolloutCheck c = CheckFreshRollouts(m, team, o, suite);
+    Drive(FreshRun{&m, team, o}, {&suite});
+    const RolloutCheck& c = suite.Result();
     EXPECT_TRUE(c.error.empty()) << c.error;
     for (const MonitorResult& r : c.monitors) {
       EXPECT_EQ(r.violations, 0) << name << " " << r.id << ": "

@@ -13,12 +13,35 @@
 
 #include "analysis/optimality/teams.h"
 #include "model/builtin_scenarios.h"
-#include "sim/record.h"
-#include "sim/rollout_io.h"
+#include "analysis/run/drive.h"
+#include "analysis/trace/capture.h"
+#include "analysis/trace/observers.h"
+#include "analysis/trace/jsonl.h"
 #include "tests/common/model_fixtures.h"
 
 namespace analysis::optimality {
 namespace {
+
+// A hand-fed analyzer: a trace of `m` begun with a crafted team.
+void Begin(GapAnalyzer& a, const model::Model& m) {
+  policy::TeamSpec crafted;
+  crafted.name = "crafted";
+  a.BeginTrace(analysis::trace::MakeRolloutHeader(m, crafted, 1), m, "crafted");
+}
+
+GapReport End(GapAnalyzer& a) {
+  a.EndTrace({});
+  return a.Result();
+}
+
+// Fresh episodes of `team` through the one driver (every team, the oracle included).
+GapReport AnalyzeTeam(const model::Model& m, const policy::TeamSpec& team, RunOptions o,
+                      const GapOptions& options) {
+  if (!o.make_team) o.make_team = MakeAnyTeam;
+  GapAnalyzer a(options);
+  trace::ThrowIfFailed(Drive(FreshRun{&m, team, o}, {&a}).end);
+  return a.Result();
+}
 
 using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
@@ -26,8 +49,8 @@ using ::testing::ThrowsMessage;
 // Times are steps times the model's control period, a float (0.1f): compared to 1e-6 s.
 // Objects at (2, 0) light and (-2, 0) heavy (ids: light first, then heavy), goals 1 m further
 // out; robots near the origin.
-sim::EpisodeInfo Info(int episode = 0) {
-  sim::EpisodeInfo info;
+analysis::trace::EpisodeInfo Info(int episode = 0) {
+  analysis::trace::EpisodeInfo info;
   info.episode = episode;
   info.classes = {"light", "heavy"};
   info.masses_kg = {1.0, 20.0};
@@ -36,8 +59,8 @@ sim::EpisodeInfo Info(int episode = 0) {
   return info;
 }
 
-sim::StepRecord Record(int t, std::vector<int> targets, bool light_delivered = false) {
-  sim::StepRecord r;
+analysis::trace::StepRecord Record(int t, std::vector<int> targets, bool light_delivered = false) {
+  analysis::trace::StepRecord r;
   r.t = t;
   r.robots.resize(targets.size());
   for (std::size_t i = 0; i < targets.size(); ++i) {
@@ -55,13 +78,14 @@ sim::StepRecord Record(int t, std::vector<int> targets, bool light_delivered = f
 
 TEST(GapAnalyzerTest, CoalitionErrorsAreRobotSecondsOfTheirKind) {
   const model::Model m = tihdp_testing::MakeModel(2, 1, 0, 1, /*episode_steps=*/20);
-  GapAnalyzer a(m, {});
-  a.BeginEpisode(Info());
+  GapAnalyzer a({});
+  Begin(a, m);
+  a.BeginEpisode(Info(), 0);
   // Steps 0..9: robot 0 on the heavy object, robot 1 idle; 10..19 both on the light one.
-  for (int t = 0; t < 20; ++t) a.Step(0, 0, t < 10 ? Record(t, {1, -1}) : Record(t, {0, 0}));
-  a.Step(0, 0, Record(20, {0, 0}));
-  a.EndEpisode(0, 0, 21);
-  const GapReport r = a.Finish();
+  for (int t = 0; t < 20; ++t) a.Step(0, 0, t < 10 ? Record(t, {1, -1}) : Record(t, {0, 0}), 0);
+  a.Step(0, 0, Record(20, {0, 0}), 0);
+  a.EndEpisode(0, 0, 21, 0);
+  const GapReport r = End(a);
   ASSERT_EQ(r.episodes.size(), 1u);
   const EpisodeGap& e = r.episodes[0];
   EXPECT_EQ(r.robots_needed[0], 1);
@@ -91,12 +115,13 @@ TEST(GapAnalyzerTest, CoalitionErrorsAreRobotSecondsOfTheirKind) {
 
 TEST(GapAnalyzerTest, TheOptimalAllocationHasNoGapAndFullAgreement) {
   const model::Model m = tihdp_testing::MakeModel(2, 1, 0, 1, 10);
-  GapAnalyzer a(m, {});
-  a.BeginEpisode(Info());
+  GapAnalyzer a({});
+  Begin(a, m);
+  a.BeginEpisode(Info(), 0);
   // Robot 1 (x = 0.5) is nearer the light object's pushing position (x = 2 - 0.31 - ...).
-  for (int t = 0; t <= 10; ++t) a.Step(0, 0, Record(t, {-1, 0}, /*light_delivered=*/t >= 5));
-  a.EndEpisode(0, 0, 11);
-  const GapReport r = a.Finish();
+  for (int t = 0; t <= 10; ++t) a.Step(0, 0, Record(t, {-1, 0}, /*light_delivered=*/t >= 5), 0);
+  a.EndEpisode(0, 0, 11, 0);
+  const GapReport r = End(a);
   ASSERT_EQ(r.decisions.size(), 1u);
   EXPECT_TRUE(r.decisions[0].team_optimal);
   EXPECT_EQ(r.decisions[0].robots_agreeing, 2);
@@ -111,21 +136,22 @@ TEST(GapAnalyzerTest, TheOptimalAllocationHasNoGapAndFullAgreement) {
 
 TEST(GapAnalyzerTest, AMediumObjectWithOneRobotIsUndermanned) {
   const model::Model m = tihdp_testing::MakeModel(2, 0, 1, 0, 10);
-  ASSERT_EQ(GapAnalyzer(m, {}).Finish().robots_needed[1], 2);
-  GapAnalyzer a(m, {});
-  sim::EpisodeInfo info;
+  ASSERT_EQ([&] { GapAnalyzer g({}); Begin(g, m); return End(g); }().robots_needed[1], 2);
+  GapAnalyzer a({});
+  Begin(a, m);
+  analysis::trace::EpisodeInfo info;
   info.classes = {"medium"};
   info.masses_kg = {3.5};
   info.goal_x = {3.0};
   info.goal_y = {0.0};
-  a.BeginEpisode(info);
+  a.BeginEpisode(info, 0);
   for (int t = 0; t <= 10; ++t) {
-    sim::StepRecord r = Record(t, {0, -1});
+    analysis::trace::StepRecord r = Record(t, {0, -1});
     r.objects.resize(1);
-    a.Step(0, 0, r);
+    a.Step(0, 0, r, 0);
   }
-  a.EndEpisode(0, 0, 11);
-  const GapReport r = a.Finish();
+  a.EndEpisode(0, 0, 11, 0);
+  const GapReport r = End(a);
   EXPECT_NEAR(r.episodes[0].undermanned_robot_s, 10 * 0.1, 1e-6);
   EXPECT_NEAR(r.episodes[0].idle_robot_s, 10 * 0.1, 1e-6);
   EXPECT_EQ(r.decisions[0].team_served, 0);
@@ -134,41 +160,43 @@ TEST(GapAnalyzerTest, AMediumObjectWithOneRobotIsUndermanned) {
 
 TEST(GapAnalyzerTest, BadRecordsAreRejectedNamingEpisodeAndStep) {
   const model::Model m = tihdp_testing::MakeModel(2, 1, 0, 1, 10);
-  GapAnalyzer a(m, {});
-  a.BeginEpisode(Info(7));
-  sim::StepRecord r = Record(3, {0, 0});
+  GapAnalyzer a({});
+  Begin(a, m);
+  a.BeginEpisode(Info(7), 0);
+  analysis::trace::StepRecord r = Record(3, {0, 0});
   r.internals.clear();
-  EXPECT_THAT([&] { a.Step(0, 7, r); },
+  EXPECT_THAT([&] { a.Step(0, 7, r, 0); },
               ThrowsMessage<std::invalid_argument>(HasSubstr(
                   "episode 7 (env 0), step 3: no robot targets recorded (internals)")));
   r = Record(4, {0, 5});
-  EXPECT_THAT([&] { a.Step(0, 7, r); },
+  EXPECT_THAT([&] { a.Step(0, 7, r, 0); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("robot 1 has target 5, not in [-1, 2)")));
-  EXPECT_THAT([&] { a.Step(1, 7, Record(0, {0, 0})); },
+  EXPECT_THAT([&] { a.Step(1, 7, Record(0, {0, 0}), 0); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("step of an episode never begun")));
-  sim::EpisodeInfo bad = Info(8);
+  analysis::trace::EpisodeInfo bad = Info(8);
   bad.classes[1] = "feather";
-  EXPECT_THAT([&] { a.BeginEpisode(bad); },
+  EXPECT_THAT([&] { a.BeginEpisode(bad, 0); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("object 1 has unknown weight class 'feather'")));
   GapOptions zero;
   zero.decision_period_steps = 0;
-  EXPECT_THAT([&] { GapAnalyzer(m, zero); },
+  EXPECT_THAT([&] { GapAnalyzer{zero}; },
               ThrowsMessage<std::invalid_argument>(HasSubstr("decision period = 0 steps: must be >= 1")));
 }
 
 // A NaN position reached the ILP and failed there without episode or step (review finding).
 TEST(GapAnalyzerTest, ANonFinitePositionIsRefusedNamingEpisodeAndStep) {
   const model::Model m = tihdp_testing::MakeModel(2, 1, 0, 1, 10);
-  GapAnalyzer a(m, {});
-  a.BeginEpisode(Info(2));
-  sim::StepRecord r = Record(4, {0, -1});
+  GapAnalyzer a({});
+  Begin(a, m);
+  a.BeginEpisode(Info(2), 0);
+  analysis::trace::StepRecord r = Record(4, {0, -1});
   r.robots[1].y = std::nan("");
-  EXPECT_THAT([&] { a.Step(0, 2, r); },
+  EXPECT_THAT([&] { a.Step(0, 2, r, 0); },
               ThrowsMessage<std::invalid_argument>(HasSubstr(
                   "episode 2 (env 0), step 4: robot 1 has a non-finite position")));
-  sim::EpisodeInfo bad = Info(5);
+  analysis::trace::EpisodeInfo bad = Info(5);
   bad.goal_x[0] = INFINITY;
-  EXPECT_THAT([&] { a.BeginEpisode(bad); },
+  EXPECT_THAT([&] { a.BeginEpisode(bad, 0); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("episode 5: goal of object 0 is not finite")));
 }
 
@@ -187,15 +215,14 @@ TEST(GapAnalysisTest, AFreshRunAndItsRolloutFileGiveTheSameReport) {
                             ("gap_test_" + std::to_string(::getpid()) + ".jsonl")).string();
   {
     std::ofstream file(path);
-    sim::RolloutHeader header = sim::MakeRolloutHeader(m);
-    header.team = policy::ToRolloutTeam(team);
-    sim::RolloutWriter writer(file, header);
+    analysis::trace::TraceWriter writer(file);
     RunOptions w = o;
-    w.writer = &writer;
+    w.observer = &writer;
     RunEpisodes(m, team, w);
-    writer.Flush();
   }
-  const GapReport file = AnalyzeRolloutFile(path, {});
+  GapAnalyzer from_file({});
+  trace::ThrowIfFailed(Drive(RecordedTrace{path, {}}, {&from_file}).end);
+  const GapReport file = from_file.Result();
   std::filesystem::remove(path);
   ASSERT_EQ(fresh.decisions.size(), file.decisions.size());
   ASSERT_EQ(fresh.decisions.size(), 3u * 12);
@@ -212,7 +239,34 @@ TEST(GapAnalysisTest, AFreshRunAndItsRolloutFileGiveTheSameReport) {
     EXPECT_EQ(fresh.episodes[k].delivered, file.episodes[k].delivered);
   }
   EXPECT_EQ(file.source, path);
+  EXPECT_EQ(file.team, fresh.team);
   EXPECT_TRUE(file.warnings.empty());
+}
+
+// Memory stays flat in the episodes: decisions beyond max_kept_decisions are counted in the
+// summary, not listed, and the report says so; the summary is the same as with all listed.
+TEST(GapAnalysisTest, DecisionsBeyondTheCapAreSummarizedNotListed) {
+  model::ScenarioSpec spec = model::LoadScenario("eval_2L1M1H_3R");
+  spec.task.episode_steps = 60;
+  const model::Model m = model::Compile(spec);
+  policy::TeamSpec team;
+  team.name = "greedy";
+  RunOptions o;
+  o.episodes = 3;
+  GapOptions capped;
+  capped.max_kept_decisions = 5;
+  GapAnalyzer all({}), few(capped);
+  trace::ThrowIfFailed(Drive(FreshRun{&m, team, o}, {&all, &few}).end);
+  ASSERT_EQ(all.Result().decisions.size(), 3u * 6);
+  EXPECT_EQ(few.Result().decisions.size(), 5u);
+  const GapSummary &a = all.Result().summary, &b = few.Result().summary;
+  EXPECT_EQ(b.decisions, 18);
+  EXPECT_EQ(a.optimal_rate, b.optimal_rate);
+  EXPECT_EQ(a.agreement_rate, b.agreement_rate);
+  EXPECT_EQ(a.served_gap.value, b.served_gap.value);
+  EXPECT_EQ(a.distance_gap_decisions, b.distance_gap_decisions);
+  ASSERT_FALSE(few.Result().warnings.empty());
+  EXPECT_THAT(few.Result().warnings.back(), HasSubstr("13 of 18 decisions not listed"));
 }
 
 TEST(GapAnalysisTest, NoTeamServesMoreThanTheOptimumOrIsNearerWithTheSameService) {

@@ -7,8 +7,10 @@
 #include <sstream>
 
 #include "model/builtin_scenarios.h"
-#include "sim/record.h"
-#include "sim/rollout_io.h"
+#include "analysis/trace/capture.h"
+#include "analysis/trace/feed.h"
+#include "analysis/trace/jsonl.h"
+#include "analysis/trace/observers.h"
 
 namespace analysis {
 namespace {
@@ -58,22 +60,16 @@ TEST(RunnerTest, SameSeedSameOutcomesAnyThreadCountAndProgressReachesOne) {
 TEST(RunnerTest, RecordedRolloutReadsBackAndAgreesWithOutcomes) {
   const model::Model m = Train(40);
   std::stringstream file;
-  sim::RolloutHeader header;
-  header.scenario_name = m.spec.name;
-  header.num_robots = m.num_robots;
-  header.num_objects = m.num_objects;
-  header.team.name = "greedy";
-  sim::RolloutWriter writer(file, header);
+  analysis::trace::TraceWriter writer(file);
   RunOptions o;
   o.episodes = 3;
-  o.writer = &writer;
+  o.observer = &writer;
   const RunResult r = RunEpisodes(m, Team("greedy"), o);
-  writer.Flush();
-  const sim::Rollout back = sim::ReadRollout(file, "mem");
+  const analysis::trace::Rollout back = analysis::trace::ReadRollout(file, "mem");
   EXPECT_TRUE(back.warnings.empty());
   ASSERT_EQ(back.episodes.size(), 3u);
   for (int k = 0; k < 3; ++k) {
-    const sim::Episode& ep = back.episodes[k];
+    const analysis::trace::Episode& ep = back.episodes[k];
     EXPECT_TRUE(ep.complete);
     ASSERT_EQ(ep.steps.size(), 41u);  // t = 0 .. 40
     EXPECT_EQ(ep.steps.front().t, 0);
@@ -105,18 +101,14 @@ TEST(RunnerTest, RecordedRolloutReadsBackAndAgreesWithOutcomes) {
 std::map<int, std::vector<double>> Trajectories(const model::Model& m, const policy::TeamSpec& team,
                                                 RunOptions o, RunResult* result) {
   std::stringstream file;
-  sim::RolloutHeader header;
-  header.num_robots = m.num_robots;
-  header.num_objects = m.num_objects;
-  sim::RolloutWriter writer(file, header);
-  o.writer = &writer;
+  analysis::trace::TraceWriter writer(file);
+  o.observer = &writer;
   *result = RunEpisodes(m, team, o);
-  writer.Flush();
   std::map<int, std::vector<double>> out;
-  for (const sim::Episode& ep : sim::ReadRollout(file, "mem").episodes) {
+  for (const analysis::trace::Episode& ep : analysis::trace::ReadRollout(file, "mem").episodes) {
     std::vector<double>& v = out[ep.info.episode];
-    for (const sim::StepRecord& s : ep.steps) {
-      for (const sim::RobotFrame& r : s.robots) v.insert(v.end(), {r.x, r.y, r.theta, 1.0 * r.cmd_discrete});
+    for (const analysis::trace::StepRecord& s : ep.steps) {
+      for (const analysis::trace::RobotFrame& r : s.robots) v.insert(v.end(), {r.x, r.y, r.theta, 1.0 * r.cmd_discrete});
     }
   }
   return out;
@@ -163,17 +155,13 @@ TEST(RunnerTest, RandomTeamSeedChangesActionsNotLayouts) {
   o.seed = 3;
   auto record = [&](std::uint64_t team_seed) {
     std::stringstream file;
-    sim::RolloutHeader header;
-    header.num_robots = m.num_robots;
-    header.num_objects = m.num_objects;
-    sim::RolloutWriter writer(file, header);
+    analysis::trace::TraceWriter writer(file);
     RunOptions r = o;
-    r.writer = &writer;
+    r.observer = &writer;
     RunEpisodes(m, Team("random", team_seed), r);
-    writer.Flush();
-    return sim::ReadRollout(file, "mem");
+    return analysis::trace::ReadRollout(file, "mem");
   };
-  const sim::Rollout a = record(1), b = record(2);
+  const analysis::trace::Rollout a = record(1), b = record(2);
   ASSERT_EQ(a.episodes.size(), b.episodes.size());
   int same_actions = 0, actions = 0;
   for (std::size_t k = 0; k < a.episodes.size(); ++k) {
@@ -217,26 +205,41 @@ TEST(RunnerTest, LayoutFallbacksAreCounted) {
 namespace analysis {
 namespace {
 
-// Collects what a RunObserver receives, as a rollout file would hold it.
-class Collect final : public RunObserver {
+// Collects what an observer receives, as a rollout file would hold it.
+class Collect final : public trace::TraceObserver {
  public:
-  void BeginEpisode(const sim::EpisodeInfo& info) override { rollout.episodes.push_back({info, {}, false}); }
-  void Step(int env, int episode, const sim::StepRecord& step) override {
+  void BeginTrace(const trace::RolloutHeader& header, const model::Model&,
+                  const std::string& source) override {
+    rollout.header = header;
+    this->source = source;
+    ++begun;
+  }
+  void BeginEpisode(const analysis::trace::EpisodeInfo& info, std::int64_t) override {
+    rollout.episodes.push_back({info, {}, false});
+  }
+  void Step(int env, int episode, const analysis::trace::StepRecord& step, std::int64_t) override {
     Find(env, episode).steps.push_back(step);
   }
-  void EndEpisode(int env, int episode, int steps) override {
-    sim::Episode& e = Find(env, episode);
+  void EndTrace(const trace::TraceEnd& e) override {
+    end = e;
+    ++ended;
+  }
+  void EndEpisode(int env, int episode, int steps, std::int64_t) override {
+    analysis::trace::Episode& e = Find(env, episode);
     EXPECT_EQ(static_cast<int>(e.steps.size()), steps);
     e.complete = true;
   }
-  sim::Episode& Find(int env, int episode) {
-    for (sim::Episode& e : rollout.episodes) {
+  analysis::trace::Episode& Find(int env, int episode) {
+    for (analysis::trace::Episode& e : rollout.episodes) {
       if (e.info.env == env && e.info.episode == episode) return e;
     }
     ADD_FAILURE() << "record of an episode never begun";
     return rollout.episodes.front();
   }
-  sim::Rollout rollout;
+  analysis::trace::Rollout rollout;
+  std::string source;
+  trace::TraceEnd end;
+  int begun = 0, ended = 0;
 };
 
 TEST(RunnerTest, AnObserverGetsExactlyTheRecordsAWriterWrites) {
@@ -245,25 +248,27 @@ TEST(RunnerTest, AnObserverGetsExactlyTheRecordsAWriterWrites) {
   o.episodes = 5;
   o.max_batch = 2;
   std::stringstream file;
-  sim::RolloutHeader header = sim::MakeRolloutHeader(m);
-  header.team = policy::ToRolloutTeam(Team("prioritized"));
-  sim::RolloutWriter writer(file, header);
+  analysis::trace::TraceWriter writer(file);
   Collect observed;
-  o.writer = &writer;
-  o.observer = &observed;
+  trace::FanOut both({&writer, &observed});
+  o.observer = &both;
   RunEpisodes(m, Team("prioritized"), o);
-  writer.Flush();
-  sim::Rollout written = sim::ReadRollout(file, "mem");
-  observed.rollout.header = written.header;
+  analysis::trace::Rollout written = analysis::trace::ReadRollout(file, "mem");
   std::string why;
-  EXPECT_TRUE(sim::SameRolloutData(written, observed.rollout, &why)) << why;
+  EXPECT_TRUE(analysis::trace::SameRolloutData(written, observed.rollout, &why)) << why;
   EXPECT_EQ(observed.rollout.episodes.size(), 5u);
-  // Replaying the file gives the observer the same records again.
+  EXPECT_EQ(observed.begun, 1);
+  EXPECT_EQ(observed.ended, 1);
+  EXPECT_EQ(observed.source, FreshSource(m, Team("prioritized"), o.seed));
+  EXPECT_EQ(observed.end.episodes, 5);
+  EXPECT_EQ(observed.end.steps, 5 * (m.episode_steps + 1));
+  EXPECT_EQ(observed.end.error_kind, trace::TraceError::kNone);
+  // Replaying the file gives the observer the same records again, on the same scenario.
   Collect replayed;
-  FeedRollout(written, replayed);
-  replayed.rollout.header = written.header;
-  EXPECT_TRUE(sim::SameRolloutData(written, replayed.rollout, &why)) << why;
-  EXPECT_EQ(CompileRolloutScenario(written, "mem").fingerprint, m.fingerprint);
+  const model::Model back = trace::CompileTraceScenario(written.header, "mem");
+  EXPECT_EQ(back.fingerprint, m.fingerprint);
+  trace::FeedRollout(written, back, "mem", replayed);
+  EXPECT_TRUE(analysis::trace::SameRolloutData(written, replayed.rollout, &why)) << why;
 }
 
 TEST(RunnerTest, ATeamFactoryBuildsTheTeam) {
@@ -297,9 +302,9 @@ TEST(RunnerTest, CompletionTimeIsTheFirstStepWithEverythingDelivered) {
   const RunResult r = RunEpisodes(m, Team("greedy"), o);
   int completed = 0;
   for (int k = 0; k < o.episodes; ++k) {
-    const sim::Episode& ep = observed.rollout.episodes[k];
+    const analysis::trace::Episode& ep = observed.rollout.episodes[k];
     int first = -1;
-    for (const sim::StepRecord& s : ep.steps) {
+    for (const analysis::trace::StepRecord& s : ep.steps) {
       bool all = true;
       for (int l = 0; l < m.num_objects; ++l) all = all && (ep.info.classes[l] == "heavy" || s.objects[l].delivered);
       if (all) {

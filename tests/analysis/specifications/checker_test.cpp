@@ -10,8 +10,10 @@
 
 #include "model/builtin_scenarios.h"
 #include "policy/team_spec.h"
-#include "sim/record.h"
-#include "sim/rollout_io.h"
+#include "analysis/run/drive.h"
+#include "analysis/trace/capture.h"
+#include "analysis/trace/jsonl.h"
+#include "analysis/trace/observers.h"
 
 namespace analysis::specifications {
 namespace {
@@ -26,25 +28,32 @@ TEST(SpecificationCheckerTest, HandMadeEpisodeGivesKnownRobustness) {
       "  - name: clear\n    formula: always (robot_robot_clearance_m >= 0.05)\n"
       "  - name: late\n    formula: eventually[0, 0.1] (time_s >= 0.2)\n",
       "t.yaml");
-  SpecificationChecker checker(m, specs);
-  sim::EpisodeInfo info;
+  SpecificationChecker checker(specs);
+  policy::TeamSpec crafted;
+  crafted.name = "crafted";
+  checker.BeginTrace(analysis::trace::MakeRolloutHeader(m, crafted, 1), m, "crafted");
+  analysis::trace::EpisodeInfo info;
   info.episode = 7;
   info.env = 1;
   info.classes = {"light", "light", "light", "medium", "medium", "heavy"};
   info.goal_x.assign(6, 0);
   info.goal_y.assign(6, 0);
-  checker.BeginEpisode(info);
+  checker.BeginEpisode(info, 0);
   const double gaps[] = {0.5, 0.03, 0.2};
   for (int t = 0; t < 3; ++t) {
-    sim::StepRecord s;
+    analysis::trace::StepRecord s;
     s.t = t;
     for (int i = 0; i < 4; ++i) s.robots.push_back({.x = -1.5 + i * 1.0, .y = -1.5});
     s.robots[1].x = s.robots[0].x + 2 * m.robot_radius_m + gaps[t];
     for (int l = 0; l < 6; ++l) s.objects.push_back({.x = -1.5 + (l % 3) * 1.5, .y = 0.5 + (l / 3) * 1.0});
-    checker.Step(1, 7, s);
+    checker.Step(1, 7, s, 0);
   }
-  checker.EndEpisode(1, 7, 3);
-  const SpecReport r = checker.Finish();
+  checker.EndEpisode(1, 7, 3, 0);
+  EXPECT_THAT([&] { checker.Step(0, 3, analysis::trace::StepRecord{}, 0); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("episode 3 (env 0), step 0: step of an episode never begun")));
+  checker.EndTrace({});
+  const SpecReport r = checker.Result();
+  EXPECT_TRUE(!r.Passed());
   ASSERT_EQ(r.results.size(), 2u);
   EXPECT_NEAR(r.results[0].robustness, 0.03 - 0.05, 1e-6);  // float radius: 1e-6
   EXPECT_TRUE(r.results[0].violated);
@@ -57,8 +66,18 @@ TEST(SpecificationCheckerTest, HandMadeEpisodeGivesKnownRobustness) {
   EXPECT_EQ(r.specs[0].violations, 1);
   EXPECT_EQ(r.specs[0].min_episode, 7);
   EXPECT_EQ(r.total_violations(), 2);
-  EXPECT_THAT([&] { checker.Step(0, 3, sim::StepRecord{}); },
-              ThrowsMessage<std::invalid_argument>(HasSubstr("episode 3 (env 0), step 0: step of an episode never begun")));
+}
+
+// No evidence is not a pass: a trace without an episode has no violation and does not pass.
+TEST(SpecificationCheckerTest, ATraceWithoutEpisodesDoesNotPass) {
+  const model::Model m = model::Compile(model::LoadScenario("eval_2L1M1H_3R"));
+  SpecificationChecker checker(LoadSpecifications("default"));
+  policy::TeamSpec crafted;
+  crafted.name = "crafted";
+  checker.BeginTrace(analysis::trace::MakeRolloutHeader(m, crafted, 1), m, "empty");
+  checker.EndTrace({});
+  EXPECT_EQ(checker.Result().total_violations(), 0);
+  EXPECT_FALSE(checker.Result().Passed());
 }
 
 TEST(SpecificationCheckerTest, AFreshRunAndItsRolloutFileGiveTheSameReport) {
@@ -69,27 +88,24 @@ TEST(SpecificationCheckerTest, AFreshRunAndItsRolloutFileGiveTheSameReport) {
   o.episodes = 4;
   o.seed = 3;
   const SpecificationSet specs = LoadSpecifications("default");
-  SpecificationChecker checker(m, specs);
-  RunOptions fresh_options = o;
-  fresh_options.observer = &checker;
-  RunEpisodes(m, team, fresh_options);
-  const SpecReport fresh = checker.Finish();
+  SpecificationChecker checker(specs);
+  Drive(FreshRun{&m, team, o}, {&checker});
+  const SpecReport fresh = checker.Result();
 
   const std::string path = (std::filesystem::temp_directory_path() /
                             ("specifications_test_" + std::to_string(::getpid()) + ".jsonl")).string();
   {
     std::ofstream file(path);
-    sim::RolloutHeader header = sim::MakeRolloutHeader(m);
-    header.team = policy::ToRolloutTeam(team);
-    sim::RolloutWriter writer(file, header);
+    analysis::trace::TraceWriter writer(file);
     RunOptions w = o;
-    w.writer = &writer;
+    w.observer = &writer;
     RunEpisodes(m, team, w);
-    writer.Flush();
   }
-  const SpecReport file = CheckRolloutFile(path, specs);
+  SpecificationChecker from_file(specs);
+  Drive(RecordedTrace{path, {}}, {&from_file});
+  const SpecReport file = from_file.Result();
   // One episode directly, as a falsifier would: MakeTrace + Robustness.
-  const sim::Rollout rollout = sim::ReadRolloutFile(path);
+  const analysis::trace::Rollout rollout = analysis::trace::ReadRolloutFile(path);
   std::filesystem::remove(path);
   ASSERT_EQ(rollout.episodes.size(), 4u);
   const Trace trace = MakeTrace(m, rollout.episodes[2]);
@@ -133,15 +149,12 @@ TEST(SpecificationCheckerTest, AFreshRunAndItsRolloutFileGiveTheSameReport) {
     EXPECT_EQ(fresh.specs[k].min_episode, file.specs[k].min_episode);
   }
   EXPECT_EQ(file.source, path);
+  EXPECT_EQ(fresh.team, file.team);
   EXPECT_TRUE(file.warnings.empty());
-
-  const SpecReport via = CheckTeam(m, team, o, specs);
-  ASSERT_EQ(via.results.size(), fresh.results.size());
-  EXPECT_DOUBLE_EQ(via.results[4].robustness, fresh.results[4].robustness);
-  EXPECT_EQ(via.source, "fresh run");
+  EXPECT_EQ(fresh.source, FreshSource(m, team, o.seed));
   RunOptions bad = o;
   bad.observer = &checker;
-  EXPECT_THAT([&] { CheckTeam(m, team, bad, specs); },
+  EXPECT_THAT([&] { Drive(FreshRun{&m, team, bad}, {&checker}); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("options.observer must be null")));
 }
 

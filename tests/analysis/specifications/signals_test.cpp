@@ -28,8 +28,8 @@ class SignalsTest : public ::testing::Test {
     for (int l = 0; l < 6; ++l) step_.objects.push_back({.x = -1.5 + (l % 3) * 1.5, .y = 0.5 + (l / 3) * 1.0});
   }
   model::Model m_;
-  sim::EpisodeInfo info_;
-  sim::StepRecord step_;
+  analysis::trace::EpisodeInfo info_;
+  analysis::trace::StepRecord step_;
 };
 
 TEST_F(SignalsTest, ModelIsAsAssumed) {
@@ -121,12 +121,12 @@ namespace {
 // broken rollout (review finding): now it is refused, naming the body, episode and step.
 TEST(SignalsNonFiniteTest, ANonFinitePositionOrVelocityIsRefused) {
   const model::Model m = model::Compile(model::LoadScenario("eval_2L1M1H_3R"));
-  sim::EpisodeInfo info;
+  analysis::trace::EpisodeInfo info;
   info.episode = 3;
   info.classes = {"light", "light", "medium", "heavy"};
   info.goal_x.assign(4, 0);
   info.goal_y.assign(4, 0);
-  sim::StepRecord step;
+  analysis::trace::StepRecord step;
   step.t = 7;
   for (int i = 0; i < 3; ++i) step.robots.push_back({.x = -1.0 + i, .y = -1.5});
   for (int l = 0; l < 4; ++l) step.objects.push_back({.x = -1.5 + l, .y = 1.0});

@@ -56,7 +56,7 @@ Agreement RunAgainstDriver(Method method, bool communication) {
         }
         a.requests += labels[r * (K + 2) + K];
         a.responses += labels[r * (K + 2) + K + 1];
-        sim::RobotInternals in;
+        policy::RobotInternals in;
         driver.GetInternals(e, i, in);
         const std::span<const double> phi = hier.phi(e, i);
         const bool same = hier.target(e, i) == in.target && teacher.target(e, i) == in.target &&

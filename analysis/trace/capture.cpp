@@ -1,17 +1,28 @@
-#include "sim/record.h"
+#include "analysis/trace/capture.h"
 
 #include <cmath>
 
 #include "model/spec_yaml.h"
-#include "sim/rollout_producer.h"
+#include "sim/provenance.h"
+#include "policy/team_policy.h"
 
-namespace sim {
+namespace analysis::trace {
 
-RolloutHeader MakeRolloutHeader(const model::Model& m) {
+RecordedPriority RecordedPriorityOf(const policy::TeamSpec& team) {
+  const policy::TeamKind* kind = policy::FindTeamKind(team.name);
+  const bool layer = kind != nullptr && kind->priority_layer;
+  return RecordedPriority{.layer = layer, .k_phi = layer, .communication = layer};
+}
+
+RolloutHeader MakeRolloutHeader(const model::Model& m, const policy::TeamSpec& team,
+                                std::uint64_t seed) {
   RolloutHeader h;
   h.scenario_name = m.spec.name;
   h.scenario_yaml = model::SaveSpecToString(m.spec);
-  h.producer = ThisProducer();
+  h.team = team;
+  h.team_priority = RecordedPriorityOf(team);
+  h.seed = seed;
+  h.producer = sim::ThisBuild();
   h.num_robots = m.num_robots;
   h.num_objects = m.num_objects;
   h.control_period_s = m.control_dt_s;
@@ -22,7 +33,7 @@ RolloutHeader MakeRolloutHeader(const model::Model& m) {
   return h;
 }
 
-EpisodeInfo CaptureEpisodeInfo(const model::Model& m, const BatchState& s, int env, int episode) {
+EpisodeInfo CaptureEpisodeInfo(const model::Model& m, const sim::BatchState& s, int env, int episode) {
   EpisodeInfo info;
   info.env = env;
   info.episode = episode;
@@ -37,7 +48,7 @@ EpisodeInfo CaptureEpisodeInfo(const model::Model& m, const BatchState& s, int e
   return info;
 }
 
-StepRecord CaptureStep(const BatchState& s, int env) {
+StepRecord CaptureStep(const sim::BatchState& s, int env) {
   StepRecord r;
   r.t = s.step_in_episode(env);
   r.robots.resize(s.num_robots());
@@ -68,4 +79,4 @@ StepRecord CaptureStep(const BatchState& s, int env) {
   return r;
 }
 
-}  // namespace sim
+}  // namespace analysis::trace

@@ -1,5 +1,5 @@
 #pragma once
-// Rollout files: a versioned, streamable JSON Lines format (specified in sim/rollout_format.md).
+// Rollout files: a versioned, streamable JSON Lines format (specified in analysis/trace/format.md).
 //
 // A file is one header line followed by episode / step / episode_end records, which may be
 // interleaved across environments, each on its own '\n'-terminated line. The writer emits whole
@@ -19,9 +19,9 @@
 #include <string_view>
 #include <vector>
 
-#include "sim/rollout.h"
+#include "analysis/trace/rollout.h"
 
-namespace sim {
+namespace analysis::trace {
 
 /// Value of the header's "format" field.
 inline constexpr std::string_view kRolloutFormatName = "tihdp-rollout";
@@ -176,4 +176,4 @@ void WriteRollout(std::ostream& out, const Rollout& rollout);
 /// Warnings are not compared. On a difference, `*why` (if given) names the first one.
 bool SameRolloutData(const Rollout& a, const Rollout& b, std::string* why = nullptr);
 
-}  // namespace sim
+}  // namespace analysis::trace

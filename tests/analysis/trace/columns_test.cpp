@@ -1,6 +1,6 @@
-// The rollout column table (sim/rollout_columns.h) against the format document.
+// The rollout column table (analysis/trace/columns.h) against the format document.
 
-#include "sim/rollout_columns.h"
+#include "analysis/trace/columns.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,16 +9,16 @@
 #include <sstream>
 #include <string>
 
-#include "sim/rollout_io.h"
+#include "analysis/trace/jsonl.h"
 
-namespace sim {
+namespace analysis::trace {
 namespace {
 
 using ::testing::HasSubstr;
 
 // The row of the format document's step table for `field`: "| `robots` | N arrays of 9 | `[...]`".
 std::string DocRow(const std::string& field) {
-  std::ifstream in(std::string(TIHDP_SOURCE_DIR) + "/sim/rollout_format.md");
+  std::ifstream in(std::string(TIHDP_SOURCE_DIR) + "/analysis/trace/format.md");
   std::string line;
   while (std::getline(in, line)) {
     if (line.rfind("| `" + field + "` |", 0) == 0) return line;
@@ -46,7 +46,7 @@ TEST(RolloutColumnsTest, FormatDocumentListsExactlyTheTableColumns) {
 
 // The example at the end of the format document is a valid rollout as described there.
 TEST(RolloutColumnsTest, FormatDocumentExampleReads) {
-  std::ifstream in(std::string(TIHDP_SOURCE_DIR) + "/sim/rollout_format.md");
+  std::ifstream in(std::string(TIHDP_SOURCE_DIR) + "/analysis/trace/format.md");
   std::string line, example;
   bool inside = false;
   while (std::getline(in, line)) {
@@ -60,8 +60,8 @@ TEST(RolloutColumnsTest, FormatDocumentExampleReads) {
   std::istringstream text(example);
   const Rollout r = ReadRollout(text, "rollout_format.md");
   EXPECT_EQ(r.header.version, 2);
-  ASSERT_TRUE(r.header.team.priority.has_value());
-  EXPECT_EQ(r.header.team.priority->communication, false);
+  ASSERT_TRUE(r.header.team_priority.layer);
+  EXPECT_EQ(r.header.team.priority.communication, false);
   ASSERT_EQ(r.episodes.size(), 2u);
   EXPECT_TRUE(r.episodes[0].complete);
   EXPECT_FALSE(r.episodes[1].complete);
@@ -82,4 +82,4 @@ TEST(RolloutColumnsTest, EveryColumnHasTheMemberItsKindNames) {
 }
 
 }  // namespace
-}  // namespace sim
+}  // namespace analysis::trace

@@ -1,7 +1,7 @@
 #pragma once
 // The columns of the per-robot and per-object frame arrays of a rollout step record, in file
 // order: the one table that the reader, the writer, the comparer (SameRolloutData) and the
-// format document (sim/rollout_format.md, checked by a test) follow. Adding a column here adds
+// format document (analysis/trace/format.md, checked by a test) follow. Adding a column here adds
 // it everywhere; it is a format change (bump kRolloutFormatVersion, see the format's
 // Versioning section).
 
@@ -10,9 +10,9 @@
 #include <string>
 #include <string_view>
 
-#include "sim/rollout.h"
+#include "analysis/trace/rollout.h"
 
-namespace sim {
+namespace analysis::trace {
 
 enum class ColumnKind {
   kReal,  ///< A double (JSON number, or "nan", "inf", "-inf").
@@ -64,4 +64,4 @@ std::string ColumnLayout(std::span<const FrameColumn<Frame>> columns) {
   return s + "]";
 }
 
-}  // namespace sim
+}  // namespace analysis::trace

@@ -1,7 +1,7 @@
-// Tests of the rollout file format (sim/rollout_io.h, specified in sim/rollout_format.md):
+// Tests of the rollout file format (analysis/trace/jsonl.h, specified in analysis/trace/format.md):
 // round trips, streaming, truncation, and the exact error for each kind of corruption.
 
-#include "sim/rollout_io.h"
+#include "analysis/trace/jsonl.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-namespace sim {
+namespace analysis::trace {
 namespace {
 
 using ::testing::HasSubstr;
@@ -35,8 +35,9 @@ RolloutHeader MakeHeader(int n, int m) {
   h.scenario_yaml = "robots: 2\nobjects: [heavy]\n# \"quoted\" \\ and ünïcödé\n";
   h.team.name = "tihdp";
   h.team.seed = 99;
-  h.team.priority = RolloutPriority{"paper", 0.25, false};
-  h.producer = RolloutProducer{"tihdp 0.1.0", "abc123-dirty", "Release", "Some CPU @ 2 GHz"};
+  h.team.priority = policy::PriorityConfig{policy::PriorityVariant::kPaper, 0.25, false};
+  h.team_priority = RecordedPriority{.layer = true, .k_phi = true, .communication = true};
+  h.producer = sim::Provenance{"tihdp 0.1.0", "abc123-dirty", "Release", "Some CPU @ 2 GHz"};
   h.seed = 1234567890123456789ull;
   h.num_robots = n;
   h.num_objects = m;
@@ -70,7 +71,7 @@ StepRecord MakeStep(int t, int n, int m, bool internals, double base = 0) {
     const double v = base + t + 0.01 * i;
     s.robots.push_back({v, v + 0.1, 0.2, 0.3 * v, -0.4, 0.5, 0.6, -0.7, (t + i) % 9 - 1});
     if (internals) {
-      RobotInternals in;
+      policy::RobotInternals in;
       for (int l = 0; l < m; ++l) in.priority.push_back(0.1 * l - 0.05 * i);
       in.target = i % (m + 1) - 1;
       in.alpha = i % 2;
@@ -328,7 +329,7 @@ RC_GTEST_PROP(RolloutIoProperty, WriteThenReadIsIdentity, ()) {
         f.cmd_discrete = *rc::gen::arbitrary<int>();
       }
       for (ObjectFrame& o : s.objects) o.reward = *value;
-      for (RobotInternals& in : s.internals) {
+      for (policy::RobotInternals& in : s.internals) {
         for (double& p : in.priority) p = *value;
         in.alpha = *rc::gen::arbitrary<int>();
       }
@@ -800,10 +801,10 @@ TEST(RolloutVersionTest, ReadsAVersionOneFixture) {
   EXPECT_EQ(r.header.version, 1);
   EXPECT_EQ(r.header.team.name, "tihdp");
   EXPECT_EQ(r.header.team.seed, std::numeric_limits<std::uint64_t>::max());
-  ASSERT_TRUE(r.header.team.priority.has_value());
-  EXPECT_EQ(r.header.team.priority->variant, "paper");
-  EXPECT_FALSE(r.header.team.priority->k_phi.has_value());
-  EXPECT_FALSE(r.header.team.priority->communication.has_value());
+  ASSERT_TRUE(r.header.team_priority.layer);
+  EXPECT_EQ(r.header.team.priority.variant, policy::PriorityVariant::kPaper);
+  EXPECT_FALSE(r.header.team_priority.k_phi);
+  EXPECT_FALSE(r.header.team_priority.communication);
   EXPECT_EQ(r.header.producer.tool, "");
   EXPECT_FALSE(r.episodes.empty());
 
@@ -834,17 +835,38 @@ TEST(RolloutVersionTest, VersionTwoHeaderKeepsTeamSpecAndProducer) {
   std::istringstream in(out.str());
   const Rollout back = ReadRollout(in, "mem");
   EXPECT_EQ(back.header.version, 2);
-  ASSERT_TRUE(back.header.team.priority.has_value());
-  EXPECT_EQ(back.header.team.priority->communication, false);
-  EXPECT_EQ(back.header.team.priority->k_phi, 0.25);
+  ASSERT_TRUE(back.header.team_priority.layer);
+  EXPECT_EQ(back.header.team.priority.communication, false);
+  EXPECT_EQ(back.header.team.priority.k_phi, 0.25);
   EXPECT_EQ(back.header.producer.cpu, "Some CPU @ 2 GHz");
   std::string why;
   EXPECT_TRUE(SameRolloutData(r, back, &why)) << why;
   Rollout other = back;
-  other.header.team.priority->communication = true;
+  other.header.team.priority.communication = true;
   EXPECT_FALSE(SameRolloutData(r, other, &why));
   EXPECT_THAT(why, HasSubstr("communication"));
 }
 
+// The header names the real team spec: a variant that is neither "paper" nor "projected" is a
+// corrupt header, named with its field, not a string that travels on.
+TEST(RolloutVersionTest, AnUnknownPriorityVariantIsAnErrorNamingTheField) {
+  Rollout r;
+  r.header = MakeHeader(2, 1);
+  std::ostringstream out;
+  WriteRollout(out, r);
+  std::string text = out.str();
+  const std::string from = R"("variant":"paper")";
+  text.replace(text.find(from), from.size(), R"("variant":"papr")");
+  std::istringstream in(text);
+  try {
+    ReadRollout(in, "bad.jsonl");
+    FAIL() << "read a header with priority variant 'papr'";
+  } catch (const RolloutError& e) {
+    EXPECT_EQ(e.line(), 1);
+    EXPECT_THAT(e.what(), HasSubstr("header.team.priority"));
+    EXPECT_THAT(e.what(), HasSubstr("papr"));
+  }
+}
+
 }  // namespace
-}  // namespace sim
+}  // namespace analysis::trace

@@ -1,4 +1,4 @@
-#include "sim/rollout_producer.h"
+#include "sim/provenance.h"
 
 #include <fstream>
 
@@ -20,8 +20,8 @@ std::string CpuModel() {
   return "unknown";
 }
 
-RolloutProducer ThisProducer() {
-  RolloutProducer p;
+Provenance ThisBuild() {
+  Provenance p;
   p.tool = std::string("tihdp ") + TIHDP_VERSION;
   p.commit = TIHDP_GIT_DESCRIBE;
   p.build_type = TIHDP_BUILD_TYPE;

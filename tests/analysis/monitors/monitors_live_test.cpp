@@ -6,11 +6,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <functional>
 #include <sstream>
 
-#include "analysis/monitors/feed.h"
+#include "analysis/monitors/monitors.h"
+#include "analysis/run/drive.h"
+#include "analysis/trace/feed.h"
+#include "analysis/trace/observers.h"
 #include "model/builtin_scenarios.h"
-#include "sim/record.h"
 
 namespace analysis {
 namespace {
@@ -59,13 +62,27 @@ bool HasTeam(const std::string& name) {
 // A recorded rollout of `team` as a JSON Lines string.
 std::string Record(const model::Model& m, const policy::TeamSpec& team, RunOptions o) {
   std::stringstream file;
-  sim::RolloutHeader header = sim::MakeRolloutHeader(m);
-  header.team = policy::ToRolloutTeam(team);
-  sim::RolloutWriter writer(file, header);
-  o.writer = &writer;
+  trace::TraceWriter writer(file);
+  o.observer = &writer;
   RunEpisodes(m, team, o);
-  writer.Flush();
   return file.str();
+}
+
+// The monitors on fresh episodes, through the one driver.
+RolloutCheck Fresh(const model::Model& m, const policy::TeamSpec& team, const RunOptions& o,
+                   MonitorSuite& suite, RunResult* run = nullptr) {
+  const DriveResult r = Drive(FreshRun{&m, team, o}, {&suite});
+  if (run != nullptr && r.run) *run = *r.run;
+  return suite.Result();
+}
+
+// The monitors on a recorded stream.
+RolloutCheck FromStream(std::istream& in, const std::string& source, MonitorSuite& suite,
+                        const std::function<void(double)>& progress = {}, std::uintmax_t size = 0) {
+  trace::FeedOptions options;
+  options.progress = progress;
+  trace::FeedStream(in, source, suite, options, size);
+  return suite.Result();
 }
 
 TEST(MonitorsLiveTest, FreshGreedyRolloutsHaveNoPhysicsOrTaskViolation) {
@@ -78,7 +95,7 @@ TEST(MonitorsLiveTest, FreshGreedyRolloutsHaveNoPhysicsOrTaskViolation) {
   o.progress = [&last](double f) { last = f; };
   MonitorSuite suite;
   RunResult run;
-  const RolloutCheck c = CheckFreshRollouts(m, Spec("greedy"), o, suite, &run);
+  const RolloutCheck c = Fresh(m, Spec("greedy"), o, suite, &run);
   EXPECT_DOUBLE_EQ(last, 1.0);
   EXPECT_EQ(run.outcomes.size(), 6u);
   EXPECT_EQ(c.episodes, 6);
@@ -107,7 +124,7 @@ TEST(MonitorsLiveTest, GreedyRolloutRecordedByRunEpisodesReadsBackClean) {
   o.seed = 21;
   std::istringstream in(Record(m, Spec("greedy"), o));
   MonitorSuite suite;
-  const RolloutCheck c = CheckRolloutStream(in, "greedy.jsonl", suite);
+  const RolloutCheck c = FromStream(in, "greedy.jsonl", suite);
   EXPECT_EQ(c.steps, 4 * 401);
   EXPECT_TRUE(c.warnings.empty());
   ExpectNoViolations(c, /*physics_and_task_only=*/false);
@@ -128,7 +145,7 @@ TEST(MonitorsLiveTest, EveryTeamOnEveryKindOfScenarioKeepsThePhysicsInvariants) 
       o.episodes = 3;
       o.seed = 11;
       MonitorSuite suite;
-      ExpectNoViolations(CheckFreshRollouts(m, Spec(team), o, suite), /*physics_and_task_only=*/true);
+      ExpectNoViolations(Fresh(m, Spec(team), o, suite), /*physics_and_task_only=*/true);
     }
   }
 }
@@ -143,9 +160,9 @@ TEST(MonitorsLiveTest, LiveAndFileChecksOfTheSameRunAgree) {
   const policy::TeamSpec team =
       Spec(HasTeam("prioritized") ? "prioritized" : "greedy", policy::PriorityVariant::kPaper);
   MonitorSuite live_suite, file_suite;
-  const RolloutCheck live = CheckFreshRollouts(m, team, o, live_suite);
+  const RolloutCheck live = Fresh(m, team, o, live_suite);
   std::istringstream in(Record(m, team, o));
-  const RolloutCheck file = CheckRolloutStream(in, "run.jsonl", file_suite);
+  const RolloutCheck file = FromStream(in, "run.jsonl", file_suite);
   ASSERT_EQ(live.monitors.size(), file.monitors.size());
   EXPECT_EQ(live.steps, file.steps);
   for (std::size_t k = 0; k < live.monitors.size(); ++k) {
@@ -170,7 +187,7 @@ TEST(MonitorsLiveTest, PrioritizedTeamKeepsTheInvariantsProjectedAndBreaksThemAs
   o.episodes = 4;
   o.seed = 5;
   MonitorSuite suite;
-  const RolloutCheck projected = CheckFreshRollouts(m, Spec("prioritized"), o, suite);
+  const RolloutCheck projected = Fresh(m, Spec("prioritized"), o, suite);
   EXPECT_EQ(projected.priority_variant, "projected");
   ExpectNoViolations(projected, /*physics_and_task_only=*/false);
   for (const char* id : {"I1", "I2", "I3"}) {
@@ -179,7 +196,7 @@ TEST(MonitorsLiveTest, PrioritizedTeamKeepsTheInvariantsProjectedAndBreaksThemAs
   // The paper's equations as written drive priorities negative (cbar = -1): the monitors must
   // see it, at a concrete step and robot.
   const RolloutCheck paper =
-      CheckFreshRollouts(m, Spec("prioritized", policy::PriorityVariant::kPaper), o, suite);
+      Fresh(m, Spec("prioritized", policy::PriorityVariant::kPaper), o, suite);
   EXPECT_EQ(paper.priority_variant, "paper");
   const MonitorResult& i1 = Result(paper, "I1");
   ASSERT_GT(i1.violations, 0);
@@ -202,7 +219,7 @@ TEST(MonitorsLiveTest, TruncatedStreamIsCheckedUpToItsLastCompleteStep) {
   std::istringstream in(text);
   double last = 0;
   MonitorSuite suite;
-  const RolloutCheck c = CheckRolloutStream(
+  const RolloutCheck c = FromStream(
       in, "cut.jsonl", suite, [&last](double f) { last = f; }, text.size());
   EXPECT_TRUE(c.error.empty());
   EXPECT_EQ(c.steps, 10);
@@ -226,18 +243,19 @@ TEST(MonitorsLiveTest, CorruptStreamReportsFileAndLineAndKeepsWhatCameBefore) {
   text.replace(robots, text.find(',', robots) - robots, "\"NaN\"");
   std::istringstream in(text);
   MonitorSuite suite;
-  const RolloutCheck c = CheckRolloutStream(in, "bad.jsonl", suite);
+  const RolloutCheck c = FromStream(in, "bad.jsonl", suite);
   EXPECT_THAT(c.error, HasSubstr("bad.jsonl:6: step: field \"robots[0]"));
   EXPECT_EQ(c.steps, 3);
   EXPECT_FALSE(c.Passed());
   EXPECT_EQ(c.TotalViolations(), 0);
 
+  // An input without a header never begins a trace: the driver throws, naming it.
   std::istringstream empty("");
-  const RolloutCheck e = CheckRolloutStream(empty, "empty.jsonl", suite);
-  EXPECT_THAT(e.error, HasSubstr("empty.jsonl:1: empty file"));
-  EXPECT_TRUE(e.monitors.empty());
-  const RolloutCheck missing = CheckRolloutFile("/nonexistent/x.jsonl", suite);
-  EXPECT_EQ(missing.error, "/nonexistent/x.jsonl:0: cannot open for reading");
+  EXPECT_THAT([&] { FromStream(empty, "empty.jsonl", suite); },
+              ::testing::ThrowsMessage<trace::RolloutError>(HasSubstr("empty.jsonl:1: empty file")));
+  EXPECT_THAT([&] { Drive(RecordedTrace{"/nonexistent/x.jsonl", {}}, {&suite}); },
+              ::testing::ThrowsMessage<trace::RolloutError>(
+                  ::testing::StrEq("/nonexistent/x.jsonl:0: cannot open for reading")));
 }
 
 TEST(MonitorsLiveTest, FreshCheckRejectsBadArguments) {
@@ -245,17 +263,17 @@ TEST(MonitorsLiveTest, FreshCheckRejectsBadArguments) {
   MonitorSuite suite;
   RunOptions o;
   o.episodes = 1;
-  EXPECT_THROW(CheckFreshRollouts(m, Spec("nobody"), o, suite), std::invalid_argument);
+  EXPECT_THROW(Fresh(m, Spec("nobody"), o, suite), std::invalid_argument);
   std::stringstream sink;
-  sim::RolloutWriter writer(sink, sim::MakeRolloutHeader(m));
-  o.writer = &writer;
-  EXPECT_THROW(CheckFreshRollouts(m, Spec("greedy"), o, suite), std::invalid_argument);
-  o.writer = nullptr;
+  trace::TraceWriter writer(sink);
+  o.observer = &writer;
+  EXPECT_THROW(Fresh(m, Spec("greedy"), o, suite), std::invalid_argument);
+  o.observer = nullptr;
   o.episodes = 0;
-  EXPECT_THROW(CheckFreshRollouts(m, Spec("greedy"), o, suite), std::invalid_argument);
+  EXPECT_THROW(Fresh(m, Spec("greedy"), o, suite), std::invalid_argument);
   // The suite is still usable after the failures.
   o.episodes = 1;
-  EXPECT_TRUE(CheckFreshRollouts(m, Spec("greedy"), o, suite).Passed());
+  EXPECT_TRUE(Fresh(m, Spec("greedy"), o, suite).Passed());
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// RolloutReader, ReadRollout and ReadRolloutFile (format: sim/rollout_format.md).
+// RolloutReader, ReadRollout and ReadRolloutFile (format: analysis/trace/format.md).
 //
 // Input is treated as hostile: lines are length-capped while they are read (never getline into
 // an unbounded string), bracket depth is checked before nlohmann builds a document, every array
@@ -18,10 +18,10 @@
 #include <system_error>
 #include <utility>
 
-#include "sim/rollout_columns.h"
-#include "sim/rollout_io.h"
+#include "analysis/trace/columns.h"
+#include "analysis/trace/jsonl.h"
 
-namespace sim {
+namespace analysis::trace {
 namespace {
 
 using json = nlohmann::json;
@@ -355,14 +355,18 @@ struct RolloutReader::Impl {
     h.seed = f.U64(j, "seed");
     if (h.version == 1) {
       // Version 1 recorded the team's name, the run seed and the priority variant only.
-      h.team = RolloutTeam{};
+      h.team = policy::TeamSpec{};
       h.team.name = f.String(j, "team");
       h.team.seed = h.seed;
+      h.team_priority = RecordedPriority{};
       const std::string variant = f.String(j, "priority_variant");
-      if (!variant.empty()) h.team.priority = RolloutPriority{variant, std::nullopt, std::nullopt};
-      h.producer = RolloutProducer{};
+      if (!variant.empty()) {
+        h.team.priority.variant = ReadVariant(variant, f, "priority_variant");
+        h.team_priority.layer = true;
+      }
+      h.producer = sim::Provenance{};
     } else {
-      ReadTeam(f.Object(j, "team"), Fields(source, line, "header.team"), &h.team);
+      ReadTeam(f.Object(j, "team"), Fields(source, line, "header.team"), &h.team, &h.team_priority);
       const json& p = f.Object(j, "producer");
       const Fields fp(source, line, "header.producer");
       h.producer.tool = fp.String(p, "tool");
@@ -379,23 +383,37 @@ struct RolloutReader::Impl {
     h.arena_half_extent_m = f.Double(j, "arena_half_extent_m");
   }
 
-  static void ReadTeam(const json& j, const Fields& f, RolloutTeam* team) {
+  static policy::PriorityVariant ReadVariant(const std::string& text, const Fields& f,
+                                             const char* field) {
+    try {
+      return policy::ParsePriorityVariant(text);
+    } catch (const std::invalid_argument&) {
+      f.FailField(field, "expected \"paper\" or \"projected\", got \"" + text.substr(0, 64) + "\"");
+    }
+  }
+
+  static void ReadTeam(const json& j, const Fields& f, policy::TeamSpec* team,
+                       RecordedPriority* recorded) {
+    *team = policy::TeamSpec{};
+    *recorded = RecordedPriority{};
     team->name = f.String(j, "name");
     team->seed = f.U64(j, "seed");
     team->policy_file = f.String(j, "policy_file");
     const json& p = f.Get(j, "priority");
-    if (p.is_null()) {
-      team->priority.reset();
-      return;
-    }
+    if (p.is_null()) return;
     const json& obj = f.Object(j, "priority");
     const Fields fp(f, "header.team.priority");
-    RolloutPriority priority;
-    priority.variant = fp.String(obj, "variant");
+    team->priority.variant = ReadVariant(fp.String(obj, "variant"), fp, "variant");
+    recorded->layer = true;
     // null: not recorded (a file converted from version 1 or another source).
-    if (!fp.Get(obj, "k_phi").is_null()) priority.k_phi = fp.Double(obj, "k_phi");
-    if (!fp.Get(obj, "communication").is_null()) priority.communication = fp.Bool(obj, "communication");
-    team->priority = std::move(priority);
+    if (!fp.Get(obj, "k_phi").is_null()) {
+      team->priority.k_phi = fp.Double(obj, "k_phi");
+      recorded->k_phi = true;
+    }
+    if (!fp.Get(obj, "communication").is_null()) {
+      team->priority.communication = fp.Bool(obj, "communication");
+      recorded->communication = true;
+    }
   }
 
   void ReadEpisode(const json& j, const Fields& f, RolloutRecord* out) {
@@ -516,7 +534,7 @@ struct RolloutReader::Impl {
     for (std::size_t i = 0; i < n; ++i) {
       const json& o = all[i];
       if (!o.is_object()) f.FailField({"internals", i}, "expected an object, got " + Describe(o));
-      RobotInternals& in = step->internals[i];
+      policy::RobotInternals& in = step->internals[i];
       const auto get = [&](const char* name) -> const json& {
         const auto it = o.find(name);
         if (it == o.end()) {
@@ -711,4 +729,4 @@ Rollout ReadRolloutFile(const std::string& path, const RolloutReaderOptions& opt
       });
 }
 
-}  // namespace sim
+}  // namespace analysis::trace

@@ -1,4 +1,4 @@
-// RolloutWriter and WriteRollout (format: sim/rollout_format.md).
+// RolloutWriter and WriteRollout (format: analysis/trace/format.md).
 //
 // Step lines are the bulk of a rollout, so they are formatted by hand with std::to_chars
 // (shortest representation that reads back to the same double) instead of building a JSON
@@ -15,10 +15,10 @@
 #include <string>
 #include <utility>
 
-#include "sim/rollout_columns.h"
-#include "sim/rollout_io.h"
+#include "analysis/trace/columns.h"
+#include "analysis/trace/jsonl.h"
 
-namespace sim {
+namespace analysis::trace {
 namespace {
 
 using Key = std::pair<int, int>;  // (env, episode)
@@ -176,22 +176,22 @@ RolloutWriter::RolloutWriter(std::ostream& out, const RolloutHeader& h)
   AppendKey(s, "seed");
   AppendU64(s, h.team.seed);
   AppendKey(s, "priority");
-  if (!h.team.priority) {
+  if (!h.team_priority.layer) {
     s += "null";
   } else {
     // k_phi and communication are null only in a file converted from version 1 (or from a
     // source that did not record them); this toolkit always knows them.
-    const RolloutPriority& p = *h.team.priority;
+    const policy::PriorityConfig& p = h.team.priority;
     s += "{\"variant\":";
-    AppendString(s, p.variant, "header.team.priority.variant");
+    AppendString(s, std::string(policy::ToString(p.variant)), "header.team.priority.variant");
     AppendKey(s, "k_phi");
-    if (p.k_phi) {
-      AppendDouble(s, *p.k_phi);
+    if (h.team_priority.k_phi) {
+      AppendDouble(s, p.k_phi);
     } else {
       s += "null";
     }
     AppendKey(s, "communication");
-    s += !p.communication ? "null" : *p.communication ? "true" : "false";
+    s += !h.team_priority.communication ? "null" : p.communication ? "true" : "false";
     s += '}';
   }
   AppendKey(s, "policy_file");
@@ -295,7 +295,7 @@ void RolloutWriter::WriteStep(int env, int episode, const StepRecord& step) {
     CheckCount(step.internals.size(), m.num_robots, [&] { return what() + " internals"; });
   }
   for (std::size_t i = 0; i < step.internals.size(); ++i) {
-    const RobotInternals& in = step.internals[i];
+    const policy::RobotInternals& in = step.internals[i];
     const auto w = [&] { return what() + " internals[" + std::to_string(i) + "]"; };
     if (!in.priority.empty()) {
       CheckCount(in.priority.size(), m.num_objects, [&] { return w() + ".priority"; });
@@ -320,7 +320,7 @@ void RolloutWriter::WriteStep(int env, int episode, const StepRecord& step) {
   AppendArray(s, step.objects, [&](const ObjectFrame& o) { AppendFrame(s, o, kObjectColumns); });
   if (!step.internals.empty()) {
     AppendKey(s, "internals");
-    AppendArray(s, step.internals, [&](const RobotInternals& in) {
+    AppendArray(s, step.internals, [&](const policy::RobotInternals& in) {
       s += "{\"priority\":";
       AppendArray(s, in.priority, [&](double v) { AppendDouble(s, v); });
       AppendKey(s, "target");
@@ -382,4 +382,4 @@ void WriteRollout(std::ostream& out, const Rollout& rollout) {
   writer.Flush();
 }
 
-}  // namespace sim
+}  // namespace analysis::trace

@@ -1,9 +1,9 @@
 // Pieces of sim/rollout_io.h shared by the reader and the writer: the error type and the
 // NaN-aware comparison used by round-trip tests and the fuzzer.
 
-#include "sim/rollout_io.h"
+#include "analysis/trace/jsonl.h"
 
-#include "sim/rollout_columns.h"
+#include "analysis/trace/columns.h"
 
 #include <bit>
 #include <cmath>
@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-namespace sim {
+namespace analysis::trace {
 
 RolloutError::RolloutError(std::string source, std::int64_t line, std::string reason)
     : std::runtime_error(source + ":" + std::to_string(line) + ": " + reason),
@@ -62,14 +62,17 @@ class Comparer {
   std::string why_;
 };
 
-bool SamePriority(Comparer& c, const std::optional<RolloutPriority>& a,
-                  const std::optional<RolloutPriority>& b) {
-  if (a.has_value() != b.has_value()) return c.Fail("header.team.priority: present in one only");
-  if (!a) return true;
-  if (a->k_phi.has_value() != b->k_phi.has_value()) return c.Fail("header.team.priority.k_phi");
-  return c.Same(a->variant, b->variant, "header.team.priority.variant") &&
-         (!a->k_phi || c.Same(*a->k_phi, *b->k_phi, "header.team.priority.k_phi")) &&
-         c.Same(a->communication, b->communication, "header.team.priority.communication");
+bool SamePriority(Comparer& c, const RolloutHeader& a, const RolloutHeader& b) {
+  if (!(a.team_priority == b.team_priority)) {
+    return c.Fail("header.team.priority: recorded fields differ");
+  }
+  if (!a.team_priority.layer) return true;
+  const policy::PriorityConfig& x = a.team.priority;
+  const policy::PriorityConfig& y = b.team.priority;
+  return c.Same(x.variant, y.variant, "header.team.priority.variant") &&
+         (!a.team_priority.k_phi || c.Same(x.k_phi, y.k_phi, "header.team.priority.k_phi")) &&
+         (!a.team_priority.communication ||
+          c.Same(x.communication, y.communication, "header.team.priority.communication"));
 }
 
 bool SameHeader(Comparer& c, const RolloutHeader& a, const RolloutHeader& b) {
@@ -79,7 +82,7 @@ bool SameHeader(Comparer& c, const RolloutHeader& a, const RolloutHeader& b) {
          c.Same(a.team.name, b.team.name, "header.team.name") &&
          c.Same(a.team.seed, b.team.seed, "header.team.seed") &&
          c.Same(a.team.policy_file, b.team.policy_file, "header.team.policy_file") &&
-         SamePriority(c, a.team.priority, b.team.priority) &&
+         SamePriority(c, a, b) &&
          c.Same(a.producer.tool, b.producer.tool, "header.producer.tool") &&
          c.Same(a.producer.commit, b.producer.commit, "header.producer.commit") &&
          c.Same(a.producer.build_type, b.producer.build_type, "header.producer.build_type") &&
@@ -136,8 +139,8 @@ bool SameStep(Comparer& c, const StepRecord& a, const StepRecord& b, const std::
   }
   if (a.internals.size() != b.internals.size()) return c.Fail(p + ".internals: size differs");
   for (std::size_t i = 0; i < a.internals.size(); ++i) {
-    const RobotInternals& x = a.internals[i];
-    const RobotInternals& y = b.internals[i];
+    const policy::RobotInternals& x = a.internals[i];
+    const policy::RobotInternals& y = b.internals[i];
     const std::string q = p + ".internals[" + std::to_string(i) + "]";
     if (!(c.SameVec(x.priority, y.priority, q + ".priority") &&
           c.Same(x.target, y.target, q + ".target") && c.Same(x.alpha, y.alpha, q + ".alpha") &&
@@ -175,4 +178,4 @@ bool SameRolloutData(const Rollout& a, const Rollout& b, std::string* why) {
   return same;
 }
 
-}  // namespace sim
+}  // namespace analysis::trace

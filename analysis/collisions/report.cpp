@@ -1,10 +1,8 @@
-// Names of the report's enums, and the two entry points: a fresh run and a rollout file.
+// Names of the report's enums, and what makes a report clean.
 #include "analysis/collisions/audit.h"
 
 #include <stdexcept>
 
-#include "model/spec_yaml.h"
-#include "sim/rollout_io.h"
 
 namespace analysis::collisions {
 
@@ -45,29 +43,8 @@ const char* ToString(PairClass c) {
 bool CollisionReport::clean() const {
   return summary.by_severity[static_cast<int>(Severity::kWarning)] == 0 &&
          summary.by_severity[static_cast<int>(Severity::kCritical)] == 0 &&
-         cross_check.over_tolerance == 0 && fcl_errors.empty();
-}
-
-CollisionReport AnalyzeTeam(const model::Model& model, const policy::TeamSpec& team, RunOptions options,
-                            const CollisionOptions& collision_options) {
-  CollisionAuditor auditor(model, collision_options);
-  RunObserved(model, team, std::move(options), auditor);
-  CollisionReport report = auditor.Finish();
-  report.team = policy::Describe(team);
-  report.source = "fresh run";
-  return report;
-}
-
-CollisionReport AnalyzeRolloutFile(const std::string& path, const CollisionOptions& options) {
-  const sim::Rollout rollout = sim::ReadRolloutFile(path);
-  const model::Model model = CompileRolloutScenario(rollout, path);
-  CollisionAuditor auditor(model, options);
-  FeedRollout(rollout, auditor);
-  CollisionReport report = auditor.Finish();
-  report.team = rollout.header.team.name;
-  report.source = path;
-  for (const std::string& wmsg : rollout.warnings) report.warnings.push_back(wmsg);
-  return report;
+         cross_check.over_tolerance == 0 && fcl_errors.empty() && error.empty() &&
+         summary.frames > 0;
 }
 
 }  // namespace analysis::collisions

@@ -1,32 +1,27 @@
 #pragma once
-// Recorded rollouts: every control step of every episode, as plain data.
+// The trace of a run: every control step of every episode, as plain data; the bottom of the
+// analysis rooms (analysis/trace/), above policy/ so that a trace names the real team spec.
 //
 // In memory a rollout is a header plus episodes; each episode holds its static facts (goals,
 // true weight classes and masses, which analysis may read and policies never see) and one
 // StepRecord per control step. On disk it is the versioned JSON Lines format of
-// sim/rollout_io.h. Values are doubles here (the simulator runs in float; conversion is exact).
+// analysis/trace/jsonl.h. Values are doubles here (the simulator runs in float; conversion is
+// exact). Analyses read traces through one observer interface (analysis/trace/observer.h).
 
 #include <cstdint>
-#include <optional>
 #include <string>
 #include <vector>
 
-namespace sim {
+#include "policy/internals.h"
+#include "policy/team_spec.h"
+#include "sim/provenance.h"
+
+namespace analysis::trace {
 
 /// The version the writer writes. Version 2 added the whole team spec (seed, k_phi,
 /// communication, policy file) and the producer; the reader still reads version 1.
 inline constexpr int kRolloutFormatVersion = 2;
 inline constexpr int kOldestReadableRolloutVersion = 1;
-
-/// Per-robot policy internals (TIHDP's priority layer and signals); all fields optional
-/// in the sense that an empty vector / -1 means "the policy does not have it".
-struct RobotInternals {
-  std::vector<double> priority;  ///< phi_i, size M, or empty.
-  int target = -1;               ///< l*_i, the object the robot works on; -1 = none.
-  int alpha = -1;                ///< Request signal alpha_i in {0,1}; -1 = n/a.
-  int beta = -1;                 ///< Response signal beta_i in {0,1}; -1 = n/a.
-  std::vector<int> c;            ///< Priority commands c_i in {-1,1}^K, or empty.
-};
 
 struct RobotFrame {
   double x = 0, y = 0, theta = 0;     ///< Pose in the world frame (m, m, rad in (-pi, pi]).
@@ -49,7 +44,7 @@ struct StepRecord {
   int t = 0;  ///< Strictly increases within an episode.
   std::vector<RobotFrame> robots;       ///< Size N.
   std::vector<ObjectFrame> objects;     ///< Size M.
-  std::vector<RobotInternals> internals;  ///< Size N, or empty if the policy has none.
+  std::vector<policy::RobotInternals> internals;  ///< Size N, or empty if the policy has none.
 };
 
 struct EpisodeInfo {
@@ -67,38 +62,30 @@ struct Episode {
   bool complete = false;                 ///< The file held its end-of-episode record.
 };
 
-/// Priority-layer settings of the team that acted (policy::PriorityConfig as plain data).
-struct RolloutPriority {
-  std::string variant;                ///< "paper" or "projected".
-  /// Empty if not recorded: a version 1 file recorded only the variant. This toolkit always
-  /// records both.
-  std::optional<double> k_phi;
-  std::optional<bool> communication;
+/// Which of the team's priority-layer settings a header recorded. This toolkit records all of
+/// them for a team with a priority layer and none for one without; a version 1 file recorded
+/// only the variant, a converter from another tool may record less. Settings not recorded hold
+/// policy::PriorityConfig's defaults in RolloutHeader::team and are written back as null.
+struct RecordedPriority {
+  bool layer = false;          ///< The header has a priority section (variant included).
+  bool k_phi = false;          ///< ... and it gives k_phi.
+  bool communication = false;  ///< ... and it gives the communication setting.
+  bool operator==(const RecordedPriority&) const = default;
 };
 
-/// The team that acted: policy::TeamSpec as plain data (sim/ does not know policies).
-struct RolloutTeam {
-  std::string name;                   ///< Team name ("greedy", "prioritized", ...).
-  std::uint64_t seed = 0;             ///< The team's own seed.
-  std::optional<RolloutPriority> priority;  ///< Empty: the team has no priority layer.
-  std::string policy_file;            ///< The policy file a learned team loaded; "" if scripted.
-};
-
-/// What wrote the file, so that a result can be traced to a build and a machine. All empty in
-/// version 1 files; a converter from another simulator fills `tool` with its own name.
-struct RolloutProducer {
-  std::string tool;        ///< E.g. "tihdp 0.1.0".
-  std::string commit;      ///< `git describe` of the build, or "unknown".
-  std::string build_type;  ///< CMake build type ("Release", ...).
-  std::string cpu;         ///< CPU model (/proc/cpuinfo), or "unknown".
-};
+/// What a header records of a team this toolkit ran: everything, the priority section only
+/// for a team with a priority layer (policy::TeamKind::priority_layer).
+RecordedPriority RecordedPriorityOf(const policy::TeamSpec& team);
 
 struct RolloutHeader {
   int version = kRolloutFormatVersion;  ///< The version the file had (1 or 2) when read.
   std::string scenario_name;
   std::string scenario_yaml;            ///< The fully resolved spec, so a rollout replays.
-  RolloutTeam team;
-  RolloutProducer producer;
+  /// The team that acted, as it was specified (name, seed, priority settings, policy file).
+  /// Not validated on reading: a trace from another tool may name a team this build lacks.
+  policy::TeamSpec team;
+  RecordedPriority team_priority;       ///< Which of team.priority the file recorded.
+  sim::Provenance producer;             ///< What wrote the file (empty in version 1).
   std::uint64_t seed = 0;               ///< Run seed: episode k is laid out from (seed, k).
   int num_robots = 0;
   int num_objects = 0;
@@ -117,4 +104,4 @@ struct Rollout {
   std::vector<std::string> warnings;
 };
 
-}  // namespace sim
+}  // namespace analysis::trace
