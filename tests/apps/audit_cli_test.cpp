@@ -148,3 +148,28 @@ TEST(AuditCliTest, SpecificationsWithExitCodesAndSpecFileErrors) {
 }
 
 }  // namespace
+
+namespace {
+
+// No evidence is not a pass: a rollout with a header and no steps used to pass `check`, `audit
+// collisions` and `audit specs` (exit 0). Every command that judges a rollout now exits 2 and
+// says why.
+TEST(AuditCliTest, ARolloutWithAHeaderAndNoStepsIsNotAPass) {
+  const std::string dir = FreshDir("audit_empty");
+  ASSERT_EQ(RunTihdp("rollout -q -n 1 -t greedy -s eval_2L1M1H_3R -o " + dir + "/r.jsonl").exit_code, 0);
+  std::ifstream in(dir + "/r.jsonl");
+  std::string header;
+  std::getline(in, header);
+  std::ofstream(dir + "/empty.jsonl") << header << "\n";
+  const std::string file = dir + "/empty.jsonl";
+  for (const std::string cmd : {"audit collisions", "audit specs", "audit optimality"}) {
+    const auto r = RunTihdp(cmd + " -q --json '' --rollouts " + file);
+    EXPECT_EQ(r.exit_code, 2) << cmd << ": " << r.output;
+    EXPECT_THAT(r.output, HasSubstr(file + ":0: holds no step records")) << cmd;
+  }
+  const auto c = RunTihdp("check -q --json '' " + file);
+  EXPECT_EQ(c.exit_code, 2) << c.output;
+  EXPECT_THAT(c.output, HasSubstr("without a single step record (no evidence is not a pass)"));
+}
+
+}  // namespace
