@@ -8,6 +8,7 @@
 #   collisions (FCL collision audit of rollouts) <- run
 #   specifications (STL safety specifications, robustness per episode) <- run
 #   falsification (search for violating starts) <- specifications
+#   gates      (the deployment gates and the verdict) <- monitors, proofs, collisions, falsification
 function(tihdp_analysis_room name)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
   add_library(tihdp_analysis_${name} ${srcs})
@@ -71,6 +72,12 @@ tihdp_analysis_room(falsification)
 target_link_libraries(tihdp_analysis_falsification PUBLIC tihdp_analysis_specifications
                       PRIVATE NLopt::nlopt)
 
+# The deployment gates and the verdict over the rooms above (the report and the audits judge
+# with them).
+tihdp_analysis_room(gates)
+target_link_libraries(tihdp_analysis_gates PUBLIC tihdp_analysis_monitors tihdp_analysis_proofs
+                      tihdp_analysis_collisions tihdp_analysis_falsification)
+
 add_subdirectory(properties)
 
 # Everything above, for the layers that use all of analysis (reports, apps).
@@ -79,4 +86,4 @@ target_link_libraries(tihdp_analysis INTERFACE tihdp_analysis_trace tihdp_analys
                       tihdp_analysis_monitors
                       tihdp_analysis_proofs tihdp_analysis_optimality
                       tihdp_analysis_collisions tihdp_analysis_specifications
-                      tihdp_analysis_falsification)
+                      tihdp_analysis_falsification tihdp_analysis_gates)

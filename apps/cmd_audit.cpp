@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "analysis/collisions/audit.h"
+#include "analysis/gates/gates.h"
 #include "analysis/optimality/gap.h"
 #include "analysis/specifications/checker.h"
 #include "analysis/specifications/spec_file.h"
@@ -100,10 +101,10 @@ int RunCollisions(const CollisionArgs& a) {
   if (!WriteAuditJson(a.json, reports::CollisionReportsToJson(results, {a.command, NowUtc()}), kPrefix)) {
     return 2;
   }
-  for (const col::CollisionReport& r : results) {
-    if (!r.clean()) return 1;
-  }
-  return 0;
+  // The exit code is the report's collisions gate on the same evidence.
+  analysis::gates::Evidence evidence;
+  for (const col::CollisionReport& r : results) evidence.collisions.push_back(&r);
+  return analysis::gates::CollisionsGate(evidence).pass ? 0 : 1;
 }
 
 int RunSpecs(const SpecArgs& a) {
@@ -125,10 +126,10 @@ int RunSpecs(const SpecArgs& a) {
   const auto& results = std::get<std::vector<spec::SpecReport>>(run);
   std::cout << reports::FormatSpecSummary(results);
   if (!WriteAuditJson(a.json, reports::SpecReportsToJson(results, {a.command, NowUtc()}), kPrefix)) return 2;
-  for (const spec::SpecReport& r : results) {
-    if (!r.Passed()) return 1;
-  }
-  return 0;
+  // The exit code is the report's specifications gate on the same evidence.
+  analysis::gates::Evidence evidence;
+  for (const spec::SpecReport& r : results) evidence.specs.push_back(&r);
+  return analysis::gates::SpecificationsGate(evidence).pass ? 0 : 1;
 }
 
 void AddOptimality(CLI::App* audit, const std::string& command_line, int* exit_code) {

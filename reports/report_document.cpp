@@ -49,121 +49,6 @@ const char* ClassLabel(const std::string& c) {
   return c == "light" ? "L" : c == "medium" ? "M" : c == "heavy" ? "H" : "?";
 }
 
-Gate InvariantsGate(const ReportInputs& in) {
-  Gate g{"invariants", false, ""};
-  long long checks = 0, violations = 0;
-  int inputs = 0;
-  std::string errors;
-  std::set<std::string> monitors;
-  for (const ReportCell& c : in.cells) {
-    if (!c.candidate || !c.monitors) continue;
-    ++inputs;
-    for (const analysis::MonitorResult& m : c.monitors->monitors) {
-      monitors.insert(m.id);
-      checks += m.steps_checked;
-      violations += m.violations;
-    }
-    if (!c.monitors->error.empty()) errors += " " + c.monitors->error;
-  }
-  std::vector<std::string> problems;
-  const bool proofs_ok = in.proofs && analysis::IsExpectedState(*in.proofs, &problems);
-  int proved = 0, refuted = 0, unknown = 0;
-  if (in.proofs) {
-    for (const analysis::ProofResult& r : in.proofs->results) {
-      (r.outcome == analysis::ProofOutcome::kProved     ? proved
-       : r.outcome == analysis::ProofOutcome::kUnknown ? unknown
-                                                        : refuted) += 1;
-    }
-  }
-  g.pass = inputs > 0 && violations == 0 && errors.empty() && proofs_ok;
-  std::ostringstream s;
-  if (inputs == 0) {
-    s << "monitors not run";
-  } else {
-    s << Count(static_cast<long long>(monitors.size()), "monitor") << " on " << in.candidate << ", "
-      << Count(violations, "violation");
-    if (!errors.empty()) s << "; read errors:" << errors;
-  }
-  if (in.proofs) {
-    s << "; proofs: " << proved << " proved, " << refuted << " counterexamples, " << unknown
-      << " unknown (" << (proofs_ok ? "as expected: projected proved, paper refuted" : "NOT as expected")
-      << ")";
-  } else {
-    s << "; proofs not run";
-  }
-  g.summary = s.str();
-  return g;
-}
-
-Gate CollisionsGate(const ReportInputs& in) {
-  Gate g{"collisions", false, ""};
-  int inputs = 0;
-  bool clean = true;
-  long long episodes = 0, warnings = 0, critical = 0;
-  double min_rr = INFINITY;
-  for (const ReportCell& c : in.cells) {
-    if (!c.candidate || !c.collisions) continue;
-    ++inputs;
-    clean = clean && c.collisions->clean();
-    episodes += c.collisions->summary.episodes;
-    warnings += c.collisions->summary.by_severity[1];
-    critical += c.collisions->summary.by_severity[2];
-    min_rr = std::min(min_rr, c.collisions->summary.min_clearance_m[0]);
-  }
-  g.pass = inputs > 0 && clean;
-  std::ostringstream s;
-  if (inputs == 0) {
-    s << "not run";
-  } else {
-    s << in.candidate << ": " << Count(warnings, "warning") << ", " << Count(critical, "critical event")
-      << " over " << Count(episodes, "episode") << "; smallest robot-robot clearance "
-      << (std::isfinite(min_rr) ? Fixed(min_rr, 4) + " m" : std::string("none in range"));
-  }
-  g.summary = s.str();
-  return g;
-}
-
-Gate SpecificationsGate(const ReportInputs& in) {
-  Gate g{"specifications", false, ""};
-  int inputs = 0, violations = 0;
-  std::set<std::string> violated;
-  for (const ReportCell& c : in.cells) {
-    if (!c.candidate || !c.specs) continue;
-    ++inputs;
-    violations += c.specs->total_violations();
-    for (const analysis::specifications::SpecSummary& s : c.specs->specs) {
-      if (s.violations > 0) violated.insert(s.name);
-    }
-  }
-  int falsified = 0, not_replayed = 0;
-  for (const ReportFalsification& f : in.falsification) {
-    if (f.report.violated()) {
-      ++falsified;
-      violated.insert(f.report.spec);
-    }
-    // A worst case that does not replay to the same robustness is a finding of its own.
-    if (f.report.replay_robustness != f.report.worst_robustness) ++not_replayed;
-  }
-  g.pass = inputs > 0 && violations == 0 && falsified == 0 && not_replayed == 0;
-  std::ostringstream s;
-  if (inputs == 0) {
-    s << "not run";
-  } else {
-    s << in.candidate << ": " << Count(violations, "(episode, specification) violation");
-    if (!violated.empty()) {
-      s << " (";
-      bool first = true;
-      for (const std::string& v : violated) s << (first ? "" : ", ") << v, first = false;
-      s << ")";
-    }
-    s << "; falsification: " << falsified << " of " << in.falsification.size()
-      << " searches found a violating start";
-    if (not_replayed > 0) s << ", " << not_replayed << " worst case(s) did NOT replay exactly";
-  }
-  g.summary = s.str();
-  return g;
-}
-
 json TableJson(const ReportInputs& in) {
   json cells = json::array();
   for (const ReportCell& c : in.cells) {
@@ -535,13 +420,21 @@ LearningCurve ReadTrainingLog(const std::string& path, const std::string& run,
   return c;
 }
 
-Verdict ComputeVerdict(const ReportInputs& in) {
-  Verdict v;
-  v.gates = {InvariantsGate(in), CollisionsGate(in), SpecificationsGate(in)};
-  v.pass = true;
-  for (const Gate& g : v.gates) v.pass = v.pass && g.pass;
-  return v;
+analysis::gates::Evidence CandidateEvidence(const ReportInputs& in) {
+  analysis::gates::Evidence e;
+  e.candidate = in.candidate;
+  for (const ReportCell& c : in.cells) {
+    if (!c.candidate) continue;
+    if (c.monitors) e.monitors.push_back(&*c.monitors);
+    if (c.collisions) e.collisions.push_back(&*c.collisions);
+    if (c.specs) e.specs.push_back(&*c.specs);
+  }
+  if (in.proofs) e.proofs = &*in.proofs;
+  for (const ReportFalsification& f : in.falsification) e.falsification.push_back(&f.report);
+  return e;
 }
+
+Verdict ComputeVerdict(const ReportInputs& in) { return analysis::gates::Judge(CandidateEvidence(in)); }
 
 std::string ReportToJson(const ReportInputs& in, const Verdict& verdict) {
   json gates = json::array();

@@ -10,6 +10,7 @@
 
 #include "analysis/collisions/audit.h"
 #include "analysis/falsification/falsifier.h"
+#include "analysis/gates/gates.h"
 #include "analysis/monitors/monitors.h"
 #include "analysis/optimality/gap.h"
 #include "analysis/proofs/priority_proofs.h"
@@ -84,22 +85,15 @@ struct ReportInputs {
   std::optional<analysis::ProofReport> proofs;
 };
 
-struct Gate {
-  std::string name;     ///< "invariants", "collisions", "specifications".
-  bool pass = false;
-  std::string summary;  ///< One line: what was checked and what was found.
-};
+using Gate = analysis::gates::Gate;
+using Verdict = analysis::gates::Verdict;
 
-struct Verdict {
-  std::vector<Gate> gates;  ///< The three, in that order.
-  bool pass = false;        ///< Every gate passed.
-  int exit_code() const { return pass ? 0 : 1; }
-};
+/// The candidate's evidence in `in` (its cells, the proofs, the falsification); pointers into
+/// `in`, valid while it is.
+analysis::gates::Evidence CandidateEvidence(const ReportInputs& in);
 
-/// The gates on the candidate's cells: invariants (every runtime monitor without a violation
-/// or read error, and the proofs in their expected state), collisions (every collision audit
-/// clean), specifications (no violation in any episode and none found by falsification). A
-/// gate with nothing to judge fails ("not run").
+/// The gates (analysis/gates/gates.h) on the candidate's evidence. A gate with nothing to judge
+/// fails ("not run").
 Verdict ComputeVerdict(const ReportInputs& in);
 
 /// The JSON document (reports/html/SCHEMA.md).

@@ -39,7 +39,9 @@ ReportInputs Clean() {
     c.collisions->summary.frames = 802;
     c.specs.emplace();
     c.specs->specs.push_back({"clear", "always (x >= 0)", 2, 0, 0.1, 0, 0.2});
+    c.specs->results.push_back({});
     c.monitors.emplace();
+    c.monitors->steps = 802;
     analysis::MonitorResult m;
     m.id = "I1";
     m.steps_checked = 802;
