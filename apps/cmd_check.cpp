@@ -37,7 +37,7 @@ struct CheckArgs {
   std::string junit;
   int keep = 20;
   double simplex_tol = analysis::MonitorConfig{}.simplex_tol;
-  double penetration_tol = analysis::MonitorConfig{}.penetration_tol_m;
+  double penetration_tol = analysis::MonitorConfig{}.penetration_tolerance_m;
   bool quiet = false;
   std::string command;
 };
@@ -90,7 +90,7 @@ int RunCheck(const CheckArgs& a) {
   analysis::MonitorConfig config;
   config.max_kept_violations = a.keep;
   config.simplex_tol = a.simplex_tol;
-  config.penetration_tol_m = a.penetration_tol;
+  config.penetration_tolerance_m = a.penetration_tol;
   if (a.list) {
     ListMonitors(config);
     return 0;

@@ -399,9 +399,11 @@ void CheckInitial(const Checker& c, const ScenarioSpec& s) {
     for (std::size_t b = a + 1; b < bodies.size(); ++b) {
       const double d = std::hypot(bodies[a].x - bodies[b].x, bodies[a].y - bodies[b].y);
       if (!(d >= bodies[a].r + bodies[b].r)) {
-        c.Fail(bodies[b].field, "overlaps " + bodies[a].field + ": centres " + Approx(d) +
-                                    " m apart, radii sum " + Approx(bodies[a].r + bodies[b].r) +
-                                    " m");
+        // The depth too: at 3 digits a 1e-12 m overlap shows equal distances otherwise.
+        c.Fail(bodies[b].field, "overlaps " + bodies[a].field + " by " +
+                                    Approx(bodies[a].r + bodies[b].r - d) + " m: centres " +
+                                    Approx(d) + " m apart, radii sum " +
+                                    Approx(bodies[a].r + bodies[b].r) + " m");
       }
     }
   }

@@ -39,6 +39,7 @@
 #include "analysis/trace/observer.h"
 #include "analysis/trace/rollout.h"
 #include "model/model.h"
+#include "sim/tolerances.h"
 
 namespace analysis::collisions {
 
@@ -49,13 +50,14 @@ enum class Footprint {
 
 struct CollisionOptions {
   Footprint footprint = Footprint::kDisc;
-  /// Shapes closer than this (m) are in contact; the simulator's contacts sit at ~0.
-  double contact_tolerance_m = 1e-3;
-  /// Overlap deeper than this (m) is a penetration event (critical).
-  double penetration_tolerance_m = 0.01;
+  /// Shapes closer than this (m) are in contact (sim::kContactToleranceM says why 1 mm).
+  double contact_tolerance_m = sim::kContactToleranceM;
+  /// Overlap deeper than this (m) is a penetration event (critical): sim::kMaxPenetrationM,
+  /// the deepest the simulator may leave.
+  double penetration_tolerance_m = sim::kMaxPenetrationM;
   /// Pairs that come this close (m) without touching are near misses (robot-robot,
-  /// robot-object other than its target, object-object).
-  double near_miss_m = 0.05;
+  /// robot-object other than its target, object-object): sim::kSafetyClearanceM.
+  double near_miss_m = sim::kSafetyClearanceM;
   /// Pairs whose AABBs are farther apart than this (m) are not queried; the clearance series
   /// reports +infinity for a class with no pair within it. Must be >= near_miss_m.
   double broadphase_margin_m = 0.3;

@@ -41,6 +41,7 @@
 #include "analysis/trace/observer.h"
 #include "analysis/trace/rollout.h"
 #include "model/model.h"
+#include "sim/tolerances.h"
 
 namespace analysis {
 
@@ -76,8 +77,8 @@ struct MonitorConfig {
   /// over the limit).
   double free_clearance_m = -1.0;
   /// P4: deepest overlap allowed between two discs or a disc and a wall, from the recorded
-  /// poses. The solver tolerates contact_slop (2 mm) and its stress test stays below 1 cm.
-  double penetration_tol_m = 0.01;
+  /// poses: sim::kMaxPenetrationM (the collision audit's penetration events use the same).
+  double penetration_tolerance_m = sim::kMaxPenetrationM;
   /// P5: every speed during a control step is at most max(kinematic_speed_factor * max_speed,
   /// the recorded speeds at both ends); see monitors_kinematics.cpp for the bound it gives.
   /// Contact shoves were measured at 0.14 m/s over the 0.26 m/s limit: 2 leaves room.

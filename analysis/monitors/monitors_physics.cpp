@@ -297,7 +297,7 @@ class PenetrationMonitor final : public Monitor {
            "header's radii.";
   }
   std::vector<std::string> tags() const override { return {"physics"}; }
-  std::string tolerance() const override { return "overlap <= " + M(c_.penetration_tol_m); }
+  std::string tolerance() const override { return "overlap <= " + M(c_.penetration_tolerance_m); }
   std::string Begin(const RolloutContext&) override {
     deepest_ = 0;
     deepest_where_.clear();
@@ -328,7 +328,7 @@ class PenetrationMonitor final : public Monitor {
                          " env=" + std::to_string(ctx.episode->env) +
                          " episode=" + std::to_string(ctx.episode->episode);
       }
-      if (overlap <= c_.penetration_tol_m) return;
+      if (overlap <= c_.penetration_tolerance_m) return;
       // Robot and object fields: the robot if any, the object if any (a pair of objects puts
       // the lower one in `object`, the other in values).
       int robot = -1, object = -1;
@@ -340,7 +340,7 @@ class PenetrationMonitor final : public Monitor {
           object = q - N;
       }
       values.emplace_back("overlap_m", overlap);
-      values.emplace_back("tolerance_m", c_.penetration_tol_m);
+      values.emplace_back("tolerance_m", c_.penetration_tolerance_m);
       out.push_back(ctx.At("P4", robot, object, std::move(msg), std::move(values)));
     };
     std::vector<unsigned char> finite(B);
@@ -363,7 +363,7 @@ class PenetrationMonitor final : public Monitor {
         flag(a, b, overlap,
              name(a) + " and " + name(b) + " overlap by " + M(overlap) + " (centres " + M(d) +
                  " apart, radii " + G6(radius(a)) + " + " + G6(radius(b)) + "; tolerance " +
-                 M(c_.penetration_tol_m) + ")",
+                 M(c_.penetration_tolerance_m) + ")",
              {{"distance_m", d}, {b < N ? "other_robot" : "other_object", b < N ? b : b - N}});
       }
       const double L = h.arena_half_extent_m, r = radius(a);
@@ -380,7 +380,7 @@ class PenetrationMonitor final : public Monitor {
         flag(a, -1, w.through,
              name(a) + " is " + M(w.through) + " through the " + w.wall + " wall (" +
                  (w.wall[1] == 'x' ? "x" : "y") + " = " + G6(w.coord) + ", radius " + G6(r) +
-                 ", walls at +-" + G6(L) + "; tolerance " + M(c_.penetration_tol_m) + ")",
+                 ", walls at +-" + G6(L) + "; tolerance " + M(c_.penetration_tolerance_m) + ")",
              {{w.wall[1] == 'x' ? "x" : "y", w.coord}});
       }
     }

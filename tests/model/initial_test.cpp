@@ -138,7 +138,13 @@ TEST(InitialSpec, SemanticChecks) {
               HasSubstr("initial.objects[0].goal_x_m: the goal (with the object on it)"));
   EXPECT_THAT(CompileError(with("    - {x_m: 1.0, y_m: 0.0, theta_rad: 0.5}\n"
                                 "    - {x_m: 1.2, y_m: 0.0, theta_rad: 0}\n", o2)),
-              HasSubstr("initial.robots[1]: overlaps initial.robots[0]"));
+              HasSubstr("initial.robots[1]: overlaps initial.robots[0] by 0.12 m: centres 0.2 m "
+                        "apart, radii sum 0.32 m"));
+  // A hair's overlap says how deep it is: the distances alone, at 3 digits, read equal.
+  EXPECT_THAT(CompileError(with("    - {x_m: 1.0, y_m: 0.0, theta_rad: 0.5}\n"
+                                "    - {x_m: 1.31999999999, y_m: 0.0, theta_rad: 0}\n", o2)),
+              HasSubstr("initial.robots[1]: overlaps initial.robots[0] by 1e-11 m: centres 0.32 m "
+                        "apart, radii sum 0.32 m"));
   EXPECT_THAT(CompileError(with(r2,
                                 "    - {x_m: 1.2, y_m: 0.0, goal_x_m: 3.0, goal_y_m: 0.0, class: light}\n"
                                 "    - {x_m: -2.0, y_m: 0.0, goal_x_m: -3.0, goal_y_m: 0.0, class: heavy}\n")),

@@ -22,10 +22,11 @@
 #include "policy/team_spec.h"
 #include "sim/rng.h"
 #include "sim/step.h"
+#include "sim/tolerances.h"
 
 namespace {
 
-constexpr double kPenetrationBoundM = 0.01;  // MonitorConfig::penetration_tol_m (P4).
+constexpr double kPenetrationBoundM = sim::kMaxPenetrationM;  // P4's and the audit's bound.
 
 /// Deepest overlap of any two discs or a disc and a wall in env e, from the positions.
 double DeepestOverlap(const model::Model& m, const sim::BatchState& s, int e) {

@@ -3,8 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 #include <sstream>
+
+#include "sim/tolerances.h"
 
 namespace analysis::specifications {
 namespace {
@@ -91,6 +94,12 @@ TEST(SpecFileTest, TheShippedFileParsesAndIsTheDefault) {
   const SpecificationSet file = LoadSpecifications(path);
   ASSERT_EQ(file.specs.size(), 3u);
   EXPECT_EQ(ToString(file.specs[0].formula), "(always (robot_robot_clearance_m >= 0.05))");
+  // One source per meaning: the shipped robot clearance is sim::kSafetyClearanceM, the audit's
+  // near-miss distance.
+  char clearance[32];
+  std::snprintf(clearance, sizeof clearance, "%g", sim::kSafetyClearanceM);
+  EXPECT_EQ(ToString(file.specs[0].formula),
+            std::string("(always (robot_robot_clearance_m >= ") + clearance + "))");
   EXPECT_EQ(ToString(file.specs[1].formula), "(always (impact_speed_mps <= 0.2))");
   EXPECT_EQ(ToString(file.specs[2].formula), "(eventually[0, 40] (delivered_fraction >= 1))");
   std::ifstream in(path);
