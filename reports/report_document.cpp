@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "reports/detail/collision_json.h"
 #include "reports/detail/json.h"
 #include "reports/output.h"
 
@@ -192,16 +193,9 @@ json CollisionsJson(const ReportInputs& in) {
     const col::CollisionReport& r = *c.collisions;
     episodes += r.summary.episodes;
     for (const col::CollisionEvent& e : r.events) {
-      events.push_back({{"scenario", r.scenario},
-                        {"team", c.row.Column()},
-                        {"episode", e.episode},
-                        {"time_s", e.time_s},
-                        {"kind", col::ToString(e.kind)},
-                        {"entities", e.a + " - " + e.b},
-                        {"depth_m", Num(e.depth_m)},
-                        {"clearance_m", Num(e.clearance_m)},
-                        {"relative_speed_mps", Num(e.relative_speed_mps)},
-                        {"severity", col::ToString(e.severity)}});
+      json event = {{"scenario", r.scenario}, {"team", c.row.Column()}};
+      event.update(detail::CollisionEventFields(e, /*null_for_non_finite=*/true));
+      events.push_back(std::move(event));
     }
     // Minimum over episodes per frame and pair class (the audit's profile covers every
     // episode), every 5th frame (enough for a curve).

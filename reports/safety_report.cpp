@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "reports/detail/collision_json.h"
 #include "reports/detail/json.h"
 #include "reports/output.h"
 
@@ -114,20 +115,7 @@ std::string CollisionReportsToJson(const std::vector<col::CollisionReport>& repo
                                    {"critical", r.summary.by_severity[2]}}},
                      {"min_clearance_m", min_clearance}};
     json events = json::array();
-    for (const col::CollisionEvent& e : r.events) {
-      events.push_back({{"kind", col::ToString(e.kind)},
-                        {"severity", col::ToString(e.severity)},
-                        {"episode", e.episode},
-                        {"env", e.env},
-                        {"t", e.t},
-                        {"time_s", JsonNumber(e.time_s)},
-                        {"end_t", e.end_t},
-                        {"a", e.a},
-                        {"b", e.b},
-                        {"depth_m", JsonNumber(e.depth_m)},
-                        {"clearance_m", JsonNumber(e.clearance_m)},
-                        {"relative_speed_mps", JsonNumber(e.relative_speed_mps)}});
-    }
+    for (const col::CollisionEvent& e : r.events) events.push_back(detail::CollisionEventFields(e, false));
     in["events"] = std::move(events);
     in["cross_check"] = {{"pairs", r.cross_check.pairs},
                          {"max_abs_diff_m", JsonNumber(r.cross_check.max_abs_diff_m)},

@@ -430,7 +430,7 @@
             color: { field: "kind", type: "nominal", scale: { domain: kinds, scheme: "dark2" }, title: "kind" },
             shape: { field: "severity", type: "nominal", scale: { domain: SEVERITIES, range: ["circle", "triangle-up", "diamond"] }, title: "severity" },
             size: { field: "severity", type: "ordinal", scale: { domain: SEVERITIES, range: [35, 90, 180] }, title: "severity" },
-            tooltip: [{ field: "kind" }, { field: "severity" }, { field: "entities" }, { field: "episode" }, { field: "time_s", title: "time (s)" },
+            tooltip: [{ field: "kind" }, { field: "severity" }, { field: "a", title: "between" }, { field: "b", title: "and" }, { field: "episode" }, { field: "time_s", title: "time (s)" },
               { field: "depth_m", title: "depth (m)" }, { field: "clearance_m", title: "clearance (m)" }, { field: "relative_speed_mps", title: "relative speed (m/s)" }] } })),
         resolve: { scale: { x: "shared", y: "shared", color: "shared", shape: "shared", size: "shared" } },
       }));
@@ -438,7 +438,7 @@
       if (top.length) {
         sec.append(el("h3", {}, `Worst events (${top.length} of ${ev.filter((e) => e.severity !== "info").length} warning or critical)`));
         table(sec, [{ title: "severity", cls: "left", get: (e) => badge(e.severity, e.severity === "critical" ? "fail" : "warn") },
-          { title: "kind", cls: "left", get: (e) => e.kind }, { title: "entities", cls: "left", get: (e) => e.entities },
+          { title: "kind", cls: "left", get: (e) => e.kind }, { title: "between", cls: "left", get: (e) => `${e.a} – ${e.b}` },
           { title: "scenario · team", cls: "left", get: (e) => e.label }, { title: "episode", get: (e) => e.episode },
           { title: "time (s)", get: (e) => fmt(e.time_s, 2) }, { title: "depth (m)", get: (e) => fmt(e.depth_m, 4) },
           { title: "rel. speed (m/s)", get: (e) => fmt(e.relative_speed_mps, 2) }], top);

@@ -128,8 +128,9 @@ for (let i = 0; i < 37; i++) {
   const kind = kinds[Math.floor(rand() * rand() * 4)], depth = Math.abs(0.006 * gauss());
   events.push({ scenario: "eval_3L2M1H_4R", team: i % 3 ? "greedy" : "prioritized",
     episode: Math.floor(rand() * 64), time_s: r3(40 * rand()), kind,
-    entities: kind === "wall" ? `robot ${i % 4} - wall` : kind === "robot_robot" ? `robot ${i % 4} - robot ${(i + 1) % 4}`
-      : kind === "robot_object" ? `robot ${i % 4} - object ${i % 6}` : `object ${i % 6} - object ${(i + 2) % 6}`,
+    ...Object.fromEntries(["a", "b"].map((k, j) => [k, (kind === "wall" ? `robot ${i % 4} - wall +x`
+      : kind === "robot_robot" ? `robot ${i % 4} - robot ${(i + 1) % 4}`
+      : kind === "robot_object" ? `robot ${i % 4} - object ${i % 6}` : `object ${i % 6} - object ${(i + 2) % 6}`).split(" - ")[j]])),
     depth_m: r3(depth), clearance_m: r3(-depth), relative_speed_mps: r3(Math.abs(0.2 + 0.1 * gauss())),
     severity: depth > 0.008 ? "critical" : depth > 0.003 ? "warning" : "info" });
 }
