@@ -41,8 +41,12 @@ struct FclWorld::Impl {
   // Signed distance of two geometries: FCL's distance where apart; where they overlap (FCL
   // returns -1 with the libccd solver) the penetration depth of a contact query. The signed-
   // distance request is avoided: Debian's libfcl asserts in it on touching cylinders. GJK's
-  // distance also returns ~1e-17 instead of -1 for cylinders overlapping by up to 0.2 mm
-  // (measured on greedy runs of eval_3L2M1H_4R), so near-zero distances ask the contact query.
+  // distance returned ~1e-17 instead of -1 for cylinders overlapping by up to 0.2 mm with the
+  // libccd solver (measured on greedy runs of eval_3L2M1H_4R), so near-zero distances ask the
+  // contact query too. With GST_INDEP (below) the same poses, and overlaps of 4 um to 0.1 mm at
+  // any heading, give -1 (measured on Debian's libfcl 0.7): the guard is kept for other builds,
+  // and tests/analysis/collisions/audit_test.cpp (TheBoundariesOfContactAndPenetration) checks
+  // the depths either way.
   double Signed(const fcl::CollisionGeometryd* ga, const fcl::Transform3d& Xa,
                 const fcl::CollisionGeometryd* gb, const fcl::Transform3d& Xb) const {
     fcl::DistanceResultd dr;

@@ -140,6 +140,43 @@ TEST(CollisionAuditTest, AShallowOverlapThatGjkCallsTouchingIsAContactOfTheRight
   EXPECT_EQ(r.cross_check.over_tolerance, 0);
 }
 
+// The audit's boundaries, one frame each: two robots whose discs are `gap` apart (negative: an
+// overlap). Below 0.2 mm of overlap FCL's GJK distance is ~1e-17 instead of the depth, and only
+// the contact query tells; at the contact tolerance "touching" ends, at the penetration
+// tolerance a contact becomes a penetration.
+TEST(CollisionAuditTest, TheBoundariesOfContactAndPenetration) {
+  const model::Model m = tihdp_testing::MakeModel(2, 1, 0, 0, 20);
+  const double r2 = 2.0 * m.robot_radius_m;
+  const CollisionOptions o;
+  struct Case {
+    const char* what;
+    double gap;
+    bool contact, penetration, near_miss;
+  };
+  const Case cases[] = {
+      {"apart, just beyond the contact tolerance", o.contact_tolerance_m + 1e-5, false, false, true},
+      {"apart, just within the contact tolerance", o.contact_tolerance_m - 1e-5, true, false, false},
+      {"exactly touching", 0.0, true, false, false},
+      {"overlapping by 0.1 mm (GJK says ~0)", -1e-4, true, false, false},
+      {"overlapping by 4 um", -4e-6, true, false, false},
+      {"overlapping just short of the penetration tolerance", -(o.penetration_tolerance_m - 1e-5), true, false, false},
+      {"overlapping just beyond the penetration tolerance", -(o.penetration_tolerance_m + 1e-5), true, true, false},
+  };
+  for (const Case& c : cases) {
+    const CollisionReport r = Audit(m, Approach({r2 + c.gap}));
+    EXPECT_EQ(OfKind(r, EventKind::kRobotRobot).size(), c.contact ? 1u : 0u) << c.what;
+    EXPECT_EQ(OfKind(r, EventKind::kPenetration).size(), c.penetration ? 1u : 0u) << c.what;
+    EXPECT_EQ(OfKind(r, EventKind::kNearMiss).size(), c.near_miss ? 1u : 0u) << c.what;
+    const double clearance = r.series[0].min_clearance_m[static_cast<int>(PairClass::kRobotRobot)][0];
+    EXPECT_NEAR(clearance, c.gap, 1e-7) << c.what;  // the signed distance, overlap included
+    if (c.contact && c.gap < 0) {
+      EXPECT_NEAR(OfKind(r, EventKind::kRobotRobot)[0]->depth_m, -c.gap, 1e-7) << c.what;
+    }
+    EXPECT_EQ(r.cross_check.over_tolerance, 0) << c.what;
+    EXPECT_TRUE(r.fcl_errors.empty()) << c.what;
+  }
+}
+
 // libccd's GJK distance was 2.8e-5 m too large for this separated robot-object pair (poses
 // from a greedy run): distances must come from a solver that honours the 1e-9 tolerance.
 TEST(CollisionAuditTest, SeparatedCylindersAgreeWithTheAnalyticDistanceTo1e6) {
