@@ -9,6 +9,7 @@
 #include "model/spec_yaml.h"
 #include "policy/team_spec.h"
 #include "sim/step.h"
+#include "sim/transport.h"
 
 namespace analysis::optimality {
 
@@ -124,8 +125,8 @@ void GapAnalyzer::BeginEpisode(const analysis::trace::EpisodeInfo& info, std::in
     ep.classes.push_back(c);
     const int k = report_.robots_needed[static_cast<int>(c)];
     ep.k.push_back(k >= 1 && k <= model_->num_robots ? k : 0);
-    ep.gap.transportable += ep.k.back() > 0;
   }
+  ep.gap.transportable = sim::CountTransport(*model_, ep.classes, std::vector<unsigned char>(M, 0)).transportable;
   open_[{info.env, info.episode}] = std::move(ep);
 }
 
@@ -203,15 +204,17 @@ void GapAnalyzer::Step(int env, int episode, const analysis::trace::StepRecord& 
       ep.gap.oracle_makespan_s = plan.makespan_s;
     }
   }
-  int delivered = 0;
+  // Delivered and complete as COR and TOCR count them (sim/transport.h); work left for the
+  // coalition errors by the team sizes (an object the team can move: k_l >= 1).
+  std::vector<unsigned char> flags(M);
   bool work_left = false;
   for (int l = 0; l < M; ++l) {
-    if (ep.k[l] == 0) continue;
-    delivered += step.objects[l].delivered;
-    work_left = work_left || !step.objects[l].delivered;
+    flags[l] = step.objects[l].delivered;
+    if (ep.k[l] > 0) work_left = work_left || !step.objects[l].delivered;
   }
-  ep.gap.delivered = delivered;
-  if (!ep.completed && ep.gap.transportable > 0 && !work_left) {
+  const sim::TransportCount transport = sim::CountTransport(*model_, ep.classes, flags);
+  ep.gap.delivered = transport.delivered;
+  if (!ep.completed && transport.complete()) {
     ep.completed = true;
     ep.gap.completion_s = step.t * dt;
   }

@@ -63,8 +63,10 @@ struct DecisionGap {
 struct EpisodeGap {
   int env = 0;
   int episode = 0;
-  int transportable = 0;          ///< Objects with 1 <= k_l <= N.
-  int delivered = 0;              ///< Of those, delivered at the end.
+  /// Transportable objects and those delivered at the end, as COR counts them
+  /// (sim/transport.h).
+  int transportable = 0;
+  int delivered = 0;
   /// First time (s) every transportable object was delivered; NaN if never.
   double completion_s = std::numeric_limits<double>::quiet_NaN();
   double oracle_makespan_s = std::numeric_limits<double>::quiet_NaN();  ///< Plan from t = 0.

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "sim/transport.h"
+
 namespace analysis {
 
 double StudentT975(int df) {
@@ -78,12 +80,13 @@ TransportMetrics ComputeMetrics(std::span<const EpisodeOutcome> outcomes) {
   std::vector<double> completion;
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
     const EpisodeOutcome& o = outcomes[i];
-    if (o.transportable <= 0) {
-      throw std::invalid_argument("ComputeMetrics: episode " + std::to_string(i) +
-                                  " has no transportable object; COR is undefined");
+    const sim::TransportCount count{o.transportable, o.delivered_transportable};
+    try {
+      ratios.push_back(sim::EpisodeCor(count));  // the one definition (sim/transport.h)
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("ComputeMetrics: episode " + std::to_string(i) + ": " + e.what());
     }
-    ratios.push_back(static_cast<double>(o.delivered_transportable) / o.transportable);
-    if (o.delivered_transportable == o.transportable) ++complete;
+    if (count.complete()) ++complete;
     ret += o.team_return;
     if (std::isfinite(o.completion_s)) completion.push_back(o.completion_s);
   }

@@ -6,6 +6,7 @@
 
 #include "analysis/trace/capture.h"
 #include "sim/step.h"
+#include "sim/transport.h"
 
 namespace analysis {
 
@@ -42,15 +43,7 @@ void RunBatches(const model::Model& m, const RunOptions& o, policy::TeamPolicy& 
     std::vector<double> returns(envs, 0.0);
     // Control steps until every transportable object was delivered at once; -1: not yet.
     std::vector<int> completed_at(envs, -1);
-    const auto all_delivered = [&](int e) {
-      bool any = false;
-      for (int l = 0; l < m.num_objects; ++l) {
-        if (!m.class_transportable[static_cast<int>(state.true_class(e, l))]) continue;
-        any = true;
-        if (!state.delivered(e, l)) return false;
-      }
-      return any;
-    };
+    const auto all_delivered = [&](int e) { return sim::CountTransport(m, state, e).complete(); };
     // Record t holds state t, the commands applied during step t (zero at t = 0), and the
     // policy internals after it observed state t (the decision for step t + 1). The terminal
     // state gets one more Act so that its internals are recorded too.
@@ -85,14 +78,10 @@ void RunBatches(const model::Model& m, const RunOptions& o, policy::TeamPolicy& 
     }
     for (int e = 0; e < envs; ++e) {
       EpisodeOutcome out;
-      for (int l = 0; l < m.num_objects; ++l) {
-        const bool transportable =
-            m.class_transportable[static_cast<int>(state.true_class(e, l))];
-        const bool delivered = state.delivered(e, l);
-        out.transportable += transportable;
-        out.delivered_transportable += transportable && delivered;
-        out.delivered_any += delivered;
-      }
+      const sim::TransportCount count = sim::CountTransport(m, state, e);
+      out.transportable = count.transportable;
+      out.delivered_transportable = count.delivered;
+      for (int l = 0; l < m.num_objects; ++l) out.delivered_any += state.delivered(e, l);
       out.team_return = returns[e];
       if (completed_at[e] >= 0) out.completion_s = completed_at[e] * static_cast<double>(m.control_dt_s);
       result.outcomes.push_back(out);

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "policy/learned/learned_team.h"
+#include "sim/transport.h"
 
 #ifndef TIHDP_LEARNED_BACKEND
 #define TIHDP_LEARNED_BACKEND "libtihdp_learned.so"
@@ -50,12 +51,25 @@ const BackendApi& Backend() {
 
 }  // namespace detail
 
+namespace {
+
+// Training logs COR per iteration (sim/transport.h): a scenario without it is refused up front.
+void RequireCor(const model::Model& model) {
+  if (const std::string why = sim::NoCorReason(model); !why.empty()) {
+    throw std::invalid_argument("cannot train on it: " + why);
+  }
+}
+
+}  // namespace
+
 std::unique_ptr<Trainer> MakeTrainer(const model::Model& model, const TrainConfig& config) {
+  RequireCor(model);
   return detail::Backend().make_trainer(model, config);
 }
 
 std::unique_ptr<Trainer> ResumeTrainer(const model::Model& model,
                                        const std::filesystem::path& checkpoint) {
+  RequireCor(model);
   return detail::Backend().resume_trainer(model, checkpoint);
 }
 

@@ -82,13 +82,15 @@ class Trainer {
 bool KeepFreedMemoryForReuse();
 
 /// A new run. @throws std::invalid_argument for a bad config or a model the method cannot
-/// train on (e.g. chunk_length not dividing episode_steps); std::runtime_error if the torch
-/// backend cannot be loaded.
+/// train on (e.g. chunk_length not dividing episode_steps, or a scenario without a transportable
+/// object, whose COR is undefined: sim::NoCorReason); std::runtime_error if the torch backend
+/// cannot be loaded.
 std::unique_ptr<Trainer> MakeTrainer(const model::Model& model, const TrainConfig& config);
 
 /// Continues from a checkpoint written by SaveCheckpoint, so that the resumed run continues
 /// exactly as the uninterrupted one would have. @throws std::runtime_error naming the file and
-/// what does not match (scenario, method, sizes).
+/// what does not match (scenario, method, sizes); std::invalid_argument for a scenario without
+/// a transportable object.
 std::unique_ptr<Trainer> ResumeTrainer(const model::Model& model,
                                        const std::filesystem::path& checkpoint);
 

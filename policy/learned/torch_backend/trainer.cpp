@@ -27,6 +27,7 @@
 #include "policy/learned/value_norm.h"
 #include "sim/rng.h"
 #include "sim/provenance.h"
+#include "sim/transport.h"
 #include "sim/step.h"
 #include "sim/thread_pool.h"
 
@@ -316,15 +317,12 @@ struct TrainerState {
     Outcome out;
     out.return_hi = reward[0].sum(0).mean().item<double>();
     out.return_lo = reward[1].sum(0).mean().item<double>();
+    // The one definition of COR and TOCR (sim/transport.h); MakeTrainer refused scenarios
+    // without a transportable object.
     for (int e = 0; e < E; ++e) {
-      int movable = 0, done = 0;
-      for (int l = 0; l < M; ++l) {
-        if (!model.class_transportable[static_cast<int>(state.true_class(e, l))]) continue;
-        ++movable;
-        done += state.delivered(e, l) ? 1 : 0;
-      }
-      out.cor += movable > 0 ? double(done) / movable : 0.0;
-      out.tocr += movable > 0 && done == movable ? 1.0 : 0.0;
+      const sim::TransportCount count = sim::CountTransport(model, state, e);
+      out.cor += sim::EpisodeCor(count);
+      out.tocr += count.complete() ? 1.0 : 0.0;
     }
     out.cor /= E;
     out.tocr /= E;

@@ -1,6 +1,7 @@
 // MAPPO trainer: an honest learning test on a tiny scenario, exact resume, and policy files.
 #include "policy/learned/trainer.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <sys/resource.h>
@@ -54,6 +55,16 @@ long MinorPageFaults() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return u.ru_minflt;
+}
+
+// COR has one definition (sim/transport.h): a scenario without a transportable object has
+// none, so training on it is refused up front instead of logging a COR of 0.
+TEST(TrainerTest, AScenarioWithoutATransportableObjectIsRefused) {
+  const model::Model heavy_only = tihdp_testing::MakeModel(3, 0, 0, 2, 40);
+  TrainConfig config;
+  EXPECT_THAT([&] { MakeTrainer(heavy_only, config); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  ::testing::HasSubstr("cannot train on it: scenario 'test' has no transportable object")));
 }
 
 // Touches every page of [p, p + bytes) through a volatile pointer (so the writes stay).
