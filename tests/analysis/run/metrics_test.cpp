@@ -51,7 +51,7 @@ TEST(MetricsTest, CorAndTocrFromOutcomes) {
   o[2].transportable = 0;
   EXPECT_THAT([&] { ComputeMetrics(o); },
               ::testing::ThrowsMessage<std::invalid_argument>(
-                  ::testing::HasSubstr("episode 2 has no transportable object")));
+                  ::testing::HasSubstr("episode 2: no transportable object: COR is undefined")));
 }
 
 }  // namespace
