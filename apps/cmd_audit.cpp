@@ -205,10 +205,11 @@ void AddSpecs(CLI::App* audit, const std::string& command_line, int* exit_code) 
       "episode and specification, negative = violated, with its time.\n"
       "Examples:\n"
       "  tihdp audit specs -t greedy -s eval_3L2M1H_4R\n"
-      "  tihdp audit specs --spec my_specs.yaml --rollouts out/r.jsonl\n"
+      "  tihdp audit specs --specs my_specs.yaml --rollouts out/r.jsonl\n"
       "Exit codes: 0 every specification held, 1 a violation or a run that stopped, 2 bad input.");
   AddAuditInputOptions(cmd, args->in, "greedy, prioritized, oracle");
-  cmd->add_option("--spec", args->spec, "Specification file, or 'default'")->capture_default_str();
+  // One spelling across commands: --specs is the file (falsify, report), --spec a name in it.
+  cmd->add_option("--specs", args->spec, "Specification file, or 'default'")->capture_default_str();
   cmd->add_option("--json", args->json, "Write the results as JSON here ('' to skip)")
       ->capture_default_str();
   cmd->callback([args, exit_code, &command_line]() {

@@ -71,7 +71,7 @@ std::string ReplayCommand(const FalsifyArgs& a, const analysis::falsification::F
   if (t.k_phi_option != nullptr && t.k_phi_option->count() > 0) {
     cmd += " --k-phi " + t.k_phi_option->as<std::string>();
   }
-  return cmd + " -s " + ShellWord(a.out) + " -n 1 --seed " + std::to_string(r.seed) + " --spec " +
+  return cmd + " -s " + ShellWord(a.out) + " -n 1 --seed " + std::to_string(r.seed) + " --specs " +
          ShellWord(a.specs);
 }
 

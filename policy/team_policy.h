@@ -1,6 +1,6 @@
 #pragma once
-// The interface every team of robots implements: scripted teams now, learned TIHDP policies
-// and the weight-aware oracle later. It deliberately includes no libtorch headers, so callers
+// The interface every team of robots implements: the scripted teams, the learned TIHDP policies
+// and the weight-aware oracle (analysis/optimality). It deliberately includes no libtorch headers, so callers
 // (rollouts, evaluation, audits, falsifiers) see scripted and learned teams alike.
 
 #include <memory>

@@ -1,7 +1,7 @@
 #pragma once
 // One description of a team, from the command line to the rollout header (MuJoCo's mjSpec for
-// teams): which team, its seed, its priority-layer settings, and (for the learned policies of
-// the next issues) the policy file it loads. A spec is validated once (ValidateTeamSpec), built
+// teams): which team, its seed, its priority-layer settings, and (for learned teams) the policy
+// file it loads. A spec is validated once (ValidateTeamSpec), built
 // into a team once (MakeTeam), and recorded whole in every rollout it produces (the trace
 // header, analysis/trace/rollout.h, holds the spec itself), so that a file tells exactly which
 // team acted, a `--no-com` run included.
@@ -31,7 +31,7 @@ struct TeamSpec {
   /// (0, 1) (Table II: 0.1), communication on/off. Validated for every team: a bad --k-phi is
   /// an error whatever the team.
   PriorityConfig priority;
-  /// A trained policy to load (learned teams, next issues); empty for scripted teams.
+  /// A trained policy to load (learned teams); empty for scripted teams.
   std::string policy_file;
 };
 

@@ -12,10 +12,8 @@
 // likely one drops (the scripted push controller's continuous commands rounded to the nine
 // delivered 0.08-0.17 of the objects on `train` against 0.63, imitation.h). The draws come from
 // per-episode streams seeded from (TeamSpec::seed, the episode's seed) (policy/learned/sampling.h),
-// so an episode acts the same in any batch and on any thread. Measured on Table III (128
-// episodes per row), COR sampled against the most likely command: policies/tihdp 0.727 /
-// 0.703 / 0.567 / 0.608 against 0.625 / 0.566 / 0.472 / 0.530; policies/tihdp_imitation
-// 0.656 / 0.629 / 0.406 / 0.525 against 0.583 / 0.584 / 0.388 / 0.516.
+// so an episode acts the same in any batch and on any thread. What sampling is worth against the
+// most likely command, per Table III row: policies/README.md.
 #include <memory>
 
 #include "model/model.h"

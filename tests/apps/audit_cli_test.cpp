@@ -131,7 +131,7 @@ TEST(AuditCliTest, SpecificationsWithExitCodesAndSpecFileErrors) {
   std::ofstream(dir + "/loose.yaml") << "version: 1\nspecifications:\n"
                                         "  - name: far_from_walls\n"
                                         "    formula: \"always (wall_clearance_m >= -1)\"\n";
-  auto r = RunTihdp("audit specs -q -n 2 -t greedy --spec " + dir + "/loose.yaml --json " + dir + "/s.json");
+  auto r = RunTihdp("audit specs -q -n 2 -t greedy --specs " + dir + "/loose.yaml --json " + dir + "/s.json");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("PASS: every specification held"));
   EXPECT_EQ(ReadJson(dir + "/s.json")["verdict"], "pass");
@@ -141,7 +141,7 @@ TEST(AuditCliTest, SpecificationsWithExitCodesAndSpecFileErrors) {
   std::ofstream(dir + "/bad.yaml") << "version: 1\nspecifications:\n"
                                       "  - name: typo\n"
                                       "    formula: \"always (clearence >= 0)\"\n";
-  r = RunTihdp("audit specs -q -n 1 --spec " + dir + "/bad.yaml");
+  r = RunTihdp("audit specs -q -n 1 --specs " + dir + "/bad.yaml");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr(dir + "/bad.yaml:4: specifications[0].formula:"));
   EXPECT_THAT(r.output, HasSubstr("unknown signal 'clearence'"));

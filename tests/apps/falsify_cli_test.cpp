@@ -30,7 +30,7 @@ TEST(FalsifyCliTest, AViolationIsFoundWrittenAndReplayed) {
   EXPECT_THAT(r.output, HasSubstr("(identical)"));
   EXPECT_THAT(r.output, HasSubstr("verdict: VIOLATED"));
   EXPECT_THAT(r.output, HasSubstr("replay: tihdp audit specs -t greedy -s " + dir +
-                                  "/worst.yaml -n 1 --seed 1 --spec default"));
+                                  "/worst.yaml -n 1 --seed 1 --specs default"));
   const nlohmann::json j = ReadJson(dir + "/f.json");
   EXPECT_EQ(j["format"], "tihdp-falsification");
   EXPECT_EQ(j["verdict"], "violated");
