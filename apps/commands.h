@@ -52,7 +52,8 @@ std::optional<policy::TeamSpec> MakeTeamSpec(const TeamArgs& args, const std::st
 /// value per occurrence, so a positional argument after it is not taken as a second file.
 void AddPolicyOption(CLI::App* cmd, std::vector<std::string>& files, const std::string& help);
 
-/// A learned team given by --policy: its spec {name: learned, policy_file: file, the priority
+/// A learned team given by --policy: its spec {name: learned, policy_file: file, policy: the file
+/// loaded once (policy::LoadPolicy), the priority
 /// flags of `args`, k_phi the policy's own unless --k-phi is given}, the policy's description and the column label "METHOD (FILE)" (with
 /// " --no-com" after the method when a TIHDP policy runs with communication off).
 struct PolicyTeam {

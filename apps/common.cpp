@@ -7,6 +7,7 @@
 
 #include "analysis/optimality/teams.h"
 #include "apps/commands.h"
+#include "policy/learned/loaded_policy.h"
 #include "policy/team_policy.h"
 
 namespace apps {
@@ -64,7 +65,9 @@ std::optional<PolicyTeam> MakePolicyTeam(const TeamArgs& args, const std::string
   team.spec = args.Spec("learned", seed);
   team.spec.policy_file = file;
   try {
-    team.info = policy::ReadPolicyInfo(file);  // "policy file 'F': ..."
+    // The one read of the file: every team of every run shares it (TeamSpec::policy).
+    team.spec.policy = policy::LoadPolicy(file);  // "policy file 'F': ..."
+    team.info = team.spec.policy->info();
     if (args.k_phi_option == nullptr || args.k_phi_option->count() == 0) {
       team.spec.priority.k_phi = team.info.config.k_phi;
     }
@@ -83,8 +86,8 @@ std::optional<std::string> PolicyApplicability(const PolicyTeam& team, const mod
                                                const char* prefix) {
   const std::string why = policy::NotApplicable(team.info, model);
   if (!why.empty()) return why;
-  // Building the team reads the whole file (the actors, not only the description) and checks
-  // the priority settings against it, so a file that would fail inside a run fails here.
+  // Building the team (from the loaded policy: no file is read) checks the priority settings
+  // against the policy, so a team that would fail inside a run fails here.
   try {
     policy::MakeTeam(team.spec, model, 1);
   } catch (const std::exception& e) {

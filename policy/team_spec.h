@@ -1,7 +1,7 @@
 #pragma once
 // One description of a team, from the command line to the rollout header (MuJoCo's mjSpec for
-// teams): which team, its seed, its priority-layer settings, and (for the learned policies of
-// the next issues) the policy file it loads. A spec is validated once (ValidateTeamSpec), built
+// teams): which team, its seed, its priority-layer settings, and (for learned teams) the policy
+// file it runs, loaded once (TeamSpec::policy) and shared by every team built from the spec. A spec is validated once (ValidateTeamSpec), built
 // into a team once (MakeTeam), and recorded whole in every rollout it produces (ToRolloutTeam),
 // so that a file tells exactly which team acted, a `--no-com` run included.
 //
@@ -21,6 +21,7 @@
 namespace policy {
 
 class TeamPolicy;
+class LoadedPolicy;  // policy/learned/loaded_policy.h
 
 struct TeamSpec {
   std::string name = "greedy";  ///< One of TeamNames().
@@ -31,8 +32,13 @@ struct TeamSpec {
   /// (0, 1) (Table II: 0.1), communication on/off. Validated for every team: a bad --k-phi is
   /// an error whatever the team.
   PriorityConfig priority;
-  /// A trained policy to load (learned teams, next issues); empty for scripted teams.
+  /// The trained policy file of a learned team, as given (the name rollouts record); empty for
+  /// scripted teams.
   std::string policy_file;
+  /// That file, loaded once (policy::LoadPolicy): MakeTeam builds from it and does not open the
+  /// file again. Null: MakeTeam loads `policy_file` itself (once per team built). Set only
+  /// together with policy_file, to the policy loaded from it.
+  std::shared_ptr<const LoadedPolicy> policy;
 };
 
 /// What the toolkit knows about a team name.
@@ -56,13 +62,15 @@ std::vector<std::string> TeamNames();
 const TeamKind* FindTeamKind(std::string_view name);
 
 /// Checks a spec: a known name, k_phi finite and in (0, 1), a policy file exactly when the team
-/// needs one.
+/// needs one, and a loaded policy (TeamSpec::policy) only from that file.
 /// @throws std::invalid_argument naming the field and the value, e.g.
 ///   "team 'oracle': unknown team (known: greedy, prioritized, random)" or
 ///   "k_phi = 1.5: must lie in (0, 1) (the priority layer's time constant, Table II)".
 void ValidateTeamSpec(const TeamSpec& spec);
 
-/// Builds the team of a spec for `model` and batches of at most `num_envs` environments.
+/// Builds the team of a spec for `model` and batches of at most `num_envs` environments. A
+/// learned team is built from spec.policy when it is set (no file is opened), else from
+/// spec.policy_file.
 /// @throws std::invalid_argument as ValidateTeamSpec, if num_envs < 1, or for a team that
 ///   knows weights (TeamKind::knows_weights: analysis::optimality::MakeAnyTeam builds those).
 std::unique_ptr<TeamPolicy> MakeTeam(const TeamSpec& spec, const model::Model& model,

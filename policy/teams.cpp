@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "policy/greedy_team.h"
+#include "policy/learned/loaded_policy.h"
 #include "policy/learned/learned_team.h"
 #include "policy/prioritized_team.h"
 #include "policy/random_team.h"
@@ -81,6 +82,10 @@ void ValidateTeamSpec(const TeamSpec& spec) {
   if (!kind->needs_policy_file && !spec.policy_file.empty()) {
     throw std::invalid_argument("team '" + spec.name + "' is scripted and takes no policy file (got '" +
                                 spec.policy_file + "')");
+  }
+  if (spec.policy != nullptr && spec.policy->file() != spec.policy_file) {
+    throw std::invalid_argument("team '" + spec.name + "': policy file '" + spec.policy_file +
+                                "', but the loaded policy is '" + spec.policy->file() + "'");
   }
 }
 

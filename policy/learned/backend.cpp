@@ -63,6 +63,10 @@ PolicyInfo ReadPolicyInfo(const std::filesystem::path& path) {
   return detail::Backend().read_policy_info(path);
 }
 
+std::shared_ptr<const LoadedPolicy> LoadPolicy(const std::filesystem::path& path) {
+  return detail::Backend().load_policy(path);
+}
+
 std::unique_ptr<TeamPolicy> MakeLearnedTeam(const TeamSpec& spec, const model::Model& model,
                                             int num_envs) {
   return detail::Backend().make_learned_team(spec, model, num_envs);

@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "model/model.h"
+#include "policy/learned/loaded_policy.h"
 #include "policy/learned/policy_file.h"
 #include "policy/learned/train_config.h"
 #include "policy/learned/trainer.h"
@@ -20,12 +21,13 @@
 
 namespace policy::detail {
 
-inline constexpr int kBackendAbi = 1;
+inline constexpr int kBackendAbi = 2;
 /// The layouts of the types that cross the dlopen boundary, compiled into both sides: a
 /// backend from another build whose structs differ is refused instead of misread.
 inline constexpr std::size_t kBackendLayout = sizeof(model::Model) * 1000003u +
                                               sizeof(TrainConfig) * 10007u +
-                                              sizeof(TeamSpec) * 101u + sizeof(PolicyInfo);
+                                              sizeof(TeamSpec) * 101u + sizeof(PolicyInfo) +
+                                              sizeof(LoadedPolicy) * 7u;
 
 struct BackendApi {
   int abi = 0;
@@ -34,6 +36,7 @@ struct BackendApi {
   std::unique_ptr<Trainer> (*resume_trainer)(const model::Model&,
                                              const std::filesystem::path&) = nullptr;
   PolicyInfo (*read_policy_info)(const std::filesystem::path&) = nullptr;
+  std::shared_ptr<const LoadedPolicy> (*load_policy)(const std::filesystem::path&) = nullptr;
   std::unique_ptr<TeamPolicy> (*make_learned_team)(const TeamSpec&, const model::Model&,
                                                    int) = nullptr;
 };

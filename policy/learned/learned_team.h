@@ -24,7 +24,9 @@
 
 namespace policy {
 
-/// Builds the team of `spec.policy_file` for `model` and batches of up to `num_envs`.
+/// Builds the team of `spec.policy` (loaded once, shared; its weights are copied) or, if that
+/// is null, of the file `spec.policy_file` (read here), for `model` and batches of up to
+/// `num_envs`.
 /// spec.priority gives k_phi and communication (a TIHDP policy run with communication off is
 /// the "w/o com" ablation of a policy trained with it).
 /// @throws std::invalid_argument "policy file 'P': ..." if the file cannot be read or does not

@@ -33,8 +33,9 @@ struct PolicyInfo {
 /// The sizes an actor pair for `config` on a scenario with N robots and M objects has.
 PolicyInfo ExpectedShapes(const TrainConfig& config, int num_robots, int num_objects);
 
-/// Reads only the description. @throws std::runtime_error "policy file 'P': ..." naming what is
-/// wrong (missing, not a torch archive, another format, a field).
+/// Reads only the description (format, fields, shapes), not the actors: policy::LoadPolicy
+/// (loaded_policy.h) reads and checks the whole file. @throws std::runtime_error "policy file
+/// 'P': ..." naming what is wrong (missing, not a torch archive, another format, a field).
 PolicyInfo ReadPolicyInfo(const std::filesystem::path& path);
 
 /// Empty if the policy runs on `model`; otherwise why not, for a "not applicable" cell: the

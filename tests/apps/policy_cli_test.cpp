@@ -9,6 +9,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -232,5 +233,61 @@ TEST_F(PolicyCliTest, RolloutHeaderRecordsTheLearnedTeamAndItsFile) {
   EXPECT_EQ(both.exit_code, 2) << both.output;
   EXPECT_THAT(both.output, HasSubstr("give -t TEAM or one --policy FILE"));
 }
+
+#ifdef TIHDP_POISON_POLICY
+// A copy of `from` with one weight of `actor` replaced by `value` ("nan" or "inf").
+std::string Poisoned(const std::string& dir, const std::string& from, const std::string& actor,
+                     const std::string& value) {
+  const std::string out = dir + "/" + actor + "-" + value + ".pt";
+  const int rc = std::system((std::string(TIHDP_POISON_POLICY) + " " + from + " " + out + " " +
+                              actor + " " + value).c_str());
+  EXPECT_EQ(rc, 0);
+  return out;
+}
+
+TEST_F(PolicyCliTest, NonFiniteWeightsAreBadInputNamingTheFileAndTheTensor) {
+  const std::string nan_hi = Poisoned(dir_, TihdpPolicy(), "actor_hi", "nan");
+  const std::string inf_lo = Poisoned(dir_, TihdpPolicy(), "actor_lo", "inf");
+  const std::string out = dir_ + "/eval-nan";
+  // Without -q: no episode may start (greedy, listed first, would show its progress).
+  const Result e =
+      RunTihdp("eval -n 2 -s " + scenario_ + " -t greedy --policy " + nan_hi + " -o " + out);
+  EXPECT_EQ(e.exit_code, 2) << e.output;
+  EXPECT_THAT(e.output, HasSubstr("tihdp eval: policy file '" + nan_hi +
+                                  "': actor_hi parameter base.input_norm.weight holds 1 NaN of "
+                                  "its "));
+  EXPECT_THAT(e.output, Not(HasSubstr("/ greedy")));
+  EXPECT_FALSE(fs::exists(out + "/results.json"));
+
+  const Result lo = RunTihdp("eval -q -n 2 -s " + scenario_ + " --policy " + inf_lo + " -o " + out);
+  EXPECT_EQ(lo.exit_code, 2) << lo.output;
+  EXPECT_THAT(lo.output, HasSubstr("policy file '" + inf_lo + "': actor_lo parameter "
+                                   "base.input_norm.weight holds 1 infinite of its "));
+
+  for (const std::string& file : {nan_hi, inf_lo}) {
+    const Result c = RunTihdp("check -q -n 1 -s " + scenario_ + " --policy " + file);
+    EXPECT_EQ(c.exit_code, 2) << c.output;
+    EXPECT_THAT(c.output, HasSubstr("tihdp check: policy file '" + file + "': actor_"));
+    EXPECT_THAT(c.output, HasSubstr("(weights must be finite"));
+  }
+}
+
+TEST_F(PolicyCliTest, TrainInitLowerRefusesNonFiniteWeightsAndLeavesNoRunFolder) {
+  const std::string inf_lo = Poisoned(dir_, TihdpPolicy(), "actor_lo", "inf");
+  const std::string nan_hi = Poisoned(dir_, TihdpPolicy(), "actor_hi", "nan");
+  for (const std::string& file : {inf_lo, nan_hi}) {
+    const std::string out = dir_ + "/run-poisoned";
+    const Result r = RunTihdp("train -q --scenario " + scenario_ + " --config " + dir_ +
+                              "/tiny.json --envs 2 --env-steps 40 --init-lower " + file +
+                              " --out " + out);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_THAT(r.output, HasSubstr("init_lower_from '" + file + "': policy file '" + file +
+                                    "': actor_"));
+    EXPECT_THAT(r.output, HasSubstr("(weights must be finite"));
+    EXPECT_THAT(r.output, Not(HasSubstr("Exception raised from")));  // no libtorch stack trace
+    EXPECT_FALSE(fs::exists(out)) << r.output;
+  }
+}
+#endif  // TIHDP_POISON_POLICY
 
 }  // namespace

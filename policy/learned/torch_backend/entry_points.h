@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "model/model.h"
+#include "policy/learned/loaded_policy.h"
 #include "policy/learned/policy_file.h"
 #include "policy/learned/train_config.h"
 #include "policy/learned/trainer.h"
@@ -17,6 +18,7 @@ std::unique_ptr<Trainer> MakeTrainer(const model::Model& model, const TrainConfi
 std::unique_ptr<Trainer> ResumeTrainer(const model::Model& model,
                                        const std::filesystem::path& checkpoint);
 PolicyInfo ReadPolicyInfo(const std::filesystem::path& path);
+std::shared_ptr<const LoadedPolicy> LoadPolicy(const std::filesystem::path& path);
 std::unique_ptr<TeamPolicy> MakeLearnedTeam(const TeamSpec& spec, const model::Model& model,
                                             int num_envs);
 

@@ -110,13 +110,23 @@ std::unique_ptr<TeamPolicy> torch_backend::MakeLearnedTeam(const TeamSpec& spec,
                                                            int num_envs) {
   PolicyInfo info;
   nets::PolicyNetworks nets;
-  try {
-    nets = nets::ReadPolicy(spec.policy_file, info);
-  } catch (const std::runtime_error& e) {
-    throw std::invalid_argument(e.what());
-  } catch (const c10::Error& e) {
-    throw std::invalid_argument("policy file '" + spec.policy_file + "': malformed (" +
-                                std::string(e.what_without_backtrace()) + ")");
+  if (spec.policy != nullptr) {
+    // Loaded once by the caller (loaded_policy.h): the weights are copied, the file not opened.
+    const nets::PolicyNetworks* loaded = nets::NetworksOf(*spec.policy);
+    if (loaded == nullptr) {
+      throw std::logic_error("MakeLearnedTeam: TeamSpec::policy was not made by this backend");
+    }
+    info = spec.policy->info();
+    nets = nets::CopyActors(info, *loaded);
+  } else {
+    try {
+      nets = nets::ReadPolicy(spec.policy_file, info);
+    } catch (const std::runtime_error& e) {
+      throw std::invalid_argument(e.what());
+    } catch (const c10::Error& e) {
+      throw std::invalid_argument("policy file '" + spec.policy_file + "': malformed (" +
+                                  std::string(e.what_without_backtrace()) + ")");
+    }
   }
   // The per-step batches of a team are small: OpenMP's threads beside the simulator's made
   // them many times slower on this 2-core machine (TrainConfig::torch_threads). Process-wide.

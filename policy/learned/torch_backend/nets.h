@@ -107,10 +107,18 @@ void WritePolicy(torch::serialize::OutputArchive& archive, const PolicyInfo& inf
 /// and loads their parameters. @throws std::runtime_error naming the file and what differs.
 PolicyNetworks ReadPolicy(const std::filesystem::path& path, PolicyInfo& info);
 /// module.load(archive), then a check that every parameter kept the shape the module was built
-/// with (torch's load silently takes the file's). @throws std::runtime_error "WHAT: KEY does
+/// with (torch's load silently takes the file's) and that every weight is finite (CheckFinite). @throws std::runtime_error "WHAT: KEY does
 /// not match the architecture ...: parameter P is [..], expected [..]".
 void LoadChecked(torch::nn::Module& module, torch::serialize::InputArchive& archive,
                  const std::string& what, const std::string& key);
+/// @throws std::runtime_error "WHAT: KEY parameter P holds N NaN of its M values ..." for the
+/// first parameter or buffer of `module` that holds a NaN or an infinity (LoadChecked ends with it).
+void CheckFinite(const torch::nn::Module& module, const std::string& what, const std::string& key);
+/// The actors of a policy loaded by torch_backend::LoadPolicy, or nullptr for a LoadedPolicy
+/// this backend did not make.
+const PolicyNetworks* NetworksOf(const LoadedPolicy& policy);
+/// Fresh actors of `info`'s shapes holding copies of `from`'s weights (no file is read).
+PolicyNetworks CopyActors(const PolicyInfo& info, const PolicyNetworks& from);
 /// Saves `archive` to `path` through a temporary file in the same folder and a rename.
 void SaveArchiveAtomically(torch::serialize::OutputArchive& archive,
                            const std::filesystem::path& path);

@@ -209,15 +209,87 @@ void CheckShapes(const PolicyInfo& info, const std::string& what) {
   check("lower_outputs", info.lower_outputs, want.lower_outputs);
 }
 
+// The archive of a policy or checkpoint file with its format and description checked, the
+// actors not yet read. @throws std::runtime_error "policy file 'P': ..." (`what`).
+torch::serialize::InputArchive OpenPolicyArchive(const std::filesystem::path& path,
+                                                 const std::string& what, PolicyInfo& info) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw std::runtime_error(what + ": no such file");
+  }
+  torch::serialize::InputArchive archive;
+  try {
+    archive.load_from(path.string());
+  } catch (const c10::Error& e) {
+    throw std::runtime_error(what + ": not a torch archive (" +
+                             std::string(e.what_without_backtrace()) + ")");
+  }
+  const std::string format = ReadString(archive, "format", what);
+  if (format != kPolicyFormat) {
+    throw std::runtime_error(what + ": format '" + format + "', expected '" + kPolicyFormat + "'");
+  }
+  info = PolicyInfoFromJson(ReadString(archive, "info", what), what);
+  CheckShapes(info, what);
+  return archive;
+}
+
+std::string PolicyWhat(const std::filesystem::path& path) {
+  return "policy file '" + path.string() + "'";
+}
+
+// A loaded policy file (loaded_policy.h): its actors, never changed after loading. Teams copy
+// the weights into actors of their own (CopyActors), so that no team's eval()/forward touches
+// another's modules on another thread.
+class TorchLoadedPolicy final : public LoadedPolicy {
+ public:
+  TorchLoadedPolicy(std::string file, PolicyInfo info, nets::PolicyNetworks nets)
+      : LoadedPolicy(std::move(file), std::move(info)), nets_(std::move(nets)) {}
+  const nets::PolicyNetworks& networks() const { return nets_; }
+
+ private:
+  nets::PolicyNetworks nets_;
+};
+
 }  // namespace
 
 PolicyInfo torch_backend::ReadPolicyInfo(const std::filesystem::path& path) {
   PolicyInfo info;
-  nets::ReadPolicy(path, info);
+  OpenPolicyArchive(path, PolicyWhat(path), info);  // the description only, not the actors
   return info;
 }
 
+std::shared_ptr<const LoadedPolicy> torch_backend::LoadPolicy(const std::filesystem::path& path) {
+  PolicyInfo info;
+  nets::PolicyNetworks n;
+  try {
+    n = nets::ReadPolicy(path, info);
+  } catch (const c10::Error& e) {
+    throw std::runtime_error(PolicyWhat(path) + ": malformed (" +
+                             std::string(e.what_without_backtrace()) + ")");
+  }
+  return std::make_shared<const TorchLoadedPolicy>(path.string(), std::move(info), std::move(n));
+}
+
 namespace nets {
+
+const PolicyNetworks* NetworksOf(const LoadedPolicy& policy) {
+  const auto* p = dynamic_cast<const TorchLoadedPolicy*>(&policy);
+  return p != nullptr ? &p->networks() : nullptr;
+}
+
+PolicyNetworks CopyActors(const PolicyInfo& info, const PolicyNetworks& from) {
+  PolicyNetworks to = BuildActors(info);
+  torch::NoGradGuard no_grad;
+  const std::pair<const Actor*, Actor*> pairs[] = {{&from.hi, &to.hi}, {&from.lo, &to.lo}};
+  for (const auto& [src, dst] : pairs) {
+    const auto s_params = (*src)->named_parameters();
+    for (auto& p : (*dst)->named_parameters()) p.value().copy_(s_params[p.key()]);
+    const auto s_buffers = (*src)->named_buffers();
+    for (auto& b : (*dst)->named_buffers()) b.value().copy_(s_buffers[b.key()]);
+  }
+  return to;
+}
+
 
 PolicyNetworks BuildActors(const PolicyInfo& info) {
   const TrainConfig& c = info.config;
@@ -265,27 +337,32 @@ void LoadChecked(torch::nn::Module& module, torch::serialize::InputArchive& arch
                                str(shape));
     }
   }
+  CheckFinite(module, what, key);
+}
+
+void CheckFinite(const torch::nn::Module& module, const std::string& what,
+                 const std::string& key) {
+  // A diverged run's NaN weights would act (NaN logits give a plausible-looking most likely
+  // action, and break sampling mid-run): refused here, when the file is read.
+  torch::NoGradGuard no_grad;
+  auto check = [&](const char* kind, const std::string& name, const torch::Tensor& t) {
+    if (!t.is_floating_point() || t.isfinite().all().item<bool>()) return;
+    const auto nan = t.isnan().sum().item<std::int64_t>();
+    const auto inf = t.isinf().sum().item<std::int64_t>();
+    std::string held;
+    if (nan > 0) held = std::to_string(nan) + " NaN";
+    if (inf > 0) held += (held.empty() ? "" : " and ") + std::to_string(inf) + " infinite";
+    throw std::runtime_error(what + ": " + key + " " + kind + " " + name + " holds " + held +
+                             " of its " + std::to_string(t.numel()) +
+                             " values (weights must be finite: a diverged training run?)");
+  };
+  for (const auto& p : module.named_parameters()) check("parameter", p.key(), p.value());
+  for (const auto& b : module.named_buffers()) check("buffer", b.key(), b.value());
 }
 
 PolicyNetworks ReadPolicy(const std::filesystem::path& path, PolicyInfo& info) {
-  const std::string what = "policy file '" + path.string() + "'";
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw std::runtime_error(what + ": no such file");
-  }
-  torch::serialize::InputArchive archive;
-  try {
-    archive.load_from(path.string());
-  } catch (const c10::Error& e) {
-    throw std::runtime_error(what + ": not a torch archive (" +
-                             std::string(e.what_without_backtrace()) + ")");
-  }
-  const std::string format = ReadString(archive, "format", what);
-  if (format != kPolicyFormat) {
-    throw std::runtime_error(what + ": format '" + format + "', expected '" + kPolicyFormat + "'");
-  }
-  info = PolicyInfoFromJson(ReadString(archive, "info", what), what);
-  CheckShapes(info, what);
+  const std::string what = PolicyWhat(path);
+  torch::serialize::InputArchive archive = OpenPolicyArchive(path, what, info);
   PolicyNetworks n = BuildActors(info);
   const std::pair<const char*, Actor*> parts[] = {{"actor_hi", &n.hi}, {"actor_lo", &n.lo}};
   for (const auto& [key, actor] : parts) {

@@ -9,6 +9,7 @@ extern "C" const policy::detail::BackendApi* tihdp_learned_backend() {
       .make_trainer = &policy::torch_backend::MakeTrainer,
       .resume_trainer = &policy::torch_backend::ResumeTrainer,
       .read_policy_info = &policy::torch_backend::ReadPolicyInfo,
+      .load_policy = &policy::torch_backend::LoadPolicy,
       .make_learned_team = &policy::torch_backend::MakeLearnedTeam,
   };
   return &api;

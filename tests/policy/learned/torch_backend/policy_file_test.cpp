@@ -4,8 +4,10 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <limits>
 #include <string>
 
+#include "policy/learned/loaded_policy.h"
 #include "policy/learned/policy_file.h"
 #include "policy/learned/torch_backend/nets.h"
 
@@ -83,6 +85,56 @@ TEST(PolicyFileTest, MissingAndForeignFilesAreNamed) {
   a.save_to(p.string());
   EXPECT_THAT(ReadError(p.string()), HasSubstr("no 'format' entry"));
   fs::remove(p);
+}
+
+// A policy whose weights are not finite is refused when it is read, naming the file, the actor
+// and the tensor; its description alone still reads (ReadPolicyInfo does not load the actors).
+TEST(PolicyFileTest, NonFiniteWeightsAreRefusedNamingTheTensor) {
+  const PolicyInfo info = SmallInfo();
+  nets::PolicyNetworks n = nets::BuildActors(info);
+  {
+    torch::NoGradGuard no_grad;
+    n.hi->head->weight.view({-1})[3] = std::numeric_limits<float>::quiet_NaN();
+    n.hi->head->weight.view({-1})[5] = std::numeric_limits<float>::quiet_NaN();
+  }
+  const std::string nan_hi = Write("nan_hi", info, n);
+  const std::string err = ReadError(nan_hi);
+  EXPECT_THAT(err, HasSubstr("policy file '" + nan_hi + "': actor_hi parameter head.weight "
+                             "holds 2 NaN of its " +
+                             std::to_string(n.hi->head->weight.numel()) + " values"));
+  EXPECT_EQ(ReadPolicyInfo(nan_hi).higher_obs, info.higher_obs);
+  try {
+    LoadPolicy(nan_hi);
+    ADD_FAILURE() << "LoadPolicy accepted NaN weights";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("actor_hi parameter head.weight holds 2 NaN"));
+  }
+
+  nets::PolicyNetworks m = nets::BuildActors(info);
+  {
+    torch::NoGradGuard no_grad;
+    m.lo->base->input_norm->bias.view({-1})[0] = -std::numeric_limits<float>::infinity();
+  }
+  const std::string inf_lo = Write("inf_lo", info, m);
+  EXPECT_THAT(ReadError(inf_lo), HasSubstr("policy file '" + inf_lo + "': actor_lo parameter "
+                                           "base.input_norm.bias holds 1 infinite of its"));
+  fs::remove(nan_hi);
+  fs::remove(inf_lo);
+}
+
+// A loaded policy keeps its weights: teams are built from it after the file is gone.
+TEST(PolicyFileTest, LoadedPolicyOutlivesItsFile) {
+  const PolicyInfo info = SmallInfo();
+  const std::string p = Write("loaded", info, nets::BuildActors(info));
+  const std::shared_ptr<const LoadedPolicy> loaded = LoadPolicy(p);
+  fs::remove(p);
+  EXPECT_EQ(loaded->file(), p);
+  EXPECT_EQ(loaded->info().higher_obs, info.higher_obs);
+  const nets::PolicyNetworks* n = nets::NetworksOf(*loaded);
+  ASSERT_NE(n, nullptr);
+  const nets::PolicyNetworks copy = nets::CopyActors(loaded->info(), *n);
+  EXPECT_TRUE(torch::equal(copy.hi->head->weight, (*n).hi->head->weight));
+  EXPECT_NE(copy.hi->head->weight.data_ptr(), (*n).hi->head->weight.data_ptr());
 }
 
 }  // namespace
