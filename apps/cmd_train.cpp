@@ -1,6 +1,8 @@
 // `tihdp train`: MAPPO training of a learned team (policy/learned/trainer.h) into a run folder
 // (apps/train_run.h), resumable after SIGINT/SIGTERM, a crash or SIGKILL.
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -23,7 +25,7 @@ namespace apps {
 namespace {
 
 constexpr const char* kPrefix = "tihdp train: ";
-constexpr long long kMaxEnvSteps = 1'000'000'000'000'000LL;  // 1e15
+constexpr long long kMaxEnvSteps = policy::kMaxTotalEnvSteps;  // 1e15
 
 struct TrainArgs {
   std::string method = std::string(policy::ToString(policy::TrainConfig{}.method));
@@ -74,6 +76,36 @@ std::string MethodNames() {
 
 std::string ResumeCommand(const RunFolder& f) {
   return "tihdp train --resume --out " + ShellQuote(f.dir.string());
+}
+
+/// The memory this process may still take, in bytes: MemAvailable of /proc/meminfo (what the
+/// kernel can give without swapping), else the free physical pages; 0 if neither is known.
+double AvailableMemoryBytes() {
+  std::ifstream in("/proc/meminfo");
+  for (std::string key; in >> key;) {
+    double kb = 0;
+    if (key == "MemAvailable:" && in >> kb) return kb * 1024.0;
+    in.ignore(1 << 20, '\n');
+  }
+  const long pages = sysconf(_SC_AVPHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+  return pages > 0 && page > 0 ? double(pages) * double(page) : 0.0;
+}
+
+/// Bad input (exit 2) if the run would need more memory than the machine has available
+/// (policy::EstimateTrainingBytes), before anything is allocated or written.
+std::optional<int> CheckMemory(const policy::TrainConfig& c, const model::Model& m) {
+  const double need = policy::EstimateTrainingBytes(c, m);
+  const double have = AvailableMemoryBytes();
+  if (have <= 0 || need <= have) return std::nullopt;
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "num_envs = %d: training would need about %.3g GB (rollout and update buffers "
+                "of %d envs x %d steps x %d robots, epochs = %d, minibatches = %d), more than "
+                "the %.3g GB of memory available on this machine; lower --envs (num_envs) or "
+                "raise minibatches",
+                c.num_envs, need / 1e9, c.num_envs, m.episode_steps, m.num_robots, c.epochs,
+                c.minibatches, have / 1e9);
+  return BadInput(buf);
 }
 
 /// The config of a new run: defaults, then --config, then the flags given.
@@ -130,6 +162,7 @@ std::optional<int> PrepareNewRun(const TrainArgs& a, Session* s) {
   } catch (const model::SpecError& e) {
     return BadInput(std::string("--scenario: ") + e.what());
   }
+  if (std::optional<int> rc = CheckMemory(s->config, m)) return rc;
   std::error_code ec;
   const bool existed = std::filesystem::exists(s->folder.dir, ec);
   if (const std::string why = reports::CheckWritableDirectory(a.out); !why.empty()) {
@@ -263,6 +296,7 @@ std::optional<int> PrepareResume(const TrainArgs& a, Session* s) {
     return BadInput(e.what());
   }
   s->scenario_name = m.spec.name;
+  if (std::optional<int> rc = CheckMemory(c, m)) return rc;
   try {
     s->trainer = policy::ResumeTrainer(m, f.Checkpoint());
   } catch (const std::exception& e) {

@@ -36,12 +36,6 @@ void IntRange(const char* field, long long v, long long lo, long long hi) {
   }
 }
 
-void AtLeast(const char* field, long long v, long long lo) {
-  if (v < lo) {
-    Fail(std::string(field) + " = " + std::to_string(v) + ": must be >= " + std::to_string(lo));
-  }
-}
-
 void Positive(const char* field, double v) {
   if (!std::isfinite(v) || !(v > 0.0)) Fail(std::string(field) + " = " + Num(v) + ": must be finite and > 0");
 }
@@ -198,6 +192,66 @@ class Reader {
   std::vector<std::string> seen_;
 };
 
+// Finds the first key that appears twice in one object (nlohmann's parser keeps the last
+// silently): a SAX pass before the DOM parse.
+class DuplicateKeys : public nlohmann::json_sax<json> {
+ public:
+  std::string duplicate;  ///< "obs.k_objects", or empty
+
+  bool null() override { return Value(); }
+  bool boolean(bool) override { return Value(); }
+  bool number_integer(number_integer_t) override { return Value(); }
+  bool number_unsigned(number_unsigned_t) override { return Value(); }
+  bool number_float(number_float_t, const string_t&) override { return Value(); }
+  bool string(string_t&) override { return Value(); }
+  bool binary(binary_t&) override { return Value(); }
+  bool start_object(std::size_t) override {
+    std::string prefix = objects_.empty() ? "" : objects_.back().prefix + pending_ + ".";
+    if (!objects_.empty() && in_array_.back()) prefix = objects_.back().prefix;
+    objects_.push_back({std::move(prefix), {}});
+    in_array_.push_back(false);
+    return true;
+  }
+  bool key(string_t& k) override {
+    std::vector<std::string>& keys = objects_.back().keys;
+    for (const std::string& seen : keys) {
+      if (seen == k) {
+        duplicate = objects_.back().prefix + k;
+        return false;  // stops the parse
+      }
+    }
+    keys.push_back(k);
+    pending_ = k;
+    return true;
+  }
+  bool end_object() override {
+    objects_.pop_back();
+    in_array_.pop_back();
+    return true;
+  }
+  bool start_array(std::size_t) override {
+    in_array_.push_back(true);
+    return true;
+  }
+  bool end_array() override {
+    in_array_.pop_back();
+    return true;
+  }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    return false;  // the DOM parse reports it
+  }
+
+ private:
+  bool Value() { return true; }
+  struct Object {
+    std::string prefix;
+    std::vector<std::string> keys;
+  };
+  std::vector<Object> objects_;
+  std::vector<bool> in_array_;
+  std::string pending_;
+};
+
 }  // namespace
 
 std::string_view ToString(Method m) {
@@ -229,7 +283,9 @@ void ValidateTrainConfig(const TrainConfig& c) {
   IntRange("num_envs", c.num_envs, 1, 65536);
   Positive("lr", c.lr);
   Positive("adam_eps", c.adam_eps);
-  AtLeast("epochs", c.epochs, 1);
+  // Upper bounds keep an iteration finite in time and memory (the trainer draws one
+  // permutation per epoch up front; 10^9 epochs grew to 24 GB and ignored SIGTERM).
+  IntRange("epochs", c.epochs, 1, kMaxEpochs);
   // The trainer splits a rollout into minibatches by environment.
   if (c.minibatches < 1 || c.minibatches > c.num_envs) {
     Fail("minibatches = " + std::to_string(c.minibatches) + ": must be in [1, num_envs = " +
@@ -243,12 +299,12 @@ void ValidateTrainConfig(const TrainConfig& c) {
   Positive("value_coef", c.value_coef);
   Positive("huber_delta", c.huber_delta);
   Positive("max_grad_norm", c.max_grad_norm);
-  AtLeast("chunk_length", c.chunk_length, 1);
-  AtLeast("total_env_steps", c.total_env_steps, 1);
+  IntRange("chunk_length", c.chunk_length, 1, 100000);
+  IntRange("total_env_steps", c.total_env_steps, 1, kMaxTotalEnvSteps);
   IntRange("torch_threads", c.torch_threads, 1, 256);
   IntRange("sim_threads", c.sim_threads, 1, 256);
-  AtLeast("checkpoint_every", c.checkpoint_every, 1);
-  AtLeast("imitation_iterations", c.imitation_iterations, 0);
+  IntRange("checkpoint_every", c.checkpoint_every, 1, 1000000000);
+  IntRange("imitation_iterations", c.imitation_iterations, 0, 1000000000);
   if (c.imitation_iterations > 0 && c.method != Method::kTihdp && c.method != Method::kTihdpNoCom) {
     Fail("imitation_iterations = " + std::to_string(c.imitation_iterations) + " with method " +
          std::string(ToString(c.method)) +
@@ -308,6 +364,9 @@ TrainConfig TrainConfigFromJson(std::string_view text, std::string_view source) 
   } catch (const json::parse_error& e) {
     Fail(src + ": invalid JSON: " + e.what());
   }
+  DuplicateKeys dup;
+  json::sax_parse(text, &dup);
+  if (!dup.duplicate.empty()) Fail(src + ": duplicate key \"" + dup.duplicate + "\"");
   TrainConfig c;
   Reader r(j, src, "");
   r.ReadMethod("method", c.method);

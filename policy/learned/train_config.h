@@ -102,27 +102,32 @@ struct TrainConfig {
   int imitation_iterations = 0;
 };
 
+/// Upper bounds of ValidateTrainConfig that keep one iteration bounded in time and memory.
+inline constexpr int kMaxEpochs = 1000;
+inline constexpr long long kMaxTotalEnvSteps = 1'000'000'000'000'000;  // 10^15
+
 /// Checks every field: obs (ValidateObsConfig); k_phi, clip in (0, 1); gamma, gae_lambda in
 /// [0, 1]; actor_hidden, critic_hidden non-empty with each size in [1, 4096]; lstm_size in
 /// [1, 4096]; num_envs in [1, 65536]; minibatches in [1, num_envs] (the trainer splits
-/// all (chunk, robot) sequences of an iteration at random); epochs, total_env_steps, checkpoint_every >= 1; chunk_length >= 1 (the
-/// trainer checks that it divides the scenario's episode_steps); torch_threads, sim_threads in [1, 256]; lr, adam_eps,
-/// value_clip, value_coef, huber_delta, max_grad_norm finite and > 0; entropy_coef finite and
-/// >= 0; imitation_iterations >= 0, and 0 unless the method is tihdp or tihdp-nocom. seed and
+/// all (chunk, robot) sequences of an iteration at random); epochs in [1, kMaxEpochs];
+/// total_env_steps in [1, kMaxTotalEnvSteps]; checkpoint_every in [1, 10^9]; chunk_length in
+/// [1, 10^5] (the trainer checks that it divides the scenario's episode_steps); torch_threads,
+/// sim_threads in [1, 256]; lr, adam_eps, value_clip, value_coef, huber_delta, max_grad_norm
+/// finite and > 0; entropy_coef finite and >= 0; imitation_iterations in [0, 10^9], and 0 unless the method is tihdp or tihdp-nocom. seed and
 /// value_norm take any value.
 /// @throws std::invalid_argument naming the field and the value, e.g.
 ///   "epochs = 0: must be >= 1".
 void ValidateTrainConfig(const TrainConfig& config);
 
 /// JSON (which is YAML) text of the config, every field, and back. FromJson rejects unknown
-/// keys and wrong types, naming `source` and the field; missing keys keep their defaults.
+/// keys, keys given twice in one object and wrong types, naming `source` and the field; missing keys keep their defaults.
 /// ToJson: pretty (2 spaces), fields in declaration order, method by name, obs as a nested
 /// object, floats by their shortest decimal (0.4, not 0.4000000059604645). It does not
 /// validate (a non-finite number is written as null, which FromJson then rejects).
 /// FromJson: integers must be JSON integers that fit the field (5.0 is not an integer), any
 /// JSON number is accepted for a floating-point field; the result is validated.
 /// @throws std::invalid_argument starting with "<source>: ", e.g.
-///   "cfg.json: unknown key \"obs.k_objectz\"",
+///   "cfg.json: unknown key \"obs.k_objectz\"", "cfg.json: duplicate key \"epochs\"",
 ///   "cfg.json: epochs: expected an integer, got string \"5\"",
 ///   "cfg.json: epochs = 0: must be >= 1".
 std::string TrainConfigToJson(const TrainConfig& config);

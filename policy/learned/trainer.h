@@ -46,6 +46,17 @@ struct IterationLog {
   double teacher_agreement = 0;
 };
 
+/// An estimate of the memory a training run of `config` on `model` holds at its peak, in
+/// bytes: the rollout buffers ([T, E * N] observations, masks, actions, log-probabilities and
+/// rewards of both layers, the critic state, the recurrent chunk states), the update's copies
+/// of them in chunk layout with the critic inputs, one minibatch order per epoch and layer, and
+/// the activations of a minibatch on each update worker; T = the scenario's episode_steps. A
+/// rough count of the trainer's large tensors (not measured against its peak; the networks'
+/// own weights and libtorch's ~0.3 GB are left out): for a check before any allocation that
+/// refuses settings far beyond the machine (tihdp train), not for fine sizing.
+/// @pre ValidateTrainConfig(config) passes.
+double EstimateTrainingBytes(const TrainConfig& config, const model::Model& model);
+
 /// The CSV header of log.csv and one row (same column order).
 std::string IterationLogCsvHeader();
 std::string IterationLogCsvRow(const IterationLog& log);

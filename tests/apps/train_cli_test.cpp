@@ -239,6 +239,40 @@ TEST(TrainCliTest, BestPolicyIsThePolicyThatRanTheBestIteration) {
   EXPECT_EQ(policy::ReadPolicyInfo(out + "/policy.pt").iteration, 3);
 }
 
+// Settings without a bound or beyond the machine's memory are refused before anything is
+// allocated or written: 10^9 epochs grew to 24 GB (a permutation per epoch) and ignored SIGTERM,
+// and 65536 environments died on one 10 GB allocation with a libtorch stack trace.
+TEST(TrainCliTest, SettingsBeyondTheirBoundsOrTheMemoryAreBadInput) {
+  const TinySetup t = MakeTiny("bounds");
+  const std::string out = t.dir + "/run";
+  const std::string epochs = t.dir + "/epochs.json";
+  std::ofstream(epochs) << "{\"epochs\": 1000000000}";
+  const std::string twice = t.dir + "/twice.json";
+  std::ofstream(twice) << "{\"epochs\": 2, \"obs\": {\"k_objects\": 3, \"k_objects\": 4}}";
+  // 16 robots, 4000-step episodes: far beyond any machine at 65536 environments.
+  const std::string big = t.dir + "/big.yaml";
+  std::ofstream(big) << "version: 1\nname: big_16R\nrobots: {count: 16}\n"
+                        "objects: {light: 8}\ntask: {episode_steps: 4000}\n";
+  const struct {
+    std::string command, message;
+  } cases[] = {
+      {"train -q --config " + epochs + " --out " + out,
+       "epochs = 1000000000: must be in [1, 1000]"},
+      {"train -q --config " + twice + " --out " + out,
+       twice + ": duplicate key \"obs.k_objects\""},
+      {"train -q --scenario " + big + " --envs 65536 --out " + out,
+       "num_envs = 65536: training would need about "},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.command);
+    const Result r = RunTihdp(c.command);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_THAT(r.output, HasSubstr(c.message));
+    EXPECT_THAT(r.output, Not(HasSubstr("Exception raised from")));
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
 // Flags that say how a run starts (imitation, a start file, a warm start) and cannot work are
 // bad input naming the flag, the field or the file, and leave no run folder behind.
 TEST(TrainCliTest, StartFlagsThatCannotWorkAreBadInput) {

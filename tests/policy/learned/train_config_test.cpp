@@ -165,6 +165,17 @@ TEST(TrainConfigJsonTest, UnknownKeysNameSourceAndPath) {
   EXPECT_EQ(ParseMessage(R"({"lr": 0.001, "lrr": 0.001})"), "cfg.json: unknown key \"lrr\"");
 }
 
+// nlohmann's parser keeps the last of two equal keys: a config that says a field twice is
+// refused instead of silently taking one of them.
+TEST(TrainConfigJsonTest, DuplicateKeysAreRefusedNamingThePath) {
+  EXPECT_EQ(ParseMessage(R"({"epochs": 2, "lr": 0.001, "epochs": 3})"),
+            "cfg.json: duplicate key \"epochs\"");
+  EXPECT_EQ(ParseMessage(R"({"obs": {"k_objects": 3, "j_robots": 2, "k_objects": 4}})"),
+            "cfg.json: duplicate key \"obs.k_objects\"");
+  // The same name in two objects is not a duplicate.
+  EXPECT_EQ(ParseMessage(R"({"obs": {"k_objects": 3}, "epochs": 2})"), "(no throw)");
+}
+
 TEST(TrainConfigJsonTest, WrongTypesNameFieldAndExpectedType) {
   EXPECT_EQ(ParseMessage(R"({"epochs": "5"})"),
             "cfg.json: epochs: expected an integer, got string \"5\"");
@@ -193,7 +204,7 @@ TEST(TrainConfigJsonTest, WrongTypesNameFieldAndExpectedType) {
 }
 
 TEST(TrainConfigJsonTest, ResultIsValidated) {
-  EXPECT_EQ(ParseMessage(R"({"epochs": 0})"), "cfg.json: epochs = 0: must be >= 1");
+  EXPECT_EQ(ParseMessage(R"({"epochs": 0})"), "cfg.json: epochs = 0: must be in [1, 1000]");
   EXPECT_EQ(ParseMessage(R"({"obs": {"k_objects": 0}})"),
             "cfg.json: obs.k_objects = 0: must be in [1, 16]");
 }
@@ -230,7 +241,10 @@ TEST(ValidateTrainConfigTest, EveryBound) {
       {[](C c) { c.lr = -0.5; }, "lr = -0.5: must be finite and > 0"},
       {[](C c) { c.lr = -7e-4; }, "lr = -7e-04: must be finite and > 0"},
       {[](C c) { c.adam_eps = 0; }, "adam_eps = 0: must be finite and > 0"},
-      {[](C c) { c.epochs = 0; }, "epochs = 0: must be >= 1"},
+      {[](C c) { c.epochs = 0; }, "epochs = 0: must be in [1, 1000]"},
+      {[](C c) { c.epochs = 1001; }, "epochs = 1001: must be in [1, 1000]"},
+      {[](C c) { c.epochs = 1000000000; }, "epochs = 1000000000: must be in [1, 1000]"},
+      {[](C c) { c.epochs = 1000; }, ""},
       {[](C c) { c.minibatches = 0; },
        "minibatches = 0: must be in [1, num_envs = 32] (at least one episode's chunks of every robot per minibatch)"},
       {[](C c) { c.minibatches = 33; },
@@ -250,22 +264,26 @@ TEST(ValidateTrainConfigTest, EveryBound) {
       {[](C c) { c.value_coef = 0; }, "value_coef = 0: must be finite and > 0"},
       {[](C c) { c.huber_delta = -1; }, "huber_delta = -1: must be finite and > 0"},
       {[](C c) { c.max_grad_norm = kNaN; }, "max_grad_norm = nan: must be finite and > 0"},
-      {[](C c) { c.chunk_length = 0; }, "chunk_length = 0: must be >= 1"},
+      {[](C c) { c.chunk_length = 0; }, "chunk_length = 0: must be in [1, 100000]"},
+      {[](C c) { c.chunk_length = 100001; }, "chunk_length = 100001: must be in [1, 100000]"},
       {[](C c) { c.chunk_length = 100; }, ""},
-      {[](C c) { c.total_env_steps = 0; }, "total_env_steps = 0: must be >= 1"},
+      {[](C c) { c.total_env_steps = 0; }, "total_env_steps = 0: must be in [1, 1000000000000000]"},
+      {[](C c) { c.total_env_steps = kMaxTotalEnvSteps + 1; },
+       "total_env_steps = 1000000000000001: must be in [1, 1000000000000000]"},
       {[](C c) { c.torch_threads = 0; }, "torch_threads = 0: must be in [1, 256]"},
       {[](C c) { c.torch_threads = 257; }, "torch_threads = 257: must be in [1, 256]"},
       {[](C c) { c.sim_threads = 0; }, "sim_threads = 0: must be in [1, 256]"},
       {[](C c) { c.sim_threads = 257; }, "sim_threads = 257: must be in [1, 256]"},
       {[](C c) { c.sim_threads = 256; }, ""},
-      {[](C c) { c.checkpoint_every = 0; }, "checkpoint_every = 0: must be >= 1"},
+      {[](C c) { c.checkpoint_every = 0; }, "checkpoint_every = 0: must be in [1, 1000000000]"},
       {[](C c) {
          c.init_from = "a/checkpoint.pt";
          c.init_lower_from = "b/policy.pt";
        },
        ""},
       {[](C c) { c.init_from = "a/checkpoint.pt"; }, ""},
-      {[](C c) { c.imitation_iterations = -1; }, "imitation_iterations = -1: must be >= 0"},
+      {[](C c) { c.imitation_iterations = -1; },
+       "imitation_iterations = -1: must be in [0, 1000000000]"},
       {[](C c) { c.imitation_iterations = 5; }, ""},
       {[](C c) {
          c.method = Method::kTihdpNoCom;

@@ -13,7 +13,9 @@
 #include <numeric>
 #include <string>
 
+#include "policy/learned/hierarchy.h"
 #include "policy/learned/learned_team.h"
+#include "policy/learned/observations.h"
 #include "policy/learned/policy_file.h"
 #include "policy/team_policy.h"
 #include "sim/step.h"
@@ -30,6 +32,28 @@ fs::path TempDir(const std::string& name) {
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
+}
+
+// The memory estimate that `tihdp train` checks before it allocates: at least the rollout
+// buffers' own size, linear in the environments, and far beyond any machine for the settings
+// that died on a 10 GB allocation.
+TEST(TrainingMemoryTest, EstimateCoversTheRolloutBuffersAndGrowsWithTheEnvironments) {
+  const model::Model m = tihdp_testing::MakeModel(3, 2, 1, 1, 400);
+  TrainConfig c;  // the defaults: 32 envs
+  const double T = m.episode_steps, B = double(c.num_envs) * m.num_robots;
+  const double obs_hi = HigherObsSize(c.method, c.obs, m.num_robots, m.num_objects);
+  const double buffers = 4 * T * B * (obs_hi + LowerObsSize());  // the two observation buffers
+  const double e32 = EstimateTrainingBytes(c, m);
+  EXPECT_GT(e32, 2 * buffers);  // the update copies them with the critic inputs
+  EXPECT_LT(e32, 2e9);          // the default run fits a small machine
+  c.num_envs = 65536;
+  const double e65536 = EstimateTrainingBytes(c, m);
+  EXPECT_NEAR(e65536 / e32, 2048.0, 2048.0 * 0.05);
+  EXPECT_GT(e65536, 10e9);
+  // A permutation per epoch and layer: 1000 epochs cost more than 4.
+  c.num_envs = 32;
+  c.epochs = 1000;
+  EXPECT_GT(EstimateTrainingBytes(c, m), e32 + 2.0 * 996 * (T / 10) * B * 8 * 0.99);
 }
 
 TrainConfig Tiny(Method method) {
