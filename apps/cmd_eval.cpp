@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 
+#include "analysis/optimality/teams.h"
 #include "analysis/run/runner.h"
 #include "apps/commands.h"
 #include "apps/interrupt.h"
@@ -62,7 +63,13 @@ int RunEval(const EvalArgs& a) {
     for (const std::string& t : a.teams) {
       std::optional<policy::TeamSpec> spec = MakeTeamSpec(a.team_args, t, a.seed, kPrefix);
       if (!spec) return 2;
-      columns.push_back({*spec, "", "", {}});
+      Column c{*spec, "", "", {}};
+      // A team that cannot run on a scenario (the oracle beyond its plan's robots) is a "–"
+      // cell with its reason, known before any episode.
+      for (const model::Model& m : models) {
+        c.not_applicable.push_back(analysis::optimality::NotApplicable(t, m));
+      }
+      columns.push_back(std::move(c));
     }
   }
   for (const std::string& file : a.policies) {

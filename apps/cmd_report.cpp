@@ -17,6 +17,7 @@
 #include "analysis/falsification/falsifier.h"
 #include "analysis/monitors/feed.h"
 #include "analysis/optimality/gap.h"
+#include "analysis/optimality/teams.h"
 #include "analysis/proofs/priority_proofs.h"
 #include "analysis/run/observers.h"
 #include "analysis/specifications/checker.h"
@@ -194,6 +195,11 @@ int RunReport(ReportArgs& a) {
             in.cells.push_back(std::move(cell));
             continue;
           }
+        } else if (std::string why = analysis::optimality::NotApplicable(t.spec.name, m);
+                   !why.empty()) {
+          row.not_applicable = std::move(why);  // the oracle beyond its plan's robots
+          in.cells.push_back(std::move(cell));
+          continue;
         }
         analysis::optimality::GapAnalyzer gap(m, {});
         analysis::collisions::CollisionAuditor collisions(m, {});

@@ -86,7 +86,9 @@ int ValidatedRobotCount(const PlanProblem& p) {  // checks sizes and values
     Fail("PlanProblem: robots_needed has " + Str(p.robots_needed.size()) + " entries, expected " +
          m);
   }
-  if (N > 30) Fail("PlanProblem: " + Str(N) + " robots, at most 30 are supported");
+  if (N > kMaxPlanRobots) {
+    Fail("PlanProblem: " + Str(N) + " robots, at most " + Str(kMaxPlanRobots) + " are supported");
+  }
   for (int i = 0; i < N; ++i)
     for (int l = 0; l < M; ++l) CheckTime(p.start_travel_s(i, l), "start_travel_s", i, l);
   for (int a = 0; a < M; ++a)

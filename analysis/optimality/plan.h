@@ -54,6 +54,10 @@ struct Plan {
   int num_planned = 0;                           ///< Objects in the plan.
 };
 
+/// The most robots a time-extended plan takes (its search keeps robot sets as 32-bit masks);
+/// scenarios allow up to 64, so the oracle is not applicable to those.
+inline constexpr int kMaxPlanRobots = 30;
+
 struct PlanOptions {
   /// Wall-time limit of the search (s), >= 0 (infinity: none). At the limit the result is the
   /// incumbent with status kFeasible, its bound and gap (kOptimal if the bound meets it).
@@ -67,7 +71,7 @@ struct PlanOptions {
 /// then the first plan in the search's deterministic order (plan.cpp). Tasks are ordered by
 /// start time; a robot ends each task at the object's goal.
 /// @throws std::invalid_argument if sizes disagree, a time is NaN, infinite or negative
-/// (naming the field, the index and the value), N > 30, or an option is out of range.
+/// (naming the field, the index and the value), N > kMaxPlanRobots, or an option is out of range.
 Plan SolveTimeExtendedPlan(const PlanProblem& problem, const PlanOptions& options = {});
 
 /// Makespan of a given schedule: per-robot object orders executed with earliest starts (the

@@ -41,6 +41,37 @@ TEST(CliTest, EvalPrintsTableAndWritesReport) {
   EXPECT_TRUE(std::filesystem::exists(dir + "/report.md"));
 }
 
+// The oracle's plan takes at most 30 robots while scenarios allow 64: on 31 robots its column
+// is a "–" with the reason, known before any episode, and the other teams run (eval failed
+// after the other columns had run).
+TEST(CliTest, OracleBeyondItsRobotsIsNotApplicable) {
+  const std::string dir = TempDir("oracle31");
+  const std::string yaml = dir + "/ring31.yaml";
+  std::ofstream(yaml) << "version: 1\nname: ring_31R\nrobots: {count: 31}\n"
+                         "objects: {light: 2, medium: 1}\ntask: {episode_steps: 20}\n"
+                         "layout: {robot_ring_radius_m: 1.7, robot_offset_max_m: 0.1, "
+                         "object_ring_radius_m: 2.4, goal_ring_radius_m: 3.3}\n";
+  const Result r = RunTihdp("eval -n 1 -s " + yaml + " -t oracle,greedy -o " + dir + "/out");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string why =
+      "oracle on ring_31R: the oracle's time-extended plan takes at most 30 robots; scenario "
+      "'ring_31R' has N = 31";
+  EXPECT_THAT(r.output, HasSubstr(why));
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("ring_31R / oracle")));  // no progress: not run
+  const nlohmann::json j = tihdp_testing::ReadJson(dir + "/out/results.json");
+  ASSERT_EQ(j.at("rows").size(), 2u);
+  for (const nlohmann::json& row : j["rows"]) {
+    SCOPED_TRACE(row.dump());
+    if (row.at("team") == "oracle") {
+      EXPECT_EQ(row.at("applicable"), false);
+      EXPECT_EQ(row.at("episodes"), 0);
+    } else {
+      EXPECT_FALSE(row.contains("applicable"));
+      EXPECT_EQ(row.at("episodes"), 1);
+    }
+  }
+}
+
 TEST(CliTest, BadInputGetsExitCodeTwoAndAClearMessage) {
   const std::string dir = TempDir("bad");
   const std::string bad = dir + "/bad.yaml";

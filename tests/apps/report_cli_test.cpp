@@ -63,6 +63,28 @@ TEST(ReportCliTest, WritesTheReportAndTheVerdictFollowsTheGates) {
   EXPECT_TRUE(std::filesystem::is_regular_file(dir + "/worst_case.yaml"));
 }
 
+// On 31 robots (the oracle plans for at most 30) the oracle's cells are not applicable with
+// the reason, and the report is made; it ran 30 s and then exited 2.
+TEST(ReportCliTest, OracleBeyondItsRobotsIsANotApplicableCell) {
+  const std::string dir = FreshDir("report_oracle31");
+  const std::string yaml = dir + "/ring31.yaml";
+  std::ofstream(yaml) << "version: 1\nname: ring_31R\nrobots: {count: 31}\n"
+                         "objects: {light: 2, medium: 1}\ntask: {episode_steps: 20}\n"
+                         "layout: {robot_ring_radius_m: 1.7, robot_offset_max_m: 0.1, "
+                         "object_ring_radius_m: 2.4, goal_ring_radius_m: 3.3}\n";
+  const auto r = RunTihdp("report -q -s " + yaml + " -n 1 --proof-max-objects 1 "
+                          "--proof-max-robots 1 --falsify-budget 0 --training-log " TIHDP_SOURCE_DIR
+                          "/policies/tihdp/log.csv -t greedy --baselines oracle --out " + dir + "/out");
+  ASSERT_NE(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("the oracle's time-extended plan takes at most 30 robots"));
+  const nlohmann::json j = nlohmann::json::parse(Slurp(dir + "/out/report.json"));
+  ASSERT_EQ(j["table"]["cells"].size(), 2u);
+  EXPECT_EQ(j["table"]["cells"][0]["team"], "oracle");
+  EXPECT_THAT(j["table"]["cells"][0]["not_applicable"].get<std::string>(),
+              HasSubstr("scenario 'ring_31R' has N = 31"));
+  EXPECT_FALSE(j["table"]["cells"][1].contains("not_applicable"));
+}
+
 TEST(ReportCliTest, BadInputExitsTwoNamingIt) {
   const std::string dir = FreshDir("report_bad");
   auto expect2 = [&](const std::string& args, const std::string& message) {

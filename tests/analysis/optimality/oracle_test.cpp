@@ -17,6 +17,33 @@
 namespace analysis::optimality {
 namespace {
 
+// The plan takes at most kMaxPlanRobots robots: beyond, the oracle is not applicable, said
+// before any episode, and building it says why instead of failing inside its first plan.
+TEST(OracleTeam, BeyondThePlansRobotsItIsNotApplicable) {
+  model::ScenarioSpec spec;
+  spec.name = "ring_31R";
+  spec.robots.count = 31;
+  spec.objects.light = 2;
+  spec.layout.robot_ring_radius_m = 1.7f;
+  spec.layout.robot_offset_max_m = 0.1f;
+  spec.layout.object_ring_radius_m = 2.4f;
+  spec.layout.goal_ring_radius_m = 3.3f;
+  const model::Model m31 = model::Compile(spec);
+  const std::string why = NotApplicable("oracle", m31);
+  EXPECT_EQ(why, "the oracle's time-extended plan takes at most 30 robots; scenario 'ring_31R' "
+                 "has N = 31");
+  EXPECT_EQ(NotApplicable("greedy", m31), "");
+  EXPECT_EQ(NotApplicable("oracle", tihdp_testing::MakeModel(3, 1, 1, 1)), "");
+  policy::TeamSpec oracle;
+  oracle.name = "oracle";
+  try {
+    MakeAnyTeam(oracle, m31, 1);
+    ADD_FAILURE() << "built";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "team 'oracle' is not applicable: " + why);
+  }
+}
+
 policy::TeamSpec Spec(const std::string& name) {
   policy::TeamSpec s;
   s.name = name;
