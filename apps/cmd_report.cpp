@@ -102,6 +102,8 @@ int RunReport(ReportArgs& a) {
     std::fprintf(stderr, "%sgive at least one scenario\n", kPrefix);
     return 2;
   }
+  // --baselines '' (the help's "for none") arrives as one empty name.
+  std::erase_if(a.baselines, [](const std::string& b) { return b.empty(); });
   std::vector<Team> teams;
   for (const std::string& b : a.baselines) {
     std::optional<policy::TeamSpec> spec = MakeTeamSpec(a.team_args, b, a.seed, kPrefix);

@@ -85,6 +85,18 @@ TEST(ReportCliTest, OracleBeyondItsRobotsIsANotApplicableCell) {
   EXPECT_FALSE(j["table"]["cells"][1].contains("not_applicable"));
 }
 
+// "--baselines ''" is what the help offers for no baselines; it said "unknown team ''".
+TEST(ReportCliTest, EmptyBaselinesMeansNone) {
+  const std::string dir = FreshDir("report_nobaselines");
+  const auto r = RunTihdp("report -q -s eval_2L1M1H_3R -n 1 --proof-max-objects 1 "
+                          "--proof-max-robots 1 --falsify-budget 0 --training-log " TIHDP_SOURCE_DIR
+                          "/policies/tihdp/log.csv -t greedy --baselines '' --out " + dir);
+  ASSERT_NE(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("unknown team")));
+  const nlohmann::json j = nlohmann::json::parse(Slurp(dir + "/report.json"));
+  EXPECT_EQ(j["table"]["teams"], nlohmann::json::array({"greedy"}));
+}
+
 TEST(ReportCliTest, BadInputExitsTwoNamingIt) {
   const std::string dir = FreshDir("report_bad");
   auto expect2 = [&](const std::string& args, const std::string& message) {
