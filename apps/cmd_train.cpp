@@ -305,6 +305,13 @@ std::optional<int> PrepareResume(const TrainArgs& a, Session* s) {
   if (const std::string diff = ConfigDifference(c, s->trainer->config()); !diff.empty()) {
     return BadInput("--resume: " + f.Config() + " does not match " + f.Checkpoint() + ": " + diff);
   }
+  if (a.given_env_steps && a.env_steps < s->trainer->env_steps()) {
+    return BadInput("--env-steps " + std::to_string(a.env_steps) + ": the run has done " +
+                    std::to_string(s->trainer->env_steps()) + " env-steps already (" +
+                    f.Checkpoint() + ", iteration " + std::to_string(s->trainer->iteration()) +
+                    "); a budget below that cannot be met (give at least " +
+                    std::to_string(s->trainer->env_steps()) + ")");
+  }
   try {
     if (c.total_env_steps != old_budget) {
       reports::WriteFileAtomic(f.Config(), policy::TrainConfigToJson(c));
@@ -407,6 +414,11 @@ int Train(const TrainArgs& a, Session& s) {
     if (std::filesystem::exists(f.Checkpoint())) {
       std::fprintf(stderr, "%sthe last checkpoint (iteration %d) is kept; continue with: %s\n",
                    kPrefix, checkpointed, ResumeCommand(f).c_str());
+    } else {
+      std::fprintf(stderr,
+                   "%sno checkpoint was written yet, so there is nothing to resume (remove %s "
+                   "and start it again)\n",
+                   kPrefix, f.dir.string().c_str());
     }
     return 1;
   }

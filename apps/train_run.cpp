@@ -57,8 +57,16 @@ std::string NewRunFolderProblem(const fs::path& dir) {
   if (!fs::exists(st)) return {};
   if (!fs::is_directory(st)) return "exists and is not a directory";
   if (!fs::is_empty(dir, ec) || ec) {
-    return "exists and is not empty (continue the run in it with --resume, or choose another "
-           "--out)";
+    const RunFolder f{dir};
+    if (fs::exists(f.Checkpoint(), ec)) {
+      return "holds a run (continue it with --resume, or choose another --out)";
+    }
+    if (fs::exists(f.Config(), ec)) {
+      // What --resume says too: there is nothing to continue.
+      return "holds a run that stopped before its first checkpoint, so there is nothing to "
+             "resume (remove " + dir.string() + " and start it again, or choose another --out)";
+    }
+    return "exists and is not empty (choose another --out)";
   }
   return {};
 }
@@ -78,6 +86,13 @@ LogTruncation TruncateLog(const std::string& path, const std::string& header, in
   LogTruncation t;
   std::error_code ec;
   if (!fs::exists(path, ec)) {
+    if (last_iteration > 0) {
+      throw std::invalid_argument(
+          path + ": missing, but the checkpoint is at iteration " +
+          std::to_string(last_iteration) + ": its rows 1.." + std::to_string(last_iteration) +
+          " are the COR estimate and the best policy's record, which cannot be rebuilt without "
+          "them (restore the file, or start a new run)");
+    }
     reports::WriteFileAtomic(path, header + "\n");
     t.created = true;
     return t;
@@ -86,25 +101,57 @@ LogTruncation TruncateLog(const std::string& path, const std::string& header, in
   std::string line;
   if (!std::getline(in, line) || line != header) {
     throw std::invalid_argument(path +
-                                ": its header is not this build's log header (a log of "
+                                ":1: its header is not this build's log header (a log of "
                                 "another version?); move it aside to resume");
   }
   const std::vector<std::string> columns = SplitCsv(header);
   const int col = std::max(ColumnIndex(columns, "iteration"), 0);
-  long long previous = 0;
-  while (std::getline(in, line)) {
+  const int episodes_col = ColumnIndex(columns, "episodes");
+  const int cor_col = ColumnIndex(columns, "cor");
+  // Rows 1..last_iteration are the checkpoint's history and must all be there, whole and in
+  // order: a damaged one is refused, not dropped (the COR estimate and best policy are
+  // rebuilt from them). Rows after them were written after the checkpoint (a crash before
+  // the next one, the last possibly cut short) and are dropped: the resumed run redoes them.
+  int line_number = 1;
+  auto damaged = [&](const std::string& why) {
+    return std::invalid_argument(path + ":" + std::to_string(line_number) + ": " + why +
+                                 "; the checkpoint is at iteration " +
+                                 std::to_string(last_iteration) + " and needs rows 1.." +
+                                 std::to_string(last_iteration) +
+                                 " intact (repair or restore the file, or start a new run)");
+  };
+  while (static_cast<int>(t.rows.size()) < last_iteration && std::getline(in, line)) {
+    ++line_number;
+    const long long want = static_cast<long long>(t.rows.size()) + 1;
     const std::vector<std::string> fields = SplitCsv(line);
-    long long it = 0;
-    const bool ok = fields.size() == columns.size() &&
-                    ParseInt(fields[static_cast<std::size_t>(col)], &it) && it > previous &&
-                    it <= last_iteration;
-    if (!ok) {
-      ++t.dropped;
-      continue;
+    if (fields.size() != columns.size()) {
+      throw damaged("row of " + std::to_string(fields.size()) + " field(s), the header has " +
+                    std::to_string(columns.size()) + " (cut short or garbled)");
     }
-    previous = it;
+    long long it = 0, episodes = 0;
+    double cor = 0;
+    if (!ParseInt(fields[static_cast<std::size_t>(col)], &it)) {
+      throw damaged("iteration '" + fields[static_cast<std::size_t>(col)] + "' is not an integer");
+    }
+    if (it != want) {
+      throw damaged("iteration " + std::to_string(it) + " where iteration " +
+                    std::to_string(want) + " belongs (a row missing or repeated)");
+    }
+    if (episodes_col >= 0 && !ParseInt(fields[static_cast<std::size_t>(episodes_col)], &episodes)) {
+      throw damaged("episodes '" + fields[static_cast<std::size_t>(episodes_col)] +
+                    "' is not an integer");
+    }
+    if (cor_col >= 0 && !ParseDouble(fields[static_cast<std::size_t>(cor_col)], &cor)) {
+      throw damaged("cor '" + fields[static_cast<std::size_t>(cor_col)] +
+                    "' is not a finite number");
+    }
     t.rows.push_back(line);
   }
+  if (static_cast<int>(t.rows.size()) < last_iteration) {
+    ++line_number;
+    throw damaged("the log ends after iteration " + std::to_string(t.rows.size()));
+  }
+  while (std::getline(in, line)) ++t.dropped;
   if (t.dropped > 0) {
     std::string text = header + "\n";
     for (const std::string& r : t.rows) text += r + "\n";

@@ -35,7 +35,9 @@ struct RunFolder {
 };
 
 /// Why a new run may not start in `dir`: empty if `dir` does not exist or is an empty
-/// directory, else the reason ("exists and is not empty", "is not a directory").
+/// directory, else the reason: "exists and is not a directory", "holds a run (continue it with
+/// --resume ...)" (it has a checkpoint), "holds a run that stopped before its first checkpoint,
+/// so there is nothing to resume (remove DIR ...)", or "exists and is not empty ...".
 std::string NewRunFolderProblem(const std::filesystem::path& dir);
 
 /// The whole text of a file. @throws std::runtime_error "<path>: <reason>".
@@ -44,17 +46,21 @@ std::string ReadTextFile(const std::string& path);
 /// What TruncateLog kept.
 struct LogTruncation {
   std::vector<std::string> rows;  ///< The data rows kept, in order, without newlines.
-  int dropped = 0;                ///< Lines removed (after the checkpoint, unreadable, repeated).
+  int dropped = 0;                ///< Lines removed (after the checkpoint's iteration).
   bool created = false;           ///< The file did not exist and was created with the header.
 };
 
-/// Makes log.csv agree with a checkpoint taken after iteration `last_iteration`: keeps the
-/// header and the rows of iterations 1..last_iteration (the iteration is the column named
-/// "iteration", else the first), drops later rows, rows whose iteration does not parse (a line
-/// cut short) or does not increase. Rewrites the file atomically if anything is dropped, and
-/// creates it with `header` if it does not exist.
-/// @throws std::invalid_argument if the file's first line is not `header` (a log of another
-///   version: the rows could not be continued); std::runtime_error on I/O errors.
+/// Makes log.csv agree with a checkpoint taken after iteration `last_iteration`. Its rows of
+/// iterations 1..last_iteration (the iteration is the column named "iteration", else the
+/// first) must all be there, in order, whole (the header's number of fields) and readable (an
+/// integer iteration and "episodes", a finite "cor"): they are the checkpoint's history. The
+/// rows after them (written after the checkpoint, the last possibly cut short) are dropped and
+/// the file rewritten atomically. A missing file is created with `header` when
+/// last_iteration is 0.
+/// @throws std::invalid_argument "<path>:<line>: <reason>; ..." if the header is not `header`
+///   (a log of another version), a row of 1..last_iteration is cut short, garbled, missing or
+///   repeated, the log ends before last_iteration, or the file is missing and
+///   last_iteration > 0; nothing is rewritten then. std::runtime_error on I/O errors.
 LogTruncation TruncateLog(const std::string& path, const std::string& header, int last_iteration);
 
 /// The COR estimate of `tihdp train`: the mean COR of the episodes that ended in the last

@@ -54,6 +54,14 @@ PolicyInfo PolicyInfoFromJson(const std::string& text, const std::string& source
     info.code_version = j.at("code_version").get<std::string>();
     info.iteration = j.at("iteration").get<int>();
     info.env_steps = j.at("env_steps").get<long long>();
+    // Counts of the training behind the policy: a negative one is a damaged or forged file.
+    if (info.iteration < 0 || info.env_steps < 0) {
+      throw std::runtime_error(source + ": policy description: " +
+                               (info.iteration < 0
+                                    ? "iteration = " + std::to_string(info.iteration)
+                                    : "env_steps = " + std::to_string(info.env_steps)) +
+                               ": must be >= 0");
+    }
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(source + ": policy description: " + e.what());
   } catch (const std::invalid_argument& e) {

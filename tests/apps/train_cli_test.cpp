@@ -138,7 +138,7 @@ TEST(TrainCliTest, RefusesAnOutFolderThatIsNotEmpty) {
   const Result r = RunTihdp("train --out " + out);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr("--out " + out + ": exists and is not empty"));
-  EXPECT_THAT(r.output, HasSubstr("--resume"));
+  EXPECT_THAT(r.output, Not(HasSubstr("--resume")));  // not a run: nothing to resume
   EXPECT_EQ(Read(out + "/notes.txt"), "mine\n");
   EXPECT_FALSE(fs::exists(out + "/train_config.json"));
 }
@@ -172,6 +172,73 @@ TEST(TrainCliTest, ResumeNeedsARunFolderWithACheckpoint) {
   r = RunTihdp("train --resume --out " + dir);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr(dir + "/checkpoint.pt does not exist"));
+  EXPECT_THAT(r.output, HasSubstr("nothing to resume (remove " + dir + " and start it again"));
+  // A new run in it says the same (it said "continue the run in it with --resume").
+  r = RunTihdp("train --out " + dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("stopped before its first checkpoint, so there is nothing to "
+                                  "resume (remove " + dir + " and start it again"));
+}
+
+// A resumed run rebuilds its COR estimate and best policy from log.csv: a damaged history is
+// refused naming the file and line (truncated rows vanished, a garbage row was dropped, a
+// missing log restarted at the checkpoint's iteration), as are a budget below the steps done
+// (it printed "48000 of 3200 env-steps done") and an unreadable checkpoint, called one.
+TEST(TrainCliTest, ResumeRefusesADamagedLogABudgetBelowTheStepsDoneAndNamesTheCheckpoint) {
+  const TinySetup t = MakeTiny("resume_damaged");
+  const std::string run = t.dir + "/run";
+  const Result first = RunTihdp(TinyRun(t, run, 160));  // 2 iterations of 80 env-steps.
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  const std::vector<std::string> lines = Lines(run + "/log.csv");
+  ASSERT_EQ(lines.size(), 3u);
+  const auto copy = [&](const std::string& name) {
+    const std::string dir = t.dir + "/" + name;
+    fs::copy(run, dir, fs::copy_options::recursive);
+    return dir;
+  };
+  const auto write_log = [](const std::string& dir, const std::string& text) {
+    std::ofstream(dir + "/log.csv", std::ios::trunc) << text;
+  };
+  const struct {
+    std::string name, log, message;  // log "-": removed
+  } cases[] = {
+      {"truncated", lines[0] + "\n" + lines[1].substr(0, 10) + "\n" + lines[2] + "\n",
+       "/log.csv:2: row of "},
+      {"garbage", lines[0] + "\n" + lines[1] + "\n#garbage\n" + lines[2] + "\n",
+       "/log.csv:3: row of 1 field(s)"},
+      {"short", lines[0] + "\n" + lines[1] + "\n", "/log.csv:3: the log ends after iteration 1"},
+      {"missing", "-", "/log.csv: missing, but the checkpoint is at iteration 2"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string dir = copy(c.name);
+    if (c.log == "-") {
+      fs::remove(dir + "/log.csv");
+    } else {
+      write_log(dir, c.log);
+    }
+    const Result r = RunTihdp("train -q --resume --out " + dir + " --env-steps 240");
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_THAT(r.output, HasSubstr("--resume: " + dir + c.message));
+    EXPECT_THAT(r.output, Not(HasSubstr("resuming")));
+    if (c.log != "-") {
+      EXPECT_EQ(Read(dir + "/log.csv"), c.log);  // left as it was
+    }
+  }
+
+  const std::string below = copy("below");
+  Result r = RunTihdp("train -q --resume --out " + below + " --env-steps 80");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--env-steps 80: the run has done 160 env-steps already"));
+  EXPECT_EQ(policy::TrainConfigFromJson(Read(below + "/train_config.json"), "t").total_env_steps,
+            160);  // the budget is not rewritten
+
+  const std::string junk = copy("junk_checkpoint");
+  std::ofstream(junk + "/checkpoint.pt", std::ios::trunc) << "not a torch archive";
+  r = RunTihdp("train -q --resume --out " + junk);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--resume: checkpoint '" + junk + "/checkpoint.pt': "));
+  EXPECT_THAT(r.output, Not(HasSubstr("policy file")));
 }
 
 TEST(TrainCliTest, ResumeRefusesFlagsThatChangeTheRun) {

@@ -36,14 +36,46 @@ TEST(TruncateLogTest, KeepsTheRowsUpToTheCheckpointAndDropsTheRest) {
   EXPECT_EQ(Read(log), std::string(kHeader) + "\n1,10,0,0\n2,20,1,0.5\n3,30,2,1\n");
 }
 
-TEST(TruncateLogTest, DropsRepeatedIterationsAndMalformedRows) {
-  const std::string dir = tihdp_testing::FreshDir("train_run_repeat");
+// The rows the checkpoint covers rebuild the COR estimate and the best policy: a damaged one
+// is refused naming the file and line, and nothing is rewritten (truncated rows vanished, a
+// garbage row was dropped, a missing log restarted silently).
+TEST(TruncateLogTest, RefusesADamagedHistoryNamingTheFileAndLine) {
+  const std::string dir = tihdp_testing::FreshDir("train_run_damaged");
   const std::string log = dir + "/log.csv";
-  Write(log,
-        std::string(kHeader) + "\n1,10,0,0\n2,20,1,0.5\n2,20,1,0.5\nx,1,1,1\n3,30\n3,30,2,1\n");
-  const LogTruncation t = TruncateLog(log, kHeader, 10);
-  EXPECT_THAT(t.rows, ElementsAre("1,10,0,0", "2,20,1,0.5", "3,30,2,1"));
-  EXPECT_EQ(t.dropped, 3);
+  const std::string h = std::string(kHeader) + "\n";
+  const struct {
+    std::string text, message;
+  } cases[] = {
+      {h + "1,10,0,0\n2,20\n3,30,2,1\n",
+       ":3: row of 2 field(s), the header has 4 (cut short or garbled); the checkpoint is at "
+       "iteration 3 and needs rows 1..3 intact"},
+      {h + "1,10,0,0\nx,1,1,1\n2,20,1,0.5\n3,30,2,1\n", ":3: iteration 'x' is not an integer"},
+      {h + "1,10,0,0\n2,20,1,0.5\n2,20,1,0.5\n3,30,2,1\n",
+       ":4: iteration 2 where iteration 3 belongs (a row missing or repeated)"},
+      {h + "1,10,0,0\n3,30,2,1\n", ":3: iteration 3 where iteration 2 belongs"},
+      {h + "1,10,0,0\n2,20,one,0.5\n3,30,2,1\n", ":3: episodes 'one' is not an integer"},
+      {h + "1,10,0,0\n2,20,1,nan\n3,30,2,1\n", ":3: cor 'nan' is not a finite number"},
+      {h + "1,10,0,0\n2,20,1,0.5\n", ":4: the log ends after iteration 2"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.text);
+    Write(log, c.text);
+    try {
+      TruncateLog(log, kHeader, 3);
+      ADD_FAILURE() << "accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_THAT(e.what(), HasSubstr(log + c.message));
+    }
+    EXPECT_EQ(Read(log), c.text);  // not rewritten
+  }
+  std::filesystem::remove(log);
+  try {
+    TruncateLog(log, kHeader, 3);
+    ADD_FAILURE() << "a missing log was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr(log + ": missing, but the checkpoint is at iteration 3"));
+  }
+  EXPECT_FALSE(std::filesystem::exists(log));
 }
 
 TEST(TruncateLogTest, LeavesAnAgreeingLogUntouchedAndCreatesAMissingOne) {
@@ -59,7 +91,7 @@ TEST(TruncateLogTest, LeavesAnAgreeingLogUntouchedAndCreatesAMissingOne) {
   EXPECT_EQ(std::filesystem::last_write_time(log), before);
 
   const std::string missing = dir + "/new.csv";
-  const LogTruncation c = TruncateLog(missing, kHeader, 5);
+  const LogTruncation c = TruncateLog(missing, kHeader, 0);
   EXPECT_TRUE(c.created);
   EXPECT_TRUE(c.rows.empty());
   EXPECT_EQ(Read(missing), std::string(kHeader) + "\n");
@@ -151,8 +183,14 @@ TEST(NewRunFolderTest, OnlyAMissingOrEmptyFolderStartsARun) {
   EXPECT_EQ(NewRunFolderProblem(dir + "/missing"), "");
   EXPECT_EQ(NewRunFolderProblem(dir), "");
   Write(dir + "/x", "x");
-  EXPECT_THAT(NewRunFolderProblem(dir), HasSubstr("not empty"));
+  EXPECT_EQ(NewRunFolderProblem(dir), "exists and is not empty (choose another --out)");
   EXPECT_THAT(NewRunFolderProblem(dir + "/x"), HasSubstr("not a directory"));
+  // A run that stopped before its first checkpoint has nothing to resume (as --resume says).
+  Write(dir + "/train_config.json", "{}");
+  EXPECT_THAT(NewRunFolderProblem(dir), HasSubstr("stopped before its first checkpoint, so there "
+                                                  "is nothing to resume (remove " + dir));
+  Write(dir + "/checkpoint.pt", "x");
+  EXPECT_THAT(NewRunFolderProblem(dir), HasSubstr("holds a run (continue it with --resume"));
 }
 
 TEST(FormatTest, DurationsQuotingAndTheProgressLine) {

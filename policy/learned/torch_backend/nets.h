@@ -103,9 +103,11 @@ PolicyNetworks BuildActors(const PolicyInfo& info);
 /// Adds "format", "info", "actor_hi", "actor_lo" to `archive`.
 void WritePolicy(torch::serialize::OutputArchive& archive, const PolicyInfo& info,
                  const PolicyNetworks& nets);
-/// Loads a policy file: checks the format, reads the info, builds actors of the stated shapes
-/// and loads their parameters. @throws std::runtime_error naming the file and what differs.
-PolicyNetworks ReadPolicy(const std::filesystem::path& path, PolicyInfo& info);
+/// Loads a policy file (or the policy part of a checkpoint: `kind` "checkpoint" names it so in
+/// messages): checks the format, reads the info, builds actors of the stated shapes and loads
+/// their parameters. @throws std::runtime_error "KIND 'P': ..." naming what differs.
+PolicyNetworks ReadPolicy(const std::filesystem::path& path, PolicyInfo& info,
+                          const char* kind = "policy file");
 /// module.load(archive), then a check that every parameter kept the shape the module was built
 /// with (torch's load silently takes the file's) and that every weight is finite (CheckFinite). @throws std::runtime_error "WHAT: KEY does
 /// not match the architecture ...: parameter P is [..], expected [..]".

@@ -360,8 +360,8 @@ void CheckFinite(const torch::nn::Module& module, const std::string& what,
   for (const auto& b : module.named_buffers()) check("buffer", b.key(), b.value());
 }
 
-PolicyNetworks ReadPolicy(const std::filesystem::path& path, PolicyInfo& info) {
-  const std::string what = PolicyWhat(path);
+PolicyNetworks ReadPolicy(const std::filesystem::path& path, PolicyInfo& info, const char* kind) {
+  const std::string what = std::string(kind) + " '" + path.string() + "'";
   torch::serialize::InputArchive archive = OpenPolicyArchive(path, what, info);
   PolicyNetworks n = BuildActors(info);
   const std::pair<const char*, Actor*> parts[] = {{"actor_hi", &n.hi}, {"actor_lo", &n.lo}};

@@ -687,7 +687,7 @@ std::unique_ptr<Trainer> torch_backend::ResumeTrainer(const model::Model& model,
                                                       const std::filesystem::path& checkpoint) {
   const std::string what = "checkpoint '" + checkpoint.string() + "'";
   PolicyInfo info;
-  nets::PolicyNetworks actors = nets::ReadPolicy(checkpoint, info);
+  nets::PolicyNetworks actors = nets::ReadPolicy(checkpoint, info, "checkpoint");
   if (info.scenario != model.spec.name || info.num_robots != model.num_robots ||
       info.num_objects != model.num_objects) {
     throw std::runtime_error(what + ": trained on scenario '" + info.scenario + "' (N = " +
