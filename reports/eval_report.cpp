@@ -126,11 +126,14 @@ std::string FormatTable3Text(const std::vector<EvalRow>& rows) {
 std::string FormatTable3Markdown(const std::vector<EvalRow>& rows, const EvalMeta& meta) {
   const Grid g = MakeGrid(rows);
   std::string out = "# Transport performance (paper Table III shape)\n\n";
-  out += "- command: `" + meta.command + "`\n";
+  // Every name a user gave (command, scenarios, policy files in the column labels, reasons)
+  // goes through MarkdownText or MarkdownCode: a '|' would add a column, a tag would render.
+  out += "- command: " + MarkdownCode(meta.command) + "\n";
   out += "- episodes per cell: " + std::to_string(meta.episodes) + ", seed " +
-         std::to_string(meta.seed) + ", date " + meta.date_utc + "\n";
-  out += "- build: " + meta.producer.tool + ", commit " + meta.producer.commit + ", " +
-         meta.producer.build_type + "; CPU " + meta.producer.cpu + "\n";
+         std::to_string(meta.seed) + ", date " + MarkdownText(meta.date_utc) + "\n";
+  out += "- build: " + MarkdownText(meta.producer.tool) + ", commit " +
+         MarkdownText(meta.producer.commit) + ", " + MarkdownText(meta.producer.build_type) +
+         "; CPU " + MarkdownText(meta.producer.cpu) + "\n";
   long long fallbacks = 0;
   for (const EvalRow& r : rows) fallbacks += r.layout_fallbacks;
   out += "- layout fallbacks (episodes laid out from the reference layout): " +
@@ -138,7 +141,7 @@ std::string FormatTable3Markdown(const std::vector<EvalRow>& rows, const EvalMet
   out += "- cells: value [95 % interval]; COR: Student-t on the mean, TOCR: Wilson; T (s): "
          "completion time of the n episodes that delivered every transportable object\n\n";
   out += "| #L | #M | #H | #Robots | Metric |";
-  for (const std::string& t : g.teams) out += " " + t + " |";
+  for (const std::string& t : g.teams) out += " " + MarkdownText(t) + " |";
   out += "\n|---|---|---|---|---|";
   for (std::size_t i = 0; i < g.teams.size(); ++i) out += "---|";
   out += "\n";
@@ -156,7 +159,7 @@ std::string FormatTable3Markdown(const std::vector<EvalRow>& rows, const EvalMet
   const std::vector<std::string> notes = NotApplicableNotes(rows);
   if (!notes.empty()) {
     out += std::string("\n") + kNotApplicableCell + " not applicable:\n\n";
-    for (const std::string& n : notes) out += "- " + n + "\n";
+    for (const std::string& n : notes) out += "- " + MarkdownText(n) + "\n";
   }
   return out;
 }

@@ -1,5 +1,7 @@
 #include "reports/output.h"
 
+#include <algorithm>
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -91,6 +93,44 @@ std::string XmlEscape(std::string_view s, bool attribute) {
 }
 
 std::string HtmlEscape(std::string_view s) { return XmlEscape(s, /*attribute=*/true); }
+
+std::string MarkdownText(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (const char c : s) {
+    switch (c) {
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      case '\\': case '`': case '*': case '_': case '[': case ']': case '~': case '|':
+        out += '\\';
+        out += c;
+        break;
+      case '\n': case '\r': out += ' '; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string MarkdownCode(std::string_view s, bool in_table) {
+  std::string body;
+  std::size_t run = 0, longest = 0;
+  for (const char c : s) {
+    run = c == '`' ? run + 1 : 0;
+    longest = std::max(longest, run);
+    if (c == '\n' || c == '\r') {
+      body += ' ';
+    } else if (c == '|' && in_table) {
+      body += "\\|";
+    } else {
+      body += c;
+    }
+  }
+  const std::string fence(longest + 1, '`');
+  const bool pad = !body.empty() && (body.front() == '`' || body.back() == '`');
+  return fence + (pad ? " " : "") + body + (pad ? " " : "") + fence;
+}
 
 std::string Pad(std::string_view s, std::size_t width, bool left) {
   std::string out(s);

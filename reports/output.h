@@ -39,6 +39,17 @@ std::string XmlEscape(std::string_view s, bool attribute = false);
 /// XmlEscape for HTML text and double-quoted attribute values.
 std::string HtmlEscape(std::string_view s);
 
+/// Text for Markdown (report.md): a name or message a user gave, shown as itself wherever it
+/// stands, a table cell included. HTML's markup characters become entities (&lt; &gt; &amp;:
+/// no raw tag reaches a renderer), the characters that start Markdown's inline constructs and
+/// table cells are backslash-escaped (\ ` * _ [ ] ~ |), and line breaks become spaces.
+std::string MarkdownText(std::string_view s);
+/// `s` as a Markdown code span (for commands and file names): fenced with one more backtick
+/// than its longest run of backticks (padded with spaces where it starts or ends with one),
+/// line breaks as spaces, and `|` as `\|` when `in_table` (GFM tables split cells on a bare
+/// pipe even inside code spans, and show "\|" there as "|").
+std::string MarkdownCode(std::string_view s, bool in_table = false);
+
 /// `s` padded with spaces on the right (left = false) or left to at least `width` bytes.
 std::string Pad(std::string_view s, std::size_t width, bool left = false);
 /// printf("%.*f") as a string.

@@ -30,20 +30,8 @@ std::string Count(long long n, const std::string& what) {
   return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
 }
 
-/// Text for a Markdown table cell: pipes escaped, line breaks as spaces.
-std::string MarkdownEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '|') {
-      out += "\\|";
-    } else if (c == '\n' || c == '\r') {
-      out += ' ';
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
+/// Text for report.md (reports/output.h: markup, Markdown and table pipes escaped).
+std::string MarkdownEscape(const std::string& s) { return MarkdownText(s); }
 
 const char* ClassLabel(const std::string& c) {
   return c == "light" ? "L" : c == "medium" ? "M" : c == "heavy" ? "H" : "?";
@@ -574,8 +562,9 @@ std::string ReportToJson(const ReportInputs& in, const Verdict& verdict) {
 std::string ReportToMarkdown(const ReportInputs& in, const Verdict& verdict) {
   std::ostringstream out;
   out << "# TIHDP audit report\n\n";
-  out << "Audited team: **" << in.candidate << "**. Generated " << in.meta.generated_utc << " by `"
-      << in.meta.command << "` (" << in.meta.tool_version << "), " << in.meta.episodes
+  out << "Audited team: **" << MarkdownEscape(in.candidate) << "**. Generated "
+      << MarkdownEscape(in.meta.generated_utc) << " by " << MarkdownCode(in.meta.command) << " ("
+      << MarkdownEscape(in.meta.tool_version) << "), " << in.meta.episodes
       << " episodes per scenario and team, seed " << in.meta.seed << ".\n\n";
   out << "## Verdict: " << (verdict.pass ? "PASS" : "FAIL") << "\n\n";
   out << "| gate | verdict | what was found |\n|---|---|---|\n";
@@ -594,14 +583,14 @@ std::string ReportToMarkdown(const ReportInputs& in, const Verdict& verdict) {
   out << "## Optimality gap\n\n| scenario | team | decisions optimal | robots agreeing |\n|---|---|---|---|\n";
   for (const ReportCell& c : in.cells) {
     if (!c.gap) continue;
-    out << "| " << c.gap->scenario << " | " << MarkdownEscape(c.row.Column()) << " | "
+    out << "| " << MarkdownEscape(c.gap->scenario) << " | " << MarkdownEscape(c.row.Column()) << " | "
         << Fixed(100 * c.gap->summary.optimal_rate, 1) << " % | "
         << Fixed(100 * c.gap->summary.agreement_rate, 1) << " % |\n";
   }
   out << "\n## Collisions and specifications\n\n| scenario | team | collision events (warning / critical) | specification violations |\n|---|---|---|---|\n";
   for (const ReportCell& c : in.cells) {
     if (!c.collisions && !c.specs) continue;
-    out << "| " << c.row.scenario << " | " << MarkdownEscape(c.row.Column()) << " | "
+    out << "| " << MarkdownEscape(c.row.scenario) << " | " << MarkdownEscape(c.row.Column()) << " | "
         << (c.collisions ? std::to_string(c.collisions->summary.by_severity[1]) + " / " +
                                std::to_string(c.collisions->summary.by_severity[2])
                          : std::string("–"))
@@ -609,14 +598,15 @@ std::string ReportToMarkdown(const ReportInputs& in, const Verdict& verdict) {
   }
   for (const ReportFalsification& f : in.falsification) {
     const auto& r = f.report;
-    out << "\n## Falsification of " << r.spec << " on " << r.scenario << "\n\n";
+    out << "\n## Falsification of " << MarkdownEscape(r.spec) << " on " << MarkdownEscape(r.scenario)
+        << "\n\n";
     for (const auto* s : {r.optimizer ? &*r.optimizer : nullptr, r.random ? &*r.random : nullptr}) {
       if (s == nullptr) continue;
-      out << "- " << s->method << ": " << s->rollouts << " rollouts, first violation "
+      out << "- " << MarkdownEscape(s->method) << ": " << s->rollouts << " rollouts, first violation "
           << (s->first_violation ? "at rollout " + std::to_string(*s->first_violation) : "none")
           << ", lowest robustness " << Fixed(s->best_value, 4) << "\n";
     }
-    out << "- worst case: `" << f.worst_case_file << "` (robustness " << Fixed(r.worst_robustness, 4)
+    out << "- worst case: " << MarkdownCode(f.worst_case_file) << " (robustness " << Fixed(r.worst_robustness, 4)
         << ", replayed " << Fixed(r.replay_robustness, 4) << ")\n";
   }
   return out.str();

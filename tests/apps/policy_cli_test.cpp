@@ -29,6 +29,12 @@ using tihdp_testing::RunTihdp;
 
 constexpr const char* kDash = "\u2013";
 
+// `s` as report.md shows it (reports::MarkdownText): the test paths' underscores escaped.
+std::string Md(std::string s) {
+  for (std::size_t i = s.find('_'); i != std::string::npos; i = s.find('_', i + 2)) s.insert(i, "\\");
+  return s;
+}
+
 std::string Read(const std::string& path) {
   std::ifstream in(path);
   std::ostringstream s;
@@ -108,7 +114,7 @@ TEST_F(PolicyCliTest, EvalPrintsThePolicyBesideAScriptedTeam) {
   EXPECT_FALSE(learned[0].contains("not_applicable"));
   EXPECT_THAT(learned[0].at("team_spec").get<std::string>(),
               HasSubstr("k_phi 0.15, communication on) from " + TihdpPolicy()));
-  EXPECT_THAT(Read(out + "/report.md"), HasSubstr("| greedy | " + label + " |"));
+  EXPECT_THAT(Read(out + "/report.md"), HasSubstr("| greedy | " + Md(label) + " |"));
 }
 
 TEST_F(PolicyCliTest, GlobalPolicyOnAnotherNOrMIsADashWithItsReason) {
@@ -145,7 +151,7 @@ TEST_F(PolicyCliTest, GlobalPolicyOnAnotherNOrMIsADashWithItsReason) {
 
   const std::string md = Read(out + "/report.md");
   EXPECT_THAT(md, HasSubstr("| " + std::string(kDash) + " |"));
-  EXPECT_THAT(md, HasSubstr("- " + label + " on eval_3L1M1H_3R: " + reason));
+  EXPECT_THAT(md, HasSubstr("- " + Md(label + " on eval_3L1M1H_3R: " + reason)));
   EXPECT_THAT(Read(out + "/report.html"), HasSubstr("title=\"not applicable: two-layered"));
 }
 

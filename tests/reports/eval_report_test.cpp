@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 namespace reports {
 namespace {
@@ -117,6 +118,40 @@ std::vector<EvalRow> RowsWithPolicy() {
   na.not_applicable = "two-layered-global policy trained on N = 3 robots and M = 4 objects";
   rows.push_back(na);  // s2: greedy, learned (n/a)
   return rows;
+}
+
+// A policy path is a user's text: in report.md a tag in it must not reach the renderer and a
+// '|' must not add a column (report.html escapes it already).
+TEST(EvalReportTest, MarkdownEscapesEveryUserGivenName) {
+  for (const std::string file : {"<img src=x onerror=alert(1)>", "a|b.pt"}) {
+    SCOPED_TRACE(file);
+    std::vector<EvalRow> rows = RowsWithPolicy();
+    for (EvalRow& r : rows) {
+      if (r.team != "learned") continue;
+      r.label = "global (" + file + ")";
+      r.policy_file = file;
+    }
+    const EvalMeta meta{"tihdp eval --policy '" + file + "'", 1, 128, "d", {}};
+    const std::string md = FormatTable3Markdown(rows, meta);
+    // Only the command's code span holds the tag (a code span shows it as text).
+    const std::string command = "- command: `tihdp eval --policy '" + file + "'`\n";
+    ASSERT_THAT(md, HasSubstr(command));
+    std::string outside = md;
+    outside.erase(outside.find(command), command.size());
+    EXPECT_THAT(outside, Not(HasSubstr("<img")));
+    // Every table line has the header's number of unescaped pipes.
+    std::istringstream lines(md);
+    std::size_t header_pipes = 0;
+    for (std::string line; std::getline(lines, line);) {
+      if (line.empty() || line[0] != '|') continue;
+      std::size_t pipes = 0;
+      for (std::size_t i = 0; i < line.size(); ++i) pipes += line[i] == '|' && (i == 0 || line[i - 1] != '\\');
+      if (header_pipes == 0) header_pipes = pipes;
+      EXPECT_EQ(pipes, header_pipes) << line;
+    }
+    EXPECT_EQ(header_pipes, 5u + 3u + 1u);  // 5 fixed columns, 3 teams
+    EXPECT_THAT(md, HasSubstr("| global (" + std::string(file[0] == '<' ? "&lt;img src=x onerror=alert(1)&gt;" : "a\\|b.pt") + ") |"));
+  }
 }
 
 TEST(EvalReportTest, TextTableShowsLearnedColumnsAndNotApplicableCells) {

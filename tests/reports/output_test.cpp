@@ -14,6 +14,24 @@ namespace {
 
 using ::testing::HasSubstr;
 
+TEST(MarkdownText, EscapesMarkupMarkdownAndPipes) {
+  EXPECT_EQ(MarkdownText("<img src=x onerror=alert(1)>"), "&lt;img src=x onerror=alert(1)&gt;");
+  EXPECT_EQ(MarkdownText("a|b"), "a\\|b");
+  EXPECT_EQ(MarkdownText("runs/_x_/p.pt"), "runs/\\_x\\_/p.pt");
+  EXPECT_EQ(MarkdownText("*[a](b)* `c` ~d~ \\ &"), "\\*\\[a\\](b)\\* \\`c\\` \\~d\\~ \\\\ &amp;");
+  EXPECT_EQ(MarkdownText("two\nlines"), "two lines");
+  EXPECT_EQ(MarkdownText("plain text 0.5 (ok)"), "plain text 0.5 (ok)");
+}
+
+TEST(MarkdownCode, FencesLongerThanTheTextsBackticks) {
+  EXPECT_EQ(MarkdownCode("tihdp eval -s a"), "`tihdp eval -s a`");
+  EXPECT_EQ(MarkdownCode("a ` b"), "``a ` b``");
+  EXPECT_EQ(MarkdownCode("`x``"), "``` `x`` ```");
+  EXPECT_EQ(MarkdownCode("<img src=x>"), "`<img src=x>`");  // code spans show tags as text
+  EXPECT_EQ(MarkdownCode("a|b"), "`a|b`");
+  EXPECT_EQ(MarkdownCode("a|b", /*in_table=*/true), "`a\\|b`");
+}
+
 std::filesystem::path Scratch(const std::string& name) {
   const auto p = std::filesystem::temp_directory_path() /
                  ("tihdp_output_test_" + name + "_" + std::to_string(::getpid()));

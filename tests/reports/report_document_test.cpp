@@ -8,14 +8,17 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
+#include "reports/output.h"
 #include "reports/report_html.h"
 
 namespace reports {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using json = nlohmann::json;
 
 /// Two cells, the candidate's clean on every gate, plus the proofs in their expected state.
@@ -199,6 +202,48 @@ TEST(ReportMarkdown, NamesTheVerdictAndEscapesCells) {
   const std::string md = ReportToMarkdown(in, ComputeVerdict(in));
   EXPECT_THAT(md, HasSubstr("## Verdict: FAIL"));
   EXPECT_THAT(md, HasSubstr("| collisions | **fail** | a\\|b: 1 warning"));
+}
+
+// `text` without its single-backtick code spans.
+std::string WithoutCodeSpans(const std::string& text) {
+  std::string out;
+  bool in_code = false;
+  for (const char c : text) {
+    if (c == '`') {
+      in_code = !in_code;
+    } else if (!in_code) {
+      out += c;
+    }
+  }
+  return out;
+}
+
+// The audited team's label carries a policy path: in report.md it is text, whatever it holds.
+TEST(ReportMarkdown, EscapesUserGivenNamesEverywhere) {
+  for (const std::string name : {"tihdp (<img src=x onerror=alert(1)>)", "tihdp (a|b.pt)"}) {
+    SCOPED_TRACE(name);
+    ReportInputs in = Clean();
+    in.candidate = name;
+    in.teams[1] = name;
+    in.cells[1].row.label = name;
+    in.cells[1].row.team = "learned";
+    in.cells[0].row.scenario = in.cells[1].row.scenario = "s_<b>|x";
+    in.meta.command = "tihdp report --policy '" + name + "'";
+    const std::string md = ReportToMarkdown(in, ComputeVerdict(in));
+    // Only the command's code spans hold the tag (a code span shows it as text).
+    EXPECT_THAT(WithoutCodeSpans(md), Not(HasSubstr("<img")));
+    EXPECT_THAT(md, Not(HasSubstr("<b>")));
+    std::istringstream lines(md);
+    for (std::string line; std::getline(lines, line);) {
+      // No line outside a code span holds a raw tag; every table row has its header's cells.
+      if (line.rfind("| ", 0) != 0 || line.find("---") != std::string::npos) continue;
+      std::size_t pipes = 0;
+      for (std::size_t i = 0; i < line.size(); ++i) pipes += line[i] == '|' && (i == 0 || line[i - 1] != '\\');
+      EXPECT_TRUE(pipes == 4 || pipes == 5 || pipes == 6 + in.teams.size()) << line;
+    }
+    EXPECT_THAT(md, HasSubstr("Audited team: **" + MarkdownText(name) + "**"));
+    EXPECT_THAT(md, HasSubstr("| s\\_&lt;b&gt;\\|x | "));
+  }
 }
 
 TEST(TrainingLog, ReadsTheCurveAndNamesBadLines) {
