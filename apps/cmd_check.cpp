@@ -176,12 +176,14 @@ void AddCheckCommand(CLI::App& app, const std::string& command_line, int* exit_c
   cmd->add_option("files", args->files, "Rollout files (JSON Lines, sim/rollout_format.md)");
   cmd->add_option("-t,--team", args->team,
                   "Check fresh rollouts of this team (default greedy when --scenario is given "
-                  "without --policy)");
+                  "without --policy)")
+      ->delimiter(',');  // "-t a,b" is two teams, as "-t a -t b" (at most 1)
   AddPolicyOption(cmd, args->policies,
                   "Check fresh rollouts of this trained policy file too (repeatable or a comma "
                   "list); a policy that cannot run on the scenario is bad input");
   cmd->add_option("-s,--scenario", args->scenario,
-                  "Scenario name or YAML file of the fresh rollouts (default train)");
+                  "Scenario name or YAML file of the fresh rollouts (default train)")
+      ->delimiter(',');  // "-s a,b" is two scenarios, as "-s a -s b" (at most 1)
   cmd->add_option("-n,--episodes", args->episodes, "Fresh episodes to run")
       ->transform(DecimalInRange(1, 1000000))
       ->capture_default_str();

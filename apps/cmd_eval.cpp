@@ -157,8 +157,10 @@ void AddEvalCommand(CLI::App& app, const std::string& command_line, int* exit_co
   CLI::App* cmd = app.add_subcommand(
       "eval", "Evaluate teams on scenarios: COR and TOCR with 95% intervals (paper Table III)");
   cmd->add_option("-s,--scenario", args->scenarios,
-                  "Scenario names or YAML files (repeatable; default: the paper's four "
-                  "evaluation scenarios)");
+                  "Scenario names or YAML files (repeatable or a comma list; default: the "
+                  "paper's four evaluation scenarios)")
+      ->allow_extra_args(false)
+      ->delimiter(',');
   CLI::Option* team = cmd->add_option("-t,--team", args->teams,
                                       "Teams to evaluate (repeatable or a comma list; the "
                                       "default runs only when no --policy is given)")

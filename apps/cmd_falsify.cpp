@@ -167,11 +167,13 @@ void AddFalsifyCommand(CLI::App& app, const std::string& command_line, int* exit
       "Exit codes: 0 no violation found within the budget, 1 a violation found (or a run that "
       "stopped), 2 bad input.");
   cmd->add_option("-t,--team", args->in.teams, "The team (default greedy unless --policy)")
-      ->allow_extra_args(false);
+      ->allow_extra_args(false)
+      ->delimiter(',');
   AddPolicyOption(cmd, args->in.policies, "A trained policy file instead of --team");
   cmd->add_option("-s,--scenario", args->in.scenarios,
                   "Scenario (name or YAML file; default eval_2L1M1H_3R)")
-      ->allow_extra_args(false);
+      ->allow_extra_args(false)
+      ->delimiter(',');
   cmd->add_option("--specs", args->specs, "Specification file, or 'default'")->capture_default_str();
   cmd->add_option("--spec", args->spec, "The specification to falsify (its name in --specs)")
       ->capture_default_str();

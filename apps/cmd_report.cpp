@@ -326,8 +326,10 @@ void AddReportCommand(CLI::App& app, const std::string& command_line, int* exit_
       "  tihdp report\n"
       "  tihdp report --team oracle -s eval_2L1M1H_3R -n 32 --out out/oracle-report\n"
       "Exit codes: 0 every gate passed, 1 a gate failed or a run stopped, 2 bad input.");
-  cmd->add_option("--policy", args->policy, "The audited team: a trained policy file");
-  cmd->add_option("-t,--team", args->team, "The audited team: a scripted team");
+  // One audited team; "a,b" is two, as "--team a --team b" is (both refused: at most 1).
+  cmd->add_option("--policy", args->policy, "The audited team: a trained policy file")
+      ->delimiter(',');
+  cmd->add_option("-t,--team", args->team, "The audited team: a scripted team")->delimiter(',');
   cmd->add_option("--baselines", args->baselines, "Teams run beside it for context ('' for none)")
       ->delimiter(',')
       ->capture_default_str();

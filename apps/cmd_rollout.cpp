@@ -115,9 +115,10 @@ void AddRolloutCommand(CLI::App& app, const std::string&, int* exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "rollout", "Run episodes of a team on a scenario and record every step to a JSONL file");
   cmd->add_option("-s,--scenario", args->scenario, "Scenario name or YAML file")
+      ->delimiter(',')  // "-s a,b" is two scenarios, as "-s a -s b" (at most 1)
       ->capture_default_str();
   CLI::Option* team =
-      cmd->add_option("-t,--team", args->team, "Team policy")->capture_default_str();
+      cmd->add_option("-t,--team", args->team, "Team policy")->delimiter(',')->capture_default_str();
   AddPolicyOption(cmd, args->policies,
                   "Record the learned team of this trained policy file instead of -t (the "
                   "header records team 'learned' and the file)");

@@ -475,6 +475,7 @@ void AddTrainCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("-m,--method", args->method, "Method: " + MethodNames())->capture_default_str();
   cmd->add_option("-s,--scenario", args->scenario,
                   "Scenario name or YAML file to train on (on --resume: must be the run's)")
+      ->delimiter(',')  // "-s a,b" is two scenarios, as "-s a -s b" (at most 1)
       ->capture_default_str();
   cmd->add_option("-o,--out", args->out,
                   "Run folder, e.g. runs/NAME: must not exist or be empty, unless --resume")

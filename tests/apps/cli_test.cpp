@@ -72,6 +72,54 @@ TEST(CliTest, OracleBeyondItsRobotsIsNotApplicable) {
   }
 }
 
+// -s, -t and --policy take both forms in every subcommand: repeated, or a comma list. Where a
+// command takes several, both give the same run; where it takes one, "a,b" is two values, as
+// "-s a -s b" is (it was read as one scenario file named "a,b").
+TEST(CliTest, ScenarioTeamAndPolicyTakeARepeatOrACommaListEverywhere) {
+  const std::string dir = TempDir("lists");
+  const Result comma = RunTihdp("eval -q -n 1 -s train,eval_2L1M1H_3R -t greedy,random -o " + dir + "/a");
+  const Result repeat =
+      RunTihdp("eval -q -n 1 -s train -s eval_2L1M1H_3R -t greedy -t random -o " + dir + "/b");
+  ASSERT_EQ(comma.exit_code, 0) << comma.output;
+  ASSERT_EQ(repeat.exit_code, 0) << repeat.output;
+  const nlohmann::json a = tihdp_testing::ReadJson(dir + "/a/results.json");
+  const nlohmann::json b = tihdp_testing::ReadJson(dir + "/b/results.json");
+  ASSERT_EQ(a.at("rows").size(), 4u);
+  nlohmann::json ra = a.at("rows"), rb = b.at("rows");
+  for (nlohmann::json* rows : {&ra, &rb}) {
+    for (nlohmann::json& r : *rows) r.erase("wall_seconds");
+  }
+  EXPECT_EQ(ra, rb);
+
+  const struct {
+    std::string comma, repeat;
+  } single[] = {
+      {"check -q -n 1 -s train,eval_2L1M1H_3R", "check -q -n 1 -s train -s eval_2L1M1H_3R"},
+      {"check -q -n 1 -s train -t greedy,random", "check -q -n 1 -s train -t greedy -t random"},
+      {"rollout -q -n 1 -s train,train -o " + dir + "/r.jsonl",
+       "rollout -q -n 1 -s train -s train -o " + dir + "/r.jsonl"},
+      {"rollout -q -n 1 -t greedy,random -o " + dir + "/r.jsonl",
+       "rollout -q -n 1 -t greedy -t random -o " + dir + "/r.jsonl"},
+      {"falsify -s eval_2L1M1H_3R,train --budget 1", "falsify -s eval_2L1M1H_3R -s train --budget 1"},
+      {"falsify -t greedy,random --budget 1", "falsify -t greedy -t random --budget 1"},
+      {"report -q -t greedy,random --out " + dir + "/rep",
+       "report -q -t greedy -t random --out " + dir + "/rep"},
+      {"report -q --policy a.pt,b.pt --out " + dir + "/rep",
+       "report -q --policy a.pt --policy b.pt --out " + dir + "/rep"},
+      {"train -s train,train --out " + dir + "/run", "train -s train -s train --out " + dir + "/run"},
+  };
+  for (const auto& c : single) {
+    SCOPED_TRACE(c.comma);
+    const Result x = RunTihdp(c.comma);
+    const Result y = RunTihdp(c.repeat);
+    EXPECT_EQ(x.exit_code, 2) << x.output;
+    EXPECT_EQ(x.output, y.output);
+    EXPECT_THAT(x.output, ::testing::Not(HasSubstr("no such file")));
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir + "/r.jsonl"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/run"));
+}
+
 TEST(CliTest, BadInputGetsExitCodeTwoAndAClearMessage) {
   const std::string dir = TempDir("bad");
   const std::string bad = dir + "/bad.yaml";
