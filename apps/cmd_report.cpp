@@ -122,6 +122,19 @@ int RunReport(ReportArgs& a) {
     teams.push_back({*spec, a.team, "", true, std::nullopt});
   }
   const Team& candidate = teams.back();
+  // A candidate policy that cannot run on a scenario is bad input before any episode (exit 2),
+  // as in check, audit and falsify: an audit of a team that did not run proves nothing.
+  if (candidate.policy) {
+    for (const model::Model& m : models) {
+      const std::optional<std::string> why = PolicyApplicability(*candidate.policy, m, kPrefix);
+      if (!why) return 2;
+      if (!why->empty()) {
+        std::fprintf(stderr, "%spolicy file '%s' cannot run on scenario %s: %s\n", kPrefix,
+                     candidate.spec.policy_file.c_str(), m.spec.name.c_str(), why->c_str());
+        return 2;
+      }
+    }
+  }
   analysis::specifications::SpecificationSet specs;
   try {
     specs = analysis::specifications::LoadSpecifications(a.specs);
@@ -175,7 +188,6 @@ int RunReport(ReportArgs& a) {
   }
 
   const InterruptGuard interrupt;
-  // A candidate that cannot run on a scenario is found before its first episode (exit 2).
   std::optional<int> not_applicable;
   const std::optional<int> failed = GuardRun(kPrefix, [&] {
     for (std::size_t mi = 0; mi < models.size(); ++mi) {

@@ -171,6 +171,13 @@ TEST_F(PolicyCliTest, JunkPolicyFileIsBadInputBeforeAnyEpisode) {
       RunTihdp("eval -q -n 2 -s " + scenario_ + " --policy " + dir_ + "/none.pt -o " + out);
   EXPECT_EQ(missing.exit_code, 2) << missing.output;
   EXPECT_THAT(missing.output, HasSubstr("policy file '" + dir_ + "/none.pt': no such file"));
+  // A run folder given for its policy is a directory, not a missing file.
+  const Result folder =
+      RunTihdp("eval -q -n 2 -s " + scenario_ + " --policy " + dir_ + "/run-tihdp -o " + out);
+  EXPECT_EQ(folder.exit_code, 2) << folder.output;
+  EXPECT_THAT(folder.output, HasSubstr("policy file '" + dir_ + "/run-tihdp': is a directory, "
+                                       "not a file (a run folder? its policy is " + dir_ +
+                                       "/run-tihdp/policy.pt)"));
 
   const Result c = RunTihdp("check -q -n 1 -s " + scenario_ + " --policy " + junk);
   EXPECT_EQ(c.exit_code, 2) << c.output;
@@ -180,6 +187,22 @@ TEST_F(PolicyCliTest, JunkPolicyFileIsBadInputBeforeAnyEpisode) {
   EXPECT_EQ(ro.exit_code, 2) << ro.output;
   EXPECT_THAT(ro.output, HasSubstr("tihdp rollout: policy file '" + junk + "': "));
   EXPECT_FALSE(fs::exists(dir_ + "/junk.jsonl"));
+}
+
+// A candidate that cannot run on a scenario is bad input in report as in check (exit 2, the
+// reason), before any episode; report exited 1 after running the baselines.
+TEST_F(PolicyCliTest, ReportRefusesACandidateThatCannotRunOnAScenario) {
+  const std::string out = dir_ + "/report-global";
+  const Result r = RunTihdp("report -s " + scenario_ + ",eval_3L1M1H_3R -n 1 --baselines greedy "
+                            "--falsify-budget 0 --policy " + GlobalPolicy() + " --out " + out);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("tihdp report: policy file '" + GlobalPolicy() +
+                                  "' cannot run on scenario eval_3L1M1H_3R: two-layered-global "
+                                  "policy trained on N = 3 robots and M = 4 objects"));
+  EXPECT_THAT(r.output, Not(HasSubstr("/ greedy")));  // no episode ran
+  EXPECT_FALSE(fs::exists(out + "/report.json"));
+  const Result c = RunTihdp("check -q -n 1 -s eval_3L1M1H_3R --policy " + GlobalPolicy());
+  EXPECT_EQ(c.exit_code, r.exit_code);
 }
 
 TEST_F(PolicyCliTest, PriorityFlagsApplyToTheLearnedTeam) {

@@ -214,6 +214,10 @@ void CheckShapes(const PolicyInfo& info, const std::string& what) {
 torch::serialize::InputArchive OpenPolicyArchive(const std::filesystem::path& path,
                                                  const std::string& what, PolicyInfo& info) {
   std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw std::runtime_error(what + ": is a directory, not a file (a run folder? its policy is " +
+                             (path / "policy.pt").string() + ")");
+  }
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw std::runtime_error(what + ": no such file");
   }
