@@ -212,7 +212,7 @@
       },
       layer: [
         { name: "cor_interval", mark: { type: "rule", strokeWidth: 2.5 },
-          encoding: { x: { field: "lo", type: "quantitative", scale: { domain: [0, 1] }, axis: { format: ".1f" }, title: "COR (share of transportable objects delivered)" }, x2: { field: "hi" } } },
+          encoding: { x: { field: "lo", type: "quantitative", scale: { domain: [0, 1] }, axis: { values: [0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1], format: ".1f" }, title: "COR (share of transportable objects delivered)" }, x2: { field: "hi" } } },
         { name: "cor_mean", mark: { type: "point", filled: true, size: 55, opacity: 1 },
           encoding: { x: { field: "mean", type: "quantitative" } } },
       ],
@@ -265,7 +265,7 @@
       label: labelOf[f.object] || "?", t_next: next[f.t] }));
     sec.append(el("h3", {}, `${tr.scenario} · ${tr.team} · episode ${tr.episode}`),
       el("p", { class: "note" }, `${tr.num_robots ?? "?"} robots, ${tr.num_objects ?? objs.length} objects (L/M/H = light/medium/heavy), ` +
-        `${tr.steps ?? "?"} steps of ${dt} s, ${ts.length} frames drawn; arena ±${h} m.`));
+        `${tr.steps ?? "?"} steps of ${+dt.toPrecision(6)} s, ${ts.length} frames drawn; arena ±${h} m.`));
     if (!rf.length && !of.length) return notRun(sec, "trajectory-" + k, "no frames in this trajectory");
     // (a) paths in time windows
     const tMax = Math.max(...rf.concat(of).map((f) => f.time_s));

@@ -143,6 +143,30 @@ for (const n of state.views) {
   }
 }
 
+// Axis labels are distinct ("0.0 0.1 0.1 0.1 0.2" read as a broken axis), and the trajectory
+// captions print the control step as a person writes it (a float's 0.10000000149011612 as 0.1).
+for (const n of state.views) {
+  const labels = await page.evaluate((name) => {
+    const axes = [];
+    (function walk(node, axis) {
+      if (!node) return;
+      if (node.role === "axis") axis = [];
+      if (node.role === "axis-label" && axis) for (const it of node.items || []) axis.push(String(it.text));
+      for (const it of node.items || []) for (const c of it.items || []) walk(c, axis);
+      if (node.role === "axis" && axis) axes.push(axis);
+    })(window.__tihdpReport.charts[name].scenegraph().root, null);
+    return axes;
+  }, n);
+  for (const axis of labels) {
+    await check(new Set(axis).size === axis.length, `chart "${n}": an axis repeats tick labels: ${axis.join(" ")}`);
+  }
+}
+const captions = await page.evaluate(() => [...document.querySelectorAll("p.note")].map((p) => p.textContent).filter((t) => / steps of /.test(t)));
+await check(captions.length === (d.trajectories || []).filter((t) => nonEmpty(t.robot_frames)).length,
+  `${captions.length} trajectory caption(s) with "steps of"`);
+for (const c of captions) await check(!/steps of [0-9.]{9,} s/.test(c), `trajectory caption prints a float as a double: ${c}`);
+await check(captions.some((c) => / steps of 0\.1 s/.test(c)), `no caption reads "steps of 0.1 s": ${captions.join(" | ")}`);
+
 // Fig. 5 panels: each time window draws its own frames (not one window's data in every panel).
 for (const n of state.views.filter((v) => v.startsWith("traj-paths-"))) {
   const ends = await page.evaluate((name) => {
