@@ -1,7 +1,7 @@
 #pragma once
 // One description of a team, from the command line to the rollout header (MuJoCo's mjSpec for
-// teams): which team, its seed, its priority-layer settings, and (for learned teams) the policy
-// file it runs, loaded once (TeamSpec::policy) and shared by every team built from the spec. A spec is validated once (ValidateTeamSpec), built
+// teams): which team, its seed, its priority-layer settings, and (for the learned policies of
+// the next issues) the policy file it loads. A spec is validated once (ValidateTeamSpec), built
 // into a team once (MakeTeam), and recorded whole in every rollout it produces (ToRolloutTeam),
 // so that a file tells exactly which team acted, a `--no-com` run included.
 //
