@@ -32,10 +32,9 @@ struct TeamSpec {
   /// (0, 1) (Table II: 0.1), communication on/off. Validated for every team: a bad --k-phi is
   /// an error whatever the team.
   PriorityConfig priority;
-  /// The trained policy file of a learned team, as given (the name rollouts record); empty for
-  /// scripted teams.
+  /// A trained policy to load (learned teams); empty for scripted teams.
   std::string policy_file;
-  /// That file, loaded once (policy::LoadPolicy): MakeTeam builds from it and does not open the
+  /// policy_file (as given: the name rollouts record), loaded once (policy::LoadPolicy): MakeTeam builds from it and does not open the
   /// file again. Null: MakeTeam loads `policy_file` itself (once per team built). Set only
   /// together with policy_file, to the policy loaded from it.
   std::shared_ptr<const LoadedPolicy> policy;
