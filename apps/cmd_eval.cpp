@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 
+#include "analysis/optimality/teams.h"
 #include "analysis/run/runner.h"
 #include "apps/commands.h"
 #include "apps/interrupt.h"
@@ -62,7 +63,13 @@ int RunEval(const EvalArgs& a) {
     for (const std::string& t : a.teams) {
       std::optional<policy::TeamSpec> spec = MakeTeamSpec(a.team_args, t, a.seed, kPrefix);
       if (!spec) return 2;
-      columns.push_back({*spec, "", "", {}});
+      Column c{*spec, "", "", {}};
+      // A team that cannot run on a scenario (the oracle beyond its plan's robots) is a "–"
+      // cell with its reason, known before any episode.
+      for (const model::Model& m : models) {
+        c.not_applicable.push_back(analysis::optimality::NotApplicable(t, m));
+      }
+      columns.push_back(std::move(c));
     }
   }
   for (const std::string& file : a.policies) {
@@ -150,8 +157,10 @@ void AddEvalCommand(CLI::App& app, const std::string& command_line, int* exit_co
   CLI::App* cmd = app.add_subcommand(
       "eval", "Evaluate teams on scenarios: COR and TOCR with 95% intervals (paper Table III)");
   cmd->add_option("-s,--scenario", args->scenarios,
-                  "Scenario names or YAML files (repeatable; default: the paper's four "
-                  "evaluation scenarios)");
+                  "Scenario names or YAML files (repeatable or a comma list; default: the "
+                  "paper's four evaluation scenarios)")
+      ->allow_extra_args(false)
+      ->delimiter(',');
   CLI::Option* team = cmd->add_option("-t,--team", args->teams,
                                       "Teams to evaluate (repeatable or a comma list; the "
                                       "default runs only when no --policy is given)")

@@ -17,6 +17,7 @@
 #include "analysis/falsification/falsifier.h"
 #include "analysis/monitors/monitors.h"
 #include "analysis/optimality/gap.h"
+#include "analysis/optimality/teams.h"
 #include "analysis/proofs/priority_proofs.h"
 #include "analysis/run/drive.h"
 #include "analysis/trace/observers.h"
@@ -102,6 +103,8 @@ int RunReport(ReportArgs& a) {
     std::fprintf(stderr, "%sgive at least one scenario\n", kPrefix);
     return 2;
   }
+  // --baselines '' (the help's "for none") arrives as one empty name.
+  std::erase_if(a.baselines, [](const std::string& b) { return b.empty(); });
   std::vector<Team> teams;
   for (const std::string& b : a.baselines) {
     std::optional<policy::TeamSpec> spec = MakeTeamSpec(a.team_args, b, a.seed, kPrefix);
@@ -120,6 +123,19 @@ int RunReport(ReportArgs& a) {
     teams.push_back({*spec, a.team, "", true, std::nullopt});
   }
   const Team& candidate = teams.back();
+  // A candidate policy that cannot run on a scenario is bad input before any episode (exit 2),
+  // as in check, audit and falsify: an audit of a team that did not run proves nothing.
+  if (candidate.policy) {
+    for (const model::Model& m : models) {
+      const std::optional<std::string> why = PolicyApplicability(*candidate.policy, m, kPrefix);
+      if (!why) return 2;
+      if (!why->empty()) {
+        std::fprintf(stderr, "%spolicy file '%s' cannot run on scenario %s: %s\n", kPrefix,
+                     candidate.spec.policy_file.c_str(), m.spec.name.c_str(), why->c_str());
+        return 2;
+      }
+    }
+  }
   analysis::specifications::SpecificationSet specs;
   try {
     specs = analysis::specifications::LoadSpecifications(a.specs);
@@ -173,7 +189,6 @@ int RunReport(ReportArgs& a) {
   }
 
   const InterruptGuard interrupt;
-  // A candidate that cannot run on a scenario is found before its first episode (exit 2).
   std::optional<int> not_applicable;
   const std::optional<int> failed = GuardRun(kPrefix, [&] {
     for (std::size_t mi = 0; mi < models.size(); ++mi) {
@@ -195,6 +210,11 @@ int RunReport(ReportArgs& a) {
             in.cells.push_back(std::move(cell));
             continue;
           }
+        } else if (std::string why = analysis::optimality::NotApplicable(t.spec.name, m);
+                   !why.empty()) {
+          row.not_applicable = std::move(why);  // the oracle beyond its plan's robots
+          in.cells.push_back(std::move(cell));
+          continue;
         }
         analysis::optimality::GapAnalyzer gap({});
         analysis::collisions::CollisionAuditor collisions({});
@@ -315,8 +335,10 @@ void AddReportCommand(CLI::App& app, const std::string& command_line, int* exit_
       "  tihdp report\n"
       "  tihdp report --team oracle -s eval_2L1M1H_3R -n 32 --out out/oracle-report\n"
       "Exit codes: 0 every gate passed, 1 a gate failed or a run stopped, 2 bad input.");
-  cmd->add_option("--policy", args->policy, "The audited team: a trained policy file");
-  cmd->add_option("-t,--team", args->team, "The audited team: a scripted team");
+  // One audited team; "a,b" is two, as "--team a --team b" is (both refused: at most 1).
+  cmd->add_option("--policy", args->policy, "The audited team: a trained policy file")
+      ->delimiter(',');
+  cmd->add_option("-t,--team", args->team, "The audited team: a scripted team")->delimiter(',');
   cmd->add_option("--baselines", args->baselines, "Teams run beside it for context ('' for none)")
       ->delimiter(',')
       ->capture_default_str();

@@ -21,6 +21,7 @@
 namespace policy {
 
 class TeamPolicy;
+class LoadedPolicy;  // policy/learned/loaded_policy.h
 
 struct TeamSpec {
   std::string name = "greedy";  ///< One of TeamNames().
@@ -33,6 +34,10 @@ struct TeamSpec {
   PriorityConfig priority;
   /// A trained policy to load (learned teams); empty for scripted teams.
   std::string policy_file;
+  /// policy_file (as given: the name rollouts record), loaded once (policy::LoadPolicy): MakeTeam builds from it and does not open the
+  /// file again. Null: MakeTeam loads `policy_file` itself (once per team built). Set only
+  /// together with policy_file, to the policy loaded from it.
+  std::shared_ptr<const LoadedPolicy> policy;
 };
 
 /// What the toolkit knows about a team name.
@@ -56,13 +61,15 @@ std::vector<std::string> TeamNames();
 const TeamKind* FindTeamKind(std::string_view name);
 
 /// Checks a spec: a known name, k_phi finite and in (0, 1), a policy file exactly when the team
-/// needs one.
+/// needs one, and a loaded policy (TeamSpec::policy) only from that file.
 /// @throws std::invalid_argument naming the field and the value, e.g.
 ///   "team 'oracle': unknown team (known: greedy, prioritized, random)" or
 ///   "k_phi = 1.5: must lie in (0, 1) (the priority layer's time constant, Table II)".
 void ValidateTeamSpec(const TeamSpec& spec);
 
-/// Builds the team of a spec for `model` and batches of at most `num_envs` environments.
+/// Builds the team of a spec for `model` and batches of at most `num_envs` environments. A
+/// learned team is built from spec.policy when it is set (no file is opened), else from
+/// spec.policy_file.
 /// @throws std::invalid_argument as ValidateTeamSpec, if num_envs < 1, or for a team that
 ///   knows weights (TeamKind::knows_weights: analysis::optimality::MakeAnyTeam builds those).
 std::unique_ptr<TeamPolicy> MakeTeam(const TeamSpec& spec, const model::Model& model,

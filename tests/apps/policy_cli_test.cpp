@@ -9,6 +9,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -27,6 +28,12 @@ using tihdp_testing::Result;
 using tihdp_testing::RunTihdp;
 
 constexpr const char* kDash = "\u2013";
+
+// `s` as report.md shows it (reports::MarkdownText): the test paths' underscores escaped.
+std::string Md(std::string s) {
+  for (std::size_t i = s.find('_'); i != std::string::npos; i = s.find('_', i + 2)) s.insert(i, "\\");
+  return s;
+}
 
 std::string Read(const std::string& path) {
   std::ifstream in(path);
@@ -107,7 +114,7 @@ TEST_F(PolicyCliTest, EvalPrintsThePolicyBesideAScriptedTeam) {
   EXPECT_FALSE(learned[0].contains("not_applicable"));
   EXPECT_THAT(learned[0].at("team_spec").get<std::string>(),
               HasSubstr("k_phi 0.15, communication on) from " + TihdpPolicy()));
-  EXPECT_THAT(Read(out + "/report.md"), HasSubstr("| greedy | " + label + " |"));
+  EXPECT_THAT(Read(out + "/report.md"), HasSubstr("| greedy | " + Md(label) + " |"));
 }
 
 TEST_F(PolicyCliTest, GlobalPolicyOnAnotherNOrMIsADashWithItsReason) {
@@ -144,7 +151,7 @@ TEST_F(PolicyCliTest, GlobalPolicyOnAnotherNOrMIsADashWithItsReason) {
 
   const std::string md = Read(out + "/report.md");
   EXPECT_THAT(md, HasSubstr("| " + std::string(kDash) + " |"));
-  EXPECT_THAT(md, HasSubstr("- " + label + " on eval_3L1M1H_3R: " + reason));
+  EXPECT_THAT(md, HasSubstr("- " + Md(label + " on eval_3L1M1H_3R: " + reason)));
   EXPECT_THAT(Read(out + "/report.html"), HasSubstr("title=\"not applicable: two-layered"));
 }
 
@@ -164,6 +171,13 @@ TEST_F(PolicyCliTest, JunkPolicyFileIsBadInputBeforeAnyEpisode) {
       RunTihdp("eval -q -n 2 -s " + scenario_ + " --policy " + dir_ + "/none.pt -o " + out);
   EXPECT_EQ(missing.exit_code, 2) << missing.output;
   EXPECT_THAT(missing.output, HasSubstr("policy file '" + dir_ + "/none.pt': no such file"));
+  // A run folder given for its policy is a directory, not a missing file.
+  const Result folder =
+      RunTihdp("eval -q -n 2 -s " + scenario_ + " --policy " + dir_ + "/run-tihdp -o " + out);
+  EXPECT_EQ(folder.exit_code, 2) << folder.output;
+  EXPECT_THAT(folder.output, HasSubstr("policy file '" + dir_ + "/run-tihdp': is a directory, "
+                                       "not a file (a run folder? its policy is " + dir_ +
+                                       "/run-tihdp/policy.pt)"));
 
   const Result c = RunTihdp("check -q -n 1 -s " + scenario_ + " --policy " + junk);
   EXPECT_EQ(c.exit_code, 2) << c.output;
@@ -173,6 +187,22 @@ TEST_F(PolicyCliTest, JunkPolicyFileIsBadInputBeforeAnyEpisode) {
   EXPECT_EQ(ro.exit_code, 2) << ro.output;
   EXPECT_THAT(ro.output, HasSubstr("tihdp rollout: policy file '" + junk + "': "));
   EXPECT_FALSE(fs::exists(dir_ + "/junk.jsonl"));
+}
+
+// A candidate that cannot run on a scenario is bad input in report as in check (exit 2, the
+// reason), before any episode; report exited 1 after running the baselines.
+TEST_F(PolicyCliTest, ReportRefusesACandidateThatCannotRunOnAScenario) {
+  const std::string out = dir_ + "/report-global";
+  const Result r = RunTihdp("report -s " + scenario_ + ",eval_3L1M1H_3R -n 1 --baselines greedy "
+                            "--falsify-budget 0 --policy " + GlobalPolicy() + " --out " + out);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("tihdp report: policy file '" + GlobalPolicy() +
+                                  "' cannot run on scenario eval_3L1M1H_3R: two-layered-global "
+                                  "policy trained on N = 3 robots and M = 4 objects"));
+  EXPECT_THAT(r.output, Not(HasSubstr("/ greedy")));  // no episode ran
+  EXPECT_FALSE(fs::exists(out + "/report.json"));
+  const Result c = RunTihdp("check -q -n 1 -s eval_3L1M1H_3R --policy " + GlobalPolicy());
+  EXPECT_EQ(c.exit_code, r.exit_code);
 }
 
 TEST_F(PolicyCliTest, PriorityFlagsApplyToTheLearnedTeam) {
@@ -232,5 +262,61 @@ TEST_F(PolicyCliTest, RolloutHeaderRecordsTheLearnedTeamAndItsFile) {
   EXPECT_EQ(both.exit_code, 2) << both.output;
   EXPECT_THAT(both.output, HasSubstr("give -t TEAM or one --policy FILE"));
 }
+
+#ifdef TIHDP_POISON_POLICY
+// A copy of `from` with one weight of `actor` replaced by `value` ("nan" or "inf").
+std::string Poisoned(const std::string& dir, const std::string& from, const std::string& actor,
+                     const std::string& value) {
+  const std::string out = dir + "/" + actor + "-" + value + ".pt";
+  const int rc = std::system((std::string(TIHDP_POISON_POLICY) + " " + from + " " + out + " " +
+                              actor + " " + value).c_str());
+  EXPECT_EQ(rc, 0);
+  return out;
+}
+
+TEST_F(PolicyCliTest, NonFiniteWeightsAreBadInputNamingTheFileAndTheTensor) {
+  const std::string nan_hi = Poisoned(dir_, TihdpPolicy(), "actor_hi", "nan");
+  const std::string inf_lo = Poisoned(dir_, TihdpPolicy(), "actor_lo", "inf");
+  const std::string out = dir_ + "/eval-nan";
+  // Without -q: no episode may start (greedy, listed first, would show its progress).
+  const Result e =
+      RunTihdp("eval -n 2 -s " + scenario_ + " -t greedy --policy " + nan_hi + " -o " + out);
+  EXPECT_EQ(e.exit_code, 2) << e.output;
+  EXPECT_THAT(e.output, HasSubstr("tihdp eval: policy file '" + nan_hi +
+                                  "': actor_hi parameter base.input_norm.weight holds 1 NaN of "
+                                  "its "));
+  EXPECT_THAT(e.output, Not(HasSubstr("/ greedy")));
+  EXPECT_FALSE(fs::exists(out + "/results.json"));
+
+  const Result lo = RunTihdp("eval -q -n 2 -s " + scenario_ + " --policy " + inf_lo + " -o " + out);
+  EXPECT_EQ(lo.exit_code, 2) << lo.output;
+  EXPECT_THAT(lo.output, HasSubstr("policy file '" + inf_lo + "': actor_lo parameter "
+                                   "base.input_norm.weight holds 1 infinite of its "));
+
+  for (const std::string& file : {nan_hi, inf_lo}) {
+    const Result c = RunTihdp("check -q -n 1 -s " + scenario_ + " --policy " + file);
+    EXPECT_EQ(c.exit_code, 2) << c.output;
+    EXPECT_THAT(c.output, HasSubstr("tihdp check: policy file '" + file + "': actor_"));
+    EXPECT_THAT(c.output, HasSubstr("(weights must be finite"));
+  }
+}
+
+TEST_F(PolicyCliTest, TrainInitLowerRefusesNonFiniteWeightsAndLeavesNoRunFolder) {
+  const std::string inf_lo = Poisoned(dir_, TihdpPolicy(), "actor_lo", "inf");
+  const std::string nan_hi = Poisoned(dir_, TihdpPolicy(), "actor_hi", "nan");
+  for (const std::string& file : {inf_lo, nan_hi}) {
+    const std::string out = dir_ + "/run-poisoned";
+    const Result r = RunTihdp("train -q --scenario " + scenario_ + " --config " + dir_ +
+                              "/tiny.json --envs 2 --env-steps 40 --init-lower " + file +
+                              " --out " + out);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_THAT(r.output, HasSubstr("init_lower_from '" + file + "': policy file '" + file +
+                                    "': actor_"));
+    EXPECT_THAT(r.output, HasSubstr("(weights must be finite"));
+    EXPECT_THAT(r.output, Not(HasSubstr("Exception raised from")));  // no libtorch stack trace
+    EXPECT_FALSE(fs::exists(out)) << r.output;
+  }
+}
+#endif  // TIHDP_POISON_POLICY
 
 }  // namespace

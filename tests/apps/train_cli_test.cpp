@@ -138,7 +138,7 @@ TEST(TrainCliTest, RefusesAnOutFolderThatIsNotEmpty) {
   const Result r = RunTihdp("train --out " + out);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr("--out " + out + ": exists and is not empty"));
-  EXPECT_THAT(r.output, HasSubstr("--resume"));
+  EXPECT_THAT(r.output, Not(HasSubstr("--resume")));  // not a run: nothing to resume
   EXPECT_EQ(Read(out + "/notes.txt"), "mine\n");
   EXPECT_FALSE(fs::exists(out + "/train_config.json"));
 }
@@ -172,6 +172,73 @@ TEST(TrainCliTest, ResumeNeedsARunFolderWithACheckpoint) {
   r = RunTihdp("train --resume --out " + dir);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr(dir + "/checkpoint.pt does not exist"));
+  EXPECT_THAT(r.output, HasSubstr("nothing to resume (remove " + dir + " and start it again"));
+  // A new run in it says the same (it said "continue the run in it with --resume").
+  r = RunTihdp("train --out " + dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("stopped before its first checkpoint, so there is nothing to "
+                                  "resume (remove " + dir + " and start it again"));
+}
+
+// A resumed run rebuilds its COR estimate and best policy from log.csv: a damaged history is
+// refused naming the file and line (truncated rows vanished, a garbage row was dropped, a
+// missing log restarted at the checkpoint's iteration), as are a budget below the steps done
+// (it printed "48000 of 3200 env-steps done") and an unreadable checkpoint, called one.
+TEST(TrainCliTest, ResumeRefusesADamagedLogABudgetBelowTheStepsDoneAndNamesTheCheckpoint) {
+  const TinySetup t = MakeTiny("resume_damaged");
+  const std::string run = t.dir + "/run";
+  const Result first = RunTihdp(TinyRun(t, run, 160));  // 2 iterations of 80 env-steps.
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  const std::vector<std::string> lines = Lines(run + "/log.csv");
+  ASSERT_EQ(lines.size(), 3u);
+  const auto copy = [&](const std::string& name) {
+    const std::string dir = t.dir + "/" + name;
+    fs::copy(run, dir, fs::copy_options::recursive);
+    return dir;
+  };
+  const auto write_log = [](const std::string& dir, const std::string& text) {
+    std::ofstream(dir + "/log.csv", std::ios::trunc) << text;
+  };
+  const struct {
+    std::string name, log, message;  // log "-": removed
+  } cases[] = {
+      {"truncated", lines[0] + "\n" + lines[1].substr(0, 10) + "\n" + lines[2] + "\n",
+       "/log.csv:2: row of "},
+      {"garbage", lines[0] + "\n" + lines[1] + "\n#garbage\n" + lines[2] + "\n",
+       "/log.csv:3: row of 1 field(s)"},
+      {"short", lines[0] + "\n" + lines[1] + "\n", "/log.csv:3: the log ends after iteration 1"},
+      {"missing", "-", "/log.csv: missing, but the checkpoint is at iteration 2"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string dir = copy(c.name);
+    if (c.log == "-") {
+      fs::remove(dir + "/log.csv");
+    } else {
+      write_log(dir, c.log);
+    }
+    const Result r = RunTihdp("train -q --resume --out " + dir + " --env-steps 240");
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_THAT(r.output, HasSubstr("--resume: " + dir + c.message));
+    EXPECT_THAT(r.output, Not(HasSubstr("resuming")));
+    if (c.log != "-") {
+      EXPECT_EQ(Read(dir + "/log.csv"), c.log);  // left as it was
+    }
+  }
+
+  const std::string below = copy("below");
+  Result r = RunTihdp("train -q --resume --out " + below + " --env-steps 80");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--env-steps 80: the run has done 160 env-steps already"));
+  EXPECT_EQ(policy::TrainConfigFromJson(Read(below + "/train_config.json"), "t").total_env_steps,
+            160);  // the budget is not rewritten
+
+  const std::string junk = copy("junk_checkpoint");
+  std::ofstream(junk + "/checkpoint.pt", std::ios::trunc) << "not a torch archive";
+  r = RunTihdp("train -q --resume --out " + junk);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--resume: checkpoint '" + junk + "/checkpoint.pt': "));
+  EXPECT_THAT(r.output, Not(HasSubstr("policy file")));
 }
 
 TEST(TrainCliTest, ResumeRefusesFlagsThatChangeTheRun) {
@@ -237,6 +304,40 @@ TEST(TrainCliTest, BestPolicyIsThePolicyThatRanTheBestIteration) {
   ASSERT_GE(best.iteration, 1);
   EXPECT_EQ(policy::ReadPolicyInfo(out + "/best_policy.pt").iteration, best.iteration - 1);
   EXPECT_EQ(policy::ReadPolicyInfo(out + "/policy.pt").iteration, 3);
+}
+
+// Settings without a bound or beyond the machine's memory are refused before anything is
+// allocated or written: 10^9 epochs grew to 24 GB (a permutation per epoch) and ignored SIGTERM,
+// and 65536 environments died on one 10 GB allocation with a libtorch stack trace.
+TEST(TrainCliTest, SettingsBeyondTheirBoundsOrTheMemoryAreBadInput) {
+  const TinySetup t = MakeTiny("bounds");
+  const std::string out = t.dir + "/run";
+  const std::string epochs = t.dir + "/epochs.json";
+  std::ofstream(epochs) << "{\"epochs\": 1000000000}";
+  const std::string twice = t.dir + "/twice.json";
+  std::ofstream(twice) << "{\"epochs\": 2, \"obs\": {\"k_objects\": 3, \"k_objects\": 4}}";
+  // 16 robots, 4000-step episodes: far beyond any machine at 65536 environments.
+  const std::string big = t.dir + "/big.yaml";
+  std::ofstream(big) << "version: 1\nname: big_16R\nrobots: {count: 16}\n"
+                        "objects: {light: 8}\ntask: {episode_steps: 4000}\n";
+  const struct {
+    std::string command, message;
+  } cases[] = {
+      {"train -q --config " + epochs + " --out " + out,
+       "epochs = 1000000000: must be in [1, 1000]"},
+      {"train -q --config " + twice + " --out " + out,
+       twice + ": duplicate key \"obs.k_objects\""},
+      {"train -q --scenario " + big + " --envs 65536 --out " + out,
+       "num_envs = 65536: training would need about "},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.command);
+    const Result r = RunTihdp(c.command);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_THAT(r.output, HasSubstr(c.message));
+    EXPECT_THAT(r.output, Not(HasSubstr("Exception raised from")));
+    EXPECT_FALSE(fs::exists(out));
+  }
 }
 
 // Flags that say how a run starts (imitation, a start file, a warm start) and cannot work are
