@@ -99,7 +99,7 @@ int RunEval(const EvalArgs& a) {
     for (std::size_t mi = 0; mi < models.size(); ++mi) {
       const model::Model& m = models[mi];
       for (const Column& c : columns) {
-        reports::EvalRow row = EvalRowFor(m, c.spec, c.label, c.method);
+        reports::EvalRow row = reports::EvalRowFor(m, c.spec, c.label, c.method);
         if (!c.not_applicable.empty() && !c.not_applicable[mi].empty()) {
           row.not_applicable = c.not_applicable[mi];  // a "–" cell: nothing runs
           rows.push_back(row);

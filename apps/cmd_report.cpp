@@ -1,11 +1,9 @@
 // `tihdp report`: the whole audit of one team in one report a person reads, and an exit code a
-// deployment gate reads. For every scenario it runs the audited team (the candidate: a policy
-// file or a scripted team) and the baselines once each, and feeds every record to the
-// analyses at the same time: Table III, the optimality gap, the FCL collision audit, the
-// safety specifications, the runtime monitors (candidate) and the trajectories of episode 0
-// (first scenario). Then the Z3 proofs of the priority layer, one falsification of the
-// candidate, and the training logs' learning curves. Writes report.html (self-contained),
-// report.md and report.json (reports/html/SCHEMA.md) and prints the verdict per gate.
+// deployment gate reads. This file parses the flags, checks every input before any episode, and
+// runs the pipeline (reports/report_pipeline.h: every team on every scenario feeding every
+// analysis at once, the proofs, one falsification of the candidate); then it writes report.html
+// (self-contained), report.md and report.json (reports/html/SCHEMA.md) all or nothing and
+// prints the verdict per gate (analysis/gates/gates.h).
 // Exit codes: 0 every gate passed, 1 a gate failed (or a run stopped), 2 bad input.
 
 #include <algorithm>
@@ -13,21 +11,16 @@
 #include <iostream>
 #include <memory>
 
-#include "analysis/collisions/audit.h"
-#include "analysis/falsification/falsifier.h"
-#include "analysis/monitors/monitors.h"
-#include "analysis/optimality/gap.h"
 #include "analysis/optimality/teams.h"
 #include "analysis/proofs/priority_proofs.h"
-#include "analysis/run/drive.h"
-#include "analysis/trace/observers.h"
-#include "analysis/specifications/checker.h"
+#include "analysis/specifications/spec_file.h"
 #include "apps/audit_inputs.h"
 #include "model/builtin_scenarios.h"
 #include "model/spec_yaml.h"
 #include "reports/output.h"
 #include "reports/report_document.h"
 #include "reports/report_html.h"
+#include "reports/report_pipeline.h"
 #include "sim/provenance.h"
 
 namespace apps {
@@ -168,20 +161,33 @@ int RunReport(ReportArgs& a) {
     std::fprintf(stderr, "%s--out: %s\n", kPrefix, why.c_str());
     return 2;
   }
-  reports::ReportInputs in;
-  in.meta = {a.command, NowUtc(), sim::ThisBuild().tool + " (" + sim::ThisBuild().commit + ")",
-             a.episodes, a.seed};
-  in.candidate = candidate.label;
-  for (const model::Model& m : models) in.scenarios.push_back(m.spec.name);
+  reports::ReportPlan plan;
+  plan.models = std::move(models);
+  plan.specs = specs;
+  plan.run = MakeRunOptions(a.episodes, a.seed, a.threads, a.batch);
+  plan.proofs.max_objects = a.proof_objects;
+  plan.proofs.max_robots = a.proof_robots;
+  plan.falsify_spec = a.falsify_spec;
+  plan.falsify_budget = a.falsify_budget;
+  plan.worst_case_file = a.out + "/worst_case.yaml";
+  plan.meta = {a.command, NowUtc(), sim::ThisBuild().tool + " (" + sim::ThisBuild().commit + ")",
+               a.episodes, a.seed};
   for (const Team& t : teams) {
-    in.teams.push_back(t.label);
-    if (t.spec.name == "oracle") in.ceiling_team = t.label;
+    plan.teams.push_back({t.spec, t.label, t.method, t.candidate, t.policy.has_value()});
+  }
+  // Where a baseline cannot run (the oracle beyond its plan's robots): a not-applicable cell,
+  // known before any episode. The candidate runs everywhere (checked above).
+  for (const model::Model& m : plan.models) {
+    std::vector<std::string>& row = plan.not_applicable.emplace_back();
+    for (const Team& t : teams) {
+      row.push_back(t.policy ? std::string() : analysis::optimality::NotApplicable(t.spec.name, m));
+    }
   }
   try {
     const std::vector<std::string> logs = a.training_logs.empty() ? DefaultTrainingLogs() : a.training_logs;
     for (const std::string& log : logs) {
       const std::string run = std::filesystem::path(log).parent_path().filename().string();
-      in.curves.push_back(reports::ReadTrainingLog(log, run, run));
+      plan.curves.push_back(reports::ReadTrainingLog(log, run, run));
     }
   } catch (const std::runtime_error& e) {
     std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
@@ -189,104 +195,23 @@ int RunReport(ReportArgs& a) {
   }
 
   const InterruptGuard interrupt;
-  std::optional<int> not_applicable;
-  const std::optional<int> failed = GuardRun(kPrefix, [&] {
-    for (std::size_t mi = 0; mi < models.size(); ++mi) {
-      const model::Model& m = models[mi];
-      for (const Team& t : teams) {
-        reports::ReportCell cell;
-        cell.candidate = t.candidate;
-        cell.dt_s = m.control_dt_s;
-        cell.row = EvalRowFor(m, t.spec, t.policy ? t.label : "", t.method);
-        reports::EvalRow& row = cell.row;
-        if (t.policy) {
-          const std::optional<std::string> why = PolicyApplicability(*t.policy, m, kPrefix);
-          if (!why) {
-            not_applicable = 2;
-            return;
-          }
-          if (!why->empty()) {
-            row.not_applicable = *why;
-            in.cells.push_back(std::move(cell));
-            continue;
-          }
-        } else if (std::string why = analysis::optimality::NotApplicable(t.spec.name, m);
-                   !why.empty()) {
-          row.not_applicable = std::move(why);  // the oracle beyond its plan's robots
-          in.cells.push_back(std::move(cell));
-          continue;
-        }
-        analysis::optimality::GapAnalyzer gap({});
-        analysis::collisions::CollisionAuditor collisions({});
-        analysis::specifications::SpecificationChecker checker(specs);
-        analysis::trace::EpisodeRecorder recorder(mi == 0 ? std::set<int>{0} : std::set<int>{}, 2);
-        analysis::MonitorSuite suite;
-        std::vector<analysis::trace::TraceObserver*> observers{&gap, &collisions, &checker, &recorder};
-        if (t.candidate) observers.push_back(&suite);  // the runtime monitors watch the candidate
-        Progress bar(m.spec.name + " / " + row.Column(), !a.quiet);
-        analysis::RunOptions o = MakeRunOptions(a.episodes, a.seed, a.threads, a.batch);
-        o.progress = [&bar, &interrupt](double f) {
-          interrupt.ThrowIfInterrupted();
-          bar.Update(f);
-        };
-        const analysis::DriveResult driven = analysis::Drive(analysis::FreshRun{&m, t.spec, o}, observers);
-        analysis::trace::ThrowIfFailed(driven.end);
-        const analysis::RunResult& run = *driven.run;
-        bar.Finish();
-        if (t.candidate) cell.monitors = suite.Result();
-        row.metrics = analysis::ComputeMetrics(run.outcomes);
-        row.wall_seconds = run.wall_seconds;
-        row.layout_fallbacks = run.layout_fallbacks;
-        cell.gap = gap.Result();
-        cell.collisions = collisions.Result();
-        cell.specs = checker.Result();
-        for (analysis::trace::Episode& e : recorder.Episodes()) {
-          in.trajectories.push_back({m.spec.name, row.Column(), m.control_dt_s, m.arena_half_extent_m,
-                                     m.robot_radius_m, m.object_radius_m, m.goal_radius_m,
-                                     m.episode_steps, std::move(e)});
-        }
-        in.cells.push_back(std::move(cell));
-      }
-    }
-    // The priority layer's proofs (the invariants gate), then the falsification.
-    if (!a.quiet) std::fprintf(stderr, "proofs: I1-I3 for M <= %d, N <= %d ...\n", a.proof_objects, a.proof_robots);
-    analysis::ProofOptions po;
-    po.max_objects = a.proof_objects;
-    po.max_robots = a.proof_robots;
-    po.progress = [&interrupt](const analysis::ProofProgress&) { interrupt.ThrowIfInterrupted(); };
-    in.proofs = analysis::ProvePriorityInvariants(po);
-    // Falsified on the first scenario, unless the candidate cannot run there.
-    const bool applicable = !in.cells.empty() && [&] {
-      for (const reports::ReportCell& c : in.cells) {
-        if (c.candidate && c.row.scenario == models[0].spec.name) return c.row.not_applicable.empty();
-      }
-      return false;
-    }();
-    if (a.falsify_budget > 0 && !applicable && !a.quiet) {
-      std::fprintf(stderr, "falsification: skipped, %s does not run on %s\n", candidate.label.c_str(),
-                   models[0].spec.name.c_str());
-    }
-    if (a.falsify_budget > 0 && applicable) {
-      const model::Model& m = models[0];
-      analysis::falsification::FalsifyOptions fo;
-      fo.spec = a.falsify_spec;
-      fo.search.budget = a.falsify_budget;
-      fo.search.seed = a.seed;
-      Progress bar("falsify " + candidate.label + " on " + m.spec.name, !a.quiet);
-      reports::ReportFalsification f;
-      f.report = analysis::falsification::Falsify(
-          m, candidate.spec, specs, fo, MakeRunOptions(1, a.seed, a.threads, a.batch),
-          [&](int done, int total) {
-            interrupt.ThrowIfInterrupted();
-            bar.Update(static_cast<double>(done) / total);
-          });
-      bar.Finish();
-      f.worst_case_file = a.out + "/worst_case.yaml";
-      in.falsification.push_back(std::move(f));
-    }
-  });
+  std::unique_ptr<Progress> bar;
+  reports::ReportHooks hooks;
+  hooks.begin = [&](const std::string& stage) { bar = std::make_unique<Progress>(stage, !a.quiet); };
+  hooks.progress = [&](double f) {
+    interrupt.ThrowIfInterrupted();
+    if (bar) bar->Update(f);
+  };
+  hooks.end = [&] {
+    if (bar) bar->Finish();
+    bar.reset();
+  };
+  hooks.note = [&](const std::string& note) {
+    if (!a.quiet) std::fprintf(stderr, "%s\n", note.c_str());
+  };
+  reports::ReportInputs in;
+  const std::optional<int> failed = GuardRun(kPrefix, [&] { in = reports::RunReportPipeline(plan, hooks); });
   if (failed) return *failed;
-  if (not_applicable) return *not_applicable;
 
   const reports::Verdict verdict = reports::ComputeVerdict(in);
   std::vector<std::string> paths;

@@ -91,10 +91,7 @@ CLI::Validator DecimalInRange(long long lo, long long hi);
 /// analysis::optimality::MakeAnyTeam (every policy/ team, and the oracle).
 analysis::RunOptions MakeRunOptions(int episodes, std::uint64_t seed, int threads, int batch);
 
-/// The Table III row of `spec` on `model` before it runs: scenario, counts, team, column label
-/// (`label`, "" for scripted teams), description, policy file and method.
-reports::EvalRow EvalRowFor(const model::Model& model, const policy::TeamSpec& spec,
-                            const std::string& label, const std::string& method);
+// EvalRowFor (the Table III row of a team before it runs): reports/eval_report.h.
 
 /// Default simulator threads: the machine's cores, at least 1.
 int DefaultThreads();

@@ -12,6 +12,22 @@
 #include <stdexcept>
 
 namespace reports {
+
+EvalRow EvalRowFor(const model::Model& m, const policy::TeamSpec& spec, const std::string& label,
+                   const std::string& method) {
+  EvalRow row;
+  row.scenario = m.spec.name;
+  row.light = m.spec.objects.light;
+  row.medium = m.spec.objects.medium;
+  row.heavy = m.spec.objects.heavy;
+  row.robots = m.num_robots;
+  row.team = spec.name;
+  row.label = label;
+  row.team_description = policy::Describe(spec);
+  row.policy_file = spec.policy_file;
+  row.method = method;
+  return row;
+}
 namespace {
 
 // Scenarios in first-appearance order, teams likewise, and the row of each pair.

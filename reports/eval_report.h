@@ -6,6 +6,8 @@
 
 #include "analysis/run/metrics.h"
 #include "analysis/trace/rollout.h"
+#include "model/model.h"
+#include "policy/team_spec.h"
 
 namespace reports {
 
@@ -33,6 +35,11 @@ struct EvalRow {
 
   const std::string& Column() const { return label.empty() ? team : label; }
 };
+
+/// The Table III row of `spec` on `model` before it runs: scenario, counts, team, column label
+/// (`label`, "" for scripted teams), description, policy file and method.
+EvalRow EvalRowFor(const model::Model& model, const policy::TeamSpec& spec,
+                   const std::string& label, const std::string& method);
 
 struct EvalMeta {
   std::string command;      ///< The command line that produced the results.

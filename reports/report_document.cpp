@@ -27,10 +27,6 @@ json Metric(const analysis::Interval& i) {
   return {{"mean", i.value}, {"lo", Num(i.lo)}, {"hi", Num(i.hi)}};
 }
 
-std::string Count(long long n, const std::string& what) {
-  return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
-}
-
 /// Text for report.md (reports/output.h: markup, Markdown and table pipes escaped).
 std::string MarkdownEscape(const std::string& s) { return MarkdownText(s); }
 
