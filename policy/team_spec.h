@@ -1,7 +1,7 @@
 #pragma once
 // One description of a team, from the command line to the rollout header (MuJoCo's mjSpec for
-// teams): which team, its seed, its priority-layer settings, and (for learned teams) the policy
-// file it runs, loaded once (TeamSpec::policy) and shared by every team built from the spec. A spec is validated once (ValidateTeamSpec), built
+// teams): which team, its seed, its priority-layer settings, and (for the learned policies of
+// the next issues) the policy file it loads. A spec is validated once (ValidateTeamSpec), built
 // into a team once (MakeTeam), and recorded whole in every rollout it produces (ToRolloutTeam),
 // so that a file tells exactly which team acted, a `--no-com` run included.
 //
@@ -32,12 +32,12 @@ struct TeamSpec {
   /// (0, 1) (Table II: 0.1), communication on/off. Validated for every team: a bad --k-phi is
   /// an error whatever the team.
   PriorityConfig priority;
-  /// The trained policy file of a learned team, as given (the name rollouts record); empty for
-  /// scripted teams.
+  /// A trained policy to load (learned teams); empty for scripted teams.
   std::string policy_file;
-  /// That file, loaded once (policy::LoadPolicy): MakeTeam builds from it and does not open the
-  /// file again. Null: MakeTeam loads `policy_file` itself (once per team built). Set only
-  /// together with policy_file, to the policy loaded from it.
+  /// policy_file (as given: the name rollouts record), loaded once (policy::LoadPolicy):
+  /// MakeTeam builds from it and does not open the file again. Null: MakeTeam loads
+  /// `policy_file` itself (once per team built). Set only together with policy_file, to the
+  /// policy loaded from it.
   std::shared_ptr<const LoadedPolicy> policy;
 };
 
