@@ -8,6 +8,7 @@
 #include <string>
 #include <type_traits>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -192,6 +193,112 @@ class Reader {
   std::vector<std::string> seen_;
 };
 
+// The field table: JSON layout = struct layout, in declaration order. ToJson and FromJson both
+// walk it, so that the two cannot disagree about a name, a type or the order (the struct, this
+// table and ValidateTrainConfig's checks are the only places a field is spelled).
+using FieldTarget = std::variant<Method*, ObsConfig*, int*, std::uint64_t*, long long*, double*,
+                                 float*, bool*, std::string*, std::vector<int>*>;
+
+struct Field {
+  const char* key;
+  FieldTarget target;
+};
+
+std::vector<Field> ObsFields(ObsConfig& o) {
+  return {{"j_robots", &o.j_robots},
+          {"k_objects", &o.k_objects},
+          {"pos_scale", &o.pos_scale},
+          {"near_m", &o.near_m},
+          {"approach_bonus", &o.approach_bonus},
+          {"push_shaping", &o.push_shaping},
+          {"delivery_bonus", &o.delivery_bonus}};
+}
+
+std::vector<Field> Fields(TrainConfig& c) {
+  return {{"method", &c.method},
+          {"obs", &c.obs},
+          {"k_phi", &c.k_phi},
+          {"actor_hidden", &c.actor_hidden},
+          {"lstm_size", &c.lstm_size},
+          {"critic_hidden", &c.critic_hidden},
+          {"num_envs", &c.num_envs},
+          {"seed", &c.seed},
+          {"lr", &c.lr},
+          {"adam_eps", &c.adam_eps},
+          {"epochs", &c.epochs},
+          {"minibatches", &c.minibatches},
+          {"clip", &c.clip},
+          {"value_clip", &c.value_clip},
+          {"gamma", &c.gamma},
+          {"gae_lambda", &c.gae_lambda},
+          {"entropy_coef", &c.entropy_coef},
+          {"value_coef", &c.value_coef},
+          {"huber_delta", &c.huber_delta},
+          {"max_grad_norm", &c.max_grad_norm},
+          {"chunk_length", &c.chunk_length},
+          {"value_norm", &c.value_norm},
+          {"total_env_steps", &c.total_env_steps},
+          {"torch_threads", &c.torch_threads},
+          {"sim_threads", &c.sim_threads},
+          {"checkpoint_every", &c.checkpoint_every},
+          {"init_lower_from", &c.init_lower_from},
+          {"init_from", &c.init_from},
+          {"imitation_iterations", &c.imitation_iterations}};
+}
+
+nlohmann::ordered_json WriteFields(const std::vector<Field>& fields) {
+  // ordered_json keeps the table's order, so the saved file reads like the header.
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const Field& f : fields) {
+    std::visit(
+        [&](auto* v) {
+          using T = std::remove_pointer_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, Method>) {
+            j[f.key] = std::string(ToString(*v));
+          } else if constexpr (std::is_same_v<T, ObsConfig>) {
+            j[f.key] = WriteFields(ObsFields(*v));
+          } else if constexpr (std::is_same_v<T, float>) {
+            j[f.key] = FloatJson(*v);
+          } else {
+            j[f.key] = *v;
+          }
+        },
+        f.target);
+  }
+  return j;
+}
+
+void ReadFields(Reader& r, const std::vector<Field>& fields, const std::string& source) {
+  for (const Field& f : fields) {
+    std::visit(
+        [&](auto* v) {
+          using T = std::remove_pointer_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, Method>) {
+            r.ReadMethod(f.key, *v);
+          } else if constexpr (std::is_same_v<T, ObsConfig>) {
+            if (const json* obs = r.Find(f.key)) {
+              Reader o(*obs, source, std::string(f.key) + ".");
+              ReadFields(o, ObsFields(*v), source);
+              o.Finish();
+            }
+          } else if constexpr (std::is_same_v<T, double>) {
+            r.ReadDouble(f.key, *v);
+          } else if constexpr (std::is_same_v<T, float>) {
+            r.ReadFloat(f.key, *v);
+          } else if constexpr (std::is_same_v<T, bool>) {
+            r.ReadBool(f.key, *v);
+          } else if constexpr (std::is_same_v<T, std::string>) {
+            r.ReadString(f.key, *v);
+          } else if constexpr (std::is_same_v<T, std::vector<int>>) {
+            r.ReadIntList(f.key, *v);
+          } else {
+            r.ReadInt(f.key, *v);
+          }
+        },
+        f.target);
+  }
+}
+
 // Finds the first key that appears twice in one object (nlohmann's parser keeps the last
 // silently): a SAX pass before the DOM parse.
 class DuplicateKeys : public nlohmann::json_sax<json> {
@@ -314,46 +421,8 @@ void ValidateTrainConfig(const TrainConfig& c) {
 }
 
 std::string TrainConfigToJson(const TrainConfig& c) {
-  // ordered_json keeps the struct's field order, so the saved file reads like the header.
-  nlohmann::ordered_json obs;
-  obs["j_robots"] = c.obs.j_robots;
-  obs["k_objects"] = c.obs.k_objects;
-  obs["pos_scale"] = FloatJson(c.obs.pos_scale);
-  obs["near_m"] = FloatJson(c.obs.near_m);
-  obs["approach_bonus"] = FloatJson(c.obs.approach_bonus);
-  obs["push_shaping"] = FloatJson(c.obs.push_shaping);
-  obs["delivery_bonus"] = FloatJson(c.obs.delivery_bonus);
-  nlohmann::ordered_json j;
-  j["method"] = std::string(ToString(c.method));
-  j["obs"] = std::move(obs);
-  j["k_phi"] = c.k_phi;
-  j["actor_hidden"] = c.actor_hidden;
-  j["lstm_size"] = c.lstm_size;
-  j["critic_hidden"] = c.critic_hidden;
-  j["num_envs"] = c.num_envs;
-  j["seed"] = c.seed;
-  j["lr"] = c.lr;
-  j["adam_eps"] = c.adam_eps;
-  j["epochs"] = c.epochs;
-  j["minibatches"] = c.minibatches;
-  j["clip"] = c.clip;
-  j["value_clip"] = c.value_clip;
-  j["gamma"] = c.gamma;
-  j["gae_lambda"] = c.gae_lambda;
-  j["entropy_coef"] = c.entropy_coef;
-  j["value_coef"] = c.value_coef;
-  j["huber_delta"] = c.huber_delta;
-  j["max_grad_norm"] = c.max_grad_norm;
-  j["chunk_length"] = c.chunk_length;
-  j["value_norm"] = c.value_norm;
-  j["total_env_steps"] = c.total_env_steps;
-  j["torch_threads"] = c.torch_threads;
-  j["sim_threads"] = c.sim_threads;
-  j["checkpoint_every"] = c.checkpoint_every;
-  j["init_lower_from"] = c.init_lower_from;
-  j["init_from"] = c.init_from;
-  j["imitation_iterations"] = c.imitation_iterations;
-  return j.dump(2) + "\n";
+  TrainConfig copy = c;  // the table points into a config it may write through
+  return WriteFields(Fields(copy)).dump(2) + "\n";
 }
 
 TrainConfig TrainConfigFromJson(std::string_view text, std::string_view source) {
@@ -369,45 +438,7 @@ TrainConfig TrainConfigFromJson(std::string_view text, std::string_view source) 
   if (!dup.duplicate.empty()) Fail(src + ": duplicate key \"" + dup.duplicate + "\"");
   TrainConfig c;
   Reader r(j, src, "");
-  r.ReadMethod("method", c.method);
-  if (const json* obs = r.Find("obs")) {
-    Reader o(*obs, src, "obs.");
-    o.ReadInt("j_robots", c.obs.j_robots);
-    o.ReadInt("k_objects", c.obs.k_objects);
-    o.ReadFloat("pos_scale", c.obs.pos_scale);
-    o.ReadFloat("near_m", c.obs.near_m);
-    o.ReadFloat("approach_bonus", c.obs.approach_bonus);
-    o.ReadFloat("push_shaping", c.obs.push_shaping);
-    o.ReadFloat("delivery_bonus", c.obs.delivery_bonus);
-    o.Finish();
-  }
-  r.ReadDouble("k_phi", c.k_phi);
-  r.ReadIntList("actor_hidden", c.actor_hidden);
-  r.ReadInt("lstm_size", c.lstm_size);
-  r.ReadIntList("critic_hidden", c.critic_hidden);
-  r.ReadInt("num_envs", c.num_envs);
-  r.ReadInt("seed", c.seed);
-  r.ReadDouble("lr", c.lr);
-  r.ReadDouble("adam_eps", c.adam_eps);
-  r.ReadInt("epochs", c.epochs);
-  r.ReadInt("minibatches", c.minibatches);
-  r.ReadDouble("clip", c.clip);
-  r.ReadDouble("value_clip", c.value_clip);
-  r.ReadDouble("gamma", c.gamma);
-  r.ReadDouble("gae_lambda", c.gae_lambda);
-  r.ReadDouble("entropy_coef", c.entropy_coef);
-  r.ReadDouble("value_coef", c.value_coef);
-  r.ReadDouble("huber_delta", c.huber_delta);
-  r.ReadDouble("max_grad_norm", c.max_grad_norm);
-  r.ReadInt("chunk_length", c.chunk_length);
-  r.ReadBool("value_norm", c.value_norm);
-  r.ReadInt("total_env_steps", c.total_env_steps);
-  r.ReadInt("torch_threads", c.torch_threads);
-  r.ReadInt("sim_threads", c.sim_threads);
-  r.ReadInt("checkpoint_every", c.checkpoint_every);
-  r.ReadString("init_lower_from", c.init_lower_from);
-  r.ReadString("init_from", c.init_from);
-  r.ReadInt("imitation_iterations", c.imitation_iterations);
+  ReadFields(r, Fields(c), src);
   r.Finish();
   try {
     ValidateTrainConfig(c);
