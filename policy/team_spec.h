@@ -34,9 +34,10 @@ struct TeamSpec {
   PriorityConfig priority;
   /// A trained policy to load (learned teams); empty for scripted teams.
   std::string policy_file;
-  /// policy_file (as given: the name rollouts record), loaded once (policy::LoadPolicy): MakeTeam builds from it and does not open the
-  /// file again. Null: MakeTeam loads `policy_file` itself (once per team built). Set only
-  /// together with policy_file, to the policy loaded from it.
+  /// policy_file (as given: the name rollouts record), loaded once (policy::LoadPolicy):
+  /// MakeTeam builds from it and does not open the file again. Null: MakeTeam loads
+  /// `policy_file` itself (once per team built). Set only together with policy_file, to the
+  /// policy loaded from it.
   std::shared_ptr<const LoadedPolicy> policy;
 };
 

@@ -48,7 +48,9 @@ TEST(TeamSpecTest, TeamsThatKnowWeightsAreNotBuiltHere) {
               ThrowsMessage<std::invalid_argument>(
                   HasSubstr("team 'oracle' knows the true weights and is built by the optimality audit")));
   for (const TeamKind& k : TeamKinds()) {
-    if (k.name != "oracle") EXPECT_FALSE(k.knows_weights) << k.name;
+    if (k.name != "oracle") {
+      EXPECT_FALSE(k.knows_weights) << k.name;
+    }
   }
 }
 

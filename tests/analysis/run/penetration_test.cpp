@@ -57,7 +57,9 @@ RunExtremes ExtremesOfRun(const model::Model& m, const std::string& team, int ep
   for (int e = 0; e < episodes; ++e) {
     sim::ResetEnvWithSeed(m, state, e, analysis::EpisodeSeed(run_seed, e));
   }
-  const policy::TeamSpec spec{.name = team, .seed = run_seed, .priority = {}, .policy_file = ""};
+  policy::TeamSpec spec;
+  spec.name = team;
+  spec.seed = run_seed;
   auto policy = policy::MakeTeam(spec, m, episodes);
   std::vector<int> all(episodes);
   std::iota(all.begin(), all.end(), 0);
