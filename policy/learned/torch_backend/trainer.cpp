@@ -22,6 +22,7 @@
 
 #include "policy/learned/gae.h"
 #include "policy/learned/hierarchy.h"
+#include "policy/learned/rewards.h"
 #include "policy/learned/imitation.h"
 #include "policy/learned/torch_backend/nets.h"
 #include "policy/learned/value_norm.h"
@@ -308,8 +309,7 @@ struct TrainerState {
           r_hi[e * N + i] = team;
           const int target = hier.target(e, i);
           const bool delivered = target >= 0 && deliveries.first(e, target);
-          r_lo[e * N + i] = LowerReward(state, cfg.obs, e, i, target) +
-                            (delivered ? cfg.obs.delivery_bonus : 0.0f);
+          r_lo[e * N + i] = LowerStepReward(state, cfg.obs, e, i, target, delivered);
         }
       }
     }
