@@ -126,7 +126,7 @@ void GapAnalyzer::BeginEpisode(const analysis::trace::EpisodeInfo& info, std::in
     const int k = report_.robots_needed[static_cast<int>(c)];
     ep.k.push_back(k >= 1 && k <= model_->num_robots ? k : 0);
   }
-  ep.gap.transportable = sim::CountTransport(*model_, ep.classes, std::vector<unsigned char>(M, 0)).transportable;
+  ep.gap.transportable = model_->num_transportable;  // fixed per scenario (sim/transport.h)
   open_[{info.env, info.episode}] = std::move(ep);
 }
 
