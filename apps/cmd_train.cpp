@@ -1,5 +1,5 @@
 // `tihdp train`: MAPPO training of a learned team (policy/learned/trainer.h) into a run folder
-// (apps/train_run.h), resumable after SIGINT/SIGTERM, a crash or SIGKILL.
+// (policy/learned/run_folder.h), resumable after SIGINT/SIGTERM, a crash or SIGKILL.
 
 #include <unistd.h>
 
@@ -7,16 +7,16 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 
 #include "apps/commands.h"
 #include "apps/interrupt.h"
-#include "apps/train_run.h"
+#include "apps/train_progress.h"
 #include "model/builtin_scenarios.h"
 #include "model/error.h"
 #include "model/spec_yaml.h"
+#include "policy/learned/run_folder.h"
 #include "policy/learned/train_config.h"
 #include "policy/learned/trainer.h"
 #include "reports/output.h"
@@ -52,12 +52,12 @@ struct TrainArgs {
 
 /// A run ready to train: new or resumed.
 struct Session {
-  RunFolder folder;
+  policy::RunFolder folder;
   policy::TrainConfig config;  // As in train_config.json; total_env_steps is the budget.
   std::unique_ptr<policy::Trainer> trainer;
   std::string scenario_name;
-  CorEstimate estimate;
-  BestCor best;
+  policy::CorEstimate estimate;
+  policy::BestCor best;
 };
 
 int BadInput(const std::string& message) {
@@ -74,7 +74,7 @@ std::string MethodNames() {
   return s;
 }
 
-std::string ResumeCommand(const RunFolder& f) {
+std::string ResumeCommand(const policy::RunFolder& f) {
   return "tihdp train --resume --out " + ShellQuote(f.dir.string());
 }
 
@@ -94,18 +94,9 @@ double AvailableMemoryBytes() {
 /// Bad input (exit 2) if the run would need more memory than the machine has available
 /// (policy::EstimateTrainingBytes), before anything is allocated or written.
 std::optional<int> CheckMemory(const policy::TrainConfig& c, const model::Model& m) {
-  const double need = policy::EstimateTrainingBytes(c, m);
-  const double have = AvailableMemoryBytes();
-  if (have <= 0 || need <= have) return std::nullopt;
-  char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "num_envs = %d: training would need about %.3g GB (rollout and update buffers "
-                "of %d envs x %d steps x %d robots, epochs = %d, minibatches = %d), more than "
-                "the %.3g GB of memory available on this machine; lower --envs (num_envs) or "
-                "raise minibatches",
-                c.num_envs, need / 1e9, c.num_envs, m.episode_steps, m.num_robots, c.epochs,
-                c.minibatches, have / 1e9);
-  return BadInput(buf);
+  const std::string why = policy::MemoryProblem(c, m, AvailableMemoryBytes());
+  if (why.empty()) return std::nullopt;
+  return BadInput(why);
 }
 
 /// The config of a new run: defaults, then --config, then the flags given.
@@ -113,7 +104,7 @@ std::optional<int> CheckMemory(const policy::TrainConfig& c, const model::Model&
 std::optional<int> MakeNewConfig(const TrainArgs& a, policy::TrainConfig* c) {
   if (!a.config_file.empty()) {
     try {
-      *c = policy::TrainConfigFromJson(ReadTextFile(a.config_file), a.config_file);
+      *c = policy::TrainConfigFromJson(policy::ReadTextFile(a.config_file), a.config_file);
     } catch (const std::exception& e) {
       return BadInput(std::string("--config: ") + e.what());
     }
@@ -152,7 +143,7 @@ std::optional<int> MakeNewConfig(const TrainArgs& a, policy::TrainConfig* c) {
 }
 
 std::optional<int> PrepareNewRun(const TrainArgs& a, Session* s) {
-  if (const std::string why = NewRunFolderProblem(s->folder.dir); !why.empty()) {
+  if (const std::string why = policy::NewRunFolderProblem(s->folder.dir); !why.empty()) {
     return BadInput("--out " + a.out + ": " + why);
   }
   if (std::optional<int> rc = MakeNewConfig(a, &s->config)) return rc;
@@ -198,7 +189,7 @@ std::optional<int> PrepareNewRun(const TrainArgs& a, Session* s) {
 /// A flag given on --resume must agree with the run's value.
 template <typename T>
 std::optional<int> CheckSame(bool given, const char* flag, const T& flag_value, const char* field,
-                             const T& run_value, const RunFolder& f) {
+                             const T& run_value, const policy::RunFolder& f) {
   if (!given || flag_value == run_value) return std::nullopt;
   std::ostringstream msg;
   msg << flag << " " << flag_value << " does not match the run's " << field << " " << run_value
@@ -207,61 +198,10 @@ std::optional<int> CheckSame(bool given, const char* flag, const T& flag_value, 
   return BadInput(msg.str());
 }
 
-/// Where the checkpoint's config differs from train_config.json (the budget aside, which
-/// --env-steps may change): "field: X in train_config.json, Y in checkpoint.pt", or empty.
-std::string ConfigDifference(const policy::TrainConfig& file, policy::TrainConfig ckpt) {
-  ckpt.total_env_steps = file.total_env_steps;
-  const std::string a_text = policy::TrainConfigToJson(file);
-  const std::string b_text = policy::TrainConfigToJson(ckpt);
-  if (a_text == b_text) return {};
-  try {
-    const nlohmann::json a = nlohmann::json::parse(a_text);
-    const nlohmann::json b = nlohmann::json::parse(b_text);
-    for (auto it = a.begin(); it != a.end(); ++it) {
-      const auto other = b.find(it.key());
-      if (other == b.end() || *other != it.value()) {
-        return it.key() + ": " + it.value().dump() + " in train_config.json, " +
-               (other == b.end() ? std::string("missing") : other->dump()) + " in checkpoint.pt";
-      }
-    }
-  } catch (const nlohmann::json::exception&) {
-  }
-  return "the two configurations differ";
-}
-
-std::optional<int> PrepareResume(const TrainArgs& a, Session* s) {
-  const RunFolder& f = s->folder;
-  std::error_code ec;
-  if (!std::filesystem::is_directory(f.dir, ec)) {
-    return BadInput("--resume: " + a.out + " is not a run folder (it does not exist)");
-  }
-  if (!a.config_file.empty()) {
-    return BadInput("--config cannot be combined with --resume: a resumed run keeps " + f.Config());
-  }
-  if (a.given_imitate) {
-    return BadInput("--imitate cannot be combined with --resume: the run's train_config.json "
-                    "keeps its imitation_iterations");
-  }
-  if (a.given_init_lower || a.given_init_from) {
-    return BadInput(std::string(a.given_init_lower ? "--init-lower" : "--init-from") +
-                    " cannot be combined with --resume: a resumed run takes its weights from " +
-                    f.Checkpoint());
-  }
-  if (!std::filesystem::exists(f.Config(), ec)) {
-    return BadInput("--resume: " + a.out + " is not a run folder (no train_config.json)");
-  }
-  if (!std::filesystem::exists(f.Checkpoint(), ec)) {
-    return BadInput("--resume: " + f.Checkpoint() +
-                    " does not exist: the run stopped before its "
-                    "first checkpoint, so there is nothing to resume (remove " +
-                    a.out + " and start it again)");
-  }
-  policy::TrainConfig& c = s->config;
-  try {
-    c = policy::TrainConfigFromJson(ReadTextFile(f.Config()), f.Config());
-  } catch (const std::exception& e) {
-    return BadInput(std::string("--resume: ") + e.what());
-  }
+/// The flags that a resume does not take, and those that must agree with the run.
+std::optional<int> CheckResumeFlags(const TrainArgs& a, const policy::StoredRun& run,
+                                    const policy::RunFolder& f) {
+  const policy::TrainConfig& c = run.config;
   const std::string run_method(policy::ToString(c.method));
   if (auto rc = CheckSame(a.given_method, "--method", a.method, "method", run_method, f)) return rc;
   if (auto rc = CheckSame(a.given_envs, "--envs", a.envs, "num_envs", c.num_envs, f)) return rc;
@@ -274,80 +214,86 @@ std::optional<int> PrepareResume(const TrainArgs& a, Session* s) {
                           "torch_threads", c.torch_threads, f)) {
     return rc;
   }
-  const long long old_budget = c.total_env_steps;
-  if (a.given_env_steps) c.total_env_steps = a.env_steps;
-  try {
-    policy::ValidateTrainConfig(c);
-  } catch (const std::invalid_argument& e) {
-    return BadInput(f.Config() + ": " + e.what());
-  }
-  model::Model m;
-  try {
-    m = model::Compile(model::LoadSpecFromFile(f.Scenario()));
-    if (a.given_scenario) {
+  if (a.given_scenario) {
+    try {
       const model::ScenarioSpec given = model::LoadScenario(a.scenario);
-      if (model::SaveSpecToString(given) != model::SaveSpecToString(m.spec)) {
+      if (model::SaveSpecToString(given) != model::SaveSpecToString(run.model.spec)) {
         return BadInput("--scenario " + a.scenario + ": scenario '" + given.name +
-                        "' does not match the run's scenario '" + m.spec.name + "' (" +
+                        "' does not match the run's scenario '" + run.model.spec.name + "' (" +
                         f.Scenario() + ")");
       }
+    } catch (const model::SpecError& e) {
+      return BadInput(std::string("--scenario: ") + e.what());
     }
-  } catch (const model::SpecError& e) {
-    return BadInput(e.what());
   }
-  s->scenario_name = m.spec.name;
-  if (std::optional<int> rc = CheckMemory(c, m)) return rc;
+  return std::nullopt;
+}
+
+/// Reads and checks the run (policy::ReadRunFolder), applies the flags, continues the trainer
+/// (policy::ResumeRun) and only then writes: the raised budget and the trimmed log.
+std::optional<int> PrepareResume(const TrainArgs& a, Session* s) {
+  const policy::RunFolder& f = s->folder;
+  if (!a.config_file.empty()) {
+    return BadInput("--config cannot be combined with --resume: a resumed run keeps " + f.Config());
+  }
+  if (a.given_imitate) {
+    return BadInput("--imitate cannot be combined with --resume: the run's train_config.json "
+                    "keeps its imitation_iterations");
+  }
+  if (a.given_init_lower || a.given_init_from) {
+    return BadInput(std::string(a.given_init_lower ? "--init-lower" : "--init-from") +
+                    " cannot be combined with --resume: a resumed run takes its weights from " +
+                    f.Checkpoint());
+  }
+  policy::StoredRun run;
+  policy::ResumedRun r;
   try {
-    s->trainer = policy::ResumeTrainer(m, f.Checkpoint());
-  } catch (const std::exception& e) {
-    return BadInput(std::string("--resume: ") + e.what());
-  }
-  if (const std::string diff = ConfigDifference(c, s->trainer->config()); !diff.empty()) {
-    return BadInput("--resume: " + f.Config() + " does not match " + f.Checkpoint() + ": " + diff);
-  }
-  if (a.given_env_steps && a.env_steps < s->trainer->env_steps()) {
-    return BadInput("--env-steps " + std::to_string(a.env_steps) + ": the run has done " +
-                    std::to_string(s->trainer->env_steps()) + " env-steps already (" +
-                    f.Checkpoint() + ", iteration " + std::to_string(s->trainer->iteration()) +
-                    "); a budget below that cannot be met (give at least " +
-                    std::to_string(s->trainer->env_steps()) + ")");
-  }
-  try {
-    if (c.total_env_steps != old_budget) {
-      reports::WriteFileAtomic(f.Config(), policy::TrainConfigToJson(c));
+    run = policy::ReadRunFolder(f);
+    if (std::optional<int> rc = CheckResumeFlags(a, run, f)) return rc;
+    const long long old_budget = run.config.total_env_steps;
+    if (a.given_env_steps) run.config.total_env_steps = a.env_steps;
+    if (std::optional<int> rc = CheckMemory(run.config, run.model)) return rc;
+    r = policy::ResumeRun(f, run);
+    if (run.config.total_env_steps != old_budget) {
+      reports::WriteFileAtomic(f.Config(), policy::TrainConfigToJson(run.config));
     }
-    const int at = s->trainer->iteration();
-    const LogTruncation t = TruncateLog(f.Log(), policy::IterationLogCsvHeader(), at);
-    if (t.dropped > 0) {
-      std::fprintf(stderr, "%s%s: dropped %d row(s) not covered by the checkpoint (iteration %d)\n",
-                   kPrefix, f.Log().c_str(), t.dropped, at);
-    }
-    s->best.min_episodes = c.num_envs;
-    if (!ReplayLog(policy::IterationLogCsvHeader(), t.rows, &s->estimate, &s->best)) {
-      std::fprintf(stderr,
-                   "%swarning: log.csv has no iteration/episodes/cor columns: the COR "
-                   "estimate starts afresh\n",
-                   kPrefix);
-    }
-  } catch (const std::invalid_argument& e) {
+    if (r.log.rewrite) reports::WriteFileAtomic(f.Log(), r.log.text);
+  } catch (const policy::RunFolderError& e) {
     return BadInput(std::string("--resume: ") + e.what());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s%s\n", kPrefix, e.what());
     return 1;
   }
+  const int at = r.trainer->iteration();
+  if (r.log.dropped > 0) {
+    std::fprintf(stderr, "%s%s: dropped %d row(s) not covered by the checkpoint (iteration %d)\n",
+                 kPrefix, f.Log().c_str(), r.log.dropped, at);
+  }
+  if (!r.replayed) {
+    std::fprintf(stderr,
+                 "%swarning: log.csv has no iteration/episodes/cor columns: the COR "
+                 "estimate starts afresh\n",
+                 kPrefix);
+  }
+  s->config = run.config;
+  s->scenario_name = run.model.spec.name;
+  s->trainer = std::move(r.trainer);
+  s->estimate = r.estimate;
+  s->best = r.best;
+  const policy::TrainConfig& c = s->config;
   if (s->trainer->env_steps() >= c.total_env_steps) {
     std::printf(
         "%s is finished: %lld of %lld env-steps done in %d iterations; nothing to do "
         "(raise the budget with --env-steps to train further)\n",
-        a.out.c_str(), s->trainer->env_steps(), c.total_env_steps, s->trainer->iteration());
+        a.out.c_str(), s->trainer->env_steps(), c.total_env_steps, at);
     return 0;
   }
   std::fprintf(stderr, "%sresuming %s at iteration %d (%lld of %lld env-steps)\n", kPrefix,
-               a.out.c_str(), s->trainer->iteration(), s->trainer->env_steps(), c.total_env_steps);
+               a.out.c_str(), at, s->trainer->env_steps(), c.total_env_steps);
   return std::nullopt;
 }
 
-void PrintCor(const char* label, const CorEstimate& e) {
+void PrintCor(const char* label, const policy::CorEstimate& e) {
   if (e.episodes() > 0) {
     std::printf("%s%.3f (%d episodes ended in the last %d iterations)\n", label, e.value(),
                 e.episodes(), e.window());
@@ -363,7 +309,7 @@ void PrintCor(const char* label, const CorEstimate& e) {
 /// before any file that depends on it is replaced, so log.csv never lags behind checkpoint.pt.
 int Train(const TrainArgs& a, Session& s) {
   policy::Trainer& trainer = *s.trainer;
-  const RunFolder& f = s.folder;
+  const policy::RunFolder& f = s.folder;
   const long long total = s.config.total_env_steps;
   int checkpointed = trainer.iteration();
   const InterruptGuard interrupt;
@@ -385,7 +331,7 @@ int Train(const TrainArgs& a, Session& s) {
         s.estimate.Add(l.episodes, l.cor);
         if (s.best.Offer(s.estimate, l.iteration)) {
           // The policy that ran this iteration's episodes (saved before its update).
-          reports::WriteFileAtomic(f.BestPolicy(), ReadTextFile(f.Policy()));
+          reports::WriteFileAtomic(f.BestPolicy(), policy::ReadTextFile(f.Policy()));
         }
       }
       trainer.SavePolicy(f.Policy());

@@ -126,7 +126,8 @@ std::string FormatValue(double x);
 /// What a monitor knows about the rollout it runs on.
 struct RolloutContext {
   const analysis::trace::RolloutHeader* header = nullptr;
-  /// The scenario the trace ran on (the driver compiled it once, or the run's own model).
+  /// The scenario the trace ran on (the driver compiled it once, or the run's own model);
+  /// never null from Begin to the trace's end (TraceObserver::BeginTrace takes it by reference).
   const model::Model* model = nullptr;
   std::string source;
 };

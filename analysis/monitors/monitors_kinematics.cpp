@@ -54,7 +54,6 @@ class KinematicsMonitor final : public Monitor {
   }
   std::string Begin(const RolloutContext& r) override {
     ratio_ = 0;
-    if (r.model == nullptr) return "needs the scenario";
     m_ = r.model;
     return {};
   }

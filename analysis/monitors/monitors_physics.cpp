@@ -159,7 +159,7 @@ class SpeedLimitMonitor final : public Monitor {
     model_ = r.model;
     exempt_ = measured_ = 0;
     fastest_exempt_ = fastest_spin_exempt_ = 0;
-    return model_ ? std::string() : "needs the scenario's limits";
+    return {};
   }
   std::string NotApplicableReason() const override { return "no robots"; }
   std::string Note() const override {
@@ -250,7 +250,7 @@ class NoSlipMonitor final : public Monitor {
     model_ = r.model;
     checked_ = 0;
     worst_ = 0;
-    return model_ ? std::string() : "needs the scenario's model";
+    return {};
   }
   std::string NotApplicableReason() const override { return "no robot was recorded"; }
   std::string Note() const override {

@@ -12,7 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "apps/train_run.h"
+#include "model/builtin_scenarios.h"
+#include "model/spec_yaml.h"
+#include "policy/learned/run_folder.h"
 #include "policy/learned/policy_file.h"
 #include "policy/learned/train_config.h"
 #include "policy/learned/trainer.h"
@@ -229,7 +231,7 @@ TEST(TrainCliTest, ResumeRefusesADamagedLogABudgetBelowTheStepsDoneAndNamesTheCh
   const std::string below = copy("below");
   Result r = RunTihdp("train -q --resume --out " + below + " --env-steps 80");
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("--env-steps 80: the run has done 160 env-steps already"));
+  EXPECT_THAT(r.output, HasSubstr("--resume: a budget of 80 env-steps cannot be met: the run has done 160 env-steps already"));
   EXPECT_EQ(policy::TrainConfigFromJson(Read(below + "/train_config.json"), "t").total_env_steps,
             160);  // the budget is not rewritten
 
@@ -245,6 +247,7 @@ TEST(TrainCliTest, ResumeRefusesFlagsThatChangeTheRun) {
   // Checked against train_config.json before the checkpoint is read.
   const std::string dir = TempDir("mismatch");
   std::ofstream(dir + "/train_config.json") << policy::TrainConfigToJson(policy::TrainConfig{});
+  std::ofstream(dir + "/scenario.yaml") << model::SaveSpecToString(model::LoadScenario("train"));
   std::ofstream(dir + "/checkpoint.pt") << "";
   Result r = RunTihdp("train --resume --method local --out " + dir);
   EXPECT_EQ(r.exit_code, 2);
@@ -297,10 +300,10 @@ TEST(TrainCliTest, BestPolicyIsThePolicyThatRanTheBestIteration) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::vector<std::string> lines = Lines(out + "/log.csv");
   ASSERT_EQ(lines.size(), 4u);
-  apps::CorEstimate estimate;
-  apps::BestCor best;
+  policy::CorEstimate estimate;
+  policy::BestCor best;
   best.min_episodes = 4;  // --envs 4
-  ASSERT_TRUE(apps::ReplayLog(lines[0], {lines.begin() + 1, lines.end()}, &estimate, &best));
+  ASSERT_TRUE(policy::ReplayLog(lines[0], {lines.begin() + 1, lines.end()}, &estimate, &best));
   ASSERT_GE(best.iteration, 1);
   EXPECT_EQ(policy::ReadPolicyInfo(out + "/best_policy.pt").iteration, best.iteration - 1);
   EXPECT_EQ(policy::ReadPolicyInfo(out + "/policy.pt").iteration, 3);
@@ -400,10 +403,10 @@ TEST(TrainCliTest, ImitationIterationsAreLoggedAndKeptOutOfTheBestPolicy) {
   EXPECT_EQ(policy::ReadPolicyInfo(out + "/best_policy.pt").iteration, 2);
   EXPECT_THAT(r.output, HasSubstr("final COR estimate: "));
   EXPECT_THAT(r.output, HasSubstr("(4 episodes ended in the last"));
-  apps::CorEstimate estimate;
-  apps::BestCor best;
+  policy::CorEstimate estimate;
+  policy::BestCor best;
   best.min_episodes = 4;
-  ASSERT_TRUE(apps::ReplayLog(lines[0], {lines.begin() + 1, lines.end()}, &estimate, &best));
+  ASSERT_TRUE(policy::ReplayLog(lines[0], {lines.begin() + 1, lines.end()}, &estimate, &best));
   EXPECT_EQ(best.iteration, 3);
   EXPECT_EQ(estimate.episodes(), 4);
 }

@@ -29,6 +29,8 @@ TEST(TransportTest, OnlyTransportableObjectsCountAndCompleteMeansAllOfThem) {
   c = CountTransport(m, classes, std::vector<unsigned char>{1, 0, 1, 1});
   EXPECT_DOUBLE_EQ(EpisodeCor(c), 1.0);
   EXPECT_TRUE(c.complete());
+  // Nothing transportable: nothing was transported, so no episode is complete (TOCR 0).
+  EXPECT_FALSE((TransportCount{.transportable = 0, .delivered = 0}.complete()));
   EXPECT_THAT([&] { CountTransport(m, classes, std::vector<unsigned char>{1}); },
               ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("4 classes but 1 delivered flags")));
 }

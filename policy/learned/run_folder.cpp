@@ -1,25 +1,20 @@
-#include "apps/train_run.h"
+#include "policy/learned/run_folder.h"
 
-#include <unistd.h>
-
+#include <algorithm>
 #include <charconv>
-#include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
-#include <stdexcept>
 #include <system_error>
 
-#include "reports/output.h"
+#include "model/error.h"
+#include "model/spec_yaml.h"
 
-namespace apps {
+namespace policy {
 namespace {
 
 namespace fs = std::filesystem;
-
-double NowSeconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 std::vector<std::string> SplitCsv(const std::string& line) {
   std::vector<std::string> fields;
@@ -82,25 +77,26 @@ std::string ReadTextFile(const std::string& path) {
   return s.str();
 }
 
-LogTruncation TruncateLog(const std::string& path, const std::string& header, int last_iteration) {
+LogTruncation TrimLog(const std::string& path, const std::string& header, int last_iteration) {
   LogTruncation t;
   std::error_code ec;
   if (!fs::exists(path, ec)) {
     if (last_iteration > 0) {
-      throw std::invalid_argument(
+      throw RunFolderError(
           path + ": missing, but the checkpoint is at iteration " +
           std::to_string(last_iteration) + ": its rows 1.." + std::to_string(last_iteration) +
           " are the COR estimate and the best policy's record, which cannot be rebuilt without "
           "them (restore the file, or start a new run)");
     }
-    reports::WriteFileAtomic(path, header + "\n");
     t.created = true;
+    t.text = header + "\n";
+    t.rewrite = true;
     return t;
   }
   std::istringstream in(ReadTextFile(path));
   std::string line;
   if (!std::getline(in, line) || line != header) {
-    throw std::invalid_argument(path +
+    throw RunFolderError(path +
                                 ":1: its header is not this build's log header (a log of "
                                 "another version?); move it aside to resume");
   }
@@ -114,7 +110,7 @@ LogTruncation TruncateLog(const std::string& path, const std::string& header, in
   // the next one, the last possibly cut short) and are dropped: the resumed run redoes them.
   int line_number = 1;
   auto damaged = [&](const std::string& why) {
-    return std::invalid_argument(path + ":" + std::to_string(line_number) + ": " + why +
+    return RunFolderError(path + ":" + std::to_string(line_number) + ": " + why +
                                  "; the checkpoint is at iteration " +
                                  std::to_string(last_iteration) + " and needs rows 1.." +
                                  std::to_string(last_iteration) +
@@ -152,11 +148,9 @@ LogTruncation TruncateLog(const std::string& path, const std::string& header, in
     throw damaged("the log ends after iteration " + std::to_string(t.rows.size()));
   }
   while (std::getline(in, line)) ++t.dropped;
-  if (t.dropped > 0) {
-    std::string text = header + "\n";
-    for (const std::string& r : t.rows) text += r + "\n";
-    reports::WriteFileAtomic(path, text);
-  }
+  t.text = header + "\n";
+  for (const std::string& r : t.rows) t.text += r + "\n";
+  t.rewrite = t.dropped > 0;
   return t;
 }
 
@@ -212,83 +206,101 @@ bool ReplayLog(const std::string& header, const std::vector<std::string>& rows,
   return true;
 }
 
-std::string FormatDuration(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "?";
-  const long long s = static_cast<long long>(seconds + 0.5);
-  char buf[48];
-  if (s < 60) {
-    std::snprintf(buf, sizeof buf, "%llds", s);
-  } else if (s < 3600) {
-    std::snprintf(buf, sizeof buf, "%lldm%02llds", s / 60, s % 60);
-  } else {
-    std::snprintf(buf, sizeof buf, "%lldh%02lldm", s / 3600, (s % 3600) / 60);
+std::string ConfigDifference(const TrainConfig& in_config_file, TrainConfig in_checkpoint) {
+  in_checkpoint.total_env_steps = in_config_file.total_env_steps;
+  const std::string a_text = TrainConfigToJson(in_config_file);
+  const std::string b_text = TrainConfigToJson(in_checkpoint);
+  if (a_text == b_text) return {};
+  try {
+    const nlohmann::json a = nlohmann::json::parse(a_text);
+    const nlohmann::json b = nlohmann::json::parse(b_text);
+    for (auto it = a.begin(); it != a.end(); ++it) {
+      const auto other = b.find(it.key());
+      if (other == b.end() || *other != it.value()) {
+        return it.key() + ": " + it.value().dump() + " in train_config.json, " +
+               (other == b.end() ? std::string("missing") : other->dump()) + " in checkpoint.pt";
+      }
+    }
+  } catch (const nlohmann::json::exception&) {
   }
-  return buf;
+  return "the two configurations differ";
 }
 
-std::string ShellQuote(const std::string& s) {
-  bool safe = !s.empty();
-  for (const char c : s) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                    std::string_view("_./=:,+-@%").find(c) != std::string_view::npos;
-    safe = safe && ok;
-  }
-  if (safe) return s;
-  std::string q = "'";
-  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-std::string ProgressLine(int iteration, long long env_steps, long long total,
-                         double env_steps_per_s, const CorEstimate& cor, std::string_view note) {
-  char buf[384];
-  const double pct = total > 0 ? 100.0 * static_cast<double>(env_steps) / total : 100.0;
-  const long long left = total > env_steps ? total - env_steps : 0;
-  const double eta = env_steps_per_s > 0 ? left / env_steps_per_s : std::nan("");
-  char cor_text[160];
-  if (!note.empty()) {
-    std::snprintf(cor_text, sizeof cor_text, "%.*s", static_cast<int>(note.size()), note.data());
-  } else if (cor.episodes() > 0) {
-    std::snprintf(cor_text, sizeof cor_text, "COR %.3f (%d episode%s)", cor.value(), cor.episodes(),
-                  cor.episodes() == 1 ? "" : "s");
-  } else {
-    std::snprintf(cor_text, sizeof cor_text, "COR - (no episode ended yet)");
-  }
+std::string MemoryProblem(const TrainConfig& c, const model::Model& m, double available_bytes) {
+  const double need = EstimateTrainingBytes(c, m);
+  if (available_bytes <= 0 || need <= available_bytes) return {};
+  char buf[512];
   std::snprintf(buf, sizeof buf,
-                "iteration %d: %lld/%lld env-steps (%.1f%%), %.0f env-steps/s, %s, ETA %s",
-                iteration, env_steps, total, pct > 100 ? 100.0 : pct, env_steps_per_s, cor_text,
-                left == 0 ? "0s" : FormatDuration(eta).c_str());
+                "num_envs = %d: training would need about %.3g GB (rollout and update buffers "
+                "of %d envs x %d steps x %d robots, epochs = %d, minibatches = %d), more than "
+                "the %.3g GB of memory available on this machine; lower --envs (num_envs) or "
+                "raise minibatches",
+                c.num_envs, need / 1e9, c.num_envs, m.episode_steps, m.num_robots, c.epochs,
+                c.minibatches, available_bytes / 1e9);
   return buf;
 }
 
-TrainProgress::TrainProgress(bool enabled, long long start_env_steps, long long total)
-    : enabled_(enabled),
-      tty_(isatty(STDERR_FILENO) != 0),
-      start_env_steps_(start_env_steps),
-      total_(total),
-      start_s_(NowSeconds()) {}
-
-TrainProgress::~TrainProgress() { Finish(); }
-
-void TrainProgress::Iteration(int iteration, long long env_steps, const CorEstimate& cor,
-                              std::string_view note) {
-  if (!enabled_) return;
-  const double elapsed = NowSeconds() - start_s_;
-  const double rate =
-      elapsed > 0 ? static_cast<double>(env_steps - start_env_steps_) / elapsed : 0.0;
-  const std::string line = ProgressLine(iteration, env_steps, total_, rate, cor, note);
-  if (tty_) {
-    std::fprintf(stderr, "\r%s\033[K", line.c_str());
-    open_line_ = true;
-  } else {
-    std::fprintf(stderr, "%s\n", line.c_str());
+StoredRun ReadRunFolder(const RunFolder& f) {
+  const std::string dir = f.dir.string();
+  std::error_code ec;
+  if (!fs::is_directory(f.dir, ec)) {
+    throw RunFolderError(dir + " is not a run folder (it does not exist)");
   }
-  std::fflush(stderr);
+  if (!fs::exists(f.Config(), ec)) {
+    throw RunFolderError(dir + " is not a run folder (no train_config.json)");
+  }
+  if (!fs::exists(f.Checkpoint(), ec)) {
+    throw RunFolderError(f.Checkpoint() +
+                         " does not exist: the run stopped before its first checkpoint, so there "
+                         "is nothing to resume (remove " + dir + " and start it again)");
+  }
+  StoredRun run;
+  try {
+    run.config = TrainConfigFromJson(ReadTextFile(f.Config()), f.Config());
+  } catch (const std::exception& e) {  // the file names itself and the field
+    throw RunFolderError(e.what());
+  }
+  try {
+    ValidateTrainConfig(run.config);
+  } catch (const std::invalid_argument& e) {
+    throw RunFolderError(f.Config() + ": " + e.what());
+  }
+  try {
+    run.model = model::Compile(model::LoadSpecFromFile(f.Scenario()));
+  } catch (const model::SpecError& e) {
+    throw RunFolderError(e.what());
+  }
+  return run;
 }
 
-void TrainProgress::Finish() {
-  if (open_line_) std::fputc('\n', stderr);
-  open_line_ = false;
+ResumedRun ResumeRun(const RunFolder& f, const StoredRun& run) {
+  const TrainConfig& c = run.config;
+  try {
+    ValidateTrainConfig(c);  // a raised budget, say
+  } catch (const std::invalid_argument& e) {
+    throw RunFolderError(f.Config() + ": " + e.what());
+  }
+  ResumedRun r;
+  try {
+    r.trainer = ResumeTrainer(run.model, f.Checkpoint());
+  } catch (const std::exception& e) {  // names the checkpoint and what does not match
+    throw RunFolderError(e.what());
+  }
+  if (const std::string diff = ConfigDifference(c, r.trainer->config()); !diff.empty()) {
+    throw RunFolderError(f.Config() + " does not match " + f.Checkpoint() + ": " + diff);
+  }
+  const long long done = r.trainer->env_steps();
+  if (c.total_env_steps < done) {
+    throw RunFolderError("a budget of " + std::to_string(c.total_env_steps) +
+                         " env-steps cannot be met: the run has done " + std::to_string(done) +
+                         " env-steps already (" + f.Checkpoint() + ", iteration " +
+                         std::to_string(r.trainer->iteration()) + "); give at least " +
+                         std::to_string(done));
+  }
+  r.log = TrimLog(f.Log(), IterationLogCsvHeader(), r.trainer->iteration());
+  r.best.min_episodes = c.num_envs;
+  r.replayed = ReplayLog(IterationLogCsvHeader(), r.log.rows, &r.estimate, &r.best);
+  return r;
 }
 
-}  // namespace apps
+}  // namespace policy
