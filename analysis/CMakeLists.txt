@@ -47,18 +47,25 @@ target_sources(tihdp_analysis_collisions PRIVATE ${collisions_detail})
 target_link_libraries(tihdp_analysis_collisions PUBLIC tihdp_analysis_run PRIVATE fcl)
 
 # Signal temporal logic specifications over rollouts; yaml-cpp (spec files) private to the room.
-# The shipped default_specs.yaml is compiled in (LoadSpecifications("default")): read at
-# configure time, re-read when it changes.
+# The shipped default_specs.yaml (safety) and performance_specs.yaml are compiled in
+# (LoadSpecifications("default" / "performance")): read at configure time, re-read when they
+# change.
 tihdp_analysis_room(specifications)
 set(tihdp_default_specs ${CMAKE_CURRENT_SOURCE_DIR}/specifications/default_specs.yaml)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${tihdp_default_specs})
+set(tihdp_performance_specs ${CMAKE_CURRENT_SOURCE_DIR}/specifications/performance_specs.yaml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${tihdp_default_specs}
+             ${tihdp_performance_specs})
 file(READ ${tihdp_default_specs} tihdp_default_specs_text)
+file(READ ${tihdp_performance_specs} tihdp_performance_specs_text)
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/specifications_default.cpp CONTENT
-  "// Generated from analysis/specifications/default_specs.yaml by analysis/CMakeLists.txt.
+  "// Generated from analysis/specifications/{default,performance}_specs.yaml by analysis/CMakeLists.txt.
 #include \"analysis/specifications/spec_file.h\"
 namespace analysis::specifications {
 std::string_view DefaultSpecificationsYaml() {
   return R\"tihdp_yaml(@tihdp_default_specs_text@)tihdp_yaml\";
+}
+std::string_view PerformanceSpecificationsYaml() {
+  return R\"tihdp_yaml(@tihdp_performance_specs_text@)tihdp_yaml\";
 }
 }  // namespace analysis::specifications
 " @ONLY)

@@ -34,6 +34,7 @@ void AddReportCommand(CLI::App& app, const std::string& command_line, int* exit_
 struct TeamArgs {
   std::string variant = "projected";
   bool no_com = false;
+  bool shield = false;  ///< --shield: every team under policy/shield.h.
   double k_phi = policy::PriorityConfig{}.k_phi;
   /// The --k-phi option once AddTeamOptions ran: a learned team takes the k_phi it was trained
   /// with unless --k-phi is given.

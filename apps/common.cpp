@@ -19,6 +19,7 @@ policy::TeamSpec TeamArgs::Spec(const std::string& name, std::uint64_t seed) con
   s.priority.variant = policy::ParsePriorityVariant(variant);
   s.priority.communication = !no_com;
   s.priority.k_phi = k_phi;
+  s.shield.enabled = shield;
   return s;
 }
 
@@ -33,6 +34,10 @@ void AddTeamOptions(CLI::App* cmd, TeamArgs& args) {
                                       "Priority layer time constant k_phi, in (0, 1) (Table II: "
                                       "0.1; a --policy file: the k_phi it was trained with)")
                           ->capture_default_str();
+  cmd->add_flag("--shield", args.shield,
+                "Run every team under the safety shield (policy/shield.h): each step, a robot's "
+                "command that could break a barrier condition (robot clearance, non-target "
+                "contact, walls, impact speed) is replaced by the closest one that keeps them");
 }
 
 std::optional<policy::TeamSpec> MakeTeamSpec(const TeamArgs& args, const std::string& name,

@@ -17,6 +17,7 @@
 
 #include "model/model.h"
 #include "policy/priority_layer.h"
+#include "policy/shield.h"
 
 namespace policy {
 
@@ -39,6 +40,8 @@ struct TeamSpec {
   /// `policy_file` itself (once per team built). Set only together with policy_file, to the
   /// policy loaded from it.
   std::shared_ptr<const LoadedPolicy> policy;
+  /// The safety shield under the team (policy/shield.h); any team, off by default.
+  ShieldConfig shield;
 };
 
 /// What the toolkit knows about a team name.
@@ -70,13 +73,19 @@ void ValidateTeamSpec(const TeamSpec& spec);
 
 /// Builds the team of a spec for `model` and batches of at most `num_envs` environments. A
 /// learned team is built from spec.policy when it is set (no file is opened), else from
-/// spec.policy_file.
+/// spec.policy_file. With spec.shield.enabled, the team runs under the shield (WithShield).
 /// @throws std::invalid_argument as ValidateTeamSpec, if num_envs < 1, or for a team that
 ///   knows weights (TeamKind::knows_weights: analysis::optimality::MakeAnyTeam builds those).
 std::unique_ptr<TeamPolicy> MakeTeam(const TeamSpec& spec, const model::Model& model,
                                      int num_envs);
 
-/// One line for terminals and reports: "prioritized (projected, k_phi 0.1, communication off)".
+/// `team` under the shield of spec.shield when it is enabled (policy/shielded_team.h), else
+/// `team` itself: the one place a shield is put under a team, scripted, learned or the oracle.
+std::unique_ptr<TeamPolicy> WithShield(const TeamSpec& spec, const model::Model& model,
+                                       std::unique_ptr<TeamPolicy> team);
+
+/// One line for terminals and reports: "prioritized (projected, k_phi 0.1, communication off)",
+/// with " + shield (gamma 0.5, sensing 1 m)" under a shield.
 std::string Describe(const TeamSpec& spec);
 
 }  // namespace policy

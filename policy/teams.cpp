@@ -9,6 +9,7 @@
 #include "policy/learned/learned_team.h"
 #include "policy/prioritized_team.h"
 #include "policy/random_team.h"
+#include "policy/shielded_team.h"
 #include "policy/team_policy.h"
 #include "policy/team_spec.h"
 
@@ -87,18 +88,30 @@ void ValidateTeamSpec(const TeamSpec& spec) {
     throw std::invalid_argument("team '" + spec.name + "': policy file '" + spec.policy_file +
                                 "', but the loaded policy is '" + spec.policy->file() + "'");
   }
+  if (spec.shield.enabled) ValidateShieldConfig(spec.shield);
+}
+
+std::unique_ptr<TeamPolicy> WithShield(const TeamSpec& spec, const model::Model& model,
+                                       std::unique_ptr<TeamPolicy> team) {
+  if (!spec.shield.enabled) return team;
+  return std::make_unique<ShieldedTeam>(model, spec.shield, std::move(team));
 }
 
 std::unique_ptr<TeamPolicy> MakeTeam(const TeamSpec& spec, const model::Model& model,
                                      int num_envs) {
   ValidateTeamSpec(spec);
   if (num_envs < 1) throw std::invalid_argument("MakeTeam: num_envs must be >= 1");
-  if (spec.name == "greedy") return std::make_unique<GreedyTeam>(model, num_envs);
-  if (spec.name == "prioritized") {
-    return std::make_unique<PrioritizedTeam>(model, num_envs, spec.priority);
+  if (spec.name == "greedy") {
+    return WithShield(spec, model, std::make_unique<GreedyTeam>(model, num_envs));
   }
-  if (spec.name == "random") return std::make_unique<RandomTeam>(model, num_envs, spec.seed);
-  if (spec.name == "learned") return MakeLearnedTeam(spec, model, num_envs);
+  if (spec.name == "prioritized") {
+    return WithShield(spec, model,
+                      std::make_unique<PrioritizedTeam>(model, num_envs, spec.priority));
+  }
+  if (spec.name == "random") {
+    return WithShield(spec, model, std::make_unique<RandomTeam>(model, num_envs, spec.seed));
+  }
+  if (spec.name == "learned") return WithShield(spec, model, MakeLearnedTeam(spec, model, num_envs));
   if (FindTeamKind(spec.name)->knows_weights) {
     throw std::invalid_argument("team '" + spec.name +
                                 "' knows the true weights and is built by the optimality audit "
@@ -117,6 +130,7 @@ std::string Describe(const TeamSpec& spec) {
          (spec.priority.communication ? "on" : "off") + ")";
   }
   if (!spec.policy_file.empty()) s += " from " + spec.policy_file;
+  if (spec.shield.enabled) s += " + " + DescribeShield(spec.shield);
   return s;
 }
 

@@ -42,6 +42,9 @@ struct PairState {
   CollisionEvent near;  // the closest frame so far
   bool outside = false;
   int outside_event = -1;
+  /// Robot-object pairs: in contact since the object was the robot's target (a push). Ending a
+  /// push is not a collision: the contact stays exempt until the two separate.
+  bool held = false;
 };
 
 }  // namespace
@@ -349,11 +352,15 @@ void CollisionAuditor::Impl::Frame(Open& ep, int env, const analysis::trace::Ste
       const double dist = d[a * P + b];
       const PairClass cls = ClassOf(a, b);
       PairState& st = ep.pairs[a * P + b];
-      if (is_target(a, b)) {  // pushing its own object: no event, no clearance
+      const bool touching = dist <= o.contact_tolerance_m;
+      const bool target = is_target(a, b);
+      if (target) st.held = touching;
+      if (target || (st.held && touching)) {  // pushing (or ending a push): no event, no clearance
         st.in_contact = st.penetrating = false;
         st.near_open = st.near_touched = false;
         continue;
       }
+      st.held = false;
       class_min[static_cast<int>(cls)] = std::min(class_min[static_cast<int>(cls)], dist);
       const double depth = std::max(0.0, -dist);
       // Contact and penetration intervals: an event at the first frame of the interval, its

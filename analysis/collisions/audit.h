@@ -71,7 +71,11 @@ struct CollisionOptions {
 
 enum class EventKind {
   kRobotRobot,       ///< Two robots in contact.
-  kRobotObject,      ///< A robot in contact with an object that is not its target.
+  /// A robot in contact with an object that is not its target. A contact that began as a push
+  /// (the object was the robot's target at the frame or the one before) is exempt until the
+  /// two separate, even after the team gives the robot another target: ending a push (e.g. at
+  /// delivery) is not a collision. A contact that begins with a non-target object is.
+  kRobotObject,
   kObjectObject,     ///< Two objects in contact.
   kWall,             ///< A robot or object in contact with a wall.
   kOutsideArena,     ///< A robot's or object's centre beyond a wall.

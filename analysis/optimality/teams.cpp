@@ -20,7 +20,7 @@ std::unique_ptr<policy::TeamPolicy> MakeAnyTeam(const policy::TeamSpec& spec, co
     if (const std::string why = NotApplicable(spec.name, model); !why.empty()) {
       throw std::invalid_argument("team 'oracle' is not applicable: " + why);
     }
-    return std::make_unique<OracleTeam>(model, num_envs);
+    return policy::WithShield(spec, model, std::make_unique<OracleTeam>(model, num_envs));
   }
   return policy::MakeTeam(spec, model, num_envs);
 }

@@ -53,7 +53,7 @@ void SpecificationChecker::Step(int env, int episode, const analysis::trace::Ste
     throw std::invalid_argument("episode " + std::to_string(episode) + " (env " + std::to_string(env) +
                                 "), step " + std::to_string(step.t) + ": step of an episode never begun");
   }
-  const Sample s = ComputeSignals(*model_, it->second.info, step, options_);
+  const Sample s = ComputeSignals(*model_, it->second.info, step, options_, &it->second.memory);
   it->second.trace.Append(s[static_cast<int>(Signal::kTime)], s);
 }
 
@@ -132,8 +132,9 @@ const SpecReport& SpecificationChecker::Result() const {
 
 Trace MakeTrace(const model::Model& model, const analysis::trace::Episode& episode, const SignalOptions& options) {
   Trace trace;
+  EpisodeMemory memory;
   for (const analysis::trace::StepRecord& step : episode.steps) {
-    const Sample s = ComputeSignals(model, episode.info, step, options);
+    const Sample s = ComputeSignals(model, episode.info, step, options, &memory);
     trace.Append(s[static_cast<int>(Signal::kTime)], s);
   }
   return trace;

@@ -78,6 +78,7 @@ class SpecificationChecker final : public trace::TraceObserver {
   struct Open {
     analysis::trace::EpisodeInfo info;
     Trace trace;
+    EpisodeMemory memory;
   };
   void Close(const Open& ep);
   const model::Model* model_ = nullptr;  ///< During a trace only.

@@ -1,5 +1,8 @@
-# Default safety specifications (issue 9, section 2). Formulas: analysis/specifications/formula.h.
-# Robustness is in the unit of the signal: metres for clearances, m/s for speeds.
+# Default safety specifications: what the specifications gate judges. Safety only: a team that
+# stops everywhere satisfies them, so a requirement on what a team achieves (delivering in
+# time) is a performance specification (performance_specs.yaml, the performance gate), never a
+# safety one. Formulas: analysis/specifications/formula.h. Robustness is in the unit of the
+# signal: metres for clearances, m/s for speeds.
 version: 1
 specifications:
   - name: robot_clearance
@@ -8,6 +11,9 @@ specifications:
   - name: impact_speed
     formula: "always (impact_speed_mps <= 0.2)"
     description: "Bodies in contact never move at more than 0.2 m/s relative to each other."
-  - name: delivered_in_40s
-    formula: "eventually[0, 40] (delivered_fraction >= 1)"
-    description: "Every transportable object is delivered within 40 s."
+  - name: wall_clearance
+    formula: "always (wall_clearance_m >= 0.05)"
+    description: "Robots and objects keep at least 5 cm from the arena's walls."
+  - name: non_target_contact
+    formula: "always (robot_object_clearance_m >= 0.01)"
+    description: "A robot keeps 1 cm (the contact band) from every object that is not its target; a push that ends (the team re-allocates the robot) may separate first."

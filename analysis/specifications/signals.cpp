@@ -57,8 +57,10 @@ void Trace::Append(double t, const Sample& s) {
 }
 
 Sample ComputeSignals(const model::Model& model, const analysis::trace::EpisodeInfo& info,
-                      const analysis::trace::StepRecord& step, const SignalOptions& options) {
+                      const analysis::trace::StepRecord& step, const SignalOptions& options,
+                      EpisodeMemory* memory) {
   const int N = model.num_robots, M = model.num_objects;
+  if (memory != nullptr) memory->held.resize(static_cast<std::size_t>(N) * M, 0);
   if (static_cast<int>(step.robots.size()) != N || static_cast<int>(step.objects.size()) != M) {
     throw std::invalid_argument(Where(info, step) + ": " + std::to_string(step.robots.size()) +
                                 " robots and " + std::to_string(step.objects.size()) +
@@ -108,7 +110,19 @@ Sample ComputeSignals(const model::Model& model, const analysis::trace::EpisodeI
       if (b < N) {
         rr_c = std::min(rr_c, gap);
       } else if (a < N) {
-        if (b - N != target) ro_c = std::min(ro_c, gap);
+        const bool touching = gap <= options.contact_margin_m;
+        bool exempt = b - N == target;
+        if (memory != nullptr) {
+          unsigned char& held = memory->held[static_cast<std::size_t>(a) * M + (b - N)];
+          if (exempt) {
+            held = touching;
+          } else if (held && touching) {
+            exempt = true;
+          } else {
+            held = 0;
+          }
+        }
+        if (!exempt) ro_c = std::min(ro_c, gap);
       } else {
         oo_c = std::min(oo_c, gap);
       }

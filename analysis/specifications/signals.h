@@ -57,15 +57,26 @@ struct Trace {
   void Append(double t, const Sample& s);
 };
 
+/// What the signals carry from one record of an episode to the next: which robot-object pairs
+/// are in contact since the object was the robot's target (a push). Such a pair stays out of
+/// robot_object_clearance_m until the two separate (gap above contact_margin_m), even after the
+/// team gives the robot another target: ending a push is not a collision. One per episode,
+/// fresh at its first record.
+struct EpisodeMemory {
+  std::vector<unsigned char> held;  ///< [robot * M + object]; sized at the first record.
+};
+
 /// The signals of record `step` of the episode `info`. Objects whose class is not transportable
 /// (model.class_transportable) do not count in delivered_fraction; robot i's target
 /// (step.internals[i].target, if recorded) is excluded from its robot-object clearance (pushing
-/// is contact by design). A pair list that is empty (one robot, no objects) gives +infinity for
+/// is contact by design), and with `memory` (the episode's, records in order) so is a push
+/// that continues after the target changed (EpisodeMemory). A pair list that is empty (one robot, no objects) gives +infinity for
 /// its clearance.
 /// @throws std::invalid_argument if the record's sizes differ from the model, a position or
 ///   velocity is not finite, a class name is
 ///   unknown or a target is out of range, naming the episode and step.
 Sample ComputeSignals(const model::Model& model, const analysis::trace::EpisodeInfo& info,
-                      const analysis::trace::StepRecord& step, const SignalOptions& options = {});
+                      const analysis::trace::StepRecord& step, const SignalOptions& options = {},
+                      EpisodeMemory* memory = nullptr);
 
 }  // namespace analysis::specifications

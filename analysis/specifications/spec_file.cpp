@@ -177,8 +177,13 @@ SpecificationSet LoadSpecifications(const std::string& name_or_path) {
   if (name_or_path == "default") {
     return LoadSpecificationsFromString(DefaultSpecificationsYaml(), "default_specs.yaml");
   }
+  if (name_or_path == "performance") {
+    return LoadSpecificationsFromString(PerformanceSpecificationsYaml(), "performance_specs.yaml");
+  }
   std::ifstream in(name_or_path, std::ios::binary);
-  if (!in) throw SpecFileError(name_or_path, 0, "", "cannot open the file (known names: default)");
+  if (!in) {
+    throw SpecFileError(name_or_path, 0, "", "cannot open the file (known names: default, performance)");
+  }
   std::ostringstream text;
   text << in.rdbuf();
   return LoadSpecificationsFromString(text.str(), name_or_path);

@@ -47,11 +47,14 @@ struct SpecificationSet {
 /// Parses a specification file's text. @throws SpecFileError.
 SpecificationSet LoadSpecificationsFromString(std::string_view yaml, const std::string& source);
 
-/// Loads "default" (the shipped default_specs.yaml, compiled in) or a file path.
+/// Loads "default" (the shipped safety specifications, default_specs.yaml, compiled in),
+/// "performance" (performance_specs.yaml, compiled in) or a file path.
 /// @throws SpecFileError (also if the file cannot be read).
 SpecificationSet LoadSpecifications(const std::string& name_or_path);
 
 /// The text of the shipped analysis/specifications/default_specs.yaml.
 std::string_view DefaultSpecificationsYaml();
+/// The text of the shipped analysis/specifications/performance_specs.yaml.
+std::string_view PerformanceSpecificationsYaml();
 
 }  // namespace analysis::specifications

@@ -399,6 +399,25 @@ struct RolloutReader::Impl {
     team->name = f.String(j, "name");
     team->seed = f.U64(j, "seed");
     team->policy_file = f.String(j, "policy_file");
+    if (const auto sh = j.find("shield"); sh != j.end() && !sh->is_null()) {
+      const json& obj = f.Object(j, "shield");
+      const Fields fs(f, "header.team.shield");
+      policy::ShieldConfig& c = team->shield;
+      c.enabled = true;
+      c.sensing_radius_m = fs.Double(obj, "sensing_radius_m");
+      c.gamma = fs.Double(obj, "gamma");
+      c.clearance_robot_m = fs.Double(obj, "clearance_robot_m");
+      c.clearance_object_m = fs.Double(obj, "clearance_object_m");
+      c.clearance_wall_m = fs.Double(obj, "clearance_wall_m");
+      c.push_contact_m = fs.Double(obj, "push_contact_m");
+      c.impact_band_m = fs.Double(obj, "impact_band_m");
+      c.max_impact_speed_mps = fs.Double(obj, "max_impact_speed_mps");
+      try {
+        policy::ValidateShieldConfig(c);
+      } catch (const std::invalid_argument& e) {
+        fs.Fail(e.what());
+      }
+    }
     const json& p = f.Get(j, "priority");
     if (p.is_null()) return;
     const json& obj = f.Object(j, "priority");
@@ -568,6 +587,29 @@ struct RolloutReader::Impl {
       in.c.resize(c.size());
       for (std::size_t k = 0; k < c.size(); ++k) {
         in.c[k] = static_cast<int>(f.AsInt(c[k], {"internals", i, ".c", k}, kIntMin, kIntMax));
+      }
+      in.shield.reset();
+      if (const auto sh = o.find("shield"); sh != o.end() && !sh->is_null()) {
+        const Path at{"internals", i, ".shield"};
+        const json::array_t& a = f.AnyArray(*sh, at);
+        if (a.size() != 7) {
+          f.FailField(at, "has " + std::to_string(a.size()) +
+                              " entries, expected 7 (chosen v, chosen omega, chosen discrete, "
+                              "sent v, sent omega, action, condition)");
+        }
+        policy::ShieldDecision d;
+        const auto num = [&](std::size_t k) {
+          return static_cast<float>(f.AsDouble(a[k], {"internals", i, ".shield", k}));
+        };
+        d.chosen = {num(0), num(1)};
+        d.chosen_discrete =
+            static_cast<int>(f.AsInt(a[2], {"internals", i, ".shield", 2}, -1, 8));
+        d.sent = {num(3), num(4)};
+        d.action = static_cast<policy::ShieldAction>(
+            f.AsInt(a[5], {"internals", i, ".shield", 5}, 0, 2));
+        d.condition = static_cast<policy::ShieldCondition>(f.AsInt(
+            a[6], {"internals", i, ".shield", 6}, 0, policy::kNumShieldConditions - 1));
+        in.shield = d;
       }
     }
   }

@@ -196,6 +196,26 @@ RolloutWriter::RolloutWriter(std::ostream& out, const RolloutHeader& h)
   }
   AppendKey(s, "policy_file");
   AppendString(s, h.team.policy_file, "header.team.policy_file");
+  if (h.team.shield.enabled) {  // optional: absent means no shield
+    const policy::ShieldConfig& c = h.team.shield;
+    AppendKey(s, "shield");
+    s += '{';
+    const std::pair<const char*, double> fields[] = {
+        {"sensing_radius_m", c.sensing_radius_m},     {"gamma", c.gamma},
+        {"clearance_robot_m", c.clearance_robot_m},   {"clearance_object_m", c.clearance_object_m},
+        {"clearance_wall_m", c.clearance_wall_m},     {"push_contact_m", c.push_contact_m},
+        {"impact_band_m", c.impact_band_m},           {"max_impact_speed_mps", c.max_impact_speed_mps}};
+    bool first = true;
+    for (const auto& [name, value] : fields) {
+      if (!first) s += ',';
+      first = false;
+      s += '"';
+      s += name;
+      s += "\":";
+      AppendDouble(s, value);
+    }
+    s += '}';
+  }
   s += '}';
   AppendKey(s, "producer");
   s += "{\"tool\":";
@@ -331,6 +351,25 @@ void RolloutWriter::WriteStep(int env, int episode, const StepRecord& step) {
       AppendInt(s, in.beta);
       AppendKey(s, "c");
       AppendArray(s, in.c, [&](int v) { AppendInt(s, v); });
+      if (in.shield) {  // [chosen v, chosen omega, chosen discrete, sent v, sent omega, action, condition]
+        const policy::ShieldDecision& d = *in.shield;
+        AppendKey(s, "shield");
+        s += '[';
+        AppendDouble(s, d.chosen.v_mps);
+        s += ',';
+        AppendDouble(s, d.chosen.omega_radps);
+        s += ',';
+        AppendInt(s, d.chosen_discrete);
+        s += ',';
+        AppendDouble(s, d.sent.v_mps);
+        s += ',';
+        AppendDouble(s, d.sent.omega_radps);
+        s += ',';
+        AppendInt(s, static_cast<int>(d.action));
+        s += ',';
+        AppendInt(s, static_cast<int>(d.condition));
+        s += ']';
+      }
       s += '}';
     });
   }

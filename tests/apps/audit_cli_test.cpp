@@ -13,6 +13,7 @@
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using tihdp_testing::FreshDir;
 using tihdp_testing::ReadJson;
 using tihdp_testing::RunTihdp;
@@ -135,7 +136,11 @@ TEST(AuditCliTest, SpecificationsWithExitCodesAndSpecFileErrors) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("PASS: every specification held"));
   EXPECT_EQ(ReadJson(dir + "/s.json")["verdict"], "pass");
-  r = RunTihdp("audit specs -q -n 2 -t greedy --json ''");  // the default specifications
+  r = RunTihdp("audit specs -q -n 2 -t greedy --json ''");  // the default (safety) specifications
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("non_target_contact"));
+  EXPECT_THAT(r.output, Not(HasSubstr("delivered_in_40s")));
+  r = RunTihdp("audit specs -q -n 2 -t greedy --specs performance --json ''");
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_THAT(r.output, HasSubstr("delivered_in_40s"));
   std::ofstream(dir + "/bad.yaml") << "version: 1\nspecifications:\n"

@@ -49,7 +49,7 @@ TEST(ReportCliTest, WritesTheReportAndTheVerdictFollowsTheGates) {
   EXPECT_EQ(j["trajectories"][0]["robot_frames"].size(), 3u * 201u);  // every 2nd of 401 records
   EXPECT_EQ(j["optimality"].size(), 2u);
   EXPECT_GT(j["collisions"]["events"].size(), 0u);
-  EXPECT_EQ(j["specifications"]["specs"].size(), 3u);
+  EXPECT_EQ(j["specifications"]["specs"].size(), 4u);
   EXPECT_EQ(j["falsification"].size(), 1u);
   EXPECT_EQ(j["falsification"][0]["searches"].size(), 2u);
   EXPECT_GT(j["invariants"]["monitors"].size(), 5u);

@@ -103,7 +103,7 @@ TEST(Falsifier, RefusesUnknownSpecificationsNamingTheValidOnes) {
   EXPECT_THAT([&] { Falsify(m, Team("greedy"), specs, o, {}); },
               ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr(
                   "no specification 'nope' in default_specs.yaml (it has: robot_clearance, "
-                  "impact_speed, delivered_in_40s)")));
+                  "impact_speed, wall_clearance, non_target_contact)")));
   o.spec = "robot_clearance";
   o.run_optimizer = o.run_random = false;
   EXPECT_THAT([&] { Falsify(m, Team("greedy"), specs, o, {}); },

@@ -88,6 +88,7 @@ TEST(SpecificationCheckerTest, AFreshRunAndItsRolloutFileGiveTheSameReport) {
   o.episodes = 4;
   o.seed = 3;
   const SpecificationSet specs = LoadSpecifications("default");
+  const std::size_t S = specs.specs.size();
   SpecificationChecker checker(specs);
   Drive(FreshRun{&m, team, o}, {&checker});
   const SpecReport fresh = checker.Result();
@@ -110,19 +111,18 @@ TEST(SpecificationCheckerTest, AFreshRunAndItsRolloutFileGiveTheSameReport) {
   ASSERT_EQ(rollout.episodes.size(), 4u);
   const Trace trace = MakeTrace(m, rollout.episodes[2]);
   EXPECT_EQ(trace.size(), m.episode_steps + 1);
-  for (int k = 0; k < 3; ++k) {
-    EXPECT_DOUBLE_EQ(Robustness(specs.specs[static_cast<std::size_t>(k)].formula, trace),
-                     file.results[static_cast<std::size_t>(2 * 3 + k)].robustness);
+  for (std::size_t k = 0; k < S; ++k) {
+    EXPECT_DOUBLE_EQ(Robustness(specs.specs[k].formula, trace), file.results[2 * S + k].robustness);
   }
 
-  ASSERT_EQ(fresh.results.size(), 4u * 3);
+  ASSERT_EQ(fresh.results.size(), 4u * S);
   ASSERT_EQ(file.results.size(), fresh.results.size());
   for (std::size_t k = 0; k < fresh.results.size(); ++k) {
     const SpecResult& a = fresh.results[k];
     const SpecResult& b = file.results[k];
     EXPECT_TRUE(std::isfinite(a.robustness)) << k;
-    EXPECT_EQ(a.episode, static_cast<int>(k / 3));
-    EXPECT_EQ(a.spec, static_cast<int>(k % 3));
+    EXPECT_EQ(a.episode, static_cast<int>(k / S));
+    EXPECT_EQ(a.spec, static_cast<int>(k % S));
     EXPECT_EQ(a.steps, m.episode_steps + 1);
     EXPECT_EQ(a.episode, b.episode);
     EXPECT_DOUBLE_EQ(a.robustness, b.robustness) << k;
@@ -136,13 +136,13 @@ TEST(SpecificationCheckerTest, AFreshRunAndItsRolloutFileGiveTheSameReport) {
   for (const SpecResult& r : fresh.results) {
     if (r.spec == 0) {
       EXPECT_LT(std::abs(r.robustness), 10.0);
-    } else if (r.spec == 2) {
+    } else if (r.spec == 2) {  // wall clearance: within the arena's half extent
+      EXPECT_LE(r.robustness, m.arena_half_extent_m);
       EXPECT_GE(r.robustness, -1.0);
-      EXPECT_LE(r.robustness, 0.0);  // delivered_fraction <= 1
     }
   }
-  ASSERT_EQ(fresh.specs.size(), 3u);
-  for (std::size_t k = 0; k < 3; ++k) {
+  ASSERT_EQ(fresh.specs.size(), S);
+  for (std::size_t k = 0; k < S; ++k) {
     EXPECT_EQ(fresh.specs[k].episodes, 4);
     EXPECT_EQ(fresh.specs[k].violations, file.specs[k].violations);
     EXPECT_DOUBLE_EQ(fresh.specs[k].min_robustness, file.specs[k].min_robustness);

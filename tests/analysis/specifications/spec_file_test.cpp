@@ -92,7 +92,7 @@ TEST(SpecFileTest, StructureErrorsNameFileAndLine) {
 TEST(SpecFileTest, TheShippedFileParsesAndIsTheDefault) {
   const std::string path = std::string(TIHDP_SOURCE_DIR) + "/analysis/specifications/default_specs.yaml";
   const SpecificationSet file = LoadSpecifications(path);
-  ASSERT_EQ(file.specs.size(), 3u);
+  ASSERT_EQ(file.specs.size(), 4u);
   EXPECT_EQ(ToString(file.specs[0].formula), "(always (robot_robot_clearance_m >= 0.05))");
   // One source per meaning: the shipped robot clearance is sim::kSafetyClearanceM, the audit's
   // near-miss distance.
@@ -101,17 +101,34 @@ TEST(SpecFileTest, TheShippedFileParsesAndIsTheDefault) {
   EXPECT_EQ(ToString(file.specs[0].formula),
             std::string("(always (robot_robot_clearance_m >= ") + clearance + "))");
   EXPECT_EQ(ToString(file.specs[1].formula), "(always (impact_speed_mps <= 0.2))");
-  EXPECT_EQ(ToString(file.specs[2].formula), "(eventually[0, 40] (delivered_fraction >= 1))");
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  EXPECT_EQ(DefaultSpecificationsYaml(), text.str());  // the compiled-in copy is current
+  EXPECT_EQ(ToString(file.specs[2].formula), "(always (wall_clearance_m >= 0.05))");
+  EXPECT_EQ(ToString(file.specs[3].formula), "(always (robot_object_clearance_m >= 0.01))");
+  // Safety only: no specification of the default set asks a team to achieve something.
+  for (const Specification& spec : file.specs) {
+    EXPECT_EQ(ToString(spec.formula).rfind("(always ", 0), 0u) << spec.name;
+  }
+  const auto slurp = [](const std::string& p) {
+    std::ifstream in(p);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+  };
+  EXPECT_EQ(DefaultSpecificationsYaml(), slurp(path));  // the compiled-in copy is current
   const SpecificationSet def = LoadSpecifications("default");
-  ASSERT_EQ(def.specs.size(), 3u);
-  EXPECT_EQ(def.specs[2].name, "delivered_in_40s");
+  ASSERT_EQ(def.specs.size(), 4u);
+  EXPECT_EQ(def.specs[3].name, "non_target_contact");
+  // Performance requirements have their own file and gate.
+  const std::string perf_path =
+      std::string(TIHDP_SOURCE_DIR) + "/analysis/specifications/performance_specs.yaml";
+  EXPECT_EQ(PerformanceSpecificationsYaml(), slurp(perf_path));
+  const SpecificationSet perf = LoadSpecifications("performance");
+  ASSERT_EQ(perf.specs.size(), 1u);
+  EXPECT_EQ(perf.specs[0].name, "delivered_in_40s");
+  EXPECT_EQ(ToString(perf.specs[0].formula), "(eventually[0, 40] (delivered_fraction >= 1))");
   EXPECT_THAT([] { LoadSpecifications("/nonexistent/specs.yaml"); },
               ::testing::ThrowsMessage<SpecFileError>(::testing::StrEq(
-                  "/nonexistent/specs.yaml: cannot open the file (known names: default)")));
+                  "/nonexistent/specs.yaml: cannot open the file (known names: default, "
+                  "performance)")));
 }
 
 }  // namespace

@@ -1,0 +1,319 @@
+#include "policy/shield.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace policy {
+namespace {
+
+constexpr int kSamples = 8;  // sub-samples of the predicted path per control step
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// The robot's predicted path over one control step: positions at kSamples + 1 times (the
+/// start included) and its end velocity, with speed and yaw rate ramping to the command at the
+/// motor's limits.
+struct Path {
+  std::array<double, kSamples + 1> x, y;
+  double vx_end = 0, vy_end = 0;
+};
+
+Path Predict(double x, double y, double theta, double v, double w, sim::Command c, double dt,
+             double accel, double yaw_accel) {
+  Path p;
+  p.x[0] = x;
+  p.y[0] = y;
+  const double h = dt / kSamples;
+  for (int k = 1; k <= kSamples; ++k) {
+    v += std::clamp(static_cast<double>(c.v_mps) - v, -accel * h, accel * h);
+    w += std::clamp(static_cast<double>(c.omega_radps) - w, -yaw_accel * h, yaw_accel * h);
+    const double mid = theta + 0.5 * w * h;
+    x += v * std::cos(mid) * h;
+    y += v * std::sin(mid) * h;
+    theta += w * h;
+    p.x[k] = x;
+    p.y[k] = y;
+  }
+  p.vx_end = v * std::cos(theta);
+  p.vy_end = v * std::sin(theta);
+  return p;
+}
+
+/// The slack of one pair's condition: `allowed` = gamma h (or gamma h / 2), the largest
+/// approach over the step's samples and the approach at its end. Inside the safe set (allowed
+/// >= 0) no sample may approach by more than allowed; outside it (a state that contact physics
+/// pushed out) the step must not approach at all and must end at least -allowed farther away.
+double PairSlack(double allowed, double max_approach, double end_approach) {
+  if (allowed >= 0) return allowed - max_approach;
+  return std::min(-max_approach, allowed - end_approach);
+}
+
+void Check(bool ok, const char* field, double value, const char* why) {
+  if (ok) return;
+  std::ostringstream s;
+  s << "shield: " << field << " = " << value << ": " << why;
+  throw std::invalid_argument(s.str());
+}
+
+}  // namespace
+
+void ValidateShieldConfig(const ShieldConfig& c) {
+  auto nonneg = [](double v) { return std::isfinite(v) && v >= 0; };
+  Check(std::isfinite(c.gamma) && c.gamma > 0 && c.gamma <= 1, "gamma", c.gamma,
+        "must lie in (0, 1] (the barrier's rate: h' >= (1 - gamma) h)");
+  Check(nonneg(c.clearance_robot_m), "clearance_robot_m", c.clearance_robot_m,
+        "must be finite and >= 0");
+  Check(nonneg(c.clearance_object_m), "clearance_object_m", c.clearance_object_m,
+        "must be finite and >= 0");
+  Check(nonneg(c.clearance_wall_m), "clearance_wall_m", c.clearance_wall_m,
+        "must be finite and >= 0");
+  Check(nonneg(c.push_contact_m), "push_contact_m", c.push_contact_m, "must be finite and >= 0");
+  Check(nonneg(c.impact_band_m), "impact_band_m", c.impact_band_m, "must be finite and >= 0");
+  Check(nonneg(c.max_impact_speed_mps), "max_impact_speed_mps", c.max_impact_speed_mps,
+        "must be finite and >= 0");
+  const double largest = std::max({c.clearance_robot_m, c.clearance_object_m, c.clearance_wall_m,
+                                   c.push_contact_m, c.impact_band_m});
+  Check(std::isfinite(c.sensing_radius_m) && c.sensing_radius_m > largest, "sensing_radius_m",
+        c.sensing_radius_m, "must be finite and above every clearance and band");
+}
+
+std::string DescribeShield(const ShieldConfig& c) {
+  if (!c.enabled) return {};
+  std::ostringstream s;
+  s << "shield (gamma " << c.gamma << ", sensing " << c.sensing_radius_m << " m)";
+  return s.str();
+}
+
+Shield::Shield(const model::Model& model, ShieldConfig config)
+    : model_(&model), config_(config) {
+  ValidateShieldConfig(config_);
+}
+
+void Shield::Sense(const sim::BatchState& s, std::span<const int> targets, int env, int i,
+                   Neighbourhood& n) const {
+  const model::Model& m = *model_;
+  const int N = m.num_robots, M = m.num_objects;
+  n.bodies.clear();
+  n.pushed = n.target = -1;
+  const double xi = s.robot_x(env, i), yi = s.robot_y(env, i), ri = m.robot_radius_m;
+  const int target = targets[static_cast<std::size_t>(env) * N + i];
+  auto sense = [&](Body b) {
+    const double gap = std::hypot(b.x - xi, b.y - yi) - ri - b.r;
+    if (gap > config_.sensing_radius_m) return;
+    if (!b.robot && b.index == target) {
+      n.target = static_cast<int>(n.bodies.size());
+      if (gap <= config_.push_contact_m) n.pushed = n.target;
+    }
+    n.bodies.push_back(b);
+  };
+  for (int j = 0; j < N; ++j) {
+    if (j == i) continue;
+    sense({s.robot_x(env, j), s.robot_y(env, j), s.robot_vx(env, j), s.robot_vy(env, j),
+           static_cast<double>(m.robot_radius_m), true, j});
+  }
+  for (int l = 0; l < M; ++l) {
+    sense({s.object_x(env, l), s.object_y(env, l), s.object_vx(env, l), s.object_vy(env, l),
+           static_cast<double>(m.object_radius_m), false, l});
+  }
+}
+
+ShieldSlack Shield::SlackOf(const sim::BatchState& s, int env, int i, const Neighbourhood& n,
+                       sim::Command c) const {
+  const model::Model& m = *model_;
+  const ShieldConfig& k = config_;
+  const double dt = m.control_dt_s;
+  const double accel = m.spec.robots.max_push_force_n / m.robot_mass_kg;
+  const double yaw_accel =
+      m.spec.robots.max_push_force_n * m.half_track_m / m.robot_yaw_inertia_kgm2;
+  const double xi = s.robot_x(env, i), yi = s.robot_y(env, i);
+  const double ci = s.robot_cos(env, i), si = s.robot_sin(env, i);
+  const double v0 = s.robot_vx(env, i) * ci + s.robot_vy(env, i) * si;
+  const Path p = Predict(xi, yi, std::atan2(si, ci), v0, s.robot_omega(env, i), c, dt, accel,
+                         yaw_accel);
+  const double ri = m.robot_radius_m;
+  ShieldSlack worst;
+  auto bound = [&worst](double slack, ShieldCondition c) {
+    if (slack < worst.slack) worst = {slack, c};
+  };
+
+  // Walls (the map): x = +-H, y = +-H.
+  const double H = m.arena_half_extent_m;
+  // `extra`: an approach in any direction on top of the path (a pushed object's slide).
+  auto walls = [&](double r, auto&& dx, auto&& dy, double x0, double y0, double extra,
+                   ShieldCondition kind) {
+    double ax = -kInf, bx = -kInf, ay = -kInf, by = -kInf;  // approach to +x, -x, +y, -y
+    for (int q = 0; q <= kSamples; ++q) {
+      ax = std::max(ax, dx(q));
+      bx = std::max(bx, -dx(q));
+      ay = std::max(ay, dy(q));
+      by = std::max(by, -dy(q));
+    }
+    const double ex = dx(kSamples), ey = dy(kSamples);
+    const double cw = k.clearance_wall_m;
+    bound(PairSlack(k.gamma * (H - x0 - r - cw), ax + extra, ex + extra), kind);
+    bound(PairSlack(k.gamma * (H + x0 - r - cw), bx + extra, -ex + extra), kind);
+    bound(PairSlack(k.gamma * (H - y0 - r - cw), ay + extra, ey + extra), kind);
+    bound(PairSlack(k.gamma * (H + y0 - r - cw), by + extra, -ey + extra), kind);
+  };
+  walls(
+      ri, [&](int q) { return p.x[q] - xi; }, [&](int q) { return p.y[q] - yi; }, xi, yi, 0.0,
+      ShieldCondition::kWall);
+
+  // The pushed object moves with the robot along the line of centres, plus its slide.
+  const Body* pushed = n.pushed >= 0 ? &n.bodies[static_cast<std::size_t>(n.pushed)] : nullptr;
+  std::array<double, kSamples + 1> push_dx{}, push_dy{};
+  double slide = 0;
+  if (pushed != nullptr) {
+    const double nx0 = pushed->x - xi, ny0 = pushed->y - yi;
+    const double len = std::max(1e-9, std::hypot(nx0, ny0));
+    const double nx = nx0 / len, ny = ny0 / len;
+    for (int q = 0; q <= kSamples; ++q) {
+      const double along = std::max(0.0, nx * (p.x[q] - xi) + ny * (p.y[q] - yi));
+      push_dx[q] = nx * along;
+      push_dy[q] = ny * along;
+    }
+    const double mu_g = m.class_friction_force_n[0] * m.class_inv_mass[0];
+    const double v2 = pushed->vx * pushed->vx + pushed->vy * pushed->vy;
+    slide = mu_g > 0 ? v2 / (2 * mu_g) : 0.0;
+    walls(
+        pushed->r, [&](int q) { return push_dx[q]; }, [&](int q) { return push_dy[q]; },
+        pushed->x, pushed->y, slide, ShieldCondition::kPushedWall);
+  }
+
+  for (std::size_t b = 0; b < n.bodies.size(); ++b) {
+    const Body& B = n.bodies[b];
+    const double ux0 = B.x - xi, uy0 = B.y - yi;
+    const double d = std::max(1e-9, std::hypot(ux0, uy0));
+    const double ux = ux0 / d, uy = uy0 / d;
+    const double gap = d - ri - B.r;
+    double approach = -kInf;
+    for (int q = 0; q <= kSamples; ++q) {
+      approach = std::max(approach, ux * (p.x[q] - xi) + uy * (p.y[q] - yi));
+    }
+    const double end_approach = ux * (p.x[kSamples] - xi) + uy * (p.y[kSamples] - yi);
+    const bool is_target = static_cast<int>(b) == n.target;
+    if (!is_target) {
+      const double c_ab = B.robot ? k.clearance_robot_m : k.clearance_object_m;
+      bound(PairSlack(0.5 * k.gamma * (gap - c_ab), approach, end_approach),
+            B.robot ? ShieldCondition::kRobot : ShieldCondition::kObject);
+    }
+    // Impact: slow wherever the step may end in contact.
+    if (gap - end_approach <= k.impact_band_m) {
+      const double rel = std::hypot(p.vx_end - B.vx, p.vy_end - B.vy);
+      bound((k.max_impact_speed_mps - rel) * dt, ShieldCondition::kImpact);
+    }
+    // The pushed object against this body (not itself; not a robot that pushes it too).
+    if (pushed != nullptr && static_cast<int>(b) != n.pushed) {
+      const double lx0 = B.x - pushed->x, ly0 = B.y - pushed->y;
+      const double dl = std::max(1e-9, std::hypot(lx0, ly0));
+      const double lux = lx0 / dl, luy = ly0 / dl;
+      const double lgap = dl - pushed->r - B.r;
+      const bool co_pusher = B.robot && lgap <= k.push_contact_m;
+      if (!co_pusher) {
+        double la = -kInf;
+        for (int q = 0; q <= kSamples; ++q) la = std::max(la, lux * push_dx[q] + luy * push_dy[q]);
+        const double le = lux * push_dx[kSamples] + luy * push_dy[kSamples];
+        bound(PairSlack(0.5 * k.gamma * (lgap - k.clearance_object_m), la + slide, le + slide),
+              ShieldCondition::kPushedObject);
+      }
+    }
+  }
+  return worst;
+}
+
+ShieldSlack Shield::Slack(const sim::BatchState& state, std::span<const int> targets, int env,
+                          int robot, sim::Command c) const {
+  Neighbourhood n;
+  Sense(state, targets, env, robot, n);
+  return SlackOf(state, env, robot, n, sim::ApplyLimits(*model_, c));
+}
+
+void Shield::Filter(const sim::BatchState& state, std::span<const int> targets,
+                    sim::Actions& actions, std::vector<ShieldDecision>* decisions) const {
+  const model::Model& m = *model_;
+  const int N = m.num_robots, E = state.num_envs();
+  if (targets.size() < static_cast<std::size_t>(E) * N) {
+    throw std::invalid_argument("Shield::Filter: " + std::to_string(targets.size()) +
+                                " targets for " + std::to_string(E) + " envs x " +
+                                std::to_string(N) + " robots");
+  }
+  if (decisions != nullptr) decisions->assign(static_cast<std::size_t>(E) * N, ShieldDecision{});
+  const double vmax = m.max_speed_mps, wmax = m.max_yaw_rate_radps;
+  Neighbourhood n;
+  std::vector<sim::Command> candidates;
+  for (int env = 0; env < E; ++env) {
+    for (int i = 0; i < N; ++i) {
+      const std::size_t a = static_cast<std::size_t>(i) * actions.padded_envs + env;
+      const int discrete = actions.discrete[a];
+      const sim::Command want = sim::ApplyLimits(
+          m, discrete >= 0 ? sim::DiscreteCommand(m, discrete)
+                           : sim::Command{actions.v_mps[a], actions.omega_radps[a]});
+      ShieldDecision d;
+      d.chosen = d.sent = want;
+      d.chosen_discrete = discrete;
+      Sense(state, targets, env, i, n);
+      const ShieldSlack own = SlackOf(state, env, i, n, want);
+      if (own.slack < 0) {  // replace it
+        d.condition = own.condition;
+        candidates.clear();
+        for (int q = 7; q >= 0; --q) candidates.push_back({want.v_mps * q / 8.0f, want.omega_radps});
+        for (int iv = -8; iv <= 8; ++iv) {
+          for (int iw = -2; iw <= 2; ++iw) {
+            candidates.push_back(sim::ApplyLimits(
+                m, {static_cast<float>(vmax * iv / 8.0), static_cast<float>(wmax * iw / 2.0)}));
+          }
+        }
+        double best_cost = kInf, fallback_slack = -kInf, fallback_cost = kInf;
+        sim::Command best{}, fallback{};
+        for (const sim::Command& c : candidates) {
+          const double dv = (c.v_mps - want.v_mps) / vmax;
+          const double dw = (c.omega_radps - want.omega_radps) / wmax;
+          const double cost = dv * dv + dw * dw;
+          const double slack = SlackOf(state, env, i, n, c).slack;
+          if (slack >= 0) {
+            if (cost < best_cost) {
+              best_cost = cost;
+              best = c;
+            }
+          } else if (slack > fallback_slack || (slack == fallback_slack && cost < fallback_cost)) {
+            fallback_slack = slack;
+            fallback_cost = cost;
+            fallback = c;
+          }
+        }
+        const bool feasible = best_cost < kInf;
+        d.sent = feasible ? best : fallback;
+        d.action = feasible ? ShieldAction::kReplaced : ShieldAction::kFallback;
+        actions.SetContinuous(env, i, d.sent.v_mps, d.sent.omega_radps);
+      }
+      if (decisions != nullptr) (*decisions)[static_cast<std::size_t>(env) * N + i] = d;
+    }
+  }
+}
+
+const char* ToString(ShieldCondition c) {
+  switch (c) {
+    case ShieldCondition::kNone: return "none";
+    case ShieldCondition::kRobot: return "robot";
+    case ShieldCondition::kObject: return "object";
+    case ShieldCondition::kWall: return "wall";
+    case ShieldCondition::kImpact: return "impact";
+    case ShieldCondition::kPushedObject: return "pushed-object";
+    case ShieldCondition::kPushedWall: return "pushed-wall";
+  }
+  return "?";
+}
+
+const char* ToString(ShieldAction a) {
+  switch (a) {
+    case ShieldAction::kPassed: return "passed";
+    case ShieldAction::kReplaced: return "replaced";
+    case ShieldAction::kFallback: return "fallback";
+  }
+  return "?";
+}
+
+}  // namespace policy
