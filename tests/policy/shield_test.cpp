@@ -1,0 +1,257 @@
+// The safety shield (policy/shield.h) in the simulator: each barrier condition alone keeps its
+// clearance where the unshielded command breaks it, a feasible command passes untouched, a
+// state outside the safe set is driven back, and what lies beyond the sensing radius does not
+// matter. Seeded faults each of these tests catches: a barrier term removed (robot, object,
+// wall, pushed object, impact), gamma's sign flipped, the pushed object's motion dropped.
+
+#include "policy/shield.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "policy/shielded_team.h"
+#include "policy/team_spec.h"
+#include "tests/sim/sim_fixtures.h"
+
+namespace policy {
+namespace {
+
+using model::WeightClass;
+using sim::testing::MakeConfig;
+using sim::testing::MakeModel;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double Gap(const sim::BatchState& s, const model::Model& m, int a, int b) {
+  // Bodies: robots 0..N-1, then objects.
+  const int N = m.num_robots;
+  auto x = [&](int k) { return k < N ? s.robot_x(0, k) : s.object_x(0, k - N); };
+  auto y = [&](int k) { return k < N ? s.robot_y(0, k) : s.object_y(0, k - N); };
+  auto r = [&](int k) { return k < N ? m.robot_radius_m : m.object_radius_m; };
+  return std::hypot(x(a) - x(b), y(a) - y(b)) - r(a) - r(b);
+}
+
+double WallGap(const sim::BatchState& s, const model::Model& m, int k) {
+  const int N = m.num_robots;
+  const double x = k < N ? s.robot_x(0, k) : s.object_x(0, k - N);
+  const double y = k < N ? s.robot_y(0, k) : s.object_y(0, k - N);
+  const double r = k < N ? m.robot_radius_m : m.object_radius_m;
+  return m.arena_half_extent_m - std::max(std::abs(x), std::abs(y)) - r;
+}
+
+struct Outcome {
+  double min_gap = kInf;       ///< Of the watched pair (or the watched body's wall gap).
+  double max_impact = 0;       ///< Largest relative speed of the watched pair within 1 cm.
+  int replaced = 0, fallback = 0;
+  double final_gap = kInf;
+};
+
+/// Drives every robot of env 0 with `commands` for `steps` steps, with or without the shield,
+/// watching pair (a, b) (b = -1: body a against the walls).
+Outcome Drive(const model::Model& m, const sim::Configuration& c, std::vector<sim::Command> commands,
+          std::vector<int> targets, int steps, bool shield, int a, int b,
+          ShieldConfig config = {}) {
+  sim::BatchState s(m, {.num_envs = 1, .seed = 1});
+  sim::SetConfiguration(m, s, 0, c);
+  sim::Actions actions(s);
+  Shield filter(m, config);
+  std::vector<ShieldDecision> decisions;
+  Outcome run;
+  const int N = m.num_robots;
+  auto vel = [&](int k) {
+    return k < N ? std::pair<double, double>{s.robot_vx(0, k), s.robot_vy(0, k)}
+                 : std::pair<double, double>{s.object_vx(0, k - N), s.object_vy(0, k - N)};
+  };
+  for (int t = 0; t < steps; ++t) {
+    for (int i = 0; i < N; ++i) actions.SetContinuous(0, i, commands[i].v_mps, commands[i].omega_radps);
+    if (shield) {
+      filter.Filter(s, targets, actions, &decisions);
+      for (const ShieldDecision& d : decisions) {
+        run.replaced += d.action == ShieldAction::kReplaced;
+        run.fallback += d.action == ShieldAction::kFallback;
+      }
+    }
+    sim::Step(m, s, actions, nullptr, {.auto_reset = false});
+    const double g = b >= 0 ? Gap(s, m, a, b) : WallGap(s, m, a);
+    run.min_gap = std::min(run.min_gap, g);
+    run.final_gap = g;
+    if (b >= 0 && g <= 0.01) {
+      const auto [ax, ay] = vel(a);
+      const auto [bx, by] = vel(b);
+      run.max_impact = std::max(run.max_impact, std::hypot(ax - bx, ay - by));
+    }
+  }
+  return run;
+}
+
+const sim::Command kForward{0.26f, 0.0f};
+const sim::Command kStop{0.0f, 0.0f};
+
+// Scenarios need an object: a heavy one far from the action.
+const std::vector<double> kFar = {0.0, -3.0};
+
+TEST(ShieldTest, TwoRobotsHeadOnKeepTheRobotClearance) {
+  const model::Model m = MakeModel(2, 0, 0, 1, 100);
+  const auto c = MakeConfig(m, {{-1.0, 0, 0}, {1.0, 0, M_PI}}, {kFar}, {WeightClass::kHeavy});
+  const Outcome bare = Drive(m, c, {kForward, kForward}, {-1, -1}, 60, false, 0, 1);
+  ASSERT_LT(bare.min_gap, 0.001);  // without the shield they meet
+  const Outcome shielded = Drive(m, c, {kForward, kForward}, {-1, -1}, 60, true, 0, 1);
+  EXPECT_GE(shielded.min_gap, ShieldConfig{}.clearance_robot_m - 1e-3);
+  EXPECT_LT(shielded.min_gap, ShieldConfig{}.clearance_robot_m + 0.03);  // and came close
+  EXPECT_GT(shielded.replaced, 0);
+  EXPECT_EQ(shielded.fallback, 0);
+}
+
+TEST(ShieldTest, ARobotKeepsClearOfAnObjectThatIsNotItsTarget) {
+  const model::Model m = MakeModel(1, 1, 0, 0, 100);
+  const auto c = MakeConfig(m, {{-1.0, 0, 0}}, {{0.0, 0}}, {WeightClass::kLight});
+  const Outcome bare = Drive(m, c, {kForward}, {-1}, 60, false, 0, 1);
+  ASSERT_LT(bare.min_gap, 0.001);
+  const Outcome shielded = Drive(m, c, {kForward}, {-1}, 60, true, 0, 1);
+  EXPECT_GE(shielded.min_gap, ShieldConfig{}.clearance_object_m - 1e-3);
+  EXPECT_LT(shielded.min_gap, ShieldConfig{}.clearance_object_m + 0.03);
+}
+
+// The impact shows where a record falls within 1 cm before the contact: starts 4 mm apart
+// cover the 26 mm a robot travels per step.
+TEST(ShieldTest, ARobotTouchesItsTargetButSlowly) {
+  const model::Model m = MakeModel(1, 1, 0, 0, 100);
+  double bare = 0, shielded = 0;
+  for (int k = 0; k < 7; ++k) {
+    const auto c = MakeConfig(m, {{-1.0 - 0.004 * k, 0, 0}}, {{0.0, 0}}, {WeightClass::kLight});
+    bare = std::max(bare, Drive(m, c, {kForward}, {0}, 60, false, 0, 1).max_impact);
+    const Outcome o = Drive(m, c, {kForward}, {0}, 60, true, 0, 1);
+    EXPECT_LT(o.min_gap, 0.003);  // it reached its target: pushing is allowed
+    shielded = std::max(shielded, o.max_impact);
+  }
+  ASSERT_GT(bare, 0.2);  // the impact spec's bound, broken without the shield
+  EXPECT_LE(shielded, ShieldConfig{}.max_impact_speed_mps + 0.02);
+}
+
+TEST(ShieldTest, ARobotKeepsClearOfTheWalls) {
+  const model::Model m = MakeModel(1, 0, 0, 1, 100);
+  const double H = m.arena_half_extent_m;
+  const auto c = MakeConfig(m, {{H - 1.0, 0.3, 0}}, {kFar}, {WeightClass::kHeavy});
+  const Outcome bare = Drive(m, c, {kForward}, {-1}, 60, false, 0, -1);
+  ASSERT_LT(bare.min_gap, 0.001);
+  const Outcome shielded = Drive(m, c, {kForward}, {-1}, 60, true, 0, -1);
+  EXPECT_GE(shielded.min_gap, ShieldConfig{}.clearance_wall_m - 1e-3);
+  EXPECT_LT(shielded.min_gap, ShieldConfig{}.clearance_wall_m + 0.03);
+}
+
+// A robot pushes its target towards another object: the pushed object keeps its clearance
+// (the robot answers for the object it pushes).
+TEST(ShieldTest, APushedObjectKeepsClearOfOtherObjects) {
+  const model::Model m = MakeModel(1, 2, 0, 0, 150);
+  const double touch = m.robot_radius_m + m.object_radius_m;
+  const auto c = MakeConfig(m, {{-1.0 - touch, 0, 0}}, {{-1.0, 0}, {0.2, 0}},
+                            {WeightClass::kLight, WeightClass::kLight});
+  const int pushed = 1, other = 2;  // body indices: robot 0, objects 1 and 2
+  const Outcome bare = Drive(m, c, {kForward}, {0}, 100, false, pushed, other);
+  ASSERT_LT(bare.min_gap, 0.001);
+  const Outcome shielded = Drive(m, c, {kForward}, {0}, 100, true, pushed, other);
+  EXPECT_GE(shielded.min_gap, ShieldConfig{}.clearance_object_m - 2e-3);
+  EXPECT_LT(shielded.min_gap, 0.15);  // it did push the object most of the way
+}
+
+TEST(ShieldTest, APushedObjectKeepsClearOfTheWalls) {
+  const model::Model m = MakeModel(1, 1, 0, 0, 150);
+  const double H = m.arena_half_extent_m;
+  const double touch = m.robot_radius_m + m.object_radius_m;
+  const auto c = MakeConfig(m, {{H - 1.2 - touch, 0.3, 0}}, {{H - 1.2, 0.3, 0.0, 0.3}},
+                            {WeightClass::kLight});
+  const Outcome bare = Drive(m, c, {kForward}, {0}, 100, false, 1, -1);
+  ASSERT_LT(bare.min_gap, 0.001);
+  const Outcome shielded = Drive(m, c, {kForward}, {0}, 100, true, 1, -1);
+  EXPECT_GE(shielded.min_gap, ShieldConfig{}.clearance_wall_m - 2e-3);
+  EXPECT_LT(shielded.min_gap, 0.2);
+}
+
+TEST(ShieldTest, AFeasibleCommandPassesUntouched) {
+  const model::Model m = MakeModel(2, 1, 0, 0, 100);
+  const auto c = MakeConfig(m, {{-2.0, 0, 0}, {2.0, 0, M_PI}}, {{0.0, 2.0}}, {WeightClass::kLight});
+  const Outcome shielded = Drive(m, c, {kForward, {0.1f, 0.5f}}, {-1, -1}, 20, true, 0, 1);
+  EXPECT_EQ(shielded.replaced, 0);
+  EXPECT_EQ(shielded.fallback, 0);
+}
+
+// A state outside the safe set (two robots 2 cm apart, the clearance asks 6 cm) is driven back:
+// the gap grows to the clearance though both robots keep asking to drive at each other.
+TEST(ShieldTest, AStateOutsideTheSafeSetIsDrivenBack) {
+  const model::Model m = MakeModel(2, 0, 0, 1, 100);
+  const double d = 2 * m.robot_radius_m + 0.02;
+  const auto c = MakeConfig(m, {{-d / 2, 0, 0}, {d / 2, 0, M_PI}}, {kFar}, {WeightClass::kHeavy});
+  const Outcome shielded = Drive(m, c, {kForward, kForward}, {-1, -1}, 40, true, 0, 1);
+  EXPECT_GE(shielded.min_gap, 0.02 - 1e-3);  // never closer than it started
+  EXPECT_GE(shielded.final_gap, ShieldConfig{}.clearance_robot_m - 0.01);
+}
+
+// Decentralized: a body beyond the sensing radius changes no decision.
+TEST(ShieldTest, ABodyBeyondTheSensingRadiusChangesNothing) {
+  const model::Model m = MakeModel(2, 1, 0, 0, 100);
+  sim::BatchState s(m, {.num_envs = 1, .seed = 1});
+  const double d = 2 * m.robot_radius_m + 0.08;
+  auto decide = [&](double object_x) {
+    sim::SetConfiguration(m, s, 0, MakeConfig(m, {{-d / 2, 0, 0}, {d / 2, 0, M_PI}},
+                                              {{object_x, 0.0}}, {WeightClass::kLight}));
+    sim::Actions a(s);
+    a.SetContinuous(0, 0, 0.26f, 0.0f);
+    a.SetContinuous(0, 1, 0.26f, 0.0f);
+    Shield(m, {}).Filter(s, std::vector<int>{-1, -1}, a, nullptr);
+    return std::vector<float>{a.v_mps[0], a.omega_radps[0]};
+  };
+  const std::vector<float> far = decide(3.0), farther = decide(3.5);
+  EXPECT_EQ(far, farther);
+  EXPECT_LT(far[0], 0.26f);  // and the near robot did make the shield act
+}
+
+TEST(ShieldTest, RejectsABadConfigurationNamingTheField) {
+  ShieldConfig c;
+  c.gamma = 0;
+  EXPECT_THAT([&] { ValidateShieldConfig(c); },
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("gamma = 0")));
+  c = {};
+  c.clearance_robot_m = -0.1;
+  EXPECT_THAT([&] { ValidateShieldConfig(c); }, ::testing::ThrowsMessage<std::invalid_argument>(
+                                                    ::testing::HasSubstr("clearance_robot_m")));
+  c = {};
+  c.sensing_radius_m = 0.01;
+  EXPECT_THAT([&] { ValidateShieldConfig(c); }, ::testing::ThrowsMessage<std::invalid_argument>(
+                                                    ::testing::HasSubstr("sensing_radius_m")));
+  TeamSpec spec;
+  spec.shield.enabled = true;
+  spec.shield.gamma = 2;
+  EXPECT_THROW(ValidateTeamSpec(spec), std::invalid_argument);
+}
+
+// Any team can be shielded through its spec; the team's targets and internals stay its own and
+// each robot's internals carry the shield's decision.
+TEST(ShieldTest, MakeTeamPutsTheShieldUnderAnyTeam) {
+  const model::Model m = MakeModel(3, 2, 1, 1, 40);
+  TeamSpec spec;
+  spec.name = "prioritized";
+  spec.shield.enabled = true;
+  std::unique_ptr<TeamPolicy> team = MakeTeam(spec, m, 2);
+  ASSERT_NE(dynamic_cast<ShieldedTeam*>(team.get()), nullptr);
+  EXPECT_THAT(Describe(spec), ::testing::HasSubstr("+ shield (gamma 0.5"));
+  sim::BatchState s(m, {.num_envs = 2, .seed = 3});
+  sim::ResetAll(m, s);
+  std::vector<int> all = {0, 1};
+  team->OnEpisodeStart(m, s, all);
+  sim::Actions a(s);
+  team->Act(m, s, a);
+  RobotInternals in;
+  team->GetInternals(1, 2, in);
+  ASSERT_TRUE(in.shield.has_value());
+  EXPECT_FALSE(in.priority.empty());  // the prioritized team's own internals
+  spec.shield.enabled = false;
+  EXPECT_EQ(dynamic_cast<ShieldedTeam*>(MakeTeam(spec, m, 2).get()), nullptr);
+}
+
+}  // namespace
+}  // namespace policy
