@@ -75,6 +75,33 @@ bool SamePriority(Comparer& c, const RolloutHeader& a, const RolloutHeader& b) {
           c.Same(x.communication, y.communication, "header.team.priority.communication"));
 }
 
+bool SameShield(Comparer& c, const policy::ShieldConfig& x, const policy::ShieldConfig& y) {
+  const std::string p = "header.team.shield";
+  return c.Same(x.enabled, y.enabled, p + ".enabled") &&
+         (!x.enabled ||
+          (c.Same(x.sensing_radius_m, y.sensing_radius_m, p + ".sensing_radius_m") &&
+           c.Same(x.gamma, y.gamma, p + ".gamma") &&
+           c.Same(x.clearance_robot_m, y.clearance_robot_m, p + ".clearance_robot_m") &&
+           c.Same(x.clearance_object_m, y.clearance_object_m, p + ".clearance_object_m") &&
+           c.Same(x.clearance_wall_m, y.clearance_wall_m, p + ".clearance_wall_m") &&
+           c.Same(x.push_contact_m, y.push_contact_m, p + ".push_contact_m") &&
+           c.Same(x.impact_band_m, y.impact_band_m, p + ".impact_band_m") &&
+           c.Same(x.max_impact_speed_mps, y.max_impact_speed_mps, p + ".max_impact_speed_mps")));
+}
+
+bool SameDecision(Comparer& c, const std::optional<policy::ShieldDecision>& x,
+                  const std::optional<policy::ShieldDecision>& y, const std::string& q) {
+  if (x.has_value() != y.has_value()) return c.Fail(q + ": recorded in one and not the other");
+  if (!x) return true;
+  return c.Same(x->chosen.v_mps, y->chosen.v_mps, q + ".chosen_v") &&
+         c.Same(x->chosen.omega_radps, y->chosen.omega_radps, q + ".chosen_omega") &&
+         c.Same(x->chosen_discrete, y->chosen_discrete, q + ".chosen_discrete") &&
+         c.Same(x->sent.v_mps, y->sent.v_mps, q + ".sent_v") &&
+         c.Same(x->sent.omega_radps, y->sent.omega_radps, q + ".sent_omega") &&
+         c.Same(static_cast<int>(x->action), static_cast<int>(y->action), q + ".action") &&
+         c.Same(static_cast<int>(x->condition), static_cast<int>(y->condition), q + ".condition");
+}
+
 bool SameHeader(Comparer& c, const RolloutHeader& a, const RolloutHeader& b) {
   return c.Same(a.version, b.version, "header.version") &&
          c.Same(a.scenario_name, b.scenario_name, "header.scenario_name") &&
@@ -82,7 +109,7 @@ bool SameHeader(Comparer& c, const RolloutHeader& a, const RolloutHeader& b) {
          c.Same(a.team.name, b.team.name, "header.team.name") &&
          c.Same(a.team.seed, b.team.seed, "header.team.seed") &&
          c.Same(a.team.policy_file, b.team.policy_file, "header.team.policy_file") &&
-         SamePriority(c, a, b) &&
+         SamePriority(c, a, b) && SameShield(c, a.team.shield, b.team.shield) &&
          c.Same(a.producer.tool, b.producer.tool, "header.producer.tool") &&
          c.Same(a.producer.commit, b.producer.commit, "header.producer.commit") &&
          c.Same(a.producer.build_type, b.producer.build_type, "header.producer.build_type") &&
@@ -144,7 +171,8 @@ bool SameStep(Comparer& c, const StepRecord& a, const StepRecord& b, const std::
     const std::string q = p + ".internals[" + std::to_string(i) + "]";
     if (!(c.SameVec(x.priority, y.priority, q + ".priority") &&
           c.Same(x.target, y.target, q + ".target") && c.Same(x.alpha, y.alpha, q + ".alpha") &&
-          c.Same(x.beta, y.beta, q + ".beta") && c.SameVec(x.c, y.c, q + ".c"))) {
+          c.Same(x.beta, y.beta, q + ".beta") && c.SameVec(x.c, y.c, q + ".c") &&
+          SameDecision(c, x.shield, y.shield, q + ".shield"))) {
       return false;
     }
   }

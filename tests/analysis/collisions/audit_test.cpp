@@ -265,6 +265,34 @@ TEST(CollisionAuditTest, OnlyContactWithAnObjectThatIsNotTheTargetIsAnEvent) {
   EXPECT_NEAR(r.series[0].min_clearance_m[static_cast<int>(PairClass::kRobotObject)][0], -0.005, 1e-6);
 }
 
+// Ending a push is not a collision: robot 0 pushes object 0, the team gives it object 1 at
+// t = 2 while it still touches object 0 (at delivery, say), and it backs off at t = 4. A contact
+// that begins with object 0 after they separated is an event again.
+TEST(CollisionAuditTest, APushThatEndsIsNotACollisionUntilTheTwoSeparate) {
+  const model::Model m = tihdp_testing::MakeModel(1, 2, 0, 0, 20);
+  const double touch = m.robot_radius_m + m.object_radius_m;
+  auto at = [&](int t, double x, int target) {
+    return Record(t, {{-x, 0, 0, 0, 0}}, {{0, 0, 0, 0, 0}, {0, 3, 0, 0, 0}}, {target});
+  };
+  // Pushed (target 0), then re-allocated while touching, then apart.
+  std::vector<analysis::trace::StepRecord> frames = {at(0, touch, 0), at(1, touch, 0),
+                                                     at(2, touch, 1), at(3, touch, 1),
+                                                     at(4, touch + 0.05, 1)};
+  CollisionReport r = Audit(m, frames);
+  EXPECT_TRUE(OfKind(r, EventKind::kRobotObject).empty()) << r.events.size();
+  // Touching it again after they separated is a collision.
+  frames.push_back(at(5, touch - 0.002, 1));
+  r = Audit(m, frames);
+  const auto events = OfKind(r, EventKind::kRobotObject);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0]->t, 5);
+  EXPECT_EQ(events[0]->b, "object 0");
+  // A contact that begins with a non-target object is one from its first frame.
+  r = Audit(m, {at(0, touch + 0.05, 1), at(1, touch, 1), at(2, touch, 1)});
+  ASSERT_EQ(OfKind(r, EventKind::kRobotObject).size(), 1u);
+  EXPECT_EQ(OfKind(r, EventKind::kRobotObject)[0]->t, 1);
+}
+
 TEST(CollisionAuditTest, ObjectObjectContactIsAnEvent) {
   const model::Model m = tihdp_testing::MakeModel(1, 2, 0, 0, 20);
   const double d = 2.0 * m.object_radius_m - 0.002;

@@ -70,6 +70,34 @@ TEST_F(SignalsTest, TheTargetIsExcludedFromRobotObjectClearance) {
               ThrowsMessage<std::invalid_argument>(HasSubstr("step 25: robot 0 has target 6, not in [-1, 6)")));
 }
 
+// With the episode's memory, a push that continues after the team re-allocated the robot stays
+// out of the robot-object clearance until the two separate (gap above the contact band); a
+// contact that begins with a non-target object counts from its first record.
+TEST_F(SignalsTest, APushThatEndsIsExcludedUntilTheTwoSeparate) {
+  const double rr = m_.robot_radius_m, ro = m_.object_radius_m;
+  step_.internals.resize(4);
+  step_.robots[0].x = step_.objects[0].x;
+  auto clearance = [&](double gap, int target, EpisodeMemory* memory) {
+    step_.robots[0].y = step_.objects[0].y - rr - ro - gap;
+    step_.internals[0].target = target;
+    return Get(ComputeSignals(m_, info_, step_, {}, memory), Signal::kRobotObjectClearance);
+  };
+  // The next target, object 5, is far; with object 0 out the closest is object 3, 1 m above it.
+  const auto next = [](double gap) { return 1.0 + gap; };
+  EpisodeMemory memory;
+  EXPECT_NEAR(clearance(0.0, 0, &memory), next(0.0), 1e-9);      // pushing its target
+  EXPECT_NEAR(clearance(0.0, 5, &memory), next(0.0), 1e-9);      // re-allocated, touching
+  EXPECT_NEAR(clearance(0.005, 5, &memory), next(0.005), 1e-9);  // within the band: still out
+  EXPECT_NEAR(clearance(0.02, 5, &memory), 0.02, 1e-9);          // separated: it counts again
+  EXPECT_NEAR(clearance(0.0, 5, &memory), 0.0, 1e-9);            // touching it again is contact
+  // Without memory (a single record) only the current target is out.
+  EXPECT_NEAR(clearance(0.0, 5, nullptr), 0.0, 1e-9);
+  // A contact that begins with a non-target object counts from its first record.
+  EpisodeMemory fresh;
+  EXPECT_NEAR(clearance(0.05, 5, &fresh), 0.05, 1e-9);
+  EXPECT_NEAR(clearance(0.0, 5, &fresh), 0.0, 1e-9);
+}
+
 TEST_F(SignalsTest, ImpactSpeedIsTheRelativeSpeedOfPairsInContact) {
   step_.robots[1].x = step_.robots[0].x + 2 * m_.robot_radius_m + 0.005;  // within the 1 cm margin
   step_.robots[0].vx = 0.3;

@@ -203,6 +203,60 @@ TEST(RolloutIoTest, RoundTripTwoEnvsInterleavedWithInternals) {
   EXPECT_EQ(got.episodes[1].steps[2].internals[1].c, (std::vector<int>{1, -1, 1}));
 }
 
+// A shielded team: the header's shield settings and each robot's decision (chosen and sent
+// command, action, condition) survive the file, and a bad one names its field.
+TEST(RolloutIoTest, RoundTripOfAShieldedTeam) {
+  Rollout r;
+  r.header = MakeHeader(2, 1);
+  r.header.team.shield.enabled = true;
+  r.header.team.shield.gamma = 0.25;
+  r.header.team.shield.clearance_robot_m = 0.07;
+  Episode ep{MakeInfo(0, 0, 1), {MakeStep(0, 2, 1, true), MakeStep(1, 2, 1, true)}, true};
+  policy::ShieldDecision d;
+  d.chosen = {0.26f, -1.82f};
+  d.chosen_discrete = 7;
+  d.sent = {0.0625f, 0.5f};
+  d.action = policy::ShieldAction::kReplaced;
+  d.condition = policy::ShieldCondition::kPushedObject;
+  ep.steps[1].internals[1].shield = d;
+  ep.steps[1].internals[0].shield = policy::ShieldDecision{};
+  r.episodes.push_back(ep);
+  std::ostringstream out;
+  WriteRollout(out, r);
+  const Rollout got = ReadString(out.str());
+  std::string why;
+  EXPECT_TRUE(SameRolloutData(r, got, &why)) << why;
+  EXPECT_TRUE(got.header.team.shield.enabled);
+  EXPECT_DOUBLE_EQ(got.header.team.shield.gamma, 0.25);
+  ASSERT_TRUE(got.episodes[0].steps[1].internals[1].shield.has_value());
+  EXPECT_EQ(got.episodes[0].steps[1].internals[1].shield->condition,
+            policy::ShieldCondition::kPushedObject);
+  EXPECT_FALSE(got.episodes[0].steps[0].internals[0].shield.has_value());
+  // A changed decision is a difference.
+  Rollout other = got;
+  other.episodes[0].steps[1].internals[1].shield->sent.v_mps = 0.1f;
+  EXPECT_FALSE(SameRolloutData(r, other, &why));
+  EXPECT_THAT(why, HasSubstr("internals[1].shield.sent_v"));
+
+  std::vector<std::string> lines = Lines(out.str());
+  std::string bad = lines[3];
+  const std::size_t at = bad.find("\"shield\":[");
+  ASSERT_NE(at, std::string::npos);
+  bad.replace(at, bad.find(']', at) - at + 1, "\"shield\":[0,0,-1,0,0,5,0]");
+  std::string text;
+  for (std::size_t k = 0; k < lines.size(); ++k) text += (k == 3 ? bad : lines[k]) + "\n";
+  EXPECT_THAT([&] { ReadString(text); },
+              ::testing::ThrowsMessage<RolloutError>(HasSubstr("mem:4: ")));
+  std::string header = lines[0];
+  const std::size_t g = header.find("\"gamma\":0.25");
+  ASSERT_NE(g, std::string::npos);
+  header.replace(g, 12, "\"gamma\":2.00");
+  text.clear();
+  for (std::size_t k = 0; k < lines.size(); ++k) text += (k == 0 ? header : lines[k]) + "\n";
+  EXPECT_THAT([&] { ReadString(text); },
+              ::testing::ThrowsMessage<RolloutError>(HasSubstr("gamma = 2")));
+}
+
 TEST(RolloutIoTest, RoundTripWithoutInternals) {
   Rollout expected;
   const std::string text = WriteInterleaved(/*internals=*/false, &expected);
