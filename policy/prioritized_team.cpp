@@ -164,14 +164,14 @@ void PrioritizedTeam::Act(const model::Model& m, const sim::BatchState& s, sim::
         actions.SetContinuous(e, i, 0, 0);
         continue;
       }
-      // Robots sharing a target push side by side: rank r of n gets offset (r - (n-1)/2) * 2R.
+      // Robots sharing a target push side by side (CoPushSpacing).
       int n = 0, rank = 0;
       for (int j = 0; j < N; ++j) {
         if (target_[Index(e, j)] != target_[k]) continue;
         if (j < i) ++rank;
         ++n;
       }
-      const float offset = (rank - 0.5f * (n - 1)) * 2.05f * m.robot_radius_m;
+      const float offset = (rank - 0.5f * (n - 1)) * CoPushSpacing(m);
       const sim::Command cmd = PushObject(m, s, e, i, target_[k], params_.push, push_[k], offset);
       actions.SetContinuous(e, i, cmd.v_mps, cmd.omega_radps);
     }

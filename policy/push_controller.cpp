@@ -4,7 +4,13 @@
 #include <cmath>
 #include <numbers>
 
+#include "policy/shield.h"
+
 namespace policy {
+
+float CoPushSpacing(const model::Model& m) {
+  return 2.0f * m.robot_radius_m + static_cast<float>(ShieldConfig{}.clearance_robot_m);
+}
 namespace {
 
 float Wrap(float a) {

@@ -39,6 +39,13 @@ struct CoalitionAim {
   bool hold = false;   ///< Not every member is pushing yet: wait in place.
 };
 
+/// Centre spacing (m) of robots that push one object side by side: two robot radii plus the
+/// safety shield's robot clearance (ShieldConfig::clearance_robot_m: the 5 cm of the
+/// robot_clearance specification and 1 cm of margin), so that co-pushers keep the clearance
+/// (tests/sim/cooperative_push_test.cpp: two robots 6 cm apart still move a medium object).
+/// Rank r of n co-pushers gets the lateral offset (r - (n - 1) / 2) * this.
+float CoPushSpacing(const model::Model& m);
+
 /// The command that moves robot `robot` of `env` toward pushing object `target` to its goal.
 /// `lateral_offset_m` shifts the pushing position sideways (left of the object-goal line for
 /// positive values), so that two robots can push one object side by side. With `aim`, the

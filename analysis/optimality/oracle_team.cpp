@@ -86,10 +86,10 @@ void OracleTeam::AssignTargets(const sim::BatchState& s, int env) {
 namespace {
 // Coalition members push side by side, as the prioritized team's robots do: rank r of n in
 // lane order (right to left across the push line) gets the lateral offset
-// (r - (n - 1) / 2) * 2.05 R. (The prioritized team ranks by robot id, so two of its robots
+// (r - (n - 1) / 2) * policy::CoPushSpacing (two radii and the safety clearance). (The prioritized team ranks by robot id, so two of its robots
 // may have to cross each other's path to reach their sides, and then block each other.)
 float LaneOffset(const model::Model& m, int rank, int n) {
-  return (static_cast<float>(rank) - 0.5f * static_cast<float>(n - 1)) * 2.05f * m.robot_radius_m;
+  return (static_cast<float>(rank) - 0.5f * static_cast<float>(n - 1)) * policy::CoPushSpacing(m);
 }
 }  // namespace
 
