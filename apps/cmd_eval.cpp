@@ -116,6 +116,7 @@ int RunEval(const EvalArgs& a) {
         row.metrics = analysis::ComputeMetrics(r.outcomes);
         row.wall_seconds = r.wall_seconds;
         row.layout_fallbacks = r.layout_fallbacks;
+        row.shield = r.shield;
         rows.push_back(row);
       }
     }

@@ -43,6 +43,26 @@ struct ShieldDecision {
   ShieldCondition condition = ShieldCondition::kNone;
 };
 
+/// How often a team's shield acted, over the robot-steps it filtered.
+struct ShieldCounts {
+  long long robot_steps = 0;  ///< Commands filtered (robots x control steps).
+  long long replaced = 0;     ///< Replaced by the closest feasible command.
+  long long fallback = 0;     ///< No feasible command: the least violating one was sent.
+  /// Replaced or fallback, per robot-step (0 when none were filtered).
+  double rate() const {
+    return robot_steps > 0 ? static_cast<double>(replaced + fallback) / robot_steps : 0.0;
+  }
+  ShieldCounts operator-(const ShieldCounts& o) const {
+    return {robot_steps - o.robot_steps, replaced - o.replaced, fallback - o.fallback};
+  }
+  ShieldCounts& operator+=(const ShieldCounts& o) {
+    robot_steps += o.robot_steps;
+    replaced += o.replaced;
+    fallback += o.fallback;
+    return *this;
+  }
+};
+
 /// Per-robot policy internals; an empty vector or -1 means "the policy does not have it".
 struct RobotInternals {
   std::vector<double> priority;  ///< phi_i, size M, or empty.

@@ -26,6 +26,11 @@ void ShieldedTeam::Act(const model::Model& model, const sim::BatchState& state,
     }
   }
   shield_.Filter(state, targets_, actions, &decisions_);
+  for (const ShieldDecision& d : decisions_) {
+    ++counts_.robot_steps;
+    counts_.replaced += d.action == ShieldAction::kReplaced;
+    counts_.fallback += d.action == ShieldAction::kFallback;
+  }
 }
 
 void ShieldedTeam::GetInternals(int env, int robot, RobotInternals& out) const {

@@ -24,6 +24,8 @@ class ShieldedTeam final : public TeamPolicy {
   bool HasInternals() const override { return true; }
   void GetInternals(int env, int robot, RobotInternals& out) const override;
 
+  std::optional<ShieldCounts> Shielded() const override { return counts_; }
+
   /// The decisions of the last Act, [env * N + robot].
   const std::vector<ShieldDecision>& decisions() const { return decisions_; }
 
@@ -33,6 +35,7 @@ class ShieldedTeam final : public TeamPolicy {
   int num_robots_;
   std::vector<int> targets_;
   std::vector<ShieldDecision> decisions_;
+  ShieldCounts counts_;
 };
 
 }  // namespace policy

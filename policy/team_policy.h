@@ -4,6 +4,7 @@
 // (rollouts, evaluation, audits, falsifiers) see scripted and learned teams alike.
 
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -45,6 +46,10 @@ class TeamPolicy {
 
   /// Whether GetInternals reports more than the target (priorities, signals).
   virtual bool HasInternals() const { return false; }
+
+  /// A team under the safety shield (policy/shielded_team.h): how often the shield acted over
+  /// every Act so far. nullopt: no shield.
+  virtual std::optional<ShieldCounts> Shielded() const { return std::nullopt; }
 
   /// Policy internals of one robot after the last Act, for rollouts and monitors.
   virtual void GetInternals(int env, int robot, policy::RobotInternals& out) const {

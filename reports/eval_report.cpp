@@ -102,6 +102,20 @@ std::vector<std::string> NotApplicableNotes(const std::vector<EvalRow>& rows) {
   return notes;
 }
 
+// "COLUMN on SCENARIO: R % of robot-steps (X replaced, Y fallback of Z)" of every shielded row.
+std::vector<std::string> ShieldNotes(const std::vector<EvalRow>& rows) {
+  std::vector<std::string> notes;
+  for (const EvalRow& r : rows) {
+    if (!r.shield) continue;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, ": %.2f %% of robot-steps (%lld replaced, %lld fallback of %lld)",
+                  100.0 * r.shield->rate(), r.shield->replaced, r.shield->fallback,
+                  r.shield->robot_steps);
+    notes.push_back(r.Column() + " on " + r.scenario + buf);
+  }
+  return notes;
+}
+
 }  // namespace
 
 std::string FormatTable3Text(const std::vector<EvalRow>& rows) {
@@ -135,6 +149,11 @@ std::string FormatTable3Text(const std::vector<EvalRow>& rows) {
   if (!notes.empty()) {
     out += std::string("\n") + kNotApplicableCell + " not applicable:\n";
     for (const std::string& n : notes) out += "  " + n + "\n";
+  }
+  const std::vector<std::string> shield = ShieldNotes(rows);
+  if (!shield.empty()) {
+    out += "\nshield interventions (the command replaced, per robot-step):\n";
+    for (const std::string& n : shield) out += "  " + n + "\n";
   }
   return out;
 }
@@ -176,6 +195,11 @@ std::string FormatTable3Markdown(const std::vector<EvalRow>& rows, const EvalMet
   if (!notes.empty()) {
     out += std::string("\n") + kNotApplicableCell + " not applicable:\n\n";
     for (const std::string& n : notes) out += "- " + MarkdownText(n) + "\n";
+  }
+  const std::vector<std::string> shield = ShieldNotes(rows);
+  if (!shield.empty()) {
+    out += "\nShield interventions (the command replaced, per robot-step):\n\n";
+    for (const std::string& n : shield) out += "- " + MarkdownText(n) + "\n";
   }
   return out;
 }
@@ -250,6 +274,12 @@ std::string FormatTable3Json(const std::vector<EvalRow>& rows, const EvalMeta& m
                           {"completion_s", r.metrics.completed > 0 ? iv(r.metrics.completion_s)
                                                                    : nlohmann::json(nullptr)}};
     // Keys only learned rows have, so that scripted rows read as before.
+    if (r.shield) {
+      row["shield"] = {{"robot_steps", r.shield->robot_steps},
+                       {"replaced", r.shield->replaced},
+                       {"fallback", r.shield->fallback},
+                       {"intervention_rate", r.shield->rate()}};
+    }
     if (!r.label.empty()) row["label"] = r.label;
     if (!r.policy_file.empty()) row["policy_file"] = r.policy_file;
     if (!r.method.empty()) row["method"] = r.method;

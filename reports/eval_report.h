@@ -32,6 +32,8 @@ struct EvalRow {
   analysis::TransportMetrics metrics;
   double wall_seconds = 0;
   long long layout_fallbacks = 0;  ///< Episodes that fell back to the reference layout.
+  /// A shielded team: how often the shield acted (analysis::RunResult::shield).
+  std::optional<policy::ShieldCounts> shield;
 
   const std::string& Column() const { return label.empty() ? team : label; }
 };

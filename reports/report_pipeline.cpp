@@ -57,6 +57,7 @@ void RunCell(const ReportPlan& p, const model::Model& m, const ReportTeam& t,
   row.metrics = analysis::ComputeMetrics(run.outcomes);
   row.wall_seconds = run.wall_seconds;
   row.layout_fallbacks = run.layout_fallbacks;
+  row.shield = run.shield;
   cell.gap = gap.Result();
   cell.collisions = collisions.Result();
   cell.specs = checker.Result();

@@ -60,6 +60,7 @@ void RunBatches(const model::Model& m, const RunOptions& o, policy::TeamPolicy& 
         ++counts.episodes;
       }
     }
+    const std::optional<policy::ShieldCounts> shield_before = team->Shielded();
     for (int t = 0; t < m.episode_steps; ++t) {
       team->Act(m, state, actions);
       if (recording) {
@@ -71,6 +72,10 @@ void RunBatches(const model::Model& m, const RunOptions& o, policy::TeamPolicy& 
         if (completed_at[e] < 0 && all_delivered(e)) completed_at[e] = t + 1;
       }
       if (o.progress) o.progress((static_cast<double>(b) * m.episode_steps + t + 1) / total_steps);
+    }
+    if (const std::optional<policy::ShieldCounts> after = team->Shielded()) {
+      if (!result.shield) result.shield = policy::ShieldCounts{};
+      *result.shield += *after - shield_before.value_or(policy::ShieldCounts{});
     }
     if (recording) {
       team->Act(m, state, actions);

@@ -47,6 +47,9 @@ struct RunResult {
   /// Episodes whose random layout fell back to the reference layout (sim::BatchState::
   /// layout_fallbacks): a scenario too crowded for its spawn area shows here.
   long long layout_fallbacks = 0;
+  /// A shielded team: how often its shield acted in the episodes' control steps (the extra
+  /// Act on each terminal state that recording makes is not counted). nullopt: no shield.
+  std::optional<policy::ShieldCounts> shield;
 };
 
 /// Runs `options.episodes` full episodes of the team `team` (built once, policy::MakeTeam).

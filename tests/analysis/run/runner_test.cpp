@@ -199,6 +199,29 @@ TEST(RunnerTest, LayoutFallbacksAreCounted) {
   EXPECT_LE(r.layout_fallbacks, 16);
 }
 
+// A shielded team's interventions are counted over the episodes' control steps, whatever the
+// batches and recording; an unshielded team has none.
+TEST(RunnerTest, ShieldInterventionsAreCountedPerRobotStep) {
+  const model::Model m = model::Compile(model::LoadScenario("eval_3L2M1H_4R"));
+  RunOptions o;
+  o.episodes = 5;
+  o.max_batch = 2;
+  EXPECT_FALSE(RunEpisodes(m, Team("prioritized"), o).shield.has_value());
+  policy::TeamSpec shielded = Team("prioritized");
+  shielded.shield.enabled = true;
+  const RunResult r = RunEpisodes(m, shielded, o);
+  ASSERT_TRUE(r.shield.has_value());
+  EXPECT_EQ(r.shield->robot_steps, 5LL * m.episode_steps * m.num_robots);
+  EXPECT_GT(r.shield->replaced, 0);
+  EXPECT_LT(r.shield->rate(), 1.0);
+  // Recording adds an Act per terminal state: not an intervention of the episodes.
+  trace::EpisodeRecorder recorder({0, 3});
+  o.observer = &recorder;
+  const RunResult recorded = RunEpisodes(m, shielded, o);
+  EXPECT_EQ(recorded.shield->robot_steps, r.shield->robot_steps);
+  EXPECT_EQ(recorded.shield->replaced, r.shield->replaced);
+}
+
 }  // namespace
 }  // namespace analysis
 
