@@ -89,9 +89,14 @@ int RunRollout(const RolloutArgs& a) {
     bar.Finish();
     file.Commit();
     const analysis::TransportMetrics metrics = analysis::ComputeMetrics(r.outcomes);
-    std::printf("%d episode(s) of %s on %s: COR %.3f, TOCR %.3f, layout fallbacks %lld\n",
+    std::printf("%d episode(s) of %s on %s: COR %.3f, TOCR %.3f, layout fallbacks %lld",
                 metrics.episodes, policy::Describe(*spec).c_str(), m.spec.name.c_str(),
                 metrics.cor.value, metrics.tocr.value, r.layout_fallbacks);
+    if (r.shield) {
+      std::printf(", shield interventions %.2f %% of robot-steps (%lld fallback)",
+                  100.0 * r.shield->rate(), r.shield->fallback);
+    }
+    std::printf("\n");
   } catch (const Interrupted& e) {
     std::fprintf(stderr, "\n%s%s: stopped, no rollout written (%s not created)\n", kPrefix,
                  e.what(), path.c_str());
