@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Issue 21's table: COR / TOCR, collision-gate events, safety-specification violations and the
+# shield's intervention rate per scenario and team, with and without the shield, 128 episodes
+# each (seed 1), on the four Table III scenarios and three held-out team sizes.
+# Usage: scripts/experiments/shield_table.sh [EPISODES]   (writes runs/shield_table/table.md; resumable:
+# a cell whose three outputs exist is not run again). One core: -j 1.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+N=${1:-128}
+T=build/apps/tihdp
+OUT=runs/shield_table/cells
+mkdir -p "$OUT"
+scenarios=(eval_2L1M1H_3R eval_3L1M1H_3R eval_3L2M1H_3R eval_3L2M1H_4R
+           examples/scenarios/heldout_3L2M1H_2R.yaml examples/scenarios/heldout_3L2M1H_5R.yaml
+           examples/scenarios/heldout_3L2M1H_8R.yaml)
+teams=("--policy policies/tihdp/policy.pt" "-t prioritized" "-t oracle")
+for s in "${scenarios[@]}"; do
+  for team in "${teams[@]}"; do
+    for shield in "" "--shield"; do
+      name="$(basename "$s" .yaml)_$(echo "$team" | sed 's/.*[ /]//; s/\.pt$//')${shield:+_shield}"
+      [ -s "$OUT/$name.specs" ] && continue
+      tmp=$(mktemp -d)
+      $T rollout -s "$s" $team $shield -n "$N" -j 1 -q -o "$tmp/r.jsonl" > "$OUT/$name.rollout.tmp"
+      $T audit collisions --rollouts "$tmp/r.jsonl" -q --json '' > "$OUT/$name.collisions.tmp" || true
+      $T audit specs --rollouts "$tmp/r.jsonl" -q --json '' > "$OUT/$name.specs.tmp" || true
+      rm -rf "$tmp"
+      for k in rollout collisions specs; do mv "$OUT/$name.$k.tmp" "$OUT/$name.$k"; done
+      echo "done: $name"
+    done
+  done
+done
+python3 scripts/experiments/shield_table.py "$OUT" > runs/shield_table/table.md
+echo "table: runs/shield_table/table.md"
