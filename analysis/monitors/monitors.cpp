@@ -91,6 +91,7 @@ std::string RolloutCheck::FailureReason() const {
 std::vector<std::unique_ptr<Monitor>> MakeAllMonitors(const MonitorConfig& config) {
   std::vector<std::unique_ptr<Monitor>> all = MakePriorityMonitors(config);
   for (auto& m : MakePhysicsMonitors(config)) all.push_back(std::move(m));
+  all.push_back(MakeShieldMonitor(config));
   return all;
 }
 

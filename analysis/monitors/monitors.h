@@ -24,6 +24,10 @@
 //   P5 kinematics      consecutive poses agree with the recorded velocities (no teleports)
 //   T1 delivery        delivered flag == (||z_l - z*_l|| <= D)
 //   T2 reward          reward == eq. (1) from the recorded object velocity and position
+//   S1 shield          a shielded team: every robot's decision recorded, a passed command
+//                      sent as chosen, the sent command applied, and the shield's safe set
+//                      forward invariant (a pair inside it stays within shield_tol_m of it, a
+//                      pair outside gets no worse beyond it)
 // Tolerances are fields of MonitorConfig, documented there with the reasoning behind each.
 //
 // Non-finite inputs: a value a monitor needs that is NaN or infinite is a violation of that
@@ -69,6 +73,12 @@ struct MonitorConfig {
   /// no-slip constraint last in each iteration, so it holds to float error (measured 3.5e-8
   /// m/s), in contact too.
   double lateral_tol_mps = 1e-5;
+  /// S1: how far past the shield's safe set a pair may go in one step (m). The shield's
+  /// clearances exceed the specifications' by 1 cm (6 cm between robots against 5, 2 cm to
+  /// non-target objects against the 1 cm contact band), and that margin absorbs what its
+  /// kinematic model does not see (contact shoves, a released object's slide): 1 cm keeps a
+  /// pair that was in the safe set within its specification.
+  double shield_tol_m = 0.01;
   /// P2: a robot is "free" during step t when its clearance to every other disc and to the
   /// walls exceeds the scenario's speculative contact margin plus this, at record t and at
   /// record t - 1. Negative (default): max_speed_mps * control_period_s, the farthest a robot
@@ -186,6 +196,8 @@ std::vector<std::unique_ptr<Monitor>> MakePriorityMonitors(const MonitorConfig& 
 std::vector<std::unique_ptr<Monitor>> MakePhysicsMonitors(const MonitorConfig& config);
 /// P5 alone (monitors_kinematics.cpp).
 std::unique_ptr<Monitor> MakeKinematicsMonitor(const MonitorConfig& config);
+/// S1 (monitors_shield.cpp).
+std::unique_ptr<Monitor> MakeShieldMonitor(const MonitorConfig& config);
 
 /// The monitors matching any selector: an id ("I1", any case), a name ("simplex"), a tag
 /// ("priority", "physics", "task") or "all". No selectors: all monitors.

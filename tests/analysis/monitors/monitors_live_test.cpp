@@ -11,6 +11,7 @@
 
 #include "analysis/monitors/monitors.h"
 #include "analysis/run/drive.h"
+#include "analysis/trace/capture.h"
 #include "analysis/trace/feed.h"
 #include "analysis/trace/observers.h"
 #include "model/builtin_scenarios.h"
@@ -274,6 +275,76 @@ TEST(MonitorsLiveTest, FreshCheckRejectsBadArguments) {
   // The suite is still usable after the failures.
   o.episodes = 1;
   EXPECT_TRUE(Fresh(m, Spec("greedy"), o, suite).Passed());
+}
+
+}  // namespace
+}  // namespace analysis
+
+namespace analysis {
+namespace {
+
+// S1, the shield's invariant: a shielded run passes it; a file whose robots were moved into
+// each other, or whose applied command is not the one the shield sent, fails it; a team
+// without the shield is not applicable.
+TEST(MonitorsLiveTest, TheShieldMonitorPassesAShieldedRunAndCatchesWhatBreaksIt) {
+  model::ScenarioSpec spec = model::LoadScenario("eval_3L2M1H_4R");
+  spec.task.episode_steps = 200;
+  const model::Model m = model::Compile(spec);
+  RunOptions o;
+  o.episodes = 4;
+  o.seed = 5;
+  policy::TeamSpec team;
+  team.name = "prioritized";
+  team.shield.enabled = true;
+  const std::vector<std::string> s1 = {"S1"};
+  {
+    MonitorSuite suite(s1);
+    Drive(FreshRun{&m, team, o}, {&suite});
+    const RolloutCheck c = suite.Result();
+    ASSERT_EQ(c.monitors.size(), 1u);
+    EXPECT_EQ(c.monitors[0].applicability, Applicability::kApplicable) << c.monitors[0].note;
+    EXPECT_EQ(c.monitors[0].violations, 0)
+        << (c.monitors[0].first.empty() ? "" : Describe(c.monitors[0].first.front()));
+    EXPECT_THAT(c.monitors[0].note, HasSubstr("pair-steps"));
+  }
+  trace::EpisodeRecorder recorder({0});
+  {
+    RunOptions w = o;
+    w.episodes = 1;
+    w.observer = &recorder;
+    RunEpisodes(m, team, w);
+  }
+  trace::Rollout base;
+  base.header = trace::MakeRolloutHeader(m, team, o.seed);
+  trace::Episode ep = recorder.Episodes().at(0);
+  ep.complete = true;
+  auto check = [&](const trace::Episode& e) {
+    trace::Rollout r = base;
+    r.episodes = {e};
+    MonitorSuite suite(s1);
+    trace::FeedRollout(r, m, "crafted", suite);
+    return suite.Result().monitors.at(0);
+  };
+  EXPECT_EQ(check(ep).violations, 0);
+  // Robot 1 jumps onto robot 0 at t = 50.
+  trace::Episode moved = ep;
+  moved.steps[50].robots[1].x = moved.steps[50].robots[0].x + 2 * m.robot_radius_m;
+  moved.steps[50].robots[1].y = moved.steps[50].robots[0].y;
+  const MonitorResult a = check(moved);
+  EXPECT_GT(a.violations, 0);
+  ASSERT_FALSE(a.first.empty());
+  EXPECT_THAT(a.first.front().message, HasSubstr("robot-robot"));
+  // The applied command differs from the one the shield sent.
+  trace::Episode bypassed = ep;
+  bypassed.steps[80].robots[2].cmd_v = bypassed.steps[79].internals[2].shield->sent.v_mps + 0.1;
+  const MonitorResult b = check(bypassed);
+  EXPECT_EQ(b.violations, 1);
+  EXPECT_THAT(b.first.front().message, HasSubstr("is not the one the shield sent"));
+  // Without the shield: not applicable, never a silent pass.
+  team.shield.enabled = false;
+  MonitorSuite unshielded(s1);
+  Drive(FreshRun{&m, team, o}, {&unshielded});
+  EXPECT_EQ(unshielded.Result().monitors.at(0).applicability, Applicability::kNotApplicable);
 }
 
 }  // namespace
