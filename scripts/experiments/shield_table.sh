@@ -7,7 +7,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 N=${1:-128}
-T=build/apps/tihdp
+# A copy of the program and its learned backend: a rebuild while this runs changes nothing.
+BIN=$(mktemp -d)
+cp build/apps/tihdp build/policy/libtihdp_learned.so "$BIN"/
+export TIHDP_LEARNED_BACKEND="$BIN/libtihdp_learned.so"
+T="$BIN/tihdp"
 OUT=runs/shield_table/cells
 mkdir -p "$OUT"
 scenarios=(eval_2L1M1H_3R eval_3L1M1H_3R eval_3L2M1H_3R eval_3L2M1H_4R
