@@ -111,7 +111,9 @@ Sample ComputeSignals(const model::Model& model, const analysis::trace::EpisodeI
         rr_c = std::min(rr_c, gap);
       } else if (a < N) {
         const bool touching = gap <= options.contact_margin_m;
-        bool exempt = b - N == target;
+        bool exempt = b - N == target ||
+                      (memory != nullptr && !memory->previous_targets.empty() &&
+                       memory->previous_targets[static_cast<std::size_t>(a)] == b - N);
         if (memory != nullptr) {
           unsigned char& held = memory->held[static_cast<std::size_t>(a) * M + (b - N)];
           if (exempt) {
@@ -142,6 +144,15 @@ Sample ComputeSignals(const model::Model& model, const analysis::trace::EpisodeI
     if (!model.class_transportable[static_cast<std::size_t>(c)]) continue;
     ++transportable;
     delivered += step.objects[static_cast<std::size_t>(l)].delivered;
+  }
+  if (memory != nullptr) {
+    memory->previous_targets.assign(static_cast<std::size_t>(N), -1);
+    if (has_targets) {
+      for (int i = 0; i < N; ++i) {
+        memory->previous_targets[static_cast<std::size_t>(i)] =
+            step.internals[static_cast<std::size_t>(i)].target;
+      }
+    }
   }
   s[static_cast<int>(Signal::kRobotRobotClearance)] = rr_c;
   s[static_cast<int>(Signal::kRobotObjectClearance)] = ro_c;

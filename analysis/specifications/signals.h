@@ -64,13 +64,18 @@ struct Trace {
 /// fresh at its first record.
 struct EpisodeMemory {
   std::vector<unsigned char> held;  ///< [robot * M + object]; sized at the first record.
+  /// Each robot's target at the previous record: the decision its step led to this record
+  /// with (a record's internals are the decision for the next step), so that state t is
+  /// judged with the target robot i drove to during step t as well. Empty at the first record.
+  std::vector<int> previous_targets;
 };
 
 /// The signals of record `step` of the episode `info`. Objects whose class is not transportable
 /// (model.class_transportable) do not count in delivered_fraction; robot i's target
 /// (step.internals[i].target, if recorded) is excluded from its robot-object clearance (pushing
-/// is contact by design), and with `memory` (the episode's, records in order) so is a push
-/// that continues after the target changed (EpisodeMemory). A pair list that is empty (one robot, no objects) gives +infinity for
+/// is contact by design), and with `memory` (the episode's, records in order) so are its
+/// target at the previous record and a push that continues after the target changed
+/// (EpisodeMemory), as in the collision audit. A pair list that is empty (one robot, no objects) gives +infinity for
 /// its clearance.
 /// @throws std::invalid_argument if the record's sizes differ from the model, a position or
 ///   velocity is not finite, a class name is

@@ -92,6 +92,11 @@ TEST_F(SignalsTest, APushThatEndsIsExcludedUntilTheTwoSeparate) {
   EXPECT_NEAR(clearance(0.0, 5, &memory), 0.0, 1e-9);            // touching it again is contact
   // Without memory (a single record) only the current target is out.
   EXPECT_NEAR(clearance(0.0, 5, nullptr), 0.0, 1e-9);
+  // A record's target is the decision for the next step: the robot drove into object 0 during
+  // the step while it was its target (at the previous record), so the contact is a push.
+  EpisodeMemory step;
+  EXPECT_NEAR(clearance(0.05, 0, &step), next(0.05), 1e-9);
+  EXPECT_NEAR(clearance(0.0, 5, &step), next(0.0), 1e-9);
   // A contact that begins with a non-target object counts from its first record.
   EpisodeMemory fresh;
   EXPECT_NEAR(clearance(0.05, 5, &fresh), 0.05, 1e-9);
