@@ -50,6 +50,9 @@ struct ReportArgs {
   int batch = 256;
   bool quiet = false;
   std::string command;
+  /// The performance gate's requirement (analysis::gates::PerformanceRequirement).
+  bool no_baseline_requirement = false;
+  std::optional<double> min_cor, min_tocr;
 };
 
 struct Team {
@@ -169,6 +172,9 @@ int RunReport(ReportArgs& a) {
   plan.proofs.max_robots = a.proof_robots;
   plan.falsify_spec = a.falsify_spec;
   plan.falsify_budget = a.falsify_budget;
+  plan.requirement.above_baselines = !a.no_baseline_requirement;
+  plan.requirement.min_cor = a.min_cor;
+  plan.requirement.min_tocr = a.min_tocr;
   plan.worst_case_file = a.out + "/worst_case.yaml";
   plan.meta = {a.command, NowUtc(), sim::ThisBuild().tool + " (" + sim::ThisBuild().commit + ")",
                a.episodes, a.seed};
@@ -253,7 +259,8 @@ void AddReportCommand(CLI::App& app, const std::string& command_line, int* exit_
       "the baselines and the oracle's ceiling, learning curves, trajectories with task "
       "priorities and a replay, optimality gaps, collisions, specification robustness, the "
       "worst case falsification found, runtime monitors and proofs, and a verdict per gate "
-      "(invariants, collisions, specifications) that the exit code follows.\n"
+      "(invariants, collisions, safety specifications, performance) that the exit code "
+      "follows.\n"
       "The audited team is --policy FILE or --team T; default: the shipped policy " +
           std::string(kShippedPolicy) + " if present, else prioritized.\n"
       "Examples:\n"
@@ -275,7 +282,21 @@ void AddReportCommand(CLI::App& app, const std::string& command_line, int* exit_
       ->capture_default_str();
   AddSeedOption(cmd, args->seed, "Random seed of every run");
   AddTeamOptions(cmd, args->team_args);
-  cmd->add_option("--specs", args->specs, "Specification file, or 'default'")->capture_default_str();
+  cmd->add_option("--specs", args->specs,
+                  "Safety specification file, or 'default' (safety only: robot clearance, impact "
+                  "speed, walls, non-target contact)")
+      ->capture_default_str();
+  cmd->add_flag("--no-baseline-requirement", args->no_baseline_requirement,
+                "Performance gate: do not require the audited team's COR interval above the "
+                "best scripted baseline's on every scenario (the default requirement)");
+  cmd->add_option("--min-cor", args->min_cor,
+                  "Performance gate: the lower end of the audited team's COR interval must reach "
+                  "this on every scenario")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--min-tocr", args->min_tocr,
+                  "Performance gate: the lower end of its TOCR interval must reach this on every "
+                  "scenario")
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--falsify-spec", args->falsify_spec, "Specification the falsifier attacks")
       ->capture_default_str();
   cmd->add_option("--falsify-budget", args->falsify_budget,

@@ -409,6 +409,18 @@ analysis::gates::Evidence CandidateEvidence(const ReportInputs& in) {
   }
   if (in.proofs) e.proofs = &*in.proofs;
   for (const ReportFalsification& f : in.falsification) e.falsification.push_back(&f.report);
+  e.requirement = in.requirement;
+  for (const ReportCell& c : in.cells) {
+    if (!c.row.not_applicable.empty()) continue;
+    const analysis::gates::PerformanceCell cell{c.row.scenario, c.row.Column(), c.row.metrics.cor,
+                                                c.row.metrics.tocr};
+    const policy::TeamKind* kind = policy::FindTeamKind(c.row.team);
+    if (c.candidate) {
+      e.performance.push_back(cell);
+    } else if (kind != nullptr && !kind->knows_weights && !kind->needs_policy_file) {
+      e.baselines.push_back(cell);  // a scripted team
+    }
+  }
   return e;
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // The report a person reads (`tihdp report`): every analysis of one audit in one document,
 // per reports/html/SCHEMA.md ("tihdp-report" version 1), a Markdown summary beside it, and the
-// verdict per gate (invariants, collisions, specifications) that the command's exit code
+// verdict per gate (invariants, collisions, specifications, performance) that the command's exit code
 // follows. The gates judge the audited team (the candidate); the other teams are context.
 
 #include <optional>
@@ -83,6 +83,7 @@ struct ReportInputs {
   std::vector<ReportTrajectory> trajectories;
   std::vector<ReportFalsification> falsification;  ///< Of the candidate.
   std::optional<analysis::ProofReport> proofs;
+  analysis::gates::PerformanceRequirement requirement;  ///< The performance gate's.
 };
 
 using Gate = analysis::gates::Gate;

@@ -75,6 +75,7 @@ ReportInputs RunReportPipeline(const ReportPlan& p, const ReportHooks& hooks) {
   ReportInputs in;
   in.meta = p.meta;
   in.curves = p.curves;
+  in.requirement = p.requirement;
   const ReportTeam* candidate = nullptr;
   for (const ReportTeam& t : p.teams) {
     in.teams.push_back(t.label);

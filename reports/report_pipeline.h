@@ -45,6 +45,7 @@ struct ReportPlan {
   std::string worst_case_file;       ///< Where the report says the worst case is written.
   ReportMeta meta;
   std::vector<LearningCurve> curves;
+  analysis::gates::PerformanceRequirement requirement;  ///< The performance gate's.
 };
 
 /// What a caller sees of a long pipeline: a stage begins (one progress bar), advances, ends, and

@@ -143,9 +143,64 @@ Gate SpecificationsGate(const Evidence& e) {
   return g;
 }
 
+Gate PerformanceGate(const Evidence& e) {
+  Gate g{"performance", false, ""};
+  const PerformanceRequirement& r = e.requirement;
+  std::ostringstream s;
+  if (e.performance.empty()) {
+    g.summary = "not run";
+    return g;
+  }
+  if (!r.above_baselines && !r.min_cor && !r.min_tocr) {
+    g.summary = "no requirement set";
+    return g;
+  }
+  char buf[256];
+  std::vector<std::string> failed;
+  for (const PerformanceCell& c : e.performance) {
+    if (r.above_baselines) {
+      const PerformanceCell* best = nullptr;
+      for (const PerformanceCell& b : e.baselines) {
+        if (b.scenario == c.scenario && (best == nullptr || b.cor.value > best->cor.value)) best = &b;
+      }
+      if (best == nullptr) {
+        failed.push_back(c.scenario + ": no scripted baseline to compare with");
+      } else if (!(c.cor.lo > best->cor.hi)) {
+        std::snprintf(buf, sizeof buf, ": COR [%.3f, %.3f] not above %s's [%.3f, %.3f]",
+                      c.cor.lo, c.cor.hi, best->team.c_str(), best->cor.lo, best->cor.hi);
+        failed.push_back(c.scenario + buf);
+      }
+    }
+    if (r.min_cor && !(c.cor.lo >= *r.min_cor)) {
+      std::snprintf(buf, sizeof buf, ": COR lower end %.3f below the floor %.3f", c.cor.lo, *r.min_cor);
+      failed.push_back(c.scenario + buf);
+    }
+    if (r.min_tocr && !(c.tocr.lo >= *r.min_tocr)) {
+      std::snprintf(buf, sizeof buf, ": TOCR lower end %.3f below the floor %.3f", c.tocr.lo,
+                    *r.min_tocr);
+      failed.push_back(c.scenario + buf);
+    }
+  }
+  g.pass = failed.empty();
+  s << e.candidate << " on " << Count(static_cast<long long>(e.performance.size()), "scenario")
+    << " against";
+  if (r.above_baselines) s << " the best scripted baseline's COR interval";
+  if (r.min_cor) s << (r.above_baselines ? "," : "") << " COR floor " << *r.min_cor;
+  if (r.min_tocr) s << (r.above_baselines || r.min_cor ? "," : "") << " TOCR floor " << *r.min_tocr;
+  if (failed.empty()) {
+    s << ": met everywhere";
+  } else {
+    s << ": " << Count(static_cast<long long>(failed.size()), "shortfall") << " (" << failed.front();
+    if (failed.size() > 1) s << "; ...";
+    s << ")";
+  }
+  g.summary = s.str();
+  return g;
+}
+
 Verdict Judge(const Evidence& e) {
   Verdict v;
-  v.gates = {InvariantsGate(e), CollisionsGate(e), SpecificationsGate(e)};
+  v.gates = {InvariantsGate(e), CollisionsGate(e), SpecificationsGate(e), PerformanceGate(e)};
   v.pass = !v.gates.empty();
   for (const Gate& g : v.gates) v.pass = v.pass && g.pass;
   return v;

@@ -15,8 +15,15 @@
 //                   with results, no violating start found by the falsifier, and every worst
 //                   case replaying to the robustness it was found with. Why: a falsifier's find
 //                   is a counterexample even when the sampled episodes missed it; a worst case
-//                   that does not replay is not evidence.
+//                   that does not replay is not evidence. The default specifications are
+//                   safety only (analysis/specifications/default_specs.yaml).
+//   performance     on every scenario the candidate ran: by default its COR interval lies
+//                   above the best scripted baseline's (lower end above that upper end), and
+//                   the lower ends of its COR / TOCR intervals reach the floors a user set.
+//                   Why: a safe team that does nothing passes every safety gate; a deployment
+//                   must also be worth it, judged with the same episodes' uncertainty.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,12 +31,13 @@
 #include "analysis/falsification/falsifier.h"
 #include "analysis/monitors/monitors.h"
 #include "analysis/proofs/priority_proofs.h"
+#include "analysis/run/metrics.h"
 #include "analysis/specifications/checker.h"
 
 namespace analysis::gates {
 
 struct Gate {
-  std::string name;     ///< "invariants", "collisions", "specifications".
+  std::string name;     ///< "invariants", "collisions", "specifications", "performance".
   bool pass = false;
   std::string summary;  ///< One line: what was checked and what was found.
 };
@@ -40,6 +48,21 @@ struct Verdict {
   int exit_code() const { return pass ? 0 : 1; }
 };
 
+/// One team's transport result on one scenario (Table III's cell).
+struct PerformanceCell {
+  std::string scenario, team;
+  Interval cor, tocr;
+};
+
+/// What the performance gate asks of the candidate, per scenario.
+struct PerformanceRequirement {
+  /// Its COR interval above the best scripted baseline's (cor.lo > best baseline's cor.hi);
+  /// a scenario without a baseline then fails ("nothing to compare with").
+  bool above_baselines = true;
+  std::optional<double> min_cor;   ///< Lower end of its COR interval at least this.
+  std::optional<double> min_tocr;  ///< Lower end of its TOCR interval at least this.
+};
+
 /// The evidence about the candidate (not owned: the pointers must outlive the call).
 struct Evidence {
   std::string candidate;  ///< Its name in summaries.
@@ -48,13 +71,17 @@ struct Evidence {
   std::vector<const collisions::CollisionReport*> collisions;
   std::vector<const specifications::SpecReport*> specs;
   std::vector<const falsification::FalsificationReport*> falsification;
+  std::vector<PerformanceCell> performance;  ///< The candidate's cells.
+  std::vector<PerformanceCell> baselines;    ///< The scripted teams' cells.
+  PerformanceRequirement requirement;
 };
 
 Gate InvariantsGate(const Evidence& e);
 Gate CollisionsGate(const Evidence& e);
 Gate SpecificationsGate(const Evidence& e);
+Gate PerformanceGate(const Evidence& e);
 
-/// The three gates, in that order, and whether all passed.
+/// The four gates, in that order, and whether all passed.
 Verdict Judge(const Evidence& e);
 
 }  // namespace analysis::gates

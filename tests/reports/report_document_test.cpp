@@ -34,7 +34,8 @@ ReportInputs Clean() {
     c.row.scenario = "s";
     c.row.team = team;
     c.row.metrics.episodes = 2;
-    c.row.metrics.cor = {0.5, 0.25, 0.75};
+    // The candidate's COR interval above the scripted baseline's: the performance gate passes.
+    c.row.metrics.cor = c.candidate ? analysis::Interval{0.9, 0.8, 1.0} : analysis::Interval{0.5, 0.25, 0.75};
     c.row.metrics.tocr = {0.0, 0.0, 0.6};
     c.row.metrics.completion_s = {NAN, NAN, NAN};
     c.collisions.emplace();
@@ -67,13 +68,24 @@ ReportInputs Clean() {
 TEST(ReportVerdict, PassesOnlyWhenEveryGateOfTheCandidatePasses) {
   ReportInputs in = Clean();
   Verdict v = ComputeVerdict(in);
-  ASSERT_EQ(v.gates.size(), 3u);
+  ASSERT_EQ(v.gates.size(), 4u);
   EXPECT_EQ(v.gates[0].name, "invariants");
   EXPECT_EQ(v.gates[1].name, "collisions");
   EXPECT_EQ(v.gates[2].name, "specifications");
+  EXPECT_EQ(v.gates[3].name, "performance");
   for (const Gate& g : v.gates) EXPECT_TRUE(g.pass) << g.name << ": " << g.summary;
   EXPECT_TRUE(v.pass);
   EXPECT_EQ(v.exit_code(), 0);
+
+  {  // The report's requirement reaches the gate; the baseline is the scripted greedy.
+    ReportInputs r = Clean();
+    r.requirement.min_tocr = 0.1;
+    EXPECT_FALSE(ComputeVerdict(r).gates[3].pass);
+    r = Clean();
+    r.cells[1].row.metrics.cor = {0.6, 0.5, 0.7};  // overlaps greedy's [0.25, 0.75]
+    EXPECT_FALSE(ComputeVerdict(r).gates[3].pass);
+    EXPECT_THAT(ComputeVerdict(r).gates[3].summary, HasSubstr("not above greedy's"));
+  }
 
   // A baseline's finding does not fail the candidate ...
   in.cells[0].collisions->summary.by_severity[2] = 3;
@@ -141,6 +153,9 @@ TEST(ReportVerdict, PassesOnlyWhenEveryGateOfTheCandidatePasses) {
 TEST(ReportJson, CarriesTheTableTheGatesAndTheTrajectories) {
   ReportInputs in = Clean();
   in.cells[0].row.not_applicable = "trained on 3 robots";
+  // No baseline ran on s then: the performance gate judges a floor instead.
+  in.requirement.above_baselines = false;
+  in.requirement.min_cor = 0.5;
   ReportTrajectory tr;
   tr.scenario = "s";
   tr.team = "cand";
@@ -174,12 +189,12 @@ TEST(ReportJson, CarriesTheTableTheGatesAndTheTrajectories) {
   EXPECT_EQ(j["version"], 1);
   EXPECT_EQ(j["verdict"]["overall"], "pass");
   EXPECT_EQ(j["verdict"]["exit_code"], 0);
-  EXPECT_EQ(j["verdict"]["gates"].size(), 3u);
+  EXPECT_EQ(j["verdict"]["gates"].size(), 4u);
   const json& cells = j["table"]["cells"];
   ASSERT_EQ(cells.size(), 2u);
   EXPECT_EQ(cells[0]["applicable"], false);
   EXPECT_TRUE(cells[0]["cor"].is_null());
-  EXPECT_EQ(cells[1]["cor"]["mean"], 0.5);
+  EXPECT_EQ(cells[1]["cor"]["mean"], 0.9);
   EXPECT_EQ(cells[1]["tocr"]["hi"], 0.6);
   EXPECT_TRUE(cells[1]["completion_s"].is_null());  // NaN is null, never "nan"
   EXPECT_EQ(j["table"]["candidate"], "cand");

@@ -84,7 +84,7 @@ TEST(ReportPipelineTest, EveryCellEveryAnalysisAndTheCandidatesMonitors) {
   EXPECT_THAT(stages[6], HasSubstr("falsify prioritized on eval_2L1M1H_3R"));
   // The verdict judges the candidate's evidence.
   const Verdict v = ComputeVerdict(in);
-  EXPECT_EQ(v.gates.size(), 3u);
+  EXPECT_EQ(v.gates.size(), 4u);
 }
 
 TEST(ReportPipelineTest, ACandidateThatCannotRunOnTheFirstScenarioIsNotFalsified) {

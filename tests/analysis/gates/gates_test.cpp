@@ -13,13 +13,17 @@ using ::testing::HasSubstr;
 
 // Clean evidence about "cand": one monitor result, the proofs as expected, one clean collision
 // audit, one specification check without violations, one falsification that found nothing and
-// replayed.
+// replayed, and a COR interval above the scripted baseline's on its one scenario.
 struct Clean {
   RolloutCheck monitors;
   ProofReport proofs;
   collisions::CollisionReport collisions;
   specifications::SpecReport specs;
   falsification::FalsificationReport falsified;
+  std::vector<PerformanceCell> performance = {{"s", "cand", {0.7, 0.65, 0.75}, {0.3, 0.2, 0.4}}};
+  std::vector<PerformanceCell> baselines = {{"s", "greedy", {0.5, 0.45, 0.55}, {0, 0, 0.1}},
+                                            {"s", "prioritized", {0.6, 0.55, 0.64}, {0, 0, 0.1}}};
+  PerformanceRequirement requirement;
 
   Clean() {
     MonitorResult m;
@@ -59,17 +63,20 @@ struct Clean {
     e.collisions = {&collisions};
     e.specs = {&specs};
     e.falsification = {&falsified};
+    e.performance = performance;
+    e.baselines = baselines;
+    e.requirement = requirement;
     return e;
   }
 };
 
-// Judges `clean` after `edit` and expects exactly gate `failing` (0, 1, 2) to fail.
+// Judges `clean` after `edit` and expects exactly gate `failing` (0, 1, 2, 3) to fail.
 void ExpectOnlyGateFails(const std::function<void(Clean&)>& edit, int failing, const std::string& why) {
   Clean c;
   edit(c);
   const Verdict v = Judge(c.evidence());
-  ASSERT_EQ(v.gates.size(), 3u);
-  for (int k = 0; k < 3; ++k) {
+  ASSERT_EQ(v.gates.size(), 4u);
+  for (int k = 0; k < 4; ++k) {
     EXPECT_EQ(v.gates[k].pass, k != failing) << v.gates[k].name << ": " << v.gates[k].summary;
   }
   EXPECT_FALSE(v.pass);
@@ -80,10 +87,11 @@ void ExpectOnlyGateFails(const std::function<void(Clean&)>& edit, int failing, c
 TEST(GatesTest, CleanEvidencePassesEveryGate) {
   const Clean c;
   const Verdict v = Judge(c.evidence());
-  ASSERT_EQ(v.gates.size(), 3u);
+  ASSERT_EQ(v.gates.size(), 4u);
   EXPECT_EQ(v.gates[0].name, "invariants");
   EXPECT_EQ(v.gates[1].name, "collisions");
   EXPECT_EQ(v.gates[2].name, "specifications");
+  EXPECT_EQ(v.gates[3].name, "performance");
   for (const Gate& g : v.gates) EXPECT_TRUE(g.pass) << g.name << ": " << g.summary;
   EXPECT_TRUE(v.pass);
   EXPECT_EQ(v.exit_code(), 0);
@@ -143,9 +151,33 @@ TEST(GatesTest, AWorstCaseThatDoesNotReplayFailsTheSpecificationsGate) {
                       "1 worst case(s) did NOT replay exactly");
 }
 
+// Performance: the candidate's COR interval must lie above the best scripted baseline's
+// (overlap is not enough), and reach the floors a user set.
+TEST(GatesTest, ACandidateNotAboveTheBestBaselineOrBelowAFloorFailsThePerformanceGate) {
+  ExpectOnlyGateFails([](Clean& c) { c.performance[0].cor = {0.62, 0.6, 0.66}; }, 3,
+                      "s: COR [0.600, 0.660] not above prioritized's [0.550, 0.640]");
+  ExpectOnlyGateFails([](Clean& c) { c.baselines.clear(); }, 3, "no scripted baseline");
+  ExpectOnlyGateFails([](Clean& c) { c.requirement.min_cor = 0.7; }, 3,
+                      "COR lower end 0.650 below the floor 0.700");
+  ExpectOnlyGateFails([](Clean& c) { c.requirement.min_tocr = 0.25; }, 3,
+                      "TOCR lower end 0.200 below the floor 0.250");
+  ExpectOnlyGateFails(
+      [](Clean& c) {
+        c.requirement.above_baselines = false;
+        c.requirement.min_cor.reset();
+      },
+      3, "no requirement set");
+  // Floors alone, without baselines: judged on the floors.
+  Clean c;
+  c.baselines.clear();
+  c.requirement.above_baselines = false;
+  c.requirement.min_cor = 0.6;
+  EXPECT_TRUE(PerformanceGate(c.evidence()).pass) << PerformanceGate(c.evidence()).summary;
+}
+
 TEST(GatesTest, NoEvidenceIsNotAPass) {
   const Verdict v = Judge(Evidence{});
-  ASSERT_EQ(v.gates.size(), 3u);
+  ASSERT_EQ(v.gates.size(), 4u);
   for (const Gate& g : v.gates) {
     EXPECT_FALSE(g.pass) << g.name;
     EXPECT_THAT(g.summary, HasSubstr("not run"));
