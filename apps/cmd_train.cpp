@@ -41,13 +41,14 @@ struct TrainArgs {
   std::string init_lower;
   std::string init_from;
   int imitate = 0;
+  bool shield = false;
   bool quiet = false;
   // Which flags the command line gave: they override the config file, and on --resume they
   // must agree with the run (except --env-steps, which sets a new budget).
   bool given_method = false, given_scenario = false, given_env_steps = false, given_envs = false,
        given_seed = false, given_threads = false, given_torch_threads = false,
        given_init_lower = false, given_imitate = false,
-       given_init_from = false;
+       given_init_from = false, given_shield = false;
 };
 
 /// A run ready to train: new or resumed.
@@ -132,6 +133,7 @@ std::optional<int> MakeNewConfig(const TrainArgs& a, policy::TrainConfig* c) {
     c->init_from = a.init_from;
   }
   if (a.given_imitate) c->imitation_iterations = a.imitate;
+  if (a.given_shield) c->shield = a.shield;
   try {
     policy::ValidateTrainConfig(*c);
   } catch (const std::invalid_argument& e) {
@@ -214,6 +216,7 @@ std::optional<int> CheckResumeFlags(const TrainArgs& a, const policy::StoredRun&
                           "torch_threads", c.torch_threads, f)) {
     return rc;
   }
+  if (auto rc = CheckSame(a.given_shield, "--shield", a.shield, "shield", c.shield, f)) return rc;
   if (a.given_scenario) {
     try {
       const model::ScenarioSpec given = model::LoadScenario(a.scenario);
@@ -465,6 +468,9 @@ void AddTrainCommand(CLI::App& app, int* exit_code) {
                   "(imitation_iterations; tihdp and tihdp-nocom only). Not with --resume")
       ->transform(DecimalInRange(0, 1000000))
       ->capture_default_str();
+  cmd->add_flag("--shield", args->shield,
+                "Train under the safety shield (policy/shield.h; TrainConfig::shield): the "
+                "environment runs the shielded commands, the actors learn from what they chose");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress lines");
   cmd->footer(
       "Defaults are TrainConfig's (policy/learned/train_config.h); an iteration is one episode "
@@ -485,6 +491,7 @@ void AddTrainCommand(CLI::App& app, int* exit_code) {
     a.given_init_lower = cmd->count("--init-lower") > 0;
     a.given_imitate = cmd->count("--imitate") > 0;
     a.given_init_from = cmd->count("--init-from") > 0;
+    a.given_shield = cmd->count("--shield") > 0;
     *exit_code = RunTrain(a);
   });
 }

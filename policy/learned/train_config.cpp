@@ -243,7 +243,8 @@ std::vector<Field> Fields(TrainConfig& c) {
           {"checkpoint_every", &c.checkpoint_every},
           {"init_lower_from", &c.init_lower_from},
           {"init_from", &c.init_from},
-          {"imitation_iterations", &c.imitation_iterations}};
+          {"imitation_iterations", &c.imitation_iterations},
+          {"shield", &c.shield}};
 }
 
 nlohmann::ordered_json WriteFields(const std::vector<Field>& fields) {

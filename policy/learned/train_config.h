@@ -100,6 +100,11 @@ struct TrainConfig {
   /// by PPO as in every iteration. 0 = none. Their log rows have imitation = 1, and their COR
   /// is that of the scripted allocation with the learned pushing.
   int imitation_iterations = 0;
+
+  /// Train under the safety shield (policy/shield.h, its default settings): each step the
+  /// environment runs the shielded commands, and the actors learn from the commands they chose
+  /// (the shield is part of the environment, as it is at deployment with `--shield`).
+  bool shield = false;
 };
 
 /// Upper bounds of ValidateTrainConfig that keep one iteration bounded in time and memory.

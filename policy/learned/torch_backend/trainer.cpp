@@ -26,6 +26,7 @@
 #include "policy/learned/imitation.h"
 #include "policy/learned/torch_backend/nets.h"
 #include "policy/learned/value_norm.h"
+#include "policy/shield.h"
 #include "sim/rng.h"
 #include "sim/provenance.h"
 #include "sim/transport.h"
@@ -96,6 +97,9 @@ struct TrainerState {
   sim::BatchState state;
   std::unique_ptr<sim::ThreadPool> pool;
   sim::Actions actions;
+  /// TrainConfig::shield: the environment runs the shielded commands (policy/shield.h).
+  std::unique_ptr<Shield> shield;
+  std::vector<int> shield_targets;
   Hierarchy hier;
   nets::PolicyNetworks actors;
   nets::Critic critic[2] = {nullptr, nullptr};
@@ -145,6 +149,10 @@ struct TrainerState {
                                   " exceeds num_envs = " + std::to_string(E));
     }
     if (cfg.sim_threads > 1) pool = std::make_unique<sim::ThreadPool>(cfg.sim_threads);
+    if (cfg.shield) {
+      shield = std::make_unique<Shield>(model, ShieldConfig{.enabled = true});
+      shield_targets.assign(static_cast<std::size_t>(E) * N, -1);
+    }
     // Initial weights from the run's seed (torch's module initializers draw from its default
     // generator; seeding it here makes the initial networks a function of the config).
     torch::manual_seed(cfg.seed);
@@ -298,6 +306,13 @@ struct TrainerState {
       const int* a = a_lo.data_ptr<int>();
       for (int e = 0; e < E; ++e) {
         for (int i = 0; i < N; ++i) actions.SetDiscrete(e, i, a[e * N + i]);
+      }
+      if (shield) {
+        // The shield is part of the environment: the actors learn from what they chose.
+        for (int e = 0; e < E; ++e) {
+          for (int i = 0; i < N; ++i) shield_targets[e * N + i] = hier.target(e, i);
+        }
+        shield->Filter(state, shield_targets, actions, nullptr);
       }
       sim::Step(model, state, actions, pool.get(), {.auto_reset = false});
       float* r_hi = reward[0][t].data_ptr<float>();

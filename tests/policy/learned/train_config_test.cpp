@@ -72,6 +72,7 @@ TrainConfig NonDefault() {
   c.init_lower_from = "runs/one/policy.pt";
   c.init_from = "runs/a/checkpoint.pt";
   c.imitation_iterations = 40;
+  c.shield = true;
   return c;
 }
 
@@ -111,6 +112,7 @@ void ExpectSameConfig(const TrainConfig& a, const TrainConfig& b) {
   EXPECT_EQ(a.init_lower_from, b.init_lower_from);
   EXPECT_EQ(a.imitation_iterations, b.imitation_iterations);
   EXPECT_EQ(a.init_from, b.init_from);
+  EXPECT_EQ(a.shield, b.shield);
 }
 
 TEST(MethodTest, NamesRoundTripAndUnknownListsKnown) {
@@ -134,7 +136,8 @@ TEST(TrainConfigJsonTest, RoundTripsEveryField) {
 TEST(TrainConfigJsonTest, WritesEveryFieldReadably) {
   const std::string text = TrainConfigToJson(NonDefault());
   const nlohmann::json j = nlohmann::json::parse(text);
-  EXPECT_EQ(j.size(), 29u);
+  EXPECT_EQ(j.size(), 30u);
+  EXPECT_EQ(j.at("shield"), true);
   EXPECT_EQ(j.at("init_from"), "runs/a/checkpoint.pt");
   EXPECT_EQ(j.at("method"), "tihdp-nocom");
   EXPECT_EQ(j.at("imitation_iterations"), 40);

@@ -225,6 +225,24 @@ TEST(TrainerTest, UpdatingTheLayersSideBySideChangesNoResult) {
   }
 }
 
+// Under the shield (TrainConfig::shield) a run trains as any other: its iterations are finite,
+// and its checkpoint resumes with the shield on.
+TEST(TrainerTest, TrainsUnderTheShield) {
+  const model::Model m = tihdp_testing::MakeModel(2, 1, 1, 0, 40);
+  TrainConfig c = Tiny(Method::kTihdp);
+  c.num_envs = 4;
+  c.shield = true;
+  const fs::path dir = TempDir("shield");
+  std::unique_ptr<Trainer> t = MakeTrainer(m, c);
+  for (int k = 0; k < 2; ++k) {
+    const IterationLog l = t->RunIteration();
+    EXPECT_TRUE(std::isfinite(l.return_lo) && std::isfinite(l.policy_loss[1])) << k;
+  }
+  t->SaveCheckpoint(dir / "checkpoint.pt");
+  EXPECT_TRUE(ResumeTrainer(m, dir / "checkpoint.pt")->config().shield);
+  fs::remove_all(dir);
+}
+
 TEST(TrainerTest, ResumeRejectsAnotherScenario) {
   const model::Model m = tihdp_testing::MakeModel(2, 1, 1, 0, 40);
   const fs::path dir = TempDir("other");
