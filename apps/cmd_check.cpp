@@ -188,7 +188,8 @@ void AddCheckCommand(CLI::App& app, const std::string& command_line, int* exit_c
   auto args = std::make_shared<CheckArgs>();
   CLI::App* cmd = app.add_subcommand(
       "check",
-      "Run the runtime monitors (priority-layer invariants I1-I5, physics P1-P4, task T1-T2) "
+      "Run the runtime monitors (priority-layer invariants I1-I5, physics P1-P5, task T1-T2, "
+      "the shield's invariant S1) "
       "on rollout files or on fresh rollouts of a team.\n"
       "Examples:\n"
       "  tihdp check out/rollouts/train-greedy-seed1.jsonl\n"

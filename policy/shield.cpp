@@ -21,24 +21,37 @@ struct Path {
   double vx_end = 0, vy_end = 0;
 };
 
-Path Predict(double x, double y, double theta, double v, double w, sim::Command c, double dt,
-             double accel, double yaw_accel) {
+/// Starts from heading (cos_t, sin_t). The heading is turned by rotations: a sine and cosine
+/// of the sub-sample's turn w h only while w still ramps (then the turn repeats).
+Path Predict(double x, double y, double cos_t, double sin_t, double v, double w, sim::Command c,
+             double dt, double accel, double yaw_accel) {
   Path p;
   p.x[0] = x;
   p.y[0] = y;
   const double h = dt / kSamples;
+  double last_w = std::numeric_limits<double>::quiet_NaN();
+  double ch = 1, sh = 0, cq = 1, sq = 0;  // rotation by w h and by w h / 2
   for (int k = 1; k <= kSamples; ++k) {
     v += std::clamp(static_cast<double>(c.v_mps) - v, -accel * h, accel * h);
     w += std::clamp(static_cast<double>(c.omega_radps) - w, -yaw_accel * h, yaw_accel * h);
-    const double mid = theta + 0.5 * w * h;
-    x += v * std::cos(mid) * h;
-    y += v * std::sin(mid) * h;
-    theta += w * h;
+    if (w != last_w) {
+      ch = std::cos(w * h);
+      sh = std::sin(w * h);
+      cq = std::cos(0.5 * w * h);
+      sq = std::sin(0.5 * w * h);
+      last_w = w;
+    }
+    const double cm = cos_t * cq - sin_t * sq, sm = sin_t * cq + cos_t * sq;  // mid-sample
+    x += v * cm * h;
+    y += v * sm * h;
+    const double cn = cos_t * ch - sin_t * sh;
+    sin_t = sin_t * ch + cos_t * sh;
+    cos_t = cn;
     p.x[k] = x;
     p.y[k] = y;
   }
-  p.vx_end = v * std::cos(theta);
-  p.vy_end = v * std::sin(theta);
+  p.vx_end = v * cos_t;
+  p.vy_end = v * sin_t;
   return p;
 }
 
@@ -118,6 +131,38 @@ void Shield::Sense(const sim::BatchState& s, std::span<const int> targets, int e
     sense({s.object_x(env, l), s.object_y(env, l), s.object_vx(env, l), s.object_vy(env, l),
            static_cast<double>(m.object_radius_m), false, l});
   }
+  // Only what can bind a command matters (a speed-up, never a change of decision): a body whose
+  // every condition holds whatever the command has a positive slack, and the decisions depend
+  // on the slacks' signs and, in the fallback, on the smallest (negative) one. A step moves the
+  // robot (or its pushed object) by at most A = max(v_max, |v0|) dt plus the slide, so a pair
+  // condition (gamma / 2)(gap - c) >= A holds beyond gap = c + 2 A / gamma, and the impact
+  // condition needs an end gap within the band.
+  const double v0 = std::hypot(s.robot_vx(env, i), s.robot_vy(env, i));
+  const double mu_g = m.class_friction_force_n[0] * m.class_inv_mass[0];
+  const double vmax = std::max<double>(m.max_speed_mps, v0);
+  const double reach_step = vmax * m.control_dt_s + (mu_g > 0 ? vmax * vmax / (2 * mu_g) : 1.0);
+  const double c_max = std::max({config_.clearance_robot_m, config_.clearance_object_m});
+  const double reach =
+      1.5 * std::max(c_max + 2 * reach_step / config_.gamma, config_.impact_band_m + reach_step);
+  const Body* pushed = n.pushed >= 0 ? &n.bodies[static_cast<std::size_t>(n.pushed)] : nullptr;
+  const Body pushed_copy = pushed != nullptr ? *pushed : Body{};
+  std::size_t keep = 0;
+  int kept_target = -1, pushed_at = -1;
+  for (std::size_t k = 0; k < n.bodies.size(); ++k) {
+    const Body& b = n.bodies[k];
+    const bool special = static_cast<int>(k) == n.target || static_cast<int>(k) == n.pushed;
+    bool near = std::hypot(b.x - xi, b.y - yi) - ri - b.r <= reach;
+    if (!near && pushed != nullptr) {
+      near = std::hypot(b.x - pushed_copy.x, b.y - pushed_copy.y) - pushed_copy.r - b.r <= reach;
+    }
+    if (!near && !special) continue;
+    if (static_cast<int>(k) == n.target) kept_target = static_cast<int>(keep);
+    if (static_cast<int>(k) == n.pushed) pushed_at = static_cast<int>(keep);
+    n.bodies[keep++] = b;
+  }
+  n.bodies.resize(keep);
+  n.target = kept_target;
+  n.pushed = pushed_at;
 }
 
 ShieldSlack Shield::SlackOf(const sim::BatchState& s, int env, int i, const Neighbourhood& n,
@@ -131,7 +176,8 @@ ShieldSlack Shield::SlackOf(const sim::BatchState& s, int env, int i, const Neig
   const double xi = s.robot_x(env, i), yi = s.robot_y(env, i);
   const double ci = s.robot_cos(env, i), si = s.robot_sin(env, i);
   const double v0 = s.robot_vx(env, i) * ci + s.robot_vy(env, i) * si;
-  const Path p = Predict(xi, yi, std::atan2(si, ci), v0, s.robot_omega(env, i), c, dt, accel,
+  const double norm = std::hypot(ci, si) > 0 ? std::hypot(ci, si) : 1.0;
+  const Path p = Predict(xi, yi, ci / norm, si / norm, v0, s.robot_omega(env, i), c, dt, accel,
                          yaw_accel);
   const double ri = m.robot_radius_m;
   ShieldSlack worst;
@@ -244,6 +290,7 @@ void Shield::Filter(const sim::BatchState& state, std::span<const int> targets,
   const double vmax = m.max_speed_mps, wmax = m.max_yaw_rate_radps;
   Neighbourhood n;
   std::vector<sim::Command> candidates;
+  std::vector<std::pair<double, int>> ranked;
   for (int env = 0; env < E; ++env) {
     for (int i = 0; i < N; ++i) {
       const std::size_t a = static_cast<std::size_t>(i) * actions.padded_envs + env;
@@ -266,21 +313,28 @@ void Shield::Filter(const sim::BatchState& state, std::span<const int> targets,
                 m, {static_cast<float>(vmax * iv / 8.0), static_cast<float>(wmax * iw / 2.0)}));
           }
         }
-        double best_cost = kInf, fallback_slack = -kInf, fallback_cost = kInf;
-        sim::Command best{}, fallback{};
-        for (const sim::Command& c : candidates) {
+        // Closest first (stable: ties keep the list's order), so the first feasible one is the
+        // answer; only when none is feasible are all of them evaluated (the fallback).
+        ranked.clear();
+        for (std::size_t q = 0; q < candidates.size(); ++q) {
+          const sim::Command& c = candidates[q];
           const double dv = (c.v_mps - want.v_mps) / vmax;
           const double dw = (c.omega_radps - want.omega_radps) / wmax;
-          const double cost = dv * dv + dw * dw;
+          ranked.push_back({dv * dv + dw * dw, static_cast<int>(q)});
+        }
+        std::sort(ranked.begin(), ranked.end());  // by cost, ties by the list's order
+        double best_cost = kInf, fallback_slack = -kInf;
+        sim::Command best{}, fallback{};
+        for (const auto& [cost, q] : ranked) {
+          const sim::Command& c = candidates[static_cast<std::size_t>(q)];
           const double slack = SlackOf(state, env, i, n, c).slack;
           if (slack >= 0) {
-            if (cost < best_cost) {
-              best_cost = cost;
-              best = c;
-            }
-          } else if (slack > fallback_slack || (slack == fallback_slack && cost < fallback_cost)) {
+            best_cost = cost;
+            best = c;
+            break;
+          }
+          if (slack > fallback_slack) {  // ties: the closer one, seen first
             fallback_slack = slack;
-            fallback_cost = cost;
             fallback = c;
           }
         }

@@ -18,3 +18,11 @@ target_link_libraries(assignment_bench PRIVATE tihdp_analysis_optimality benchma
 # The FCL collision audit of a recorded 128 x 400-step run (goal: under 10 s with CCD).
 add_executable(collision_bench collision_bench.cpp)
 target_link_libraries(collision_bench PRIVATE tihdp_analysis_collisions benchmark::benchmark)
+
+# The safety shield's cost: rollouts with and without it (goal: at most 10 % of the rollout).
+add_executable(shield_bench shield_bench.cpp)
+target_link_libraries(shield_bench PRIVATE tihdp_analysis_optimality benchmark::benchmark)
+target_compile_definitions(shield_bench PRIVATE TIHDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TARGET tihdp_learned)
+  add_dependencies(shield_bench tihdp_learned)
+endif()

@@ -177,8 +177,13 @@ TEST_F(MonitorsTest, CleanCraftedRolloutHasNoViolationAndEveryMonitorApplies) {
   EXPECT_EQ(c.steps, 3);
   EXPECT_EQ(c.episodes, 1);
   EXPECT_TRUE(c.Passed());
-  ASSERT_EQ(c.monitors.size(), 11u);
+  ASSERT_EQ(c.monitors.size(), 12u);
   for (const MonitorResult& m : c.monitors) {
+    if (m.id == "S1") {  // the crafted team runs without the shield: said, not passed silently
+      EXPECT_EQ(m.applicability, Applicability::kNotApplicable);
+      EXPECT_THAT(m.note, HasSubstr("without the shield"));
+      continue;
+    }
     EXPECT_EQ(m.applicability, Applicability::kApplicable) << m.id << ": " << m.note;
     EXPECT_EQ(m.steps_checked, 3) << m.id;
   }
@@ -606,7 +611,8 @@ TEST(MonitorSelectionTest, IdsNamesAndTagsSelectAndUnknownNamesAreListed) {
     for (const auto& m : v) out.emplace_back(m->id());
     return out;
   };
-  EXPECT_EQ(ids(SelectMonitors({})).size(), 12u);
+  EXPECT_EQ(ids(SelectMonitors({})).size(), 13u);
+  EXPECT_EQ(ids(SelectMonitors({"safety"})), (std::vector<std::string>{"S1"}));
   EXPECT_EQ(ids(SelectMonitors({"i1", "physics"})),
             (std::vector<std::string>{"I1", "P1", "P2", "P3", "P4", "P5"}));
   EXPECT_EQ(ids(SelectMonitors({"target", "task"})), (std::vector<std::string>{"I3", "T1", "T2"}));
@@ -618,7 +624,7 @@ TEST(MonitorSelectionTest, IdsNamesAndTagsSelectAndUnknownNamesAreListed) {
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr("unknown monitor or tag 'I9'"));
     EXPECT_THAT(e.what(), HasSubstr("I1 (simplex)"));
-    EXPECT_THAT(e.what(), HasSubstr("tags: priority, physics, task"));
+    EXPECT_THAT(e.what(), HasSubstr("tags: priority, physics, task, safety"));
   }
   for (const auto& m : MakeAllMonitors()) {
     EXPECT_FALSE(m->description().empty());
