@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job on its default: set up, build, and audit the shipped policy
-# (policies/tihdp/policy.pt) beside the scripted teams and the oracle on the paper's four
+# (policies/tihdp/policy.pt) as it would be deployed, under the safety shield (--shield, every
+# team shielded), beside the scripted teams and the oracle on the paper's four
 # evaluation scenarios (128 episodes each): Table III, optimality gaps, collisions,
 # specifications, falsification, monitors and proofs, in one report (out/report/report.html,
 # self-contained; report.md, report.json). Prints the verdict per gate and the report's path;
@@ -13,5 +14,5 @@ cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/setup_web.sh
 BUILD_LOG=build.log scripts/build.sh
-echo "report: build/apps/tihdp report $*"
-exec build/apps/tihdp report "$@"
+echo "report: build/apps/tihdp report --shield $*"
+exec build/apps/tihdp report --shield "$@"
