@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "analysis/proofs/priority_proofs.h"
+#include "analysis/proofs/shield_proofs.h"
 #include "apps/commands.h"
 #include "reports/output.h"
 #include "reports/proof_report.h"
@@ -51,6 +52,22 @@ int RunProve(const ProveArgs& a) {
   }
   const analysis::ProofReport report = analysis::ProvePriorityInvariants(o);
   std::cout << reports::FormatProofReportText(report);
+  // The safety shield's invariance argument (analysis/proofs/shield_proofs.h): the three
+  // properties proved, the seeded fault refuted.
+  bool shield_ok = true;
+  std::cout << "\nsafety shield (policy/shield.h), over the reals:\n";
+  for (const analysis::ShieldProperty p :
+       {analysis::ShieldProperty::kDistanceLemma, analysis::ShieldProperty::kPairInvariance,
+        analysis::ShieldProperty::kWallInvariance, analysis::ShieldProperty::kFullBudgetPairs}) {
+    const analysis::ShieldProofResult r = analysis::ProveShieldProperty(p, a.timeout_ms);
+    const bool expect_proved = p != analysis::ShieldProperty::kFullBudgetPairs;
+    const bool ok = expect_proved ? r.proved : r.counterexample;
+    shield_ok = shield_ok && ok;
+    std::printf("  %-40s %-15s %s (%.2f s)\n", analysis::ToString(p),
+                r.proved ? "proved" : r.counterexample ? "counterexample" : "unknown",
+                ok ? "as expected" : "NOT as expected", r.seconds);
+  }
+  std::fflush(stdout);
   if (!a.json.empty()) {
     try {
       reports::WriteFileAtomic(a.json, reports::FormatProofReportJson(report));
@@ -60,7 +77,7 @@ int RunProve(const ProveArgs& a) {
     }
     std::cout << "\nJSON: " << a.json << "\n";
   }
-  return analysis::IsExpectedState(report) ? 0 : 1;
+  return analysis::IsExpectedState(report) && shield_ok ? 0 : 1;
 }
 
 }  // namespace
