@@ -4,6 +4,7 @@
 // team runs under one (policy/shield.h), recorded in rollouts and read by the monitors. Plain
 // data, no torch.
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -48,17 +49,22 @@ struct ShieldCounts {
   long long robot_steps = 0;  ///< Commands filtered (robots x control steps).
   long long replaced = 0;     ///< Replaced by the closest feasible command.
   long long fallback = 0;     ///< No feasible command: the least violating one was sent.
+  /// Where it acted: the interventions (replaced or fallback) per binding condition.
+  std::array<long long, kNumShieldConditions> by_condition{};
   /// Replaced or fallback, per robot-step (0 when none were filtered).
   double rate() const {
     return robot_steps > 0 ? static_cast<double>(replaced + fallback) / robot_steps : 0.0;
   }
   ShieldCounts operator-(const ShieldCounts& o) const {
-    return {robot_steps - o.robot_steps, replaced - o.replaced, fallback - o.fallback};
+    ShieldCounts d{robot_steps - o.robot_steps, replaced - o.replaced, fallback - o.fallback, {}};
+    for (int k = 0; k < kNumShieldConditions; ++k) d.by_condition[k] = by_condition[k] - o.by_condition[k];
+    return d;
   }
   ShieldCounts& operator+=(const ShieldCounts& o) {
     robot_steps += o.robot_steps;
     replaced += o.replaced;
     fallback += o.fallback;
+    for (int k = 0; k < kNumShieldConditions; ++k) by_condition[k] += o.by_condition[k];
     return *this;
   }
 };

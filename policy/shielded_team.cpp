@@ -30,6 +30,7 @@ void ShieldedTeam::Act(const model::Model& model, const sim::BatchState& state,
     ++counts_.robot_steps;
     counts_.replaced += d.action == ShieldAction::kReplaced;
     counts_.fallback += d.action == ShieldAction::kFallback;
+    if (d.action != ShieldAction::kPassed) ++counts_.by_condition[static_cast<int>(d.condition)];
   }
 }
 

@@ -102,6 +102,19 @@ std::vector<std::string> NotApplicableNotes(const std::vector<EvalRow>& rows) {
   return notes;
 }
 
+}  // namespace
+
+nlohmann::json ShieldJson(const policy::ShieldCounts& c) {
+  nlohmann::json by = nlohmann::json::object();
+  for (int k = 1; k < policy::kNumShieldConditions; ++k) {
+    by[policy::ToString(static_cast<policy::ShieldCondition>(k))] = c.by_condition[k];
+  }
+  return {{"robot_steps", c.robot_steps}, {"replaced", c.replaced}, {"fallback", c.fallback},
+          {"intervention_rate", c.rate()}, {"by_condition", by}};
+}
+
+namespace {
+
 // "COLUMN on SCENARIO: R % of robot-steps (X replaced, Y fallback of Z)" of every shielded row.
 std::vector<std::string> ShieldNotes(const std::vector<EvalRow>& rows) {
   std::vector<std::string> notes;
@@ -111,7 +124,17 @@ std::vector<std::string> ShieldNotes(const std::vector<EvalRow>& rows) {
     std::snprintf(buf, sizeof buf, ": %.2f %% of robot-steps (%lld replaced, %lld fallback of %lld)",
                   100.0 * r.shield->rate(), r.shield->replaced, r.shield->fallback,
                   r.shield->robot_steps);
-    notes.push_back(r.Column() + " on " + r.scenario + buf);
+    std::string where;
+    const long long acted = r.shield->replaced + r.shield->fallback;
+    for (int k = 1; k < policy::kNumShieldConditions && acted > 0; ++k) {
+      if (r.shield->by_condition[k] == 0) continue;
+      char part[64];
+      std::snprintf(part, sizeof part, "%s%s %.0f %%", where.empty() ? "" : ", ",
+                    policy::ToString(static_cast<policy::ShieldCondition>(k)),
+                    100.0 * r.shield->by_condition[k] / acted);
+      where += part;
+    }
+    notes.push_back(r.Column() + " on " + r.scenario + buf + (where.empty() ? "" : "; binding: " + where));
   }
   return notes;
 }
@@ -275,10 +298,7 @@ std::string FormatTable3Json(const std::vector<EvalRow>& rows, const EvalMeta& m
                                                                    : nlohmann::json(nullptr)}};
     // Keys only learned rows have, so that scripted rows read as before.
     if (r.shield) {
-      row["shield"] = {{"robot_steps", r.shield->robot_steps},
-                       {"replaced", r.shield->replaced},
-                       {"fallback", r.shield->fallback},
-                       {"intervention_rate", r.shield->rate()}};
+      row["shield"] = ShieldJson(*r.shield);
     }
     if (!r.label.empty()) row["label"] = r.label;
     if (!r.policy_file.empty()) row["policy_file"] = r.policy_file;

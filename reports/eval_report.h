@@ -1,6 +1,8 @@
 #pragma once
 // Evaluation results in the shape of the paper's Table III, as text, Markdown, HTML and JSON.
 
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,6 +52,10 @@ struct EvalMeta {
   std::string date_utc;     ///< ISO 8601.
   sim::Provenance producer;  ///< Version, commit, build type, CPU model.
 };
+
+/// A shielded team's intervention counts as JSON: robot_steps, replaced, fallback,
+/// intervention_rate and by_condition (the binding condition's name: interventions).
+nlohmann::json ShieldJson(const policy::ShieldCounts& counts);
 
 /// Fixed-width table for a terminal: one block of two rows (COR, TOCR) per scenario, one
 /// column per team (EvalRow::Column), each cell "value [lo, hi]", "-" for a pair not run and

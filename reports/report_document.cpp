@@ -52,6 +52,7 @@ json TableJson(const ReportInputs& in) {
       cell["completion_s"] = t;
     }
     if (!applicable) cell["not_applicable"] = r.not_applicable;
+    if (r.shield) cell["shield"] = ShieldJson(*r.shield);
     cells.push_back(cell);
   }
   return {{"scenarios", in.scenarios},

@@ -214,6 +214,10 @@ TEST(RunnerTest, ShieldInterventionsAreCountedPerRobotStep) {
   EXPECT_EQ(r.shield->robot_steps, 5LL * m.episode_steps * m.num_robots);
   EXPECT_GT(r.shield->replaced, 0);
   EXPECT_LT(r.shield->rate(), 1.0);
+  long long by_condition = 0;  // every intervention has its binding condition
+  for (long long n : r.shield->by_condition) by_condition += n;
+  EXPECT_EQ(by_condition, r.shield->replaced + r.shield->fallback);
+  EXPECT_EQ(r.shield->by_condition[0], 0);  // "none" binds nothing
   // Recording adds an Act per terminal state: not an intervention of the episodes.
   trace::EpisodeRecorder recorder({0, 3});
   o.observer = &recorder;
