@@ -68,6 +68,7 @@ std::string ReplayCommand(const FalsifyArgs& a, const analysis::falsification::F
   const TeamArgs& t = a.in.team_args;
   if (t.variant != TeamArgs{}.variant) cmd += " --variant " + t.variant;
   if (t.no_com) cmd += " --no-com";
+  if (t.shield) cmd += " --shield";  // the replay runs the team the search attacked
   if (t.k_phi_option != nullptr && t.k_phi_option->count() > 0) {
     cmd += " --k-phi " + t.k_phi_option->as<std::string>();
   }

@@ -77,7 +77,7 @@ FalsificationReport Falsify(const model::Model& model, const policy::TeamSpec& t
   const std::uint64_t seed = options.search.seed;
   FalsificationReport rep;
   rep.scenario = model.spec.name;
-  rep.team = team.name;
+  rep.team = team.shield.enabled ? team.name + " + shield" : team.name;
   rep.spec = specs.specs[static_cast<std::size_t>(index)].name;
   rep.formula = specs.specs[static_cast<std::size_t>(index)].formula.text;
   rep.spec_source = specs.source;

@@ -54,6 +54,25 @@ TEST(FalsifyCliTest, AViolationIsFoundWrittenAndReplayed) {
   EXPECT_TRUE(seen);
 }
 
+// The falsifier attacks a shielded team as any other, and its replay command runs that team:
+// under the shield (it said plain `-t greedy` before, replaying another team).
+TEST(FalsifyCliTest, AShieldedTeamIsAttackedAndReplayedUnderTheShield) {
+  const std::string dir = FreshDir("falsify_shield");
+  const auto r = RunTihdp("falsify -q -t greedy --shield -s eval_2L1M1H_3R --spec robot_clearance "
+                          "--budget 6 --out " + dir + "/worst.yaml --json " + dir + "/f.json");
+  ASSERT_NE(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("+ shield"));
+  EXPECT_THAT(r.output, HasSubstr("replay: tihdp audit specs -t greedy --shield -s " + dir));
+  const nlohmann::json j = ReadJson(dir + "/f.json");
+  const double worst = j["worst_case"]["robustness"].get<double>();
+  const auto replay = RunTihdp("audit specs -q -t greedy --shield -s " + dir +
+                               "/worst.yaml -n 1 --seed 1 --json " + dir + "/s.json");
+  const nlohmann::json s = ReadJson(dir + "/s.json");
+  for (const auto& res : s["inputs"][0]["results"]) {
+    if (res["spec"] == "robot_clearance") EXPECT_EQ(res["robustness"].get<double>(), worst);
+  }
+}
+
 TEST(FalsifyCliTest, NoViolationExitsZero) {
   const std::string dir = FreshDir("falsify_clean");
   Write(dir + "/loose.yaml",
