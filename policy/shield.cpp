@@ -265,6 +265,19 @@ ShieldSlack Shield::SlackOf(const sim::BatchState& s, int env, int i, const Neig
         bound(PairSlack(0.5 * k.gamma * (lgap - k.clearance_object_m), la + slide, le + slide),
               ShieldCondition::kPushedObject);
       }
+      // Its impact on a body it may touch at the step's end, a co-pusher included (the
+      // falsifier found a robot driven into its partner's object at 0.26 m/s): the object takes
+      // the robot's velocity along the line of centres when the robot drives into it.
+      const double le = lux * push_dx[kSamples] + luy * push_dy[kSamples];
+      if (lgap - le - slide <= k.impact_band_m) {
+        const double nx = pushed->x - xi, ny = pushed->y - yi;
+        const double nl = std::max(1e-9, std::hypot(nx, ny));
+        const double closing = (nx * (p.vx_end - pushed->vx) + ny * (p.vy_end - pushed->vy)) / nl;
+        const double ovx = pushed->vx + (closing > 0 ? closing * nx / nl : 0.0);
+        const double ovy = pushed->vy + (closing > 0 ? closing * ny / nl : 0.0);
+        const double rel = std::hypot(ovx - B.vx, ovy - B.vy);
+        bound((k.max_impact_speed_mps - rel) * dt, ShieldCondition::kPushedObject);
+      }
     }
   }
   return worst;

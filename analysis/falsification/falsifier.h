@@ -33,7 +33,7 @@ struct FalsifyOptions {
 
 struct FalsificationReport {
   std::string scenario;
-  std::string team;
+  std::string team;  ///< The team's name, with " + shield" when it runs under the shield.
   std::string spec;
   std::string formula;
   std::string spec_source;
