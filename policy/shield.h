@@ -27,7 +27,8 @@
 // is proved with Z3 (analysis/proofs) and the invariant is checked by runtime monitor S1.
 // Impact: for every body within impact_band_m after the step (its own target included), the
 // robot's end-of-step velocity relative to B's current velocity must be at most
-// max_impact_speed_mps.
+// max_impact_speed_mps; so must the pushed object's (its velocity along the line of centres
+// becoming the robot's) relative to every body it may touch, a co-pusher included.
 //
 // Decentralized: robot i uses only its own state and command, its own target (from its team),
 // the bodies whose gap to it is within sensing_radius_m (their positions and velocities: what
