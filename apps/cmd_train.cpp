@@ -216,7 +216,11 @@ std::optional<int> CheckResumeFlags(const TrainArgs& a, const policy::StoredRun&
                           "torch_threads", c.torch_threads, f)) {
     return rc;
   }
-  if (auto rc = CheckSame(a.given_shield, "--shield", a.shield, "shield", c.shield, f)) return rc;
+  if (a.given_shield && !c.shield) {  // a flag: given means on
+    return BadInput("--shield does not match the run's shield false (" + f.Config() +
+                    "); a resumed run keeps its configuration (start a new run in another --out "
+                    "to change it)");
+  }
   if (a.given_scenario) {
     try {
       const model::ScenarioSpec given = model::LoadScenario(a.scenario);

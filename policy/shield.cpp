@@ -283,13 +283,6 @@ ShieldSlack Shield::SlackOf(const sim::BatchState& s, int env, int i, const Neig
   return worst;
 }
 
-ShieldSlack Shield::Slack(const sim::BatchState& state, std::span<const int> targets, int env,
-                          int robot, sim::Command c) const {
-  Neighbourhood n;
-  Sense(state, targets, env, robot, n);
-  return SlackOf(state, env, robot, n, sim::ApplyLimits(*model_, c));
-}
-
 void Shield::Filter(const sim::BatchState& state, std::span<const int> targets,
                     sim::Actions& actions, std::vector<ShieldDecision>* decisions) const {
   const model::Model& m = *model_;

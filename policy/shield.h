@@ -91,12 +91,6 @@ class Shield {
   void Filter(const sim::BatchState& state, std::span<const int> targets, sim::Actions& actions,
               std::vector<ShieldDecision>* decisions) const;
 
-  /// The smallest condition slack (m; the impact condition's speed margin times the control
-  /// period) of command `c` (limited first, as the simulator limits it) for robot `robot` of
-  /// `env`: slack >= 0 iff the command is feasible.
-  ShieldSlack Slack(const sim::BatchState& state, std::span<const int> targets, int env,
-                    int robot, sim::Command c) const;
-
   const ShieldConfig& config() const { return config_; }
 
  private:
@@ -112,6 +106,8 @@ class Shield {
   };
   void Sense(const sim::BatchState& state, std::span<const int> targets, int env, int robot,
              Neighbourhood& n) const;
+  /// The smallest condition slack (m; the impact condition's speed margin times the control
+  /// period) of the limited command for `robot`: >= 0 iff it is feasible.
   ShieldSlack SlackOf(const sim::BatchState& state, int env, int robot, const Neighbourhood& n,
                       sim::Command limited) const;
 

@@ -43,6 +43,25 @@ TEST(EvalReportTest, TextTableHasThePaperShape) {
   EXPECT_THAT(t, HasSubstr("T (s)   none complete               none complete"));
 }
 
+// A shielded row says how often and where the shield acted, in the text and in the JSON.
+TEST(EvalReportTest, AShieldedRowShowsItsInterventions) {
+  std::vector<EvalRow> rows = Rows();
+  policy::ShieldCounts c;
+  c.robot_steps = 1000;
+  c.replaced = 240;
+  c.fallback = 10;
+  c.by_condition[static_cast<int>(policy::ShieldCondition::kImpact)] = 200;
+  c.by_condition[static_cast<int>(policy::ShieldCondition::kRobot)] = 50;
+  rows[1].shield = c;
+  const std::string t = FormatTable3Text(rows);
+  EXPECT_THAT(t, HasSubstr("random on s1: 25.00 % of robot-steps (240 replaced, 10 fallback of "
+                           "1000); binding: robot 20 %, impact 80 %"));
+  EXPECT_THAT(FormatTable3Text(Rows()), Not(HasSubstr("shield")));
+  const nlohmann::json j = ShieldJson(c);
+  EXPECT_DOUBLE_EQ(j["intervention_rate"].get<double>(), 0.25);
+  EXPECT_EQ(j["by_condition"]["impact"], 200);
+}
+
 TEST(EvalReportTest, CompletionTimesShowTheirIntervalAndCount) {
   std::vector<EvalRow> rows = Rows();
   rows[0].metrics.completed = 64;
