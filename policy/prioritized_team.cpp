@@ -5,6 +5,15 @@
 #include <stdexcept>
 
 namespace policy {
+namespace {
+
+// Co-pushers on the shield's boundary (no slack, unlike the oracle's 2 cm): with 1 and 2 cm
+// this team delivered 2 and 0 of 32 medium objects of the two-robot test
+// (PrioritizedTeamTest.RequestsBringASecondRobotToAMediumObject; >= 3 without), and the shield
+// costs it at most 0.018 COR without any.
+constexpr float kCoPushSlackM = 0.0f;
+
+}  // namespace
 
 PrioritizedTeam::PrioritizedTeam(const model::Model& m, int num_envs,
                                  const PriorityConfig& config, PrioritizedParams params)
@@ -171,7 +180,7 @@ void PrioritizedTeam::Act(const model::Model& m, const sim::BatchState& s, sim::
         if (j < i) ++rank;
         ++n;
       }
-      const float offset = (rank - 0.5f * (n - 1)) * CoPushSpacing(m);
+      const float offset = (rank - 0.5f * (n - 1)) * CoPushSpacing(m, kCoPushSlackM);
       const sim::Command cmd = PushObject(m, s, e, i, target_[k], params_.push, push_[k], offset);
       actions.SetContinuous(e, i, cmd.v_mps, cmd.omega_radps);
     }

@@ -8,8 +8,8 @@
 
 namespace policy {
 
-float CoPushSpacing(const model::Model& m) {
-  return 2.0f * m.robot_radius_m + static_cast<float>(ShieldConfig{}.clearance_robot_m);
+float CoPushSpacing(const model::Model& m, float slack_m) {
+  return 2.0f * m.robot_radius_m + static_cast<float>(ShieldConfig{}.clearance_robot_m) + slack_m;
 }
 namespace {
 

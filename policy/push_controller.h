@@ -41,10 +41,12 @@ struct CoalitionAim {
 
 /// Centre spacing (m) of robots that push one object side by side: two robot radii plus the
 /// safety shield's robot clearance (ShieldConfig::clearance_robot_m: the 5 cm of the
-/// robot_clearance specification and 1 cm of margin), so that co-pushers keep the clearance
-/// (tests/sim/cooperative_push_test.cpp: two robots 6 cm apart still move a medium object).
+/// robot_clearance specification and 1 cm of margin) plus `slack_m` >= 0, so that co-pushers
+/// keep the clearance (tests/sim/cooperative_push_test.cpp: two robots 6 and 8 cm apart still
+/// move a medium object). On the shield's boundary (slack 0) the shield lets neither co-pusher
+/// approach the other at all; a team chooses its slack (the oracle 2 cm, prioritized none).
 /// Rank r of n co-pushers gets the lateral offset (r - (n - 1) / 2) * this.
-float CoPushSpacing(const model::Model& m);
+float CoPushSpacing(const model::Model& m, float slack_m);
 
 /// The command that moves robot `robot` of `env` toward pushing object `target` to its goal.
 /// `lateral_offset_m` shifts the pushing position sideways (left of the object-goal line for

@@ -84,12 +84,22 @@ void OracleTeam::AssignTargets(const sim::BatchState& s, int env) {
 }
 
 namespace {
+// Co-pushers stand 2 cm inside the shield's safe set, not on its boundary, where the shield
+// lets neither approach the other at all and every steering correction of the pair became an
+// intervention (under the shield the oracle lost 0.08-0.11 COR on three of the four Table III
+// rows). Picked on validation seed 7 (128 episodes per Table III row, under the shield: mean
+// COR 0.800 / 0.830 / 0.839 / 0.840 at 0 / 1 / 2 / 3 cm); without the shield it moves the
+// oracle's COR by at most 0.004 (README figures).
+constexpr float kCoPushSlackM = 0.02f;
+
 // Coalition members push side by side, as the prioritized team's robots do: rank r of n in
 // lane order (right to left across the push line) gets the lateral offset
-// (r - (n - 1) / 2) * policy::CoPushSpacing (two radii and the safety clearance). (The prioritized team ranks by robot id, so two of its robots
-// may have to cross each other's path to reach their sides, and then block each other.)
+// (r - (n - 1) / 2) * policy::CoPushSpacing (two radii, the safety clearance and the slack).
+// (The prioritized team ranks by robot id, so two of its robots may have to cross each other's
+// path to reach their sides, and then block each other.)
 float LaneOffset(const model::Model& m, int rank, int n) {
-  return (static_cast<float>(rank) - 0.5f * static_cast<float>(n - 1)) * policy::CoPushSpacing(m);
+  return (static_cast<float>(rank) - 0.5f * static_cast<float>(n - 1)) *
+         policy::CoPushSpacing(m, kCoPushSlackM);
 }
 }  // namespace
 

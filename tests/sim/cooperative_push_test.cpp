@@ -1,7 +1,8 @@
 // Cooperative pushing is not a collision (issue 21): two robots that push one medium object
 // side by side at the default robot clearance (sim::kSafetyClearanceM, 5 cm, plus the shield's
 // 1 cm) push about 38 degrees off the push direction each, which still gives 2 x 10 N x cos 38
-// = 15.8 N against the 13.7 N of the medium object's stiction. Checked in the simulator: the
+// = 15.8 N against the 13.7 N of the medium object's stiction; so do two at the scripted teams'
+// spacing, 2 cm more. Checked in the simulator: the
 // object moves, the robots keep their clearance.
 
 #include <gtest/gtest.h>
@@ -49,11 +50,15 @@ Push PushTogether(double lateral_offset_m, int steps) {
 
 TEST(CooperativePushTest, TwoRobotsPushAMediumObjectSideBySideAtTheSafetyClearance) {
   const model::Model m = MakeModel(2, 0, 1, 0, 40);
-  const double clearance = kSafetyClearanceM + 0.01;  // the shield's robot clearance
-  const double offset = m.robot_radius_m + clearance / 2;
-  const Push p = PushTogether(offset, 30);  // 3 s
-  EXPECT_GT(p.moved_m, 0.6);  // it moves, at nearly full speed (0.78 m in 3 s)
-  EXPECT_GE(p.min_clearance_m, kSafetyClearanceM);
+  // The shield's robot clearance (6 cm), and the scripted teams' spacing (policy::CoPushSpacing:
+  // 2 cm more, about 41 degrees off the push direction: 2 x 10 N x cos 41 = 15.1 N).
+  for (const double clearance : {kSafetyClearanceM + 0.01, kSafetyClearanceM + 0.03}) {
+    SCOPED_TRACE(clearance);
+    const double offset = m.robot_radius_m + clearance / 2;
+    const Push p = PushTogether(offset, 30);  // 3 s
+    EXPECT_GT(p.moved_m, 0.6);  // it moves, at nearly full speed (0.78 m in 3 s at 6 cm)
+    EXPECT_GE(p.min_clearance_m, kSafetyClearanceM);
+  }
   // One robot alone cannot: 10 N against 13.7 N.
   const model::Model one = MakeModel(1, 0, 1, 0, 40);
   BatchState s(one, {.num_envs = 1, .seed = 1});
