@@ -84,6 +84,7 @@ void ValidateShieldConfig(const ShieldConfig& c) {
   Check(nonneg(c.clearance_wall_m), "clearance_wall_m", c.clearance_wall_m,
         "must be finite and >= 0");
   Check(nonneg(c.push_contact_m), "push_contact_m", c.push_contact_m, "must be finite and >= 0");
+  Check(nonneg(c.release_gap_m), "release_gap_m", c.release_gap_m, "must be finite and >= 0");
   Check(nonneg(c.impact_band_m), "impact_band_m", c.impact_band_m, "must be finite and >= 0");
   Check(nonneg(c.max_impact_speed_mps), "max_impact_speed_mps", c.max_impact_speed_mps,
         "must be finite and >= 0");
@@ -103,18 +104,56 @@ std::string DescribeShield(const ShieldConfig& c) {
 Shield::Shield(const model::Model& model, ShieldConfig config)
     : model_(&model), config_(config) {
   ValidateShieldConfig(config_);
+  const double vmax = model.max_speed_mps, wmax = model.max_yaw_rate_radps;
+  for (int iv = -8; iv <= 8; ++iv) {
+    for (int iw = -2; iw <= 2; ++iw) {
+      grid_.push_back(sim::ApplyLimits(
+          model, {static_cast<float>(vmax * iv / 8.0), static_cast<float>(wmax * iw / 2.0)}));
+    }
+  }
+}
+
+void ShieldMemory::Prepare(int num_envs, int num_robots, int num_objects) {
+  if (num_envs == envs_ && num_robots == robots_ && num_objects == objects_) return;
+  envs_ = num_envs;
+  robots_ = num_robots;
+  objects_ = num_objects;
+  previous_target_.assign(static_cast<std::size_t>(num_envs) * num_robots, -1);
+  held_.assign(static_cast<std::size_t>(num_envs) * num_robots * num_objects, 0);
+}
+
+void ShieldMemory::ResetEnv(int env) {
+  if (env < 0 || env >= envs_) return;
+  const std::size_t first = static_cast<std::size_t>(env) * robots_;
+  std::fill_n(previous_target_.begin() + static_cast<std::ptrdiff_t>(first), robots_, -1);
+  std::fill_n(held_.begin() + static_cast<std::ptrdiff_t>(first * objects_),
+              static_cast<std::size_t>(robots_) * objects_, 0);
 }
 
 void Shield::Sense(const sim::BatchState& s, std::span<const int> targets, int env, int i,
-                   Neighbourhood& n) const {
+                   ShieldMemory& memory, Neighbourhood& n) const {
   const model::Model& m = *model_;
   const int N = m.num_robots, M = m.num_objects;
   n.bodies.clear();
   n.pushed = n.target = -1;
   const double xi = s.robot_x(env, i), yi = s.robot_y(env, i), ri = m.robot_radius_m;
-  const int target = targets[static_cast<std::size_t>(env) * N + i];
+  const std::size_t slot = static_cast<std::size_t>(env) * N + i;
+  const int target = targets[slot];
+  const int previous = memory.previous_target_[slot];
+  unsigned char* held = memory.held_.data() + slot * M;
   auto sense = [&](Body b) {
     const double gap = std::hypot(b.x - xi, b.y - yi) - ri - b.r;
+    if (!b.robot) {
+      // A push that ends: touching since it was the target (the audit's and S1's rule).
+      unsigned char& h = held[b.index];
+      const bool touching = gap <= config_.release_gap_m;
+      if (b.index == target) {
+        h = touching;
+      } else {
+        h = touching && (h != 0 || b.index == previous);
+        b.released = h != 0;
+      }
+    }
     if (gap > config_.sensing_radius_m) return;
     if (!b.robot && b.index == target) {
       n.target = static_cast<int>(n.bodies.size());
@@ -150,7 +189,8 @@ void Shield::Sense(const sim::BatchState& s, std::span<const int> targets, int e
   int kept_target = -1, pushed_at = -1;
   for (std::size_t k = 0; k < n.bodies.size(); ++k) {
     const Body& b = n.bodies[k];
-    const bool special = static_cast<int>(k) == n.target || static_cast<int>(k) == n.pushed;
+    const bool special =
+        static_cast<int>(k) == n.target || static_cast<int>(k) == n.pushed || b.released;
     bool near = std::hypot(b.x - xi, b.y - yi) - ri - b.r <= reach;
     if (!near && pushed != nullptr) {
       near = std::hypot(b.x - pushed_copy.x, b.y - pushed_copy.y) - pushed_copy.r - b.r <= reach;
@@ -163,22 +203,59 @@ void Shield::Sense(const sim::BatchState& s, std::span<const int> targets, int e
   n.bodies.resize(keep);
   n.target = kept_target;
   n.pushed = pushed_at;
+
+  // What every candidate shares.
+  const double ci = s.robot_cos(env, i), si = s.robot_sin(env, i);
+  const double norm = std::hypot(ci, si) > 0 ? std::hypot(ci, si) : 1.0;
+  n.x = xi;
+  n.y = yi;
+  n.cos_t = ci / norm;
+  n.sin_t = si / norm;
+  n.v = s.robot_vx(env, i) * ci + s.robot_vy(env, i) * si;
+  n.omega = s.robot_omega(env, i);
+  const Body* p = n.pushed >= 0 ? &n.bodies[static_cast<std::size_t>(n.pushed)] : nullptr;
+  if (p != nullptr) {
+    n.push_x = p->x - xi;
+    n.push_y = p->y - yi;
+    n.push_len = std::max(1e-9, std::hypot(n.push_x, n.push_y));
+    const double v2 = p->vx * p->vx + p->vy * p->vy;
+    n.slide = mu_g > 0 ? v2 / (2 * mu_g) : 0.0;
+  }
+  for (Body& b : n.bodies) {
+    const double ux0 = b.x - xi, uy0 = b.y - yi;
+    const double d = std::max(1e-9, std::hypot(ux0, uy0));
+    b.ux = ux0 / d;
+    b.uy = uy0 / d;
+    b.gap = d - ri - b.r;
+    if (p != nullptr) {
+      const double lx0 = b.x - p->x, ly0 = b.y - p->y;
+      const double dl = std::max(1e-9, std::hypot(lx0, ly0));
+      b.lux = lx0 / dl;
+      b.luy = ly0 / dl;
+      b.lgap = dl - p->r - b.r;
+    }
+  }
+  // A wall condition gamma (d - c) >= approach holds for every command when the wall lies
+  // beyond what a step can cover (the robot's A = max(v_max, |v0|) dt; its pushed object's A
+  // plus the slide), with room for rounding: skipping it changes no slack's sign.
+  const double H = m.arena_half_extent_m, cw = config_.clearance_wall_m;
+  auto far = [&](double x, double y, double r, double a) {
+    return config_.gamma * (H - std::max(std::abs(x), std::abs(y)) - r - cw) > 1.5 * a + 1e-6;
+  };
+  const double step = vmax * m.control_dt_s;
+  n.walls_far = far(xi, yi, ri, step);
+  n.pushed_walls_far = p == nullptr || far(p->x, p->y, p->r, step + n.slide);
 }
 
-ShieldSlack Shield::SlackOf(const sim::BatchState& s, int env, int i, const Neighbourhood& n,
-                       sim::Command c) const {
+ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c) const {
   const model::Model& m = *model_;
   const ShieldConfig& k = config_;
   const double dt = m.control_dt_s;
   const double accel = m.spec.robots.max_push_force_n / m.robot_mass_kg;
   const double yaw_accel =
       m.spec.robots.max_push_force_n * m.half_track_m / m.robot_yaw_inertia_kgm2;
-  const double xi = s.robot_x(env, i), yi = s.robot_y(env, i);
-  const double ci = s.robot_cos(env, i), si = s.robot_sin(env, i);
-  const double v0 = s.robot_vx(env, i) * ci + s.robot_vy(env, i) * si;
-  const double norm = std::hypot(ci, si) > 0 ? std::hypot(ci, si) : 1.0;
-  const Path p = Predict(xi, yi, ci / norm, si / norm, v0, s.robot_omega(env, i), c, dt, accel,
-                         yaw_accel);
+  const double xi = n.x, yi = n.y;
+  const Path p = Predict(xi, yi, n.cos_t, n.sin_t, n.v, n.omega, c, dt, accel, yaw_accel);
   const double ri = m.robot_radius_m;
   ShieldSlack worst;
   auto bound = [&worst](double slack, ShieldCondition c) {
@@ -204,44 +281,40 @@ ShieldSlack Shield::SlackOf(const sim::BatchState& s, int env, int i, const Neig
     bound(PairSlack(k.gamma * (H - y0 - r - cw), ay + extra, ey + extra), kind);
     bound(PairSlack(k.gamma * (H + y0 - r - cw), by + extra, -ey + extra), kind);
   };
-  walls(
-      ri, [&](int q) { return p.x[q] - xi; }, [&](int q) { return p.y[q] - yi; }, xi, yi, 0.0,
-      ShieldCondition::kWall);
+  if (!n.walls_far) {
+    walls(
+        ri, [&](int q) { return p.x[q] - xi; }, [&](int q) { return p.y[q] - yi; }, xi, yi, 0.0,
+        ShieldCondition::kWall);
+  }
 
   // The pushed object moves with the robot along the line of centres, plus its slide.
   const Body* pushed = n.pushed >= 0 ? &n.bodies[static_cast<std::size_t>(n.pushed)] : nullptr;
   std::array<double, kSamples + 1> push_dx{}, push_dy{};
-  double slide = 0;
+  const double slide = n.slide;
   if (pushed != nullptr) {
-    const double nx0 = pushed->x - xi, ny0 = pushed->y - yi;
-    const double len = std::max(1e-9, std::hypot(nx0, ny0));
-    const double nx = nx0 / len, ny = ny0 / len;
+    const double nx = n.push_x / n.push_len, ny = n.push_y / n.push_len;
     for (int q = 0; q <= kSamples; ++q) {
       const double along = std::max(0.0, nx * (p.x[q] - xi) + ny * (p.y[q] - yi));
       push_dx[q] = nx * along;
       push_dy[q] = ny * along;
     }
-    const double mu_g = m.class_friction_force_n[0] * m.class_inv_mass[0];
-    const double v2 = pushed->vx * pushed->vx + pushed->vy * pushed->vy;
-    slide = mu_g > 0 ? v2 / (2 * mu_g) : 0.0;
-    walls(
-        pushed->r, [&](int q) { return push_dx[q]; }, [&](int q) { return push_dy[q]; },
-        pushed->x, pushed->y, slide, ShieldCondition::kPushedWall);
+    if (!n.pushed_walls_far) {
+      walls(
+          pushed->r, [&](int q) { return push_dx[q]; }, [&](int q) { return push_dy[q]; },
+          pushed->x, pushed->y, slide, ShieldCondition::kPushedWall);
+    }
   }
 
   for (std::size_t b = 0; b < n.bodies.size(); ++b) {
     const Body& B = n.bodies[b];
-    const double ux0 = B.x - xi, uy0 = B.y - yi;
-    const double d = std::max(1e-9, std::hypot(ux0, uy0));
-    const double ux = ux0 / d, uy = uy0 / d;
-    const double gap = d - ri - B.r;
+    const double ux = B.ux, uy = B.uy, gap = B.gap;
     double approach = -kInf;
     for (int q = 0; q <= kSamples; ++q) {
       approach = std::max(approach, ux * (p.x[q] - xi) + uy * (p.y[q] - yi));
     }
     const double end_approach = ux * (p.x[kSamples] - xi) + uy * (p.y[kSamples] - yi);
     const bool is_target = static_cast<int>(b) == n.target;
-    if (!is_target) {
+    if (!is_target && !B.released) {
       const double c_ab = B.robot ? k.clearance_robot_m : k.clearance_object_m;
       bound(PairSlack(0.5 * k.gamma * (gap - c_ab), approach, end_approach),
             B.robot ? ShieldCondition::kRobot : ShieldCondition::kObject);
@@ -253,10 +326,7 @@ ShieldSlack Shield::SlackOf(const sim::BatchState& s, int env, int i, const Neig
     }
     // The pushed object against this body (not itself; not a robot that pushes it too).
     if (pushed != nullptr && static_cast<int>(b) != n.pushed) {
-      const double lx0 = B.x - pushed->x, ly0 = B.y - pushed->y;
-      const double dl = std::max(1e-9, std::hypot(lx0, ly0));
-      const double lux = lx0 / dl, luy = ly0 / dl;
-      const double lgap = dl - pushed->r - B.r;
+      const double lux = B.lux, luy = B.luy, lgap = B.lgap;
       const bool co_pusher = B.robot && lgap <= k.push_contact_m;
       if (!co_pusher) {
         double la = -kInf;
@@ -270,8 +340,7 @@ ShieldSlack Shield::SlackOf(const sim::BatchState& s, int env, int i, const Neig
       // the robot's velocity along the line of centres when the robot drives into it.
       const double le = lux * push_dx[kSamples] + luy * push_dy[kSamples];
       if (lgap - le - slide <= k.impact_band_m) {
-        const double nx = pushed->x - xi, ny = pushed->y - yi;
-        const double nl = std::max(1e-9, std::hypot(nx, ny));
+        const double nx = n.push_x, ny = n.push_y, nl = n.push_len;
         const double closing = (nx * (p.vx_end - pushed->vx) + ny * (p.vy_end - pushed->vy)) / nl;
         const double ovx = pushed->vx + (closing > 0 ? closing * nx / nl : 0.0);
         const double ovy = pushed->vy + (closing > 0 ? closing * ny / nl : 0.0);
@@ -284,7 +353,8 @@ ShieldSlack Shield::SlackOf(const sim::BatchState& s, int env, int i, const Neig
 }
 
 void Shield::Filter(const sim::BatchState& state, std::span<const int> targets,
-                    sim::Actions& actions, std::vector<ShieldDecision>* decisions) const {
+                    sim::Actions& actions, std::vector<ShieldDecision>* decisions,
+                    ShieldMemory& memory) const {
   const model::Model& m = *model_;
   const int N = m.num_robots, E = state.num_envs();
   if (targets.size() < static_cast<std::size_t>(E) * N) {
@@ -293,6 +363,7 @@ void Shield::Filter(const sim::BatchState& state, std::span<const int> targets,
                                 std::to_string(N) + " robots");
   }
   if (decisions != nullptr) decisions->assign(static_cast<std::size_t>(E) * N, ShieldDecision{});
+  memory.Prepare(E, N, m.num_objects);
   const double vmax = m.max_speed_mps, wmax = m.max_yaw_rate_radps;
   Neighbourhood n;
   std::vector<sim::Command> candidates;
@@ -307,18 +378,15 @@ void Shield::Filter(const sim::BatchState& state, std::span<const int> targets,
       ShieldDecision d;
       d.chosen = d.sent = want;
       d.chosen_discrete = discrete;
-      Sense(state, targets, env, i, n);
-      const ShieldSlack own = SlackOf(state, env, i, n, want);
+      Sense(state, targets, env, i, memory, n);
+      memory.previous_target_[static_cast<std::size_t>(env) * N + i] =
+          targets[static_cast<std::size_t>(env) * N + i];
+      const ShieldSlack own = SlackOf(n, want);
       if (own.slack < 0) {  // replace it
         d.condition = own.condition;
         candidates.clear();
         for (int q = 7; q >= 0; --q) candidates.push_back({want.v_mps * q / 8.0f, want.omega_radps});
-        for (int iv = -8; iv <= 8; ++iv) {
-          for (int iw = -2; iw <= 2; ++iw) {
-            candidates.push_back(sim::ApplyLimits(
-                m, {static_cast<float>(vmax * iv / 8.0), static_cast<float>(wmax * iw / 2.0)}));
-          }
-        }
+        candidates.insert(candidates.end(), grid_.begin(), grid_.end());
         // Closest first (stable: ties keep the list's order), so the first feasible one is the
         // answer; only when none is feasible are all of them evaluated (the fallback).
         ranked.clear();
@@ -333,7 +401,7 @@ void Shield::Filter(const sim::BatchState& state, std::span<const int> targets,
         sim::Command best{}, fallback{};
         for (const auto& [cost, q] : ranked) {
           const sim::Command& c = candidates[static_cast<std::size_t>(q)];
-          const double slack = SlackOf(state, env, i, n, c).slack;
+          const double slack = SlackOf(n, c).slack;
           if (slack >= 0) {
             best_cost = cost;
             best = c;

@@ -10,6 +10,9 @@
 //   robot - object not its target c = clearance_object_m
 //   robot - wall                  c = clearance_wall_m
 //   pushed object - other bodies  c = clearance_object_m (walls: clearance_wall_m)
+// An object the robot has touched since it was its target (a push that ends: ShieldMemory) is
+// "released": exempt from its clearance barrier until they are release_gap_m apart (1 mm), as
+// the audit, the signals and monitor S1 exempt it; its impact condition still holds.
 // A robot "pushes" its target when their gap is within push_contact_m; the object then moves
 // with the robot (its predicted displacement: the robot's along the line of centres, plus the
 // distance it can slide on its current speed, |v|^2 / (2 mu g)).
@@ -62,6 +65,9 @@ struct ShieldConfig {
   double clearance_object_m = 0.02;    ///< Non-target objects; a pushed object's others.
   double clearance_wall_m = 0.06;      ///< Walls (the wall spec asks 0.05).
   double push_contact_m = 0.02;        ///< Gap within which a robot pushes its target.
+  /// Gap within which a released object (ShieldMemory) stays exempt: the collision audit's
+  /// contact tolerance (sim::kContactToleranceM), beyond which its exemption ends too.
+  double release_gap_m = 0.001;
   double impact_band_m = 0.02;         ///< Gap within which the impact condition holds.
   double max_impact_speed_mps = 0.15;  ///< The impact spec asks <= 0.2 m/s.
 };
@@ -79,7 +85,30 @@ struct ShieldSlack {
   ShieldCondition condition = ShieldCondition::kNone;
 };
 
-/// The filter. Stateless between steps but for its scratch space.
+/// What each robot remembers between control steps, for the shield: its previous target and
+/// the objects it has touched since they were its target. A push that ends (the team gives the
+/// robot another target while it touches the object) leaves the robot inside the object's
+/// clearance; such a "released" object is exempt from the clearance barrier until the two are
+/// more than release_gap_m apart, as the audit, the signals and monitor S1 exempt it (its
+/// impact condition still holds). Decentralized: a robot's own memory. One per batch of
+/// environments; ResetEnv at every episode start.
+class ShieldMemory {
+ public:
+  /// Sizes the memory for `num_envs` x `num_robots` x `num_objects`, cleared, unless it has
+  /// that size already (then it keeps what it holds).
+  void Prepare(int num_envs, int num_robots, int num_objects);
+  /// Forgets environment `env` (an episode starts there). A no-op before the first Prepare.
+  void ResetEnv(int env);
+
+ private:
+  friend class Shield;
+  int envs_ = 0, robots_ = 0, objects_ = 0;
+  std::vector<int> previous_target_;  ///< [env * N + robot]; -1: none
+  std::vector<unsigned char> held_;   ///< [(env * N + robot) * M + object]
+};
+
+/// The filter. Stateless between steps but for its scratch space; what the robots remember
+/// lives in a ShieldMemory that the caller keeps.
 class Shield {
  public:
   Shield(const model::Model& model, ShieldConfig config);
@@ -87,9 +116,10 @@ class Shield {
   /// Replaces in `actions` every robot's command of environments [0, state.num_envs()) that
   /// breaks a condition (see the file comment) by a continuous command. `targets[env * N + i]`
   /// is robot i's target (-1: none), as its team chose it for this step. `decisions`, if not
-  /// null, gets one ShieldDecision per (env, robot) ([env * N + i]).
+  /// null, gets one ShieldDecision per (env, robot) ([env * N + i]). `memory` is read and
+  /// updated (ShieldMemory::Prepare is called for the batch).
   void Filter(const sim::BatchState& state, std::span<const int> targets, sim::Actions& actions,
-              std::vector<ShieldDecision>* decisions) const;
+              std::vector<ShieldDecision>* decisions, ShieldMemory& memory) const;
 
   const ShieldConfig& config() const { return config_; }
 
@@ -97,22 +127,35 @@ class Shield {
   struct Body {
     double x, y, vx, vy, r;
     bool robot;
-    int index;  // robot or object index
+    int index;              // robot or object index
+    bool released = false;  // an object touched since it was the target (ShieldMemory)
+    // What every candidate command shares (Sense computes it once per robot and step): the unit
+    // vector from the robot to the body and their gap; from the pushed object to the body,
+    // and their gap (when the robot pushes one).
+    double ux = 0, uy = 0, gap = 0;
+    double lux = 0, luy = 0, lgap = 0;
   };
   struct Neighbourhood {
     std::vector<Body> bodies;  // sensed, the robot itself excluded
     int pushed = -1;           // index into bodies of the pushed object, or -1
     int target = -1;           // index into bodies of the target, or -1
+    // The robot's own state: position, unit heading, speed along it, yaw rate.
+    double x = 0, y = 0, cos_t = 1, sin_t = 0, v = 0, omega = 0;
+    // The pushed object: the line of centres (unnormalized, and its length) and its slide.
+    double push_x = 0, push_y = 0, push_len = 1, slide = 0;
+    // Walls that no command can bring within reach (their conditions then hold with slack).
+    bool walls_far = false, pushed_walls_far = false;
   };
+  /// Also updates the robot's held objects in `memory` (not its previous target: Filter does).
   void Sense(const sim::BatchState& state, std::span<const int> targets, int env, int robot,
-             Neighbourhood& n) const;
+             ShieldMemory& memory, Neighbourhood& n) const;
   /// The smallest condition slack (m; the impact condition's speed margin times the control
-  /// period) of the limited command for `robot`: >= 0 iff it is feasible.
-  ShieldSlack SlackOf(const sim::BatchState& state, int env, int robot, const Neighbourhood& n,
-                      sim::Command limited) const;
+  /// period) of the limited command for the robot of `n`: >= 0 iff it is feasible.
+  ShieldSlack SlackOf(const Neighbourhood& n, sim::Command limited) const;
 
   const model::Model* model_;
   ShieldConfig config_;
+  std::vector<sim::Command> grid_;  // the 17 x 5 candidates, limited as the simulator limits them
 };
 
 }  // namespace policy

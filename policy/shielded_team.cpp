@@ -13,6 +13,7 @@ ShieldedTeam::ShieldedTeam(const model::Model& model, ShieldConfig config,
 void ShieldedTeam::OnEpisodeStart(const model::Model& model, const sim::BatchState& state,
                                   std::span<const int> envs) {
   inner_->OnEpisodeStart(model, state, envs);
+  for (const int env : envs) memory_.ResetEnv(env);
 }
 
 void ShieldedTeam::Act(const model::Model& model, const sim::BatchState& state,
@@ -25,7 +26,7 @@ void ShieldedTeam::Act(const model::Model& model, const sim::BatchState& state,
       targets_[static_cast<std::size_t>(env) * num_robots_ + i] = inner_->Target(env, i);
     }
   }
-  shield_.Filter(state, targets_, actions, &decisions_);
+  shield_.Filter(state, targets_, actions, &decisions_, memory_);
   for (const ShieldDecision& d : decisions_) {
     ++counts_.robot_steps;
     counts_.replaced += d.action == ShieldAction::kReplaced;

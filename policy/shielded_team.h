@@ -31,6 +31,7 @@ class ShieldedTeam final : public TeamPolicy {
 
  private:
   Shield shield_;
+  ShieldMemory memory_;
   std::unique_ptr<TeamPolicy> inner_;
   int num_robots_;
   std::vector<int> targets_;

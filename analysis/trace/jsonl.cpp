@@ -85,6 +85,7 @@ bool SameShield(Comparer& c, const policy::ShieldConfig& x, const policy::Shield
            c.Same(x.clearance_object_m, y.clearance_object_m, p + ".clearance_object_m") &&
            c.Same(x.clearance_wall_m, y.clearance_wall_m, p + ".clearance_wall_m") &&
            c.Same(x.push_contact_m, y.push_contact_m, p + ".push_contact_m") &&
+           c.Same(x.release_gap_m, y.release_gap_m, p + ".release_gap_m") &&
            c.Same(x.impact_band_m, y.impact_band_m, p + ".impact_band_m") &&
            c.Same(x.max_impact_speed_mps, y.max_impact_speed_mps, p + ".max_impact_speed_mps")));
 }

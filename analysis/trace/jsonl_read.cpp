@@ -410,6 +410,7 @@ struct RolloutReader::Impl {
       c.clearance_object_m = fs.Double(obj, "clearance_object_m");
       c.clearance_wall_m = fs.Double(obj, "clearance_wall_m");
       c.push_contact_m = fs.Double(obj, "push_contact_m");
+      c.release_gap_m = fs.Double(obj, "release_gap_m");
       c.impact_band_m = fs.Double(obj, "impact_band_m");
       c.max_impact_speed_mps = fs.Double(obj, "max_impact_speed_mps");
       try {

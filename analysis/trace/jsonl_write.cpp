@@ -204,7 +204,8 @@ RolloutWriter::RolloutWriter(std::ostream& out, const RolloutHeader& h)
         {"sensing_radius_m", c.sensing_radius_m},     {"gamma", c.gamma},
         {"clearance_robot_m", c.clearance_robot_m},   {"clearance_object_m", c.clearance_object_m},
         {"clearance_wall_m", c.clearance_wall_m},     {"push_contact_m", c.push_contact_m},
-        {"impact_band_m", c.impact_band_m},           {"max_impact_speed_mps", c.max_impact_speed_mps}};
+        {"release_gap_m", c.release_gap_m},           {"impact_band_m", c.impact_band_m},
+        {"max_impact_speed_mps", c.max_impact_speed_mps}};
     bool first = true;
     for (const auto& [name, value] : fields) {
       if (!first) s += ',';

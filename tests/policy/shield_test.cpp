@@ -2,7 +2,8 @@
 // clearance where the unshielded command breaks it, a feasible command passes untouched, a
 // state outside the safe set is driven back, and what lies beyond the sensing radius does not
 // matter. Seeded faults each of these tests catches: a barrier term removed (robot, object,
-// wall, pushed object, impact), gamma's sign flipped, the pushed object's motion dropped.
+// wall, pushed object, impact), gamma's sign flipped, the pushed object's motion dropped, a
+// released object's exemption dropped or granted without the memory.
 
 #include "policy/shield.h"
 
@@ -60,6 +61,7 @@ Outcome Drive(const model::Model& m, const sim::Configuration& c, std::vector<si
   sim::SetConfiguration(m, s, 0, c);
   sim::Actions actions(s);
   Shield filter(m, config);
+  ShieldMemory memory;
   std::vector<ShieldDecision> decisions;
   Outcome run;
   const int N = m.num_robots;
@@ -70,7 +72,7 @@ Outcome Drive(const model::Model& m, const sim::Configuration& c, std::vector<si
   for (int t = 0; t < steps; ++t) {
     for (int i = 0; i < N; ++i) actions.SetContinuous(0, i, commands[i].v_mps, commands[i].omega_radps);
     if (shield) {
-      filter.Filter(s, targets, actions, &decisions);
+      filter.Filter(s, targets, actions, &decisions, memory);
       for (const ShieldDecision& d : decisions) {
         run.replaced += d.action == ShieldAction::kReplaced;
         run.fallback += d.action == ShieldAction::kFallback;
@@ -191,6 +193,54 @@ TEST(ShieldTest, AStateOutsideTheSafeSetIsDrivenBack) {
   EXPECT_GE(shielded.final_gap, ShieldConfig{}.clearance_robot_m - 0.01);
 }
 
+// A push that ends (ShieldMemory): the team gives a robot that touches its object another
+// target. The object is then exempt from the clearance barrier until they are release_gap_m
+// apart, as the audit and monitor S1 exempt it, so the robot may turn away where it touches;
+// an object it touches without having had it as its target is not exempt, nor is one it
+// comes back to after it left, nor one of an episode the memory forgot.
+TEST(ShieldTest, AnObjectWhosePushEndedIsExemptUntilTheRobotLeavesIt) {
+  const model::Model m = MakeModel(1, 2, 0, 0, 100);
+  sim::BatchState s(m, {.num_envs = 1, .seed = 1});
+  const double touch = m.robot_radius_m + m.object_radius_m + 0.0005;  // 0.5 mm apart
+  auto place = [&](double robot_x) {
+    sim::SetConfiguration(m, s, 0, MakeConfig(m, {{robot_x, 0, 0}}, {{0.0, 0.0}, {0.0, 2.0}},
+                                              {WeightClass::kLight, WeightClass::kLight}));
+  };
+  const Shield shield(m, {});
+  // Turning in place next to object 0 (its body facing it): the gap does not change, but it
+  // lies inside the 2 cm clearance, where the barrier asks the robot to back away.
+  auto turn = [&](ShieldMemory& memory, int target) {
+    sim::Actions a(s);
+    a.SetContinuous(0, 0, 0.0f, 1.0f);
+    std::vector<ShieldDecision> d;
+    shield.Filter(s, std::vector<int>{target}, a, &d, memory);
+    return d.at(0).action;
+  };
+  place(-touch);
+  ShieldMemory memory;
+  EXPECT_EQ(turn(memory, 0), ShieldAction::kPassed);      // pushing object 0: its target
+  EXPECT_EQ(turn(memory, 1), ShieldAction::kPassed);      // the push ended: released
+  EXPECT_EQ(turn(memory, 1), ShieldAction::kPassed);      // still touching: still released
+  ShieldMemory fresh;
+  EXPECT_NE(turn(fresh, 1), ShieldAction::kPassed);       // never its target: the barrier
+  memory.ResetEnv(0);
+  EXPECT_NE(turn(memory, 1), ShieldAction::kPassed);      // a new episode forgot the push
+  // 5 mm apart: beyond release_gap_m (where the audit's exemption ends too), inside the
+  // clearance: the barrier again, though the push of object 0 ended only two steps ago.
+  ShieldMemory apart;
+  EXPECT_EQ(turn(apart, 0), ShieldAction::kPassed);
+  place(-touch - 0.0045);
+  EXPECT_NE(turn(apart, 1), ShieldAction::kPassed);
+  place(-touch);
+  // It left (3 cm apart, beyond the clearance), then comes back: the barrier again.
+  ShieldMemory left;
+  EXPECT_EQ(turn(left, 0), ShieldAction::kPassed);
+  place(-touch - 0.025);
+  EXPECT_EQ(turn(left, 1), ShieldAction::kPassed);        // h = 0.01 >= 0: inside the safe set
+  place(-touch);
+  EXPECT_NE(turn(left, 1), ShieldAction::kPassed);
+}
+
 // Decentralized: a body beyond the sensing radius changes no decision.
 TEST(ShieldTest, ABodyBeyondTheSensingRadiusChangesNothing) {
   const model::Model m = MakeModel(2, 1, 0, 0, 100);
@@ -202,7 +252,8 @@ TEST(ShieldTest, ABodyBeyondTheSensingRadiusChangesNothing) {
     sim::Actions a(s);
     a.SetContinuous(0, 0, 0.26f, 0.0f);
     a.SetContinuous(0, 1, 0.26f, 0.0f);
-    Shield(m, {}).Filter(s, std::vector<int>{-1, -1}, a, nullptr);
+    ShieldMemory memory;
+    Shield(m, {}).Filter(s, std::vector<int>{-1, -1}, a, nullptr, memory);
     return std::vector<float>{a.v_mps[0], a.omega_radps[0]};
   };
   const std::vector<float> far = decide(3.0), farther = decide(3.5);

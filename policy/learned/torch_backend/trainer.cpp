@@ -99,6 +99,7 @@ struct TrainerState {
   sim::Actions actions;
   /// TrainConfig::shield: the environment runs the shielded commands (policy/shield.h).
   std::unique_ptr<Shield> shield;
+  ShieldMemory shield_memory;
   std::vector<int> shield_targets;
   Hierarchy hier;
   nets::PolicyNetworks actors;
@@ -256,6 +257,7 @@ struct TrainerState {
       all[e] = e;
       sim::ResetEnvWithSeed(model, state, e, sim::DeriveSeed(it_seed, e));
       deliveries.Reset(state, e);
+      shield_memory.ResetEnv(e);
     }
     hier.Reset(state, all);
     if (imitate) teacher->Reset(model, state, all);
@@ -312,7 +314,7 @@ struct TrainerState {
         for (int e = 0; e < E; ++e) {
           for (int i = 0; i < N; ++i) shield_targets[e * N + i] = hier.target(e, i);
         }
-        shield->Filter(state, shield_targets, actions, nullptr);
+        shield->Filter(state, shield_targets, actions, nullptr, shield_memory);
       }
       sim::Step(model, state, actions, pool.get(), {.auto_reset = false});
       float* r_hi = reward[0][t].data_ptr<float>();
