@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -10,7 +11,8 @@
 namespace policy {
 namespace {
 
-constexpr int kSamples = 8;  // sub-samples of the predicted path per control step
+constexpr int kSamples = detail::kShieldSamples;
+using Turn = detail::ShieldTurn;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// The robot's predicted path over one control step: positions at kSamples + 1 times (the
@@ -21,19 +23,16 @@ struct Path {
   double vx_end = 0, vy_end = 0;
 };
 
-/// Starts from heading (cos_t, sin_t). The heading is turned by rotations: a sine and cosine
-/// of the sub-sample's turn w h only while w still ramps (then the turn repeats).
-Path Predict(double x, double y, double cos_t, double sin_t, double v, double w, sim::Command c,
-             double dt, double accel, double yaw_accel) {
-  Path p;
-  p.x[0] = x;
-  p.y[0] = y;
-  const double h = dt / kSamples;
+/// Starts from heading (cos_t, sin_t) and yaw rate w. The heading is turned by rotations: a
+/// sine and cosine of the sub-sample's turn w h only while w still ramps (then the turn
+/// repeats).
+Turn TurnOf(double cos_t, double sin_t, double w, float omega, double h, double yaw_accel) {
+  Turn t;
+  t.omega = omega;
   double last_w = std::numeric_limits<double>::quiet_NaN();
   double ch = 1, sh = 0, cq = 1, sq = 0;  // rotation by w h and by w h / 2
-  for (int k = 1; k <= kSamples; ++k) {
-    v += std::clamp(static_cast<double>(c.v_mps) - v, -accel * h, accel * h);
-    w += std::clamp(static_cast<double>(c.omega_radps) - w, -yaw_accel * h, yaw_accel * h);
+  for (int k = 0; k < kSamples; ++k) {
+    w += std::clamp(static_cast<double>(omega) - w, -yaw_accel * h, yaw_accel * h);
     if (w != last_w) {
       ch = std::cos(w * h);
       sh = std::sin(w * h);
@@ -41,17 +40,32 @@ Path Predict(double x, double y, double cos_t, double sin_t, double v, double w,
       sq = std::sin(0.5 * w * h);
       last_w = w;
     }
-    const double cm = cos_t * cq - sin_t * sq, sm = sin_t * cq + cos_t * sq;  // mid-sample
-    x += v * cm * h;
-    y += v * sm * h;
+    t.cm[k] = cos_t * cq - sin_t * sq;  // mid-sample
+    t.sm[k] = sin_t * cq + cos_t * sq;
     const double cn = cos_t * ch - sin_t * sh;
     sin_t = sin_t * ch + cos_t * sh;
     cos_t = cn;
+  }
+  t.cos_end = cos_t;
+  t.sin_end = sin_t;
+  return t;
+}
+
+/// The path under speed command v_cmd along turn t, the speed ramping from v at the motor's
+/// limit.
+Path Predict(double x, double y, double v, float v_cmd, const Turn& t, double h, double accel) {
+  Path p;
+  p.x[0] = x;
+  p.y[0] = y;
+  for (int k = 1; k <= kSamples; ++k) {
+    v += std::clamp(static_cast<double>(v_cmd) - v, -accel * h, accel * h);
+    x += v * t.cm[k - 1] * h;
+    y += v * t.sm[k - 1] * h;
     p.x[k] = x;
     p.y[k] = y;
   }
-  p.vx_end = v * cos_t;
-  p.vy_end = v * sin_t;
+  p.vx_end = v * t.cos_end;
+  p.vy_end = v * t.sin_end;
   return p;
 }
 
@@ -141,8 +155,20 @@ void Shield::Sense(const sim::BatchState& s, std::span<const int> targets, int e
   const int target = targets[slot];
   const int previous = memory.previous_target_[slot];
   unsigned char* held = memory.held_.data() + slot * M;
+  // Beyond this centre distance a body is not sensed (with room for rounding: the exact test
+  // follows), which spares the square root of most of them.
+  const double far_sq = [&] {
+    const double r = config_.sensing_radius_m + ri + std::max(m.robot_radius_m, m.object_radius_m);
+    return r * r * (1 + 1e-9);
+  }();
   auto sense = [&](Body b) {
-    const double gap = std::hypot(b.x - xi, b.y - yi) - ri - b.r;
+    const double dx = b.x - xi, dy = b.y - yi;
+    if (dx * dx + dy * dy > far_sq) {
+      if (!b.robot) held[b.index] = 0;  // not touching
+      return;
+    }
+    b.d = std::hypot(dx, dy);
+    const double gap = b.d - ri - b.r;
     if (!b.robot) {
       // A push that ends: touching since it was the target (the audit's and S1's rule).
       unsigned char& h = held[b.index];
@@ -191,7 +217,7 @@ void Shield::Sense(const sim::BatchState& s, std::span<const int> targets, int e
     const Body& b = n.bodies[k];
     const bool special =
         static_cast<int>(k) == n.target || static_cast<int>(k) == n.pushed || b.released;
-    bool near = std::hypot(b.x - xi, b.y - yi) - ri - b.r <= reach;
+    bool near = b.d - ri - b.r <= reach;
     if (!near && pushed != nullptr) {
       near = std::hypot(b.x - pushed_copy.x, b.y - pushed_copy.y) - pushed_copy.r - b.r <= reach;
     }
@@ -213,6 +239,7 @@ void Shield::Sense(const sim::BatchState& s, std::span<const int> targets, int e
   n.sin_t = si / norm;
   n.v = s.robot_vx(env, i) * ci + s.robot_vy(env, i) * si;
   n.omega = s.robot_omega(env, i);
+  n.turns.clear();
   const Body* p = n.pushed >= 0 ? &n.bodies[static_cast<std::size_t>(n.pushed)] : nullptr;
   if (p != nullptr) {
     n.push_x = p->x - xi;
@@ -223,7 +250,7 @@ void Shield::Sense(const sim::BatchState& s, std::span<const int> targets, int e
   }
   for (Body& b : n.bodies) {
     const double ux0 = b.x - xi, uy0 = b.y - yi;
-    const double d = std::max(1e-9, std::hypot(ux0, uy0));
+    const double d = std::max(1e-9, b.d);
     b.ux = ux0 / d;
     b.uy = uy0 / d;
     b.gap = d - ri - b.r;
@@ -251,11 +278,20 @@ ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c) const {
   const model::Model& m = *model_;
   const ShieldConfig& k = config_;
   const double dt = m.control_dt_s;
+  const double h = dt / kSamples;
   const double accel = m.spec.robots.max_push_force_n / m.robot_mass_kg;
   const double yaw_accel =
       m.spec.robots.max_push_force_n * m.half_track_m / m.robot_yaw_inertia_kgm2;
   const double xi = n.x, yi = n.y;
-  const Path p = Predict(xi, yi, n.cos_t, n.sin_t, n.v, n.omega, c, dt, accel, yaw_accel);
+  const Turn* turn = nullptr;
+  for (const Turn& t : n.turns) {
+    if (t.omega == c.omega_radps) turn = &t;
+  }
+  if (turn == nullptr) {
+    n.turns.push_back(TurnOf(n.cos_t, n.sin_t, n.omega, c.omega_radps, h, yaw_accel));
+    turn = &n.turns.back();
+  }
+  const Path p = Predict(xi, yi, n.v, c.v_mps, *turn, h, accel);
   const double ri = m.robot_radius_m;
   ShieldSlack worst;
   auto bound = [&worst](double slack, ShieldCondition c) {
@@ -396,10 +432,14 @@ void Shield::Filter(const sim::BatchState& state, std::span<const int> targets,
           const double dw = (c.omega_radps - want.omega_radps) / wmax;
           ranked.push_back({dv * dv + dw * dw, static_cast<int>(q)});
         }
-        std::sort(ranked.begin(), ranked.end());  // by cost, ties by the list's order
+        // A heap, popped in order (by cost, ties by the list's order): the first feasible
+        // candidate usually comes after a few, so sorting all of them would be wasted.
+        std::make_heap(ranked.begin(), ranked.end(), std::greater<>());
         double best_cost = kInf, fallback_slack = -kInf;
         sim::Command best{}, fallback{};
-        for (const auto& [cost, q] : ranked) {
+        for (auto end = ranked.end(); end != ranked.begin(); --end) {
+          std::pop_heap(ranked.begin(), end, std::greater<>());
+          const auto [cost, q] = *(end - 1);
           const sim::Command& c = candidates[static_cast<std::size_t>(q)];
           const double slack = SlackOf(n, c).slack;
           if (slack >= 0) {

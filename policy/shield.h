@@ -44,6 +44,7 @@
 // intervention). Fallback when none is feasible (e.g. a state pushed outside the safe set by
 // contact physics): the candidate whose worst condition is least violated, ties to the closest.
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <span>
@@ -84,6 +85,18 @@ struct ShieldSlack {
   double slack = std::numeric_limits<double>::infinity();  ///< m; >= 0: feasible.
   ShieldCondition condition = ShieldCondition::kNone;
 };
+
+namespace detail {
+inline constexpr int kShieldSamples = 8;  ///< sub-samples of the predicted path per control step
+/// The heading over one control step under a yaw-rate command: at each sub-sample's middle
+/// (cm, sm) and at the step's end. It depends on the command's yaw rate only, so the
+/// candidates that share one share it.
+struct ShieldTurn {
+  float omega = 0;  ///< the command's yaw rate
+  std::array<double, kShieldSamples> cm{}, sm{};
+  double cos_end = 1, sin_end = 0;
+};
+}  // namespace detail
 
 /// What each robot remembers between control steps, for the shield: its previous target and
 /// the objects it has touched since they were its target. A push that ends (the team gives the
@@ -132,6 +145,7 @@ class Shield {
     // What every candidate command shares (Sense computes it once per robot and step): the unit
     // vector from the robot to the body and their gap; from the pushed object to the body,
     // and their gap (when the robot pushes one).
+    double d = 0;  // centre distance to the robot
     double ux = 0, uy = 0, gap = 0;
     double lux = 0, luy = 0, lgap = 0;
   };
@@ -145,6 +159,8 @@ class Shield {
     double push_x = 0, push_y = 0, push_len = 1, slide = 0;
     // Walls that no command can bring within reach (their conditions then hold with slack).
     bool walls_far = false, pushed_walls_far = false;
+    // The headings under the yaw rates tried so far this step (a cache of SlackOf's).
+    mutable std::vector<detail::ShieldTurn> turns;
   };
   /// Also updates the robot's held objects in `memory` (not its previous target: Filter does).
   void Sense(const sim::BatchState& state, std::span<const int> targets, int env, int robot,
