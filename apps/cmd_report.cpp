@@ -288,7 +288,8 @@ void AddReportCommand(CLI::App& app, const std::string& command_line, int* exit_
       ->capture_default_str();
   cmd->add_flag("--no-baseline-requirement", args->no_baseline_requirement,
                 "Performance gate: do not require the audited team's COR interval above the "
-                "best scripted baseline's on every scenario (the default requirement)");
+                "best scripted baseline's on every scenario (the default requirement); without "
+                "--min-cor or --min-tocr the gate then has no requirement, and fails");
   cmd->add_option("--min-cor", args->min_cor,
                   "Performance gate: the lower end of the audited team's COR interval must reach "
                   "this on every scenario")

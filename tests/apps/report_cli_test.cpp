@@ -63,6 +63,27 @@ TEST(ReportCliTest, WritesTheReportAndTheVerdictFollowsTheGates) {
   EXPECT_TRUE(std::filesystem::is_regular_file(dir + "/worst_case.yaml"));
 }
 
+// The performance gate's requirement comes from the flags: an absolute COR floor that the
+// candidate misses fails it and is named; without the baseline comparison and without a
+// floor there is nothing to judge.
+TEST(ReportCliTest, PerformanceRequirementFollowsTheFlags) {
+  const std::string dir = FreshDir("report_performance");
+  const auto floor = RunTihdp(std::string(kSmall) + "-t greedy --baselines '' "
+                              "--no-baseline-requirement --min-cor 0.999 --min-tocr 0.5 --out " + dir);
+  ASSERT_EQ(floor.exit_code, 1) << floor.output;
+  EXPECT_THAT(floor.output, HasSubstr("gate performance    FAIL  greedy on 1 scenario against "
+                                      "COR floor 0.999, TOCR floor 0.5: 2 shortfalls"));
+  EXPECT_THAT(floor.output, HasSubstr("below the floor 0.999"));
+  const auto none = RunTihdp(std::string(kSmall) + "-t greedy --baselines '' "
+                             "--no-baseline-requirement --out " + dir + "_none");
+  EXPECT_THAT(none.output, HasSubstr("gate performance    FAIL  no requirement set"));
+  // A floor below the candidate's lower end (0.077 on these 3 episodes) is met.
+  const auto met = RunTihdp(std::string(kSmall) + "-t greedy --baselines '' "
+                            "--no-baseline-requirement --min-cor 0.05 --out " + dir + "_met");
+  EXPECT_THAT(met.output, HasSubstr("gate performance    pass  greedy on 1 scenario against COR "
+                                    "floor 0.05: met everywhere"));
+}
+
 // On 31 robots (the oracle plans for at most 30) the oracle's cells are not applicable with
 // the reason, and the report is made; it ran 30 s and then exited 2.
 TEST(ReportCliTest, OracleBeyondItsRobotsIsANotApplicableCell) {

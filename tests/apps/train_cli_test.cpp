@@ -291,6 +291,19 @@ TEST(TrainCliTest, TinyRunWritesLogConfigScenarioCheckpointAndPolicy) {
   }
 }
 
+// `train --shield` reaches the saved config (TrainConfig::shield), which a resume checks and
+// the trainer reads; without it the run is unshielded.
+TEST(TrainCliTest, ShieldFlagReachesTheSavedConfig) {
+  const TinySetup t = MakeTiny("tiny_shield");
+  const std::string out = t.dir + "/run";
+  const Result r = RunTihdp(TinyRun(t, out, 80) + " --shield");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(policy::TrainConfigFromJson(Read(out + "/train_config.json"), "train_config.json").shield);
+  const std::string plain = t.dir + "/plain";
+  ASSERT_EQ(RunTihdp(TinyRun(t, plain, 80)).exit_code, 0);
+  EXPECT_FALSE(policy::TrainConfigFromJson(Read(plain + "/train_config.json"), "train_config.json").shield);
+}
+
 // best_policy.pt is the policy that ran the best iteration's episodes: policy.pt before that
 // iteration's update (it once was the policy after it).
 TEST(TrainCliTest, BestPolicyIsThePolicyThatRanTheBestIteration) {
