@@ -8,10 +8,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 BUDGET=${1:-1000}
-# A copy of the program and its learned backend: a rebuild while this runs changes nothing.
-BIN=$(mktemp -d)
-cp build/apps/tihdp build/policy/libtihdp_learned.so "$BIN"/
-export TIHDP_LEARNED_BACKEND="$BIN/libtihdp_learned.so"
+# A copy of the program (T) and its learned backend: a rebuild while this runs changes nothing.
+source scripts/experiments/frozen_tihdp.sh
 OUT=runs/falsify_shield
 mkdir -p "$OUT"
 for team in "-t prioritized" "--policy policies/tihdp/policy.pt" "-t oracle"; do
@@ -19,7 +17,7 @@ for team in "-t prioritized" "--policy policies/tihdp/policy.pt" "-t oracle"; do
     name=$(echo "$team" | sed 's/.*[ /]//; s/\.pt$//')_$spec
     [ -s "$OUT/$name.txt" ] && continue
     # Exit 1 is a violation found: a result, not a failure.
-    "$BIN/tihdp" falsify $team --shield --spec "$spec" --budget "$BUDGET" --mass-perturbation 0.2 \
+    "$T" falsify $team --shield --spec "$spec" --budget "$BUDGET" --mass-perturbation 0.2 \
       -q --out "$OUT/$name-worst.yaml" --json "$OUT/$name.json" > "$OUT/$name.tmp" 2>&1 || [ $? -eq 1 ]
     mv "$OUT/$name.tmp" "$OUT/$name.txt"
     echo "done: $name"

@@ -7,11 +7,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 N=${1:-128}
-# A copy of the program and its learned backend: a rebuild while this runs changes nothing.
-BIN=$(mktemp -d)
-cp build/apps/tihdp build/policy/libtihdp_learned.so "$BIN"/
-export TIHDP_LEARNED_BACKEND="$BIN/libtihdp_learned.so"
-T="$BIN/tihdp"
+# A copy of the program (T) and its learned backend: a rebuild while this runs changes nothing.
+source scripts/experiments/frozen_tihdp.sh
 OUT=runs/shield_table/cells
 mkdir -p "$OUT"
 scenarios=(eval_2L1M1H_3R eval_3L1M1H_3R eval_3L2M1H_3R eval_3L2M1H_4R
