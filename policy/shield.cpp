@@ -239,7 +239,6 @@ void Shield::Sense(const sim::BatchState& s, std::span<const int> targets, int e
   n.sin_t = si / norm;
   n.v = s.robot_vx(env, i) * ci + s.robot_vy(env, i) * si;
   n.omega = s.robot_omega(env, i);
-  n.turns.clear();
   const Body* p = n.pushed >= 0 ? &n.bodies[static_cast<std::size_t>(n.pushed)] : nullptr;
   if (p != nullptr) {
     n.push_x = p->x - xi;
@@ -274,7 +273,7 @@ void Shield::Sense(const sim::BatchState& s, std::span<const int> targets, int e
   n.pushed_walls_far = p == nullptr || far(p->x, p->y, p->r, step + n.slide);
 }
 
-ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c) const {
+ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c, Turns& turns) const {
   const model::Model& m = *model_;
   const ShieldConfig& k = config_;
   const double dt = m.control_dt_s;
@@ -284,12 +283,12 @@ ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c) const {
       m.spec.robots.max_push_force_n * m.half_track_m / m.robot_yaw_inertia_kgm2;
   const double xi = n.x, yi = n.y;
   const Turn* turn = nullptr;
-  for (const Turn& t : n.turns) {
+  for (const Turn& t : turns) {
     if (t.omega == c.omega_radps) turn = &t;
   }
   if (turn == nullptr) {
-    n.turns.push_back(TurnOf(n.cos_t, n.sin_t, n.omega, c.omega_radps, h, yaw_accel));
-    turn = &n.turns.back();
+    turns.push_back(TurnOf(n.cos_t, n.sin_t, n.omega, c.omega_radps, h, yaw_accel));
+    turn = &turns.back();
   }
   const Path p = Predict(xi, yi, n.v, c.v_mps, *turn, h, accel);
   const double ri = m.robot_radius_m;
@@ -388,6 +387,31 @@ ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c) const {
   return worst;
 }
 
+std::vector<sim::Command> Shield::Candidates(sim::Command want) const {
+  std::vector<sim::Command> candidates;
+  candidates.reserve(8 + grid_.size());
+  for (int q = 7; q >= 0; --q) candidates.push_back({want.v_mps * q / 8.0f, want.omega_radps});
+  candidates.insert(candidates.end(), grid_.begin(), grid_.end());
+  return candidates;
+}
+
+ShieldSlack Shield::Evaluate(const sim::BatchState& state, std::span<const int> targets, int env,
+                             int robot, const ShieldMemory& memory, sim::Command command) const {
+  const model::Model& m = *model_;
+  if (env < 0 || env >= state.num_envs() || robot < 0 || robot >= m.num_robots ||
+      targets.size() < static_cast<std::size_t>(state.num_envs()) * m.num_robots) {
+    throw std::invalid_argument("Shield::Evaluate: env " + std::to_string(env) + ", robot " +
+                                std::to_string(robot) + " or " + std::to_string(targets.size()) +
+                                " targets out of range");
+  }
+  ShieldMemory copy = memory;
+  copy.Prepare(state.num_envs(), m.num_robots, m.num_objects);
+  Neighbourhood n;
+  Sense(state, targets, env, robot, copy, n);
+  Turns turns;
+  return SlackOf(n, command, turns);
+}
+
 void Shield::Filter(const sim::BatchState& state, std::span<const int> targets,
                     sim::Actions& actions, std::vector<ShieldDecision>* decisions,
                     ShieldMemory& memory) const {
@@ -402,6 +426,7 @@ void Shield::Filter(const sim::BatchState& state, std::span<const int> targets,
   memory.Prepare(E, N, m.num_objects);
   const double vmax = m.max_speed_mps, wmax = m.max_yaw_rate_radps;
   Neighbourhood n;
+  Turns turns;
   std::vector<sim::Command> candidates;
   std::vector<std::pair<double, int>> ranked;
   for (int env = 0; env < E; ++env) {
@@ -415,14 +440,13 @@ void Shield::Filter(const sim::BatchState& state, std::span<const int> targets,
       d.chosen = d.sent = want;
       d.chosen_discrete = discrete;
       Sense(state, targets, env, i, memory, n);
+      turns.clear();
       memory.previous_target_[static_cast<std::size_t>(env) * N + i] =
           targets[static_cast<std::size_t>(env) * N + i];
-      const ShieldSlack own = SlackOf(n, want);
+      const ShieldSlack own = SlackOf(n, want, turns);
       if (own.slack < 0) {  // replace it
         d.condition = own.condition;
-        candidates.clear();
-        for (int q = 7; q >= 0; --q) candidates.push_back({want.v_mps * q / 8.0f, want.omega_radps});
-        candidates.insert(candidates.end(), grid_.begin(), grid_.end());
+        candidates = Candidates(want);
         // Closest first (stable: ties keep the list's order), so the first feasible one is the
         // answer; only when none is feasible are all of them evaluated (the fallback).
         ranked.clear();
@@ -441,7 +465,7 @@ void Shield::Filter(const sim::BatchState& state, std::span<const int> targets,
           std::pop_heap(ranked.begin(), end, std::greater<>());
           const auto [cost, q] = *(end - 1);
           const sim::Command& c = candidates[static_cast<std::size_t>(q)];
-          const double slack = SlackOf(n, c).slack;
+          const double slack = SlackOf(n, c, turns).slack;
           if (slack >= 0) {
             best_cost = cost;
             best = c;

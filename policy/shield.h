@@ -134,6 +134,18 @@ class Shield {
   void Filter(const sim::BatchState& state, std::span<const int> targets, sim::Actions& actions,
               std::vector<ShieldDecision>* decisions, ShieldMemory& memory) const;
 
+  /// The candidates Filter tries when `want` (already limited) breaks a condition, in the
+  /// order that breaks ties: `want` scaled down (7/8 to 0, its yaw rate kept), then the grid.
+  std::vector<sim::Command> Candidates(sim::Command want) const;
+
+  /// The smallest condition slack of `command` (taken as it is: Filter's candidates are within
+  /// the simulator's limits, sim::ApplyLimits) for robot `robot` of environment `env`, as
+  /// Filter would judge it with `memory` before its call, but
+  /// evaluated on its own (nothing shared with other commands): the reference Filter's
+  /// decisions are tested against. Leaves `memory` unchanged.
+  ShieldSlack Evaluate(const sim::BatchState& state, std::span<const int> targets, int env,
+                       int robot, const ShieldMemory& memory, sim::Command command) const;
+
   const ShieldConfig& config() const { return config_; }
 
  private:
@@ -159,15 +171,17 @@ class Shield {
     double push_x = 0, push_y = 0, push_len = 1, slide = 0;
     // Walls that no command can bring within reach (their conditions then hold with slack).
     bool walls_far = false, pushed_walls_far = false;
-    // The headings under the yaw rates tried so far this step (a cache of SlackOf's).
-    mutable std::vector<detail::ShieldTurn> turns;
   };
+  /// The headings under the yaw rates tried so far for one robot and step: SlackOf's cache,
+  /// which the caller clears when the robot or the step changes.
+  using Turns = std::vector<detail::ShieldTurn>;
   /// Also updates the robot's held objects in `memory` (not its previous target: Filter does).
   void Sense(const sim::BatchState& state, std::span<const int> targets, int env, int robot,
              ShieldMemory& memory, Neighbourhood& n) const;
   /// The smallest condition slack (m; the impact condition's speed margin times the control
-  /// period) of the limited command for the robot of `n`: >= 0 iff it is feasible.
-  ShieldSlack SlackOf(const Neighbourhood& n, sim::Command limited) const;
+  /// period) of the limited command for the robot of `n`: >= 0 iff it is feasible. `turns`:
+  /// the headings of `n`'s robot under yaw rates already tried (read, and extended).
+  ShieldSlack SlackOf(const Neighbourhood& n, sim::Command limited, Turns& turns) const;
 
   const model::Model* model_;
   ShieldConfig config_;

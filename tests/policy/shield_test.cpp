@@ -1,9 +1,11 @@
 // The safety shield (policy/shield.h) in the simulator: each barrier condition alone keeps its
 // clearance where the unshielded command breaks it, a feasible command passes untouched, a
 // state outside the safe set is driven back, and what lies beyond the sensing radius does not
-// matter. Seeded faults each of these tests catches: a barrier term removed (robot, object,
+// matter, and Filter's choice is the best candidate, each judged on its own. Seeded faults each
+// of these tests catches: a barrier term removed (robot, object,
 // wall, pushed object, impact), gamma's sign flipped, the pushed object's motion dropped, a
-// released object's exemption dropped or granted without the memory.
+// released object's exemption dropped or granted without the memory, the heading cache keyed
+// wrongly.
 
 #include "policy/shield.h"
 
@@ -17,6 +19,8 @@
 
 #include "policy/shielded_team.h"
 #include "policy/team_spec.h"
+#include "sim/rng.h"
+#include "sim/step.h"
 #include "tests/sim/sim_fixtures.h"
 
 namespace policy {
@@ -259,6 +263,95 @@ TEST(ShieldTest, ABodyBeyondTheSensingRadiusChangesNothing) {
   const std::vector<float> far = decide(3.0), farther = decide(3.5);
   EXPECT_EQ(far, farther);
   EXPECT_LT(far[0], 0.26f);  // and the near robot did make the shield act
+}
+
+// Filter's decision is the specification's, judged command by command afresh (Evaluate, no
+// state shared between commands): the team's command when it is feasible; else the first
+// feasible candidate by cost (ties in Candidates' order); else the least violating one (ties:
+// the closer). Crowded
+// random layouts, robots driving at their targets with the targets changing, so that every
+// condition binds somewhere. Seeded fault it catches: the heading cache keyed wrongly (every
+// candidate reusing the first yaw rate's heading).
+TEST(ShieldTest, FiltersDecisionIsTheBestCandidateJudgedAfresh) {
+  const model::Model m = MakeModel(6, 2, 2, 1);
+  const int E = 16, N = m.num_robots, M = m.num_objects;
+  sim::BatchState s(m, {.num_envs = E, .seed = 3});
+  sim::ResetAll(m, s);
+  sim::Actions actions(s);
+  const Shield filter(m, {});
+  ShieldMemory memory;
+  std::vector<ShieldDecision> decisions;
+  std::vector<int> targets(static_cast<std::size_t>(E) * N, -1);
+  sim::Pcg32 rng(11);
+  const double vmax = m.max_speed_mps, wmax = m.max_yaw_rate_radps;
+  int checked = 0, replaced = 0, fallback = 0, turned = 0;
+  for (int t = 0; t < 200; ++t) {
+    for (int env = 0; env < E; ++env) {
+      for (int i = 0; i < N; ++i) {
+        int& target = targets[static_cast<std::size_t>(env) * N + i];
+        if (t % 20 == 0) target = static_cast<int>(rng.Next() % (M + 1)) - 1;
+        // At the target (or ahead) at full speed, steering at it, with some noise.
+        const double tx = target >= 0 ? s.object_x(env, target) : 0.0;
+        const double ty = target >= 0 ? s.object_y(env, target) : 0.0;
+        const double heading = std::atan2(s.robot_sin(env, i), s.robot_cos(env, i));
+        const double err = std::remainder(
+            std::atan2(ty - s.robot_y(env, i), tx - s.robot_x(env, i)) - heading, 2 * M_PI);
+        const double w = std::clamp(3 * err + rng.Uniform(-1, 1), -wmax, wmax);
+        actions.SetContinuous(env, i, static_cast<float>(vmax * rng.Uniform(0.6, 1.2)),
+                              static_cast<float>(w));
+      }
+    }
+    const ShieldMemory before = memory;
+    filter.Filter(s, targets, actions, &decisions, memory);
+    for (int env = 0; env < E; ++env) {
+      for (int i = 0; i < N; ++i) {
+        const ShieldDecision& d = decisions[static_cast<std::size_t>(env) * N + i];
+        auto slack = [&](sim::Command c) {
+          return filter.Evaluate(s, targets, env, i, before, c);
+        };
+        const ShieldSlack own = slack(d.chosen);
+        ++checked;
+        if (own.slack >= 0) {
+          ASSERT_EQ(d.action, ShieldAction::kPassed) << "t " << t << " env " << env << " robot " << i;
+          continue;
+        }
+        ASSERT_NE(d.action, ShieldAction::kPassed) << "t " << t << " env " << env << " robot " << i;
+        EXPECT_EQ(d.condition, own.condition);
+        const std::vector<sim::Command> candidates = filter.Candidates(d.chosen);
+        double best_cost = kInf, fallback_slack = -kInf, fallback_cost = kInf;
+        sim::Command best{}, least{};
+        for (const sim::Command& c : candidates) {
+          const double dv = (c.v_mps - d.chosen.v_mps) / vmax;
+          const double dw = (c.omega_radps - d.chosen.omega_radps) / wmax;
+          const double cost = dv * dv + dw * dw;
+          const double sl = slack(c).slack;
+          if (sl >= 0 && cost < best_cost) {
+            best_cost = cost;
+            best = c;
+          }
+          if (sl > fallback_slack || (sl == fallback_slack && cost < fallback_cost)) {
+            fallback_slack = sl;
+            fallback_cost = cost;
+            least = c;
+          }
+        }
+        const sim::Command expected = best_cost < kInf ? best : least;
+        ASSERT_EQ(d.action, best_cost < kInf ? ShieldAction::kReplaced : ShieldAction::kFallback)
+            << "t " << t << " env " << env << " robot " << i;
+        EXPECT_EQ(d.sent.v_mps, expected.v_mps) << "t " << t << " env " << env << " robot " << i;
+        EXPECT_EQ(d.sent.omega_radps, expected.omega_radps)
+            << "t " << t << " env " << env << " robot " << i;
+        replaced += d.action == ShieldAction::kReplaced;
+        fallback += d.action == ShieldAction::kFallback;
+        turned += d.sent.omega_radps != d.chosen.omega_radps;
+      }
+    }
+    sim::Step(m, s, actions, nullptr, {.auto_reset = false});
+  }
+  // The run exercised what it checks: replacements, some with another yaw rate, and fallbacks.
+  EXPECT_GT(replaced, 50) << "of " << checked;
+  EXPECT_GT(turned, 10);
+  EXPECT_GT(fallback, 0) << replaced << " replaced, " << turned << " turned, of " << checked;
 }
 
 TEST(ShieldTest, RejectsABadConfigurationNamingTheField) {
