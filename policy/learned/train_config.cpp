@@ -244,7 +244,8 @@ std::vector<Field> Fields(TrainConfig& c) {
           {"init_lower_from", &c.init_lower_from},
           {"init_from", &c.init_from},
           {"imitation_iterations", &c.imitation_iterations},
-          {"shield", &c.shield}};
+          {"shield", &c.shield},
+          {"shield_penalty", &c.shield_penalty}};
 }
 
 nlohmann::ordered_json WriteFields(const std::vector<Field>& fields) {
@@ -413,6 +414,11 @@ void ValidateTrainConfig(const TrainConfig& c) {
   IntRange("sim_threads", c.sim_threads, 1, 256);
   IntRange("checkpoint_every", c.checkpoint_every, 1, 1000000000);
   IntRange("imitation_iterations", c.imitation_iterations, 0, 1000000000);
+  NonNegative("shield_penalty", c.shield_penalty);
+  if (c.shield_penalty > 0 && !c.shield) {
+    Fail("shield_penalty = " + Num(c.shield_penalty) +
+         " without shield: the penalty is on the shield's interventions (set shield true)");
+  }
   if (c.imitation_iterations > 0 && c.method != Method::kTihdp && c.method != Method::kTihdpNoCom) {
     Fail("imitation_iterations = " + std::to_string(c.imitation_iterations) + " with method " +
          std::string(ToString(c.method)) +

@@ -105,6 +105,11 @@ struct TrainConfig {
   /// environment runs the shielded commands, and the actors learn from the commands they chose
   /// (the shield is part of the environment, as it is at deployment with `--shield`).
   bool shield = false;
+  /// Under the shield only: each robot-step's lower-layer reward loses shield_penalty times
+  /// the distance from the command it chose to the one the shield sent,
+  /// (dv / v_max)^2 + (dw / w_max)^2 (the shield's own measure; 0 when it passed), so that
+  /// the robot-control layer learns commands the shield need not replace. 0 = none.
+  double shield_penalty = 0;
 };
 
 /// Upper bounds of ValidateTrainConfig that keep one iteration bounded in time and memory.
@@ -118,7 +123,7 @@ inline constexpr long long kMaxTotalEnvSteps = 1'000'000'000'000'000;  // 10^15
 /// total_env_steps in [1, kMaxTotalEnvSteps]; checkpoint_every in [1, 10^9]; chunk_length in
 /// [1, 10^5] (the trainer checks that it divides the scenario's episode_steps); torch_threads,
 /// sim_threads in [1, 256]; lr, adam_eps, value_clip, value_coef, huber_delta, max_grad_norm
-/// finite and > 0; entropy_coef finite and >= 0; imitation_iterations in [0, 10^9], and 0 unless the method is tihdp or tihdp-nocom. seed and
+/// finite and > 0; entropy_coef, shield_penalty finite and >= 0 (shield_penalty > 0 only with shield); imitation_iterations in [0, 10^9], and 0 unless the method is tihdp or tihdp-nocom. seed and
 /// value_norm take any value.
 /// @throws std::invalid_argument naming the field and the value, e.g.
 ///   "epochs = 0: must be >= 1".

@@ -101,6 +101,7 @@ struct TrainerState {
   std::unique_ptr<Shield> shield;
   ShieldMemory shield_memory;
   std::vector<int> shield_targets;
+  std::vector<ShieldDecision> shield_decisions;
   Hierarchy hier;
   nets::PolicyNetworks actors;
   nets::Critic critic[2] = {nullptr, nullptr};
@@ -314,7 +315,7 @@ struct TrainerState {
         for (int e = 0; e < E; ++e) {
           for (int i = 0; i < N; ++i) shield_targets[e * N + i] = hier.target(e, i);
         }
-        shield->Filter(state, shield_targets, actions, nullptr, shield_memory);
+        shield->Filter(state, shield_targets, actions, &shield_decisions, shield_memory);
       }
       sim::Step(model, state, actions, pool.get(), {.auto_reset = false});
       float* r_hi = reward[0][t].data_ptr<float>();
@@ -327,6 +328,12 @@ struct TrainerState {
           const int target = hier.target(e, i);
           const bool delivered = target >= 0 && deliveries.first(e, target);
           r_lo[e * N + i] = LowerStepReward(state, cfg.obs, e, i, target, delivered);
+          if (shield && cfg.shield_penalty > 0) {
+            const ShieldDecision& d = shield_decisions[static_cast<std::size_t>(e) * N + i];
+            const double dv = (d.sent.v_mps - d.chosen.v_mps) / model.max_speed_mps;
+            const double dw = (d.sent.omega_radps - d.chosen.omega_radps) / model.max_yaw_rate_radps;
+            r_lo[e * N + i] -= static_cast<float>(cfg.shield_penalty * (dv * dv + dw * dw));
+          }
         }
       }
     }

@@ -73,6 +73,7 @@ TrainConfig NonDefault() {
   c.init_from = "runs/a/checkpoint.pt";
   c.imitation_iterations = 40;
   c.shield = true;
+  c.shield_penalty = 0.25;
   return c;
 }
 
@@ -113,6 +114,7 @@ void ExpectSameConfig(const TrainConfig& a, const TrainConfig& b) {
   EXPECT_EQ(a.imitation_iterations, b.imitation_iterations);
   EXPECT_EQ(a.init_from, b.init_from);
   EXPECT_EQ(a.shield, b.shield);
+  EXPECT_EQ(a.shield_penalty, b.shield_penalty);
 }
 
 TEST(MethodTest, NamesRoundTripAndUnknownListsKnown) {
@@ -136,7 +138,8 @@ TEST(TrainConfigJsonTest, RoundTripsEveryField) {
 TEST(TrainConfigJsonTest, WritesEveryFieldReadably) {
   const std::string text = TrainConfigToJson(NonDefault());
   const nlohmann::json j = nlohmann::json::parse(text);
-  EXPECT_EQ(j.size(), 30u);
+  EXPECT_EQ(j.size(), 31u);
+  EXPECT_EQ(j.at("shield_penalty"), 0.25);
   EXPECT_EQ(j.at("shield"), true);
   EXPECT_EQ(j.at("init_from"), "runs/a/checkpoint.pt");
   EXPECT_EQ(j.at("method"), "tihdp-nocom");
@@ -288,6 +291,19 @@ TEST(ValidateTrainConfigTest, EveryBound) {
       {[](C c) { c.imitation_iterations = -1; },
        "imitation_iterations = -1: must be in [0, 1000000000]"},
       {[](C c) { c.imitation_iterations = 5; }, ""},
+      {[](C c) { c.shield_penalty = 0.5; },
+       "shield_penalty = 0.5 without shield: the penalty is on the shield's interventions (set "
+       "shield true)"},
+      {[](C c) {
+         c.shield = true;
+         c.shield_penalty = -1;
+       },
+       "shield_penalty = -1: must be finite and >= 0"},
+      {[](C c) {
+         c.shield = true;
+         c.shield_penalty = 0.5;
+       },
+       ""},
       {[](C c) {
          c.method = Method::kTihdpNoCom;
          c.imitation_iterations = 5;

@@ -243,6 +243,23 @@ TEST(TrainerTest, TrainsUnderTheShield) {
   fs::remove_all(dir);
 }
 
+// TrainConfig::shield_penalty: the first iteration's rollout is the same with and without it
+// (same seed, same initial policy), so the higher layer's return is equal and the lower
+// layer's is lower by what the shield's interventions cost. Seeded fault: the penalty's sign
+// flipped (caught).
+TEST(TrainerTest, TheShieldPenaltyCostsTheLowerLayerItsInterventions) {
+  const model::Model m = tihdp_testing::MakeModel(8, 1, 1, 0, 40);  // crowded: the shield acts
+  TrainConfig c = Tiny(Method::kTihdp);
+  c.num_envs = 4;
+  c.shield = true;
+  const IterationLog plain = MakeTrainer(m, c)->RunIteration();
+  c.shield_penalty = 100.0;  // large: the tiny run has few interventions
+  const IterationLog penalized = MakeTrainer(m, c)->RunIteration();
+  EXPECT_EQ(penalized.return_hi, plain.return_hi);
+  EXPECT_EQ(penalized.cor, plain.cor);
+  EXPECT_LT(penalized.return_lo, plain.return_lo - 0.01);
+}
+
 TEST(TrainerTest, ResumeRejectsAnotherScenario) {
   const model::Model m = tihdp_testing::MakeModel(2, 1, 1, 0, 40);
   const fs::path dir = TempDir("other");
