@@ -5,20 +5,27 @@
 #include <string>
 #include <numbers>
 
+#include "sim/tolerances.h"
+
 namespace sim {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kClearance = 0.01;  // m between entities in a fresh layout
+// m between two robots: the robot_clearance specification's (a layout must not break a safety
+// specification before anyone moves).
+constexpr double kRobotClearance = kSafetyClearanceM;
 constexpr int kAttempts = 64;
 
 struct Placed {
   double x, y, r;
+  bool robot;
 };
 
-bool Overlaps(const std::vector<Placed>& placed, double x, double y, double r) {
+bool Overlaps(const std::vector<Placed>& placed, double x, double y, double r, bool robot) {
   for (const Placed& p : placed) {
-    const double dx = x - p.x, dy = y - p.y, min = r + p.r + kClearance;
+    const double c = robot && p.robot ? kRobotClearance : kClearance;
+    const double dx = x - p.x, dy = y - p.y, min = r + p.r + c;
     if (dx * dx + dy * dy < min * min) return true;
   }
   return false;
@@ -81,14 +88,14 @@ Configuration SampleLayout(const model::Model& m, Pcg32& rng, bool* fallback) {
     for (int i = 0; i < N && ok; ++i) {
       OffsetPoint(rng, L.robot_ring_radius_m, phase_r + kTwoPi * i / N, L.robot_offset_max_m,
                   offset, c.robot_x[i], c.robot_y[i]);
-      ok = !offset || !Overlaps(placed, c.robot_x[i], c.robot_y[i], m.robot_radius_m);
-      placed.push_back({c.robot_x[i], c.robot_y[i], m.robot_radius_m});
+      ok = !offset || !Overlaps(placed, c.robot_x[i], c.robot_y[i], m.robot_radius_m, true);
+      placed.push_back({c.robot_x[i], c.robot_y[i], m.robot_radius_m, true});
     }
     for (int l = 0; l < M && ok; ++l) {
       OffsetPoint(rng, L.object_ring_radius_m, phase_o + kTwoPi * l / M, L.object_offset_max_m,
                   offset, c.object_x[l], c.object_y[l]);
-      ok = !offset || !Overlaps(placed, c.object_x[l], c.object_y[l], m.object_radius_m);
-      placed.push_back({c.object_x[l], c.object_y[l], m.object_radius_m});
+      ok = !offset || !Overlaps(placed, c.object_x[l], c.object_y[l], m.object_radius_m, false);
+      placed.push_back({c.object_x[l], c.object_y[l], m.object_radius_m, false});
     }
     if (ok) {
       *fallback = !offset;

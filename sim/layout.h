@@ -14,7 +14,8 @@ namespace sim {
 ///    angle;
 ///  - each robot (object) is then moved by a distance uniform in [0, offset_max] in one of four
 ///    directions chosen uniformly: front (radially outward), back, left or right (tangential);
-///  - entities must not overlap (1 cm clearance); the whole draw is retried up to 64 times,
+///  - entities must not overlap (1 cm clearance; between two robots the robot_clearance
+///    specification's kSafetyClearanceM, 5 cm); the whole draw is retried up to 64 times,
 ///    after which the reference layout (all offsets zero, guaranteed free of overlap by
 ///    model::Validate) is used and *fallback is set to true;
 ///  - headings are uniform in [-pi, pi) (layout.random_heading) or radially outward;

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "sim/layout.h"
+#include "sim/tolerances.h"
 #include "sim/step.h"
 #include "tests/sim/sim_fixtures.h"
 
@@ -168,6 +169,29 @@ TEST(LayoutTest, FollowsThePaperRingsWithoutOverlap) {
     }
   }
   EXPECT_LT(fallbacks, 5);
+}
+
+// A fresh layout breaks no safety specification before anyone moves: 8 robots on the 1 m ring
+// (0.77 m apart, offsets up to 0.5 m) start at least the robot_clearance spec's 5 cm apart.
+// It failed before the layout kept that clearance (1 cm only): the held-out 8-robot scenario
+// had robot_clearance violations at t = 0 under every team.
+TEST(LayoutTest, RobotsStartAtLeastTheSafetyClearanceApart) {
+  const model::Model m = testing::MakeModel(8, 3, 2, 1);
+  Pcg32 rng(7);
+  double closest = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 2000; ++k) {
+    bool fb = false;
+    const Configuration c = SampleLayout(m, rng, &fb);
+    for (int i = 0; i < 8; ++i) {
+      for (int j = i + 1; j < 8; ++j) {
+        const double gap = std::hypot(c.robot_x[i] - c.robot_x[j], c.robot_y[i] - c.robot_y[j]) -
+                           2 * m.robot_radius_m;
+        closest = std::min(closest, gap);
+      }
+    }
+  }
+  EXPECT_GE(closest, kSafetyClearanceM);
+  EXPECT_LT(closest, kSafetyClearanceM + 0.01);  // the bound is reached: it binds, 2000 draws
 }
 
 }  // namespace
