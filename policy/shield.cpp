@@ -354,21 +354,9 @@ ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c, Turns& turns
       bound(PairSlack(0.5 * k.gamma * (gap - c_ab), approach, end_approach),
             B.robot ? ShieldCondition::kRobot : ShieldCondition::kObject);
     }
-    // Impact: slow wherever the step may end in contact. A pushed target that the robot
-    // touches already (their gap within the physics' contact slop) is not entered: it takes
-    // the robot's velocity along the line of centres (or, immovable, stalls the robot), so only
-    // the rest of the relative velocity counts.
+    // Impact: slow wherever the step may end in contact.
     if (gap - end_approach <= k.impact_band_m) {
-      double bvx = B.vx, bvy = B.vy;
-      if (static_cast<int>(b) == n.pushed && gap <= m.contact_slop_m) {
-        const double nx = n.push_x, ny = n.push_y, nl = n.push_len;
-        const double closing = (nx * (p.vx_end - B.vx) + ny * (p.vy_end - B.vy)) / nl;
-        if (closing > 0) {
-          bvx += closing * nx / nl;
-          bvy += closing * ny / nl;
-        }
-      }
-      const double rel = std::hypot(p.vx_end - bvx, p.vy_end - bvy);
+      const double rel = std::hypot(p.vx_end - B.vx, p.vy_end - B.vy);
       bound((k.max_impact_speed_mps - rel) * dt, ShieldCondition::kImpact);
     }
     // The pushed object against this body (not itself; not a robot that pushes it too).

@@ -30,10 +30,7 @@
 // is proved with Z3 (analysis/proofs) and the invariant is checked by runtime monitor S1.
 // Impact: for every body within impact_band_m after the step (its own target included), the
 // robot's end-of-step velocity relative to B's current velocity must be at most
-// max_impact_speed_mps; for a pushed target that it touches already (gap within the physics'
-// contact slop), relative to the target's velocity with the robot's closing speed added (a
-// body in contact is pushed, not hit: it takes that speed, or stalls the robot); so must the
-// pushed object's (its velocity along the line of centres
+// max_impact_speed_mps; so must the pushed object's (its velocity along the line of centres
 // becoming the robot's) relative to every body it may touch, a co-pusher included.
 //
 // Decentralized: robot i uses only its own state and command, its own target (from its team),

@@ -139,28 +139,6 @@ TEST(ShieldTest, ARobotTouchesItsTargetButSlowly) {
   EXPECT_LE(shielded, ShieldConfig{}.max_impact_speed_mps + 0.02);
 }
 
-// A robot that touches its target already pushes it, it does not hit it: from rest, against a
-// light object (which takes its speed) and a heavy one (which stalls it), the shield lets the
-// team's full-speed command through and the impact stays within the spec's bound.
-TEST(ShieldTest, ARobotThatTouchesItsTargetPushesItUnhindered) {
-  const model::Model m = MakeModel(1, 1, 0, 1, 100);
-  const double d = m.robot_radius_m + m.object_radius_m + 0.001;  // 1 mm apart
-  for (const WeightClass w : {WeightClass::kLight, WeightClass::kHeavy}) {
-    SCOPED_TRACE(w == WeightClass::kLight ? "light" : "heavy");
-    const auto c = MakeConfig(m, {{-d, 0, 0}}, {{0.0, 0}, {0.0, -3.0}}, {w, WeightClass::kHeavy});
-    const Outcome o = Drive(m, c, {kForward}, {0}, 30, true, 0, 1);
-    EXPECT_EQ(o.replaced + o.fallback, 0);
-    EXPECT_LE(o.max_impact, 0.2);
-  }
-  // Only touching counts: a robot that comes from afar still arrives slowly at a heavy target,
-  // which would not take its speed (starts 4 mm apart cover a step's travel).
-  for (int k = 0; k < 7; ++k) {
-    const auto c = MakeConfig(m, {{-1.0 - 0.004 * k, 0, 0}}, {{0.0, 0}, {0.0, -3.0}},
-                              {WeightClass::kHeavy, WeightClass::kHeavy});
-    EXPECT_LE(Drive(m, c, {kForward}, {0}, 60, true, 0, 1).max_impact, 0.2) << "start " << k;
-  }
-}
-
 TEST(ShieldTest, ARobotKeepsClearOfTheWalls) {
   const model::Model m = MakeModel(1, 0, 0, 1, 100);
   const double H = m.arena_half_extent_m;
