@@ -273,7 +273,8 @@ void Shield::Sense(const sim::BatchState& s, std::span<const int> targets, int e
   n.pushed_walls_far = p == nullptr || far(p->x, p->y, p->r, step + n.slide);
 }
 
-ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c, Turns& turns) const {
+ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c, Turns& turns,
+                            double floor) const {
   const model::Model& m = *model_;
   const ShieldConfig& k = config_;
   const double dt = m.control_dt_s;
@@ -320,6 +321,7 @@ ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c, Turns& turns
     walls(
         ri, [&](int q) { return p.x[q] - xi; }, [&](int q) { return p.y[q] - yi; }, xi, yi, 0.0,
         ShieldCondition::kWall);
+    if (worst.slack < floor) return worst;
   }
 
   // The pushed object moves with the robot along the line of centres, plus its slide.
@@ -383,6 +385,7 @@ ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c, Turns& turns
         bound((k.max_impact_speed_mps - rel) * dt, ShieldCondition::kPushedObject);
       }
     }
+    if (worst.slack < floor) return worst;
   }
   return worst;
 }
@@ -457,26 +460,33 @@ void Shield::Filter(const sim::BatchState& state, std::span<const int> targets,
           ranked.push_back({dv * dv + dw * dw, static_cast<int>(q)});
         }
         // A heap, popped in order (by cost, ties by the list's order): the first feasible
-        // candidate usually comes after a few, so sorting all of them would be wasted.
+        // candidate usually comes after a few, so sorting all of them would be wasted. Each is
+        // only asked whether it is feasible (SlackOf stops at its first broken condition); the
+        // popped ones are kept in order for the fallback, which needs every slack in full.
         std::make_heap(ranked.begin(), ranked.end(), std::greater<>());
-        double best_cost = kInf, fallback_slack = -kInf;
-        sim::Command best{}, fallback{};
+        bool feasible = false;
+        sim::Command best{};
         for (auto end = ranked.end(); end != ranked.begin(); --end) {
           std::pop_heap(ranked.begin(), end, std::greater<>());
-          const auto [cost, q] = *(end - 1);
-          const sim::Command& c = candidates[static_cast<std::size_t>(q)];
-          const double slack = SlackOf(n, c, turns).slack;
-          if (slack >= 0) {
-            best_cost = cost;
+          const sim::Command& c = candidates[static_cast<std::size_t>((end - 1)->second)];
+          if (SlackOf(n, c, turns, 0.0).slack >= 0) {
+            feasible = true;
             best = c;
             break;
           }
-          if (slack > fallback_slack) {  // ties: the closer one, seen first
-            fallback_slack = slack;
-            fallback = c;
+        }
+        sim::Command fallback{};
+        if (!feasible) {  // every candidate popped: `ranked` holds them in reverse order
+          double fallback_slack = -kInf;
+          for (auto it = ranked.rbegin(); it != ranked.rend(); ++it) {
+            const sim::Command& c = candidates[static_cast<std::size_t>(it->second)];
+            const double slack = SlackOf(n, c, turns, fallback_slack).slack;
+            if (slack > fallback_slack) {  // ties: the closer one, seen first
+              fallback_slack = slack;
+              fallback = c;
+            }
           }
         }
-        const bool feasible = best_cost < kInf;
         d.sent = feasible ? best : fallback;
         d.action = feasible ? ShieldAction::kReplaced : ShieldAction::kFallback;
         actions.SetContinuous(env, i, d.sent.v_mps, d.sent.omega_radps);

@@ -180,8 +180,12 @@ class Shield {
              ShieldMemory& memory, Neighbourhood& n) const;
   /// The smallest condition slack (m; the impact condition's speed margin times the control
   /// period) of the limited command for the robot of `n`: >= 0 iff it is feasible. `turns`:
-  /// the headings of `n`'s robot under yaw rates already tried (read, and extended).
-  ShieldSlack SlackOf(const Neighbourhood& n, sim::Command limited, Turns& turns) const;
+  /// the headings of `n`'s robot under yaw rates already tried (read, and extended). It may
+  /// stop as soon as the smallest slack so far is below `floor`, returning that partial one
+  /// (below `floor` too, and no smaller than the true one): the search that only asks "is it
+  /// feasible?" passes 0 and spares the remaining conditions of an infeasible command.
+  ShieldSlack SlackOf(const Neighbourhood& n, sim::Command limited, Turns& turns,
+                      double floor = -std::numeric_limits<double>::infinity()) const;
 
   const model::Model* model_;
   ShieldConfig config_;
