@@ -272,13 +272,17 @@ TEST(ShieldTest, ABodyBeyondTheSensingRadiusChangesNothing) {
 // random layouts, robots driving at their targets with the targets changing, so that every
 // condition binds somewhere. Seeded fault it catches: the heading cache keyed wrongly (every
 // candidate reusing the first yaw rate's heading).
-TEST(ShieldTest, FiltersDecisionIsTheBestCandidateJudgedAfresh) {
+struct SearchCounts {
+  int checked = 0, replaced = 0, fallback = 0, turned = 0;
+};
+
+SearchCounts CheckFilterAgainstFreshJudgement(const ShieldConfig& config) {
   const model::Model m = MakeModel(6, 2, 2, 1);
   const int E = 16, N = m.num_robots, M = m.num_objects;
   sim::BatchState s(m, {.num_envs = E, .seed = 3});
   sim::ResetAll(m, s);
   sim::Actions actions(s);
-  const Shield filter(m, {});
+  const Shield filter(m, config);
   ShieldMemory memory;
   std::vector<ShieldDecision> decisions;
   std::vector<int> targets(static_cast<std::size_t>(E) * N, -1);
@@ -312,10 +316,10 @@ TEST(ShieldTest, FiltersDecisionIsTheBestCandidateJudgedAfresh) {
         const ShieldSlack own = slack(d.chosen);
         ++checked;
         if (own.slack >= 0) {
-          ASSERT_EQ(d.action, ShieldAction::kPassed) << "t " << t << " env " << env << " robot " << i;
+          EXPECT_EQ(d.action, ShieldAction::kPassed) << "t " << t << " env " << env << " robot " << i;
           continue;
         }
-        ASSERT_NE(d.action, ShieldAction::kPassed) << "t " << t << " env " << env << " robot " << i;
+        EXPECT_NE(d.action, ShieldAction::kPassed) << "t " << t << " env " << env << " robot " << i;
         EXPECT_EQ(d.condition, own.condition);
         const std::vector<sim::Command> candidates = filter.Candidates(d.chosen);
         double best_cost = kInf, fallback_slack = -kInf, fallback_cost = kInf;
@@ -336,7 +340,7 @@ TEST(ShieldTest, FiltersDecisionIsTheBestCandidateJudgedAfresh) {
           }
         }
         const sim::Command expected = best_cost < kInf ? best : least;
-        ASSERT_EQ(d.action, best_cost < kInf ? ShieldAction::kReplaced : ShieldAction::kFallback)
+        EXPECT_EQ(d.action, best_cost < kInf ? ShieldAction::kReplaced : ShieldAction::kFallback)
             << "t " << t << " env " << env << " robot " << i;
         EXPECT_EQ(d.sent.v_mps, expected.v_mps) << "t " << t << " env " << env << " robot " << i;
         EXPECT_EQ(d.sent.omega_radps, expected.omega_radps)
@@ -348,10 +352,19 @@ TEST(ShieldTest, FiltersDecisionIsTheBestCandidateJudgedAfresh) {
     }
     sim::Step(m, s, actions, nullptr, {.auto_reset = false});
   }
-  // The run exercised what it checks: replacements, some with another yaw rate, and fallbacks.
-  EXPECT_GT(replaced, 50) << "of " << checked;
-  EXPECT_GT(turned, 10);
-  EXPECT_GT(fallback, 0) << replaced << " replaced, " << turned << " turned, of " << checked;
+  return {checked, replaced, fallback, turned};
+}
+
+TEST(ShieldTest, FiltersDecisionIsTheBestCandidateJudgedAfresh) {
+  const SearchCounts n = CheckFilterAgainstFreshJudgement({});
+  // The run exercised what it checks: replacements, some with another yaw rate.
+  EXPECT_GT(n.replaced, 50) << "of " << n.checked;
+  EXPECT_GT(n.turned, 10);
+  // Clearances that the layouts break from the start: fallbacks by the hundred. Seeded fault
+  // it catches: the fallback's candidates judged only up to their first broken condition.
+  const SearchCounts wide =
+      CheckFilterAgainstFreshJudgement({.clearance_robot_m = 0.8, .clearance_object_m = 0.5});
+  EXPECT_GT(wide.fallback, 100) << wide.replaced << " replaced, of " << wide.checked;
 }
 
 TEST(ShieldTest, RejectsABadConfigurationNamingTheField) {
