@@ -390,11 +390,15 @@ ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c, Turns& turns
   return worst;
 }
 
+void Shield::FillCandidates(sim::Command want, std::vector<sim::Command>& out) const {
+  out.clear();
+  for (int q = 7; q >= 0; --q) out.push_back({want.v_mps * q / 8.0f, want.omega_radps});
+  out.insert(out.end(), grid_.begin(), grid_.end());
+}
+
 std::vector<sim::Command> Shield::Candidates(sim::Command want) const {
   std::vector<sim::Command> candidates;
-  candidates.reserve(8 + grid_.size());
-  for (int q = 7; q >= 0; --q) candidates.push_back({want.v_mps * q / 8.0f, want.omega_radps});
-  candidates.insert(candidates.end(), grid_.begin(), grid_.end());
+  FillCandidates(want, candidates);
   return candidates;
 }
 
@@ -449,7 +453,7 @@ void Shield::Filter(const sim::BatchState& state, std::span<const int> targets,
       const ShieldSlack own = SlackOf(n, want, turns);
       if (own.slack < 0) {  // replace it
         d.condition = own.condition;
-        candidates = Candidates(want);
+        FillCandidates(want, candidates);
         // Closest first (stable: ties keep the list's order), so the first feasible one is the
         // answer; only when none is feasible are all of them evaluated (the fallback).
         ranked.clear();

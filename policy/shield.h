@@ -175,6 +175,8 @@ class Shield {
   /// The headings under the yaw rates tried so far for one robot and step: SlackOf's cache,
   /// which the caller clears when the robot or the step changes.
   using Turns = std::vector<detail::ShieldTurn>;
+  /// Candidates' list, into `out` (its storage reused).
+  void FillCandidates(sim::Command want, std::vector<sim::Command>& out) const;
   /// Also updates the robot's held objects in `memory` (not its previous target: Filter does).
   void Sense(const sim::BatchState& state, std::span<const int> targets, int env, int robot,
              ShieldMemory& memory, Neighbourhood& n) const;
