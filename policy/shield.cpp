@@ -125,6 +125,18 @@ Shield::Shield(const model::Model& model, ShieldConfig config)
           model, {static_cast<float>(vmax * iv / 8.0), static_cast<float>(wmax * iw / 2.0)}));
     }
   }
+  std::vector<sim::Command> candidates;
+  std::vector<std::pair<double, int>> ranked;
+  for (int a = 0; a < sim::kNumDiscreteActions; ++a) {
+    const sim::Command want = sim::ApplyLimits(model, sim::DiscreteCommand(model, a));
+    FillCandidates(want, candidates);
+    RankCandidates(want, candidates, ranked);
+    std::sort(ranked.begin(), ranked.end());  // by cost, ties by the list's order
+    for (const auto& [cost, q] : ranked) {
+      discrete_order_[static_cast<std::size_t>(a)].push_back(
+          candidates[static_cast<std::size_t>(q)]);
+    }
+  }
 }
 
 void ShieldMemory::Prepare(int num_envs, int num_robots, int num_objects) {
@@ -396,6 +408,33 @@ void Shield::FillCandidates(sim::Command want, std::vector<sim::Command>& out) c
   out.insert(out.end(), grid_.begin(), grid_.end());
 }
 
+void Shield::RankCandidates(sim::Command want, std::span<const sim::Command> candidates,
+                            std::vector<std::pair<double, int>>& out) const {
+  const double vmax = model_->max_speed_mps, wmax = model_->max_yaw_rate_radps;
+  out.clear();
+  for (std::size_t q = 0; q < candidates.size(); ++q) {
+    const sim::Command& c = candidates[q];
+    const double dv = (c.v_mps - want.v_mps) / vmax;
+    const double dw = (c.omega_radps - want.omega_radps) / wmax;
+    out.push_back({dv * dv + dw * dw, static_cast<int>(q)});
+  }
+}
+
+sim::Command Shield::Fallback(const Neighbourhood& n, std::span<const sim::Command> order,
+                              Turns& turns) const {
+  // Every slack in full, but only while it may beat the best so far.
+  sim::Command fallback{};
+  double fallback_slack = -kInf;
+  for (const sim::Command& c : order) {
+    const double slack = SlackOf(n, c, turns, fallback_slack).slack;
+    if (slack > fallback_slack) {  // ties: the closer one, seen first
+      fallback_slack = slack;
+      fallback = c;
+    }
+  }
+  return fallback;
+}
+
 std::vector<sim::Command> Shield::Candidates(sim::Command want) const {
   std::vector<sim::Command> candidates;
   FillCandidates(want, candidates);
@@ -431,10 +470,10 @@ void Shield::Filter(const sim::BatchState& state, std::span<const int> targets,
   }
   if (decisions != nullptr) decisions->assign(static_cast<std::size_t>(E) * N, ShieldDecision{});
   memory.Prepare(E, N, m.num_objects);
-  const double vmax = m.max_speed_mps, wmax = m.max_yaw_rate_radps;
   Neighbourhood n;
   Turns turns;
   std::vector<sim::Command> candidates;
+  std::vector<sim::Command> ordered;
   std::vector<std::pair<double, int>> ranked;
   for (int env = 0; env < E; ++env) {
     for (int i = 0; i < N; ++i) {
@@ -453,45 +492,38 @@ void Shield::Filter(const sim::BatchState& state, std::span<const int> targets,
       const ShieldSlack own = SlackOf(n, want, turns);
       if (own.slack < 0) {  // replace it
         d.condition = own.condition;
-        FillCandidates(want, candidates);
-        // Closest first (stable: ties keep the list's order), so the first feasible one is the
-        // answer; only when none is feasible are all of them evaluated (the fallback).
-        ranked.clear();
-        for (std::size_t q = 0; q < candidates.size(); ++q) {
-          const sim::Command& c = candidates[q];
-          const double dv = (c.v_mps - want.v_mps) / vmax;
-          const double dw = (c.omega_radps - want.omega_radps) / wmax;
-          ranked.push_back({dv * dv + dw * dw, static_cast<int>(q)});
-        }
-        // A heap, popped in order (by cost, ties by the list's order): the first feasible
-        // candidate usually comes after a few, so sorting all of them would be wasted. Each is
-        // only asked whether it is feasible (SlackOf stops at its first broken condition); the
-        // popped ones are kept in order for the fallback, which needs every slack in full.
-        std::make_heap(ranked.begin(), ranked.end(), std::greater<>());
+        // Closest first (ties: the list's order): the first feasible candidate is the answer.
+        // Each is only asked whether it is feasible (SlackOf stops at its first broken
+        // condition); only when none is does the fallback need them all, in order.
+        auto feasible_ = [&](sim::Command c) { return SlackOf(n, c, turns, 0.0).slack >= 0; };
         bool feasible = false;
-        sim::Command best{};
-        for (auto end = ranked.end(); end != ranked.begin(); --end) {
-          std::pop_heap(ranked.begin(), end, std::greater<>());
-          const sim::Command& c = candidates[static_cast<std::size_t>((end - 1)->second)];
-          if (SlackOf(n, c, turns, 0.0).slack >= 0) {
-            feasible = true;
-            best = c;
-            break;
-          }
-        }
-        sim::Command fallback{};
-        if (!feasible) {  // every candidate popped: `ranked` holds them in reverse order
-          double fallback_slack = -kInf;
-          for (auto it = ranked.rbegin(); it != ranked.rend(); ++it) {
-            const sim::Command& c = candidates[static_cast<std::size_t>(it->second)];
-            const double slack = SlackOf(n, c, turns, fallback_slack).slack;
-            if (slack > fallback_slack) {  // ties: the closer one, seen first
-              fallback_slack = slack;
-              fallback = c;
+        std::span<const sim::Command> order;
+        if (discrete >= 0 && discrete < sim::kNumDiscreteActions) {
+          order = discrete_order_[static_cast<std::size_t>(discrete)];
+          for (const sim::Command& c : order) {
+            if ((feasible = feasible_(c))) {
+              d.sent = c;
+              break;
             }
           }
+        } else {
+          // Popped from a heap: the first feasible candidate usually comes after a few, so
+          // sorting all of them would be wasted.
+          FillCandidates(want, candidates);
+          RankCandidates(want, candidates, ranked);
+          std::make_heap(ranked.begin(), ranked.end(), std::greater<>());
+          ordered.clear();
+          for (auto end = ranked.end(); end != ranked.begin(); --end) {
+            std::pop_heap(ranked.begin(), end, std::greater<>());
+            ordered.push_back(candidates[static_cast<std::size_t>((end - 1)->second)]);
+            if ((feasible = feasible_(ordered.back()))) {
+              d.sent = ordered.back();
+              break;
+            }
+          }
+          order = ordered;
         }
-        d.sent = feasible ? best : fallback;
+        if (!feasible) d.sent = Fallback(n, order, turns);
         d.action = feasible ? ShieldAction::kReplaced : ShieldAction::kFallback;
         actions.SetContinuous(env, i, d.sent.v_mps, d.sent.omega_radps);
       }

@@ -177,6 +177,13 @@ class Shield {
   using Turns = std::vector<detail::ShieldTurn>;
   /// Candidates' list, into `out` (its storage reused).
   void FillCandidates(sim::Command want, std::vector<sim::Command>& out) const;
+  /// Each candidate's distance to `want` (as Filter ranks them), into `out`: (cost, index).
+  void RankCandidates(sim::Command want, std::span<const sim::Command> candidates,
+                      std::vector<std::pair<double, int>>& out) const;
+  /// The least violating command of `order` (closest first; ties: the earlier): the fallback
+  /// when none is feasible.
+  sim::Command Fallback(const Neighbourhood& n, std::span<const sim::Command> order,
+                        Turns& turns) const;
   /// Also updates the robot's held objects in `memory` (not its previous target: Filter does).
   void Sense(const sim::BatchState& state, std::span<const int> targets, int env, int robot,
              ShieldMemory& memory, Neighbourhood& n) const;
@@ -192,6 +199,9 @@ class Shield {
   const model::Model* model_;
   ShieldConfig config_;
   std::vector<sim::Command> grid_;  // the 17 x 5 candidates, limited as the simulator limits them
+  /// For each discrete action's command (limited): its candidates, closest first (ties: the
+  /// list's order), so that a discrete team's replacements need no ranking.
+  std::array<std::vector<sim::Command>, sim::kNumDiscreteActions> discrete_order_;
 };
 
 }  // namespace policy

@@ -270,10 +270,12 @@ TEST(ShieldTest, ABodyBeyondTheSensingRadiusChangesNothing) {
 // feasible candidate by cost (ties in Candidates' order); else the least violating one (ties:
 // the closer). Crowded
 // random layouts, robots driving at their targets with the targets changing, so that every
-// condition binds somewhere. Seeded fault it catches: the heading cache keyed wrongly (every
-// candidate reusing the first yaw rate's heading).
+// condition binds somewhere; half the robots send continuous commands, half discrete actions.
+// Seeded faults it catches: the heading cache keyed wrongly (every candidate reusing the first
+// yaw rate's heading); a discrete action's candidates left unsorted.
 struct SearchCounts {
   int checked = 0, replaced = 0, fallback = 0, turned = 0;
+  int discrete = 0;  // replacements (or fallbacks) of a discrete action
 };
 
 SearchCounts CheckFilterAgainstFreshJudgement(const ShieldConfig& config) {
@@ -288,7 +290,7 @@ SearchCounts CheckFilterAgainstFreshJudgement(const ShieldConfig& config) {
   std::vector<int> targets(static_cast<std::size_t>(E) * N, -1);
   sim::Pcg32 rng(11);
   const double vmax = m.max_speed_mps, wmax = m.max_yaw_rate_radps;
-  int checked = 0, replaced = 0, fallback = 0, turned = 0;
+  int checked = 0, replaced = 0, fallback = 0, turned = 0, discrete = 0;
   for (int t = 0; t < 200; ++t) {
     for (int env = 0; env < E; ++env) {
       for (int i = 0; i < N; ++i) {
@@ -301,8 +303,25 @@ SearchCounts CheckFilterAgainstFreshJudgement(const ShieldConfig& config) {
         const double err = std::remainder(
             std::atan2(ty - s.robot_y(env, i), tx - s.robot_x(env, i)) - heading, 2 * M_PI);
         const double w = std::clamp(3 * err + rng.Uniform(-1, 1), -wmax, wmax);
-        actions.SetContinuous(env, i, static_cast<float>(vmax * rng.Uniform(0.6, 1.2)),
-                              static_cast<float>(w));
+        const double v = vmax * rng.Uniform(0.6, 1.2);
+        if (i % 2 == 0) {
+          actions.SetContinuous(env, i, static_cast<float>(v), static_cast<float>(w));
+          continue;
+        }
+        // Every other robot as a discrete team would drive it: the nearest discrete action
+        // (Filter ranks those candidates in advance).
+        int nearest = 0;
+        double nearest_cost = kInf;
+        for (int k = 0; k < sim::kNumDiscreteActions; ++k) {
+          const sim::Command c = sim::DiscreteCommand(m, k);
+          const double cost =
+              std::pow((c.v_mps - v) / vmax, 2) + std::pow((c.omega_radps - w) / wmax, 2);
+          if (cost < nearest_cost) {
+            nearest_cost = cost;
+            nearest = k;
+          }
+        }
+        actions.SetDiscrete(env, i, nearest);
       }
     }
     const ShieldMemory before = memory;
@@ -347,12 +366,13 @@ SearchCounts CheckFilterAgainstFreshJudgement(const ShieldConfig& config) {
             << "t " << t << " env " << env << " robot " << i;
         replaced += d.action == ShieldAction::kReplaced;
         fallback += d.action == ShieldAction::kFallback;
+        discrete += d.chosen_discrete >= 0 && d.action != ShieldAction::kPassed;
         turned += d.sent.omega_radps != d.chosen.omega_radps;
       }
     }
     sim::Step(m, s, actions, nullptr, {.auto_reset = false});
   }
-  return {checked, replaced, fallback, turned};
+  return {checked, replaced, fallback, turned, discrete};
 }
 
 TEST(ShieldTest, FiltersDecisionIsTheBestCandidateJudgedAfresh) {
@@ -360,6 +380,7 @@ TEST(ShieldTest, FiltersDecisionIsTheBestCandidateJudgedAfresh) {
   // The run exercised what it checks: replacements, some with another yaw rate.
   EXPECT_GT(n.replaced, 50) << "of " << n.checked;
   EXPECT_GT(n.turned, 10);
+  EXPECT_GT(n.discrete, 50);
   // Clearances that the layouts break from the start: fallbacks by the hundred. Seeded fault
   // it catches: the fallback's candidates judged only up to their first broken condition.
   const SearchCounts wide =
