@@ -15,6 +15,10 @@ constexpr int kSamples = detail::kShieldSamples;
 using Turn = detail::ShieldTurn;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+/// |(x, y)| for the arena's lengths and speeds (no overflow to guard against, unlike
+/// std::hypot, which costs several times as much).
+double Norm(double x, double y) { return std::sqrt(x * x + y * y); }
+
 /// The robot's predicted path over one control step: positions at kSamples + 1 times (the
 /// start included) and its end velocity, with speed and yaw rate ramping to the command at the
 /// motor's limits.
@@ -33,11 +37,11 @@ Turn TurnOf(double cos_t, double sin_t, double w, float omega, double h, double 
   double ch = 1, sh = 0, cq = 1, sq = 0;  // rotation by w h and by w h / 2
   for (int k = 0; k < kSamples; ++k) {
     w += std::clamp(static_cast<double>(omega) - w, -yaw_accel * h, yaw_accel * h);
-    if (w != last_w) {
-      ch = std::cos(w * h);
-      sh = std::sin(w * h);
+    if (w != last_w) {  // one sine and cosine: the half turn's, doubled for the whole
       cq = std::cos(0.5 * w * h);
       sq = std::sin(0.5 * w * h);
+      ch = cq * cq - sq * sq;
+      sh = 2 * sq * cq;
       last_w = w;
     }
     t.cm[k] = cos_t * cq - sin_t * sq;  // mid-sample
@@ -179,7 +183,7 @@ void Shield::Sense(const sim::BatchState& s, std::span<const int> targets, int e
       if (!b.robot) held[b.index] = 0;  // not touching
       return;
     }
-    b.d = std::hypot(dx, dy);
+    b.d = Norm(dx, dy);
     const double gap = b.d - ri - b.r;
     if (!b.robot) {
       // A push that ends: touching since it was the target (the audit's and S1's rule).
@@ -214,7 +218,7 @@ void Shield::Sense(const sim::BatchState& s, std::span<const int> targets, int e
   // robot (or its pushed object) by at most A = max(v_max, |v0|) dt plus the slide, so a pair
   // condition (gamma / 2)(gap - c) >= A holds beyond gap = c + 2 A / gamma, and the impact
   // condition needs an end gap within the band.
-  const double v0 = std::hypot(s.robot_vx(env, i), s.robot_vy(env, i));
+  const double v0 = Norm(s.robot_vx(env, i), s.robot_vy(env, i));
   const double mu_g = m.class_friction_force_n[0] * m.class_inv_mass[0];
   const double vmax = std::max<double>(m.max_speed_mps, v0);
   const double reach_step = vmax * m.control_dt_s + (mu_g > 0 ? vmax * vmax / (2 * mu_g) : 1.0);
@@ -231,7 +235,7 @@ void Shield::Sense(const sim::BatchState& s, std::span<const int> targets, int e
         static_cast<int>(k) == n.target || static_cast<int>(k) == n.pushed || b.released;
     bool near = b.d - ri - b.r <= reach;
     if (!near && pushed != nullptr) {
-      near = std::hypot(b.x - pushed_copy.x, b.y - pushed_copy.y) - pushed_copy.r - b.r <= reach;
+      near = Norm(b.x - pushed_copy.x, b.y - pushed_copy.y) - pushed_copy.r - b.r <= reach;
     }
     if (!near && !special) continue;
     if (static_cast<int>(k) == n.target) kept_target = static_cast<int>(keep);
@@ -244,7 +248,7 @@ void Shield::Sense(const sim::BatchState& s, std::span<const int> targets, int e
 
   // What every candidate shares.
   const double ci = s.robot_cos(env, i), si = s.robot_sin(env, i);
-  const double norm = std::hypot(ci, si) > 0 ? std::hypot(ci, si) : 1.0;
+  const double norm = Norm(ci, si) > 0 ? Norm(ci, si) : 1.0;
   n.x = xi;
   n.y = yi;
   n.cos_t = ci / norm;
@@ -255,7 +259,7 @@ void Shield::Sense(const sim::BatchState& s, std::span<const int> targets, int e
   if (p != nullptr) {
     n.push_x = p->x - xi;
     n.push_y = p->y - yi;
-    n.push_len = std::max(1e-9, std::hypot(n.push_x, n.push_y));
+    n.push_len = std::max(1e-9, Norm(n.push_x, n.push_y));
     const double v2 = p->vx * p->vx + p->vy * p->vy;
     n.slide = mu_g > 0 ? v2 / (2 * mu_g) : 0.0;
   }
@@ -267,7 +271,7 @@ void Shield::Sense(const sim::BatchState& s, std::span<const int> targets, int e
     b.gap = d - ri - b.r;
     if (p != nullptr) {
       const double lx0 = b.x - p->x, ly0 = b.y - p->y;
-      const double dl = std::max(1e-9, std::hypot(lx0, ly0));
+      const double dl = std::max(1e-9, Norm(lx0, ly0));
       b.lux = lx0 / dl;
       b.luy = ly0 / dl;
       b.lgap = dl - p->r - b.r;
@@ -370,7 +374,7 @@ ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c, Turns& turns
     }
     // Impact: slow wherever the step may end in contact.
     if (gap - end_approach <= k.impact_band_m) {
-      const double rel = std::hypot(p.vx_end - B.vx, p.vy_end - B.vy);
+      const double rel = Norm(p.vx_end - B.vx, p.vy_end - B.vy);
       bound((k.max_impact_speed_mps - rel) * dt, ShieldCondition::kImpact);
     }
     // The pushed object against this body (not itself; not a robot that pushes it too).
@@ -393,7 +397,7 @@ ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c, Turns& turns
         const double closing = (nx * (p.vx_end - pushed->vx) + ny * (p.vy_end - pushed->vy)) / nl;
         const double ovx = pushed->vx + (closing > 0 ? closing * nx / nl : 0.0);
         const double ovy = pushed->vy + (closing > 0 ? closing * ny / nl : 0.0);
-        const double rel = std::hypot(ovx - B.vx, ovy - B.vy);
+        const double rel = Norm(ovx - B.vx, ovy - B.vy);
         bound((k.max_impact_speed_mps - rel) * dt, ShieldCondition::kPushedObject);
       }
     }
@@ -411,12 +415,12 @@ void Shield::FillCandidates(sim::Command want, std::vector<sim::Command>& out) c
 void Shield::RankCandidates(sim::Command want, std::span<const sim::Command> candidates,
                             std::vector<std::pair<double, int>>& out) const {
   const double vmax = model_->max_speed_mps, wmax = model_->max_yaw_rate_radps;
-  out.clear();
+  out.resize(candidates.size());
   for (std::size_t q = 0; q < candidates.size(); ++q) {
     const sim::Command& c = candidates[q];
     const double dv = (c.v_mps - want.v_mps) / vmax;
     const double dw = (c.omega_radps - want.omega_radps) / wmax;
-    out.push_back({dv * dv + dw * dw, static_cast<int>(q)});
+    out[q] = {dv * dv + dw * dw, static_cast<int>(q)};
   }
 }
 
