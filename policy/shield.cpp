@@ -212,6 +212,17 @@ void Shield::Sense(const sim::BatchState& s, std::span<const int> targets, int e
     sense({s.object_x(env, l), s.object_y(env, l), s.object_vx(env, l), s.object_vy(env, l),
            static_cast<double>(m.object_radius_m), false, l});
   }
+  // Whose motion another robot may change: every robot, and an object another sensed robot
+  // touches (before the bodies out of reach are dropped: the toucher may be one).
+  for (Body& b : n.bodies) {
+    b.shared = b.robot;
+    for (const Body& r : n.bodies) {
+      if (!b.shared && !b.robot && r.robot &&
+          Norm(b.x - r.x, b.y - r.y) - b.r - r.r <= config_.push_contact_m) {
+        b.shared = true;
+      }
+    }
+  }
   // Only what can bind a command matters (a speed-up, never a change of decision): a body whose
   // every condition holds whatever the command has a positive slack, and the decisions depend
   // on the slacks' signs and, in the fallback, on the smallest (negative) one. A step moves the
@@ -255,6 +266,8 @@ void Shield::Sense(const sim::BatchState& s, std::span<const int> targets, int e
   n.sin_t = si / norm;
   n.v = s.robot_vx(env, i) * ci + s.robot_vy(env, i) * si;
   n.omega = s.robot_omega(env, i);
+  n.vx = s.robot_vx(env, i);
+  n.vy = s.robot_vy(env, i);
   const Body* p = n.pushed >= 0 ? &n.bodies[static_cast<std::size_t>(n.pushed)] : nullptr;
   if (p != nullptr) {
     n.push_x = p->x - xi;
@@ -312,6 +325,13 @@ ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c, Turns& turns
   ShieldSlack worst;
   auto bound = [&worst](double slack, ShieldCondition c) {
     if (slack < worst.slack) worst = {slack, c};
+  };
+  // The impact condition's speed margin (m/s) of a mover that ends at (ex, ey) and moves at
+  // (x0, y0) now, against body B.
+  const double S = k.max_impact_speed_mps;
+  auto ImpactSlack = [S](double ex, double ey, double x0, double y0, const Body& B) {
+    if (!B.shared) return S - Norm(ex - B.vx, ey - B.vy);
+    return 0.5 * S - Norm(ex - 0.5 * (x0 + B.vx), ey - 0.5 * (y0 + B.vy));
   };
 
   // Walls (the map): x = +-H, y = +-H.
@@ -372,10 +392,12 @@ ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c, Turns& turns
       bound(PairSlack(0.5 * k.gamma * (gap - c_ab), approach, end_approach),
             B.robot ? ShieldCondition::kRobot : ShieldCondition::kObject);
     }
-    // Impact: slow wherever the step may end in contact.
+    // Impact: slow wherever the step may end in contact. With a body that another may move
+    // too, each side takes half: its end velocity within S / 2 of the pair's mean velocity
+    // now; the other side's condition is the same with the roles swapped, so the two end
+    // velocities differ by at most S (triangle inequality).
     if (gap - end_approach <= k.impact_band_m) {
-      const double rel = Norm(p.vx_end - B.vx, p.vy_end - B.vy);
-      bound((k.max_impact_speed_mps - rel) * dt, ShieldCondition::kImpact);
+      bound(ImpactSlack(p.vx_end, p.vy_end, n.vx, n.vy, B) * dt, ShieldCondition::kImpact);
     }
     // The pushed object against this body (not itself; not a robot that pushes it too).
     if (pushed != nullptr && static_cast<int>(b) != n.pushed) {
@@ -397,8 +419,8 @@ ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c, Turns& turns
         const double closing = (nx * (p.vx_end - pushed->vx) + ny * (p.vy_end - pushed->vy)) / nl;
         const double ovx = pushed->vx + (closing > 0 ? closing * nx / nl : 0.0);
         const double ovy = pushed->vy + (closing > 0 ? closing * ny / nl : 0.0);
-        const double rel = Norm(ovx - B.vx, ovy - B.vy);
-        bound((k.max_impact_speed_mps - rel) * dt, ShieldCondition::kPushedObject);
+        bound(ImpactSlack(ovx, ovy, pushed->vx, pushed->vy, B) * dt,
+              ShieldCondition::kPushedObject);
       }
     }
     if (worst.slack < floor) return worst;

@@ -154,6 +154,9 @@ class Shield {
     bool robot;
     int index;              // robot or object index
     bool released = false;  // an object touched since it was the target (ShieldMemory)
+    // Another body's motion may change it within the step: a robot, or an object that another
+    // sensed robot touches (within push_contact_m). Its impact condition is then split.
+    bool shared = false;
     // What every candidate command shares (Sense computes it once per robot and step): the unit
     // vector from the robot to the body and their gap; from the pushed object to the body,
     // and their gap (when the robot pushes one).
@@ -165,8 +168,9 @@ class Shield {
     std::vector<Body> bodies;  // sensed, the robot itself excluded
     int pushed = -1;           // index into bodies of the pushed object, or -1
     int target = -1;           // index into bodies of the target, or -1
-    // The robot's own state: position, unit heading, speed along it, yaw rate.
-    double x = 0, y = 0, cos_t = 1, sin_t = 0, v = 0, omega = 0;
+    // The robot's own state: position, unit heading, speed along it, yaw rate, and its
+    // velocity as the other robots sense it.
+    double x = 0, y = 0, cos_t = 1, sin_t = 0, v = 0, omega = 0, vx = 0, vy = 0;
     // The pushed object: the line of centres (unnormalized, and its length) and its slide.
     double push_x = 0, push_y = 0, push_len = 1, slide = 0;
     // Walls that no command can bring within reach (their conditions then hold with slack).

@@ -5,7 +5,8 @@
 // of these tests catches: a barrier term removed (robot, object,
 // wall, pushed object, impact), gamma's sign flipped, the pushed object's motion dropped, a
 // released object's exemption dropped or granted without the memory, the heading cache keyed
-// wrongly.
+// wrongly, the impact budget not split between two movers (or an object another robot touches
+// not counted as one).
 
 #include "policy/shield.h"
 
@@ -137,6 +138,23 @@ TEST(ShieldTest, ARobotTouchesItsTargetButSlowly) {
   }
   ASSERT_GT(bare, 0.2);  // the impact spec's bound, broken without the shield
   EXPECT_LE(shielded, ShieldConfig{}.max_impact_speed_mps + 0.02);
+}
+
+// Two robots touch one object: one pushes it, the other backs away along it. Each robot's
+// shield judged the other side as it is now (at rest), so each took the whole impact budget
+// and they slid past each other at twice it (the shipped policy on eval_3L2M1H_4R: 0.246 m/s);
+// with the budget split (each within half of it of the pair's mean velocity) they keep it.
+TEST(ShieldTest, TwoRobotsMovingOneObjectSplitTheImpactBudget) {
+  const model::Model m = MakeModel(2, 1, 0, 0, 100);
+  const double touch = m.robot_radius_m + m.object_radius_m + 0.0005;
+  const auto c = MakeConfig(m, {{0.0, -touch, 0}, {-touch, 0.0, 0}}, {{0.0, 0.0}},
+                            {WeightClass::kLight});
+  const std::vector<sim::Command> commands = {{-0.26f, 0.0f}, kForward};
+  const Outcome bare = Drive(m, c, commands, {0, 0}, 10, false, 0, 2);
+  ASSERT_GT(bare.max_impact, 0.3);
+  const Outcome shielded = Drive(m, c, commands, {0, 0}, 10, true, 0, 2);
+  EXPECT_LE(shielded.max_impact, ShieldConfig{}.max_impact_speed_mps + 0.02);
+  EXPECT_GT(shielded.max_impact, 0.05);  // they did move
 }
 
 TEST(ShieldTest, ARobotKeepsClearOfTheWalls) {
