@@ -12,7 +12,6 @@ namespace policy {
 namespace {
 
 constexpr int kSamples = detail::kShieldSamples;
-using Turn = detail::ShieldTurn;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// |(x, y)| for the arena's lengths and speeds (no overflow to guard against, unlike
@@ -20,56 +19,116 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 double Norm(double x, double y) { return std::sqrt(x * x + y * y); }
 
 /// The robot's predicted path over one control step: positions at kSamples + 1 times (the
-/// start included) and its end velocity, with speed and yaw rate ramping to the command at the
-/// motor's limits.
+/// start included) and its end velocity.
 struct Path {
   std::array<double, kSamples + 1> x, y;
   double vx_end = 0, vy_end = 0;
 };
 
-/// Starts from heading (cos_t, sin_t) and yaw rate w. The heading is turned by rotations: a
-/// sine and cosine of the sub-sample's turn w h only while w still ramps (then the turn
-/// repeats).
-Turn TurnOf(double cos_t, double sin_t, double w, float omega, double h, double yaw_accel) {
-  Turn t;
-  t.omega = omega;
-  double last_w = std::numeric_limits<double>::quiet_NaN();
-  double ch = 1, sh = 0, cq = 1, sq = 0;  // rotation by w h and by w h / 2
-  for (int k = 0; k < kSamples; ++k) {
-    w += std::clamp(static_cast<double>(omega) - w, -yaw_accel * h, yaw_accel * h);
-    if (w != last_w) {  // one sine and cosine: the half turn's, doubled for the whole
-      cq = std::cos(0.5 * w * h);
-      sq = std::sin(0.5 * w * h);
-      ch = cq * cq - sq * sq;
-      sh = 2 * sq * cq;
-      last_w = w;
+/// The drive as the simulator's motor model has it (sim/detail/solver.cpp, SolveRobot): each
+/// wheel's speed (v -+ b w) tracks the command's with an impulse of at most F_w h per
+/// sub-step; the two wheels share the robot's mass and yaw inertia (wheel impulses change the
+/// wheel speeds by K = [[a, c], [c, a]], a = 1/m + b^2/I, c = 1/m - b^2/I), so a turn that
+/// needs one wheel's whole force leaves less of it to brake with.
+struct Drive {
+  double a = 0, c = 0, limit = 0, half_track = 0, h = 0;  // limit: F_w h
+  int substeps = 1;
+};
+
+Drive DriveOf(const model::Model& m) {
+  const double kd = m.half_track_m * m.half_track_m / m.robot_yaw_inertia_kgm2;
+  const double h = m.control_dt_s / m.substeps;
+  return {m.robot_inv_mass + kd, m.robot_inv_mass - kd, m.wheel_force_max_n * h,
+          m.half_track_m, h, m.substeps};
+}
+
+/// The wheel impulses (jl, jr) in [-limit, limit]^2 that minimise 1/2 j.K j + j.e (e: the
+/// wheel speeds' errors): the unconstrained minimiser if it lies in the box, else the best of
+/// the four edges' clamped 1-D minimisers, as the simulator solves them.
+void WheelImpulses(const Drive& d, double el, double er, double& jl, double& jr) {
+  const double det = d.a * d.a - d.c * d.c;
+  jl = -(d.a * el - d.c * er) / det;
+  jr = -(d.a * er - d.c * el) / det;
+  const double L = d.limit;
+  if (std::abs(jl) <= L && std::abs(jr) <= L) return;
+  auto cost = [&](double l, double r) {
+    return 0.5 * (d.a * (l * l + r * r) + 2 * d.c * l * r) + l * el + r * er;
+  };
+  double best = kInf;
+  for (int side = 0; side < 2; ++side) {
+    for (const double bound : {-L, L}) {
+      double l = bound, r = bound;
+      if (side == 0) {
+        r = std::clamp(-(er + d.c * l) / d.a, -L, L);
+      } else {
+        l = std::clamp(-(el + d.c * r) / d.a, -L, L);
+      }
+      const double g = cost(l, r);
+      if (g < best) {
+        best = g;
+        jl = l;
+        jr = r;
+      }
     }
-    t.cm[k] = cos_t * cq - sin_t * sq;  // mid-sample
-    t.sm[k] = sin_t * cq + cos_t * sq;
+  }
+}
+
+/// cos and sin of a sub-step's turn (|x| <= max_yaw_rate h, a few hundredths of a radian):
+/// their Taylor series to x^4 and x^5, within 1e-10 of the functions there.
+void SmallTurn(double x, double& c, double& s) {
+  const double x2 = x * x;
+  c = 1 - x2 * (0.5 - x2 / 24);
+  s = x * (1 - x2 * (1.0 / 6 - x2 / 120));
+}
+
+/// The path from (x, y), heading (cos_t, sin_t), speed v and yaw rate w under command `cmd`,
+/// integrated as the simulator integrates it: per sub-step the wheels, then the position
+/// along the heading, then the heading. The path is straight within a sub-step; the samples
+/// (kSamples of them, evenly spaced in time) lie on it.
+Path Predict(double x, double y, double cos_t, double sin_t, double v, double w,
+             sim::Command cmd, const Drive& d) {
+  const double b = d.half_track, h = d.h;
+  double ul = v - b * w, ur = v + b * w;
+  const double tl = cmd.v_mps - b * cmd.omega_radps, tr = cmd.v_mps + b * cmd.omega_radps;
+  Path p;
+  p.x[0] = x;
+  p.y[0] = y;
+  int k = 1;  // the next sample
+  const double sample_dt = d.h * d.substeps / kSamples;
+  for (int j = 0; j < d.substeps; ++j) {
+    if (ul != tl || ur != tr) {  // still ramping
+      double jl = 0, jr = 0;
+      WheelImpulses(d, ul - tl, ur - tr, jl, jr);
+      if (std::abs(jl) < d.limit && std::abs(jr) < d.limit) {
+        ul = tl;
+        ur = tr;
+      } else {
+        ul += d.a * jl + d.c * jr;
+        ur += d.c * jl + d.a * jr;
+      }
+      v = 0.5 * (ul + ur);
+      w = (ur - ul) / (2 * b);
+    }
+    const double vx = v * cos_t, vy = v * sin_t, t0 = j * h;
+    for (; k <= kSamples && k * sample_dt <= (j + 1) * h + 1e-12; ++k) {
+      const double tau = k * sample_dt - t0;
+      p.x[k] = x + vx * tau;
+      p.y[k] = y + vy * tau;
+    }
+    x += vx * h;
+    y += vy * h;
+    double ch = 1, sh = 0;
+    SmallTurn(w * h, ch, sh);
     const double cn = cos_t * ch - sin_t * sh;
     sin_t = sin_t * ch + cos_t * sh;
     cos_t = cn;
   }
-  t.cos_end = cos_t;
-  t.sin_end = sin_t;
-  return t;
-}
-
-/// The path under speed command v_cmd along turn t, the speed ramping from v at the motor's
-/// limit.
-Path Predict(double x, double y, double v, float v_cmd, const Turn& t, double h, double accel) {
-  Path p;
-  p.x[0] = x;
-  p.y[0] = y;
-  for (int k = 1; k <= kSamples; ++k) {
-    v += std::clamp(static_cast<double>(v_cmd) - v, -accel * h, accel * h);
-    x += v * t.cm[k - 1] * h;
-    y += v * t.sm[k - 1] * h;
+  for (; k <= kSamples; ++k) {  // rounding left the last ones
     p.x[k] = x;
     p.y[k] = y;
   }
-  p.vx_end = v * t.cos_end;
-  p.vy_end = v * t.sin_end;
+  p.vx_end = v * cos_t;
+  p.vy_end = v * sin_t;
   return p;
 }
 
@@ -302,25 +361,13 @@ void Shield::Sense(const sim::BatchState& s, std::span<const int> targets, int e
   n.pushed_walls_far = p == nullptr || far(p->x, p->y, p->r, step + n.slide);
 }
 
-ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c, Turns& turns,
-                            double floor) const {
+ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c, double floor) const {
   const model::Model& m = *model_;
   const ShieldConfig& k = config_;
   const double dt = m.control_dt_s;
-  const double h = dt / kSamples;
-  const double accel = m.spec.robots.max_push_force_n / m.robot_mass_kg;
-  const double yaw_accel =
-      m.spec.robots.max_push_force_n * m.half_track_m / m.robot_yaw_inertia_kgm2;
+  const Drive drive = DriveOf(m);
   const double xi = n.x, yi = n.y;
-  const Turn* turn = nullptr;
-  for (const Turn& t : turns) {
-    if (t.omega == c.omega_radps) turn = &t;
-  }
-  if (turn == nullptr) {
-    turns.push_back(TurnOf(n.cos_t, n.sin_t, n.omega, c.omega_radps, h, yaw_accel));
-    turn = &turns.back();
-  }
-  const Path p = Predict(xi, yi, n.v, c.v_mps, *turn, h, accel);
+  const Path p = Predict(xi, yi, n.cos_t, n.sin_t, n.v, n.omega, c, drive);
   const double ri = m.robot_radius_m;
   ShieldSlack worst;
   auto bound = [&worst](double slack, ShieldCondition c) {
@@ -446,13 +493,13 @@ void Shield::RankCandidates(sim::Command want, std::span<const sim::Command> can
   }
 }
 
-sim::Command Shield::Fallback(const Neighbourhood& n, std::span<const sim::Command> order,
-                              Turns& turns) const {
+sim::Command Shield::Fallback(const Neighbourhood& n,
+                              std::span<const sim::Command> order) const {
   // Every slack in full, but only while it may beat the best so far.
   sim::Command fallback{};
   double fallback_slack = -kInf;
   for (const sim::Command& c : order) {
-    const double slack = SlackOf(n, c, turns, fallback_slack).slack;
+    const double slack = SlackOf(n, c, fallback_slack).slack;
     if (slack > fallback_slack) {  // ties: the closer one, seen first
       fallback_slack = slack;
       fallback = c;
@@ -465,6 +512,21 @@ std::vector<sim::Command> Shield::Candidates(sim::Command want) const {
   std::vector<sim::Command> candidates;
   FillCandidates(want, candidates);
   return candidates;
+}
+
+std::array<double, 2> Shield::PredictEnd(const sim::BatchState& s, int env, int i,
+                                         sim::Command command) const {
+  const model::Model& m = *model_;
+  if (env < 0 || env >= s.num_envs() || i < 0 || i >= m.num_robots) {
+    throw std::invalid_argument("Shield::PredictEnd: env " + std::to_string(env) + " or robot " +
+                                std::to_string(i) + " out of range");
+  }
+  const double ci = s.robot_cos(env, i), si = s.robot_sin(env, i);
+  const double norm = Norm(ci, si) > 0 ? Norm(ci, si) : 1.0;
+  const double v = s.robot_vx(env, i) * ci + s.robot_vy(env, i) * si;
+  const Path p = Predict(s.robot_x(env, i), s.robot_y(env, i), ci / norm, si / norm, v,
+                         s.robot_omega(env, i), command, DriveOf(m));
+  return {p.x[kSamples], p.y[kSamples]};
 }
 
 ShieldSlack Shield::Evaluate(const sim::BatchState& state, std::span<const int> targets, int env,
@@ -480,8 +542,7 @@ ShieldSlack Shield::Evaluate(const sim::BatchState& state, std::span<const int> 
   copy.Prepare(state.num_envs(), m.num_robots, m.num_objects);
   Neighbourhood n;
   Sense(state, targets, env, robot, copy, n);
-  Turns turns;
-  return SlackOf(n, command, turns);
+  return SlackOf(n, command);
 }
 
 void Shield::Filter(const sim::BatchState& state, std::span<const int> targets,
@@ -497,7 +558,6 @@ void Shield::Filter(const sim::BatchState& state, std::span<const int> targets,
   if (decisions != nullptr) decisions->assign(static_cast<std::size_t>(E) * N, ShieldDecision{});
   memory.Prepare(E, N, m.num_objects);
   Neighbourhood n;
-  Turns turns;
   std::vector<sim::Command> candidates;
   std::vector<sim::Command> ordered;
   std::vector<std::pair<double, int>> ranked;
@@ -512,16 +572,15 @@ void Shield::Filter(const sim::BatchState& state, std::span<const int> targets,
       d.chosen = d.sent = want;
       d.chosen_discrete = discrete;
       Sense(state, targets, env, i, memory, n);
-      turns.clear();
       memory.previous_target_[static_cast<std::size_t>(env) * N + i] =
           targets[static_cast<std::size_t>(env) * N + i];
-      const ShieldSlack own = SlackOf(n, want, turns);
+      const ShieldSlack own = SlackOf(n, want);
       if (own.slack < 0) {  // replace it
         d.condition = own.condition;
         // Closest first (ties: the list's order): the first feasible candidate is the answer.
         // Each is only asked whether it is feasible (SlackOf stops at its first broken
         // condition); only when none is does the fallback need them all, in order.
-        auto feasible_ = [&](sim::Command c) { return SlackOf(n, c, turns, 0.0).slack >= 0; };
+        auto feasible_ = [&](sim::Command c) { return SlackOf(n, c, 0.0).slack >= 0; };
         bool feasible = false;
         std::span<const sim::Command> order;
         if (discrete >= 0 && discrete < sim::kNumDiscreteActions) {
@@ -549,7 +608,7 @@ void Shield::Filter(const sim::BatchState& state, std::span<const int> targets,
           }
           order = ordered;
         }
-        if (!feasible) d.sent = Fallback(n, order, turns);
+        if (!feasible) d.sent = Fallback(n, order);
         d.action = feasible ? ShieldAction::kReplaced : ShieldAction::kFallback;
         actions.SetContinuous(env, i, d.sent.v_mps, d.sent.omega_radps);
       }

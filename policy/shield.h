@@ -88,14 +88,6 @@ struct ShieldSlack {
 
 namespace detail {
 inline constexpr int kShieldSamples = 8;  ///< sub-samples of the predicted path per control step
-/// The heading over one control step under a yaw-rate command: at each sub-sample's middle
-/// (cm, sm) and at the step's end. It depends on the command's yaw rate only, so the
-/// candidates that share one share it.
-struct ShieldTurn {
-  float omega = 0;  ///< the command's yaw rate
-  std::array<double, kShieldSamples> cm{}, sm{};
-  double cos_end = 1, sin_end = 0;
-};
 }  // namespace detail
 
 /// What each robot remembers between control steps, for the shield: its previous target and
@@ -146,6 +138,11 @@ class Shield {
   ShieldSlack Evaluate(const sim::BatchState& state, std::span<const int> targets, int env,
                        int robot, const ShieldMemory& memory, sim::Command command) const;
 
+  /// Where robot `robot` of environment `env` ends the control step under `command` (taken as
+  /// it is), by the shield's prediction: (x, y). What the tests hold against the simulator.
+  std::array<double, 2> PredictEnd(const sim::BatchState& state, int env, int robot,
+                                   sim::Command command) const;
+
   const ShieldConfig& config() const { return config_; }
 
  private:
@@ -176,9 +173,6 @@ class Shield {
     // Walls that no command can bring within reach (their conditions then hold with slack).
     bool walls_far = false, pushed_walls_far = false;
   };
-  /// The headings under the yaw rates tried so far for one robot and step: SlackOf's cache,
-  /// which the caller clears when the robot or the step changes.
-  using Turns = std::vector<detail::ShieldTurn>;
   /// Candidates' list, into `out` (its storage reused).
   void FillCandidates(sim::Command want, std::vector<sim::Command>& out) const;
   /// Each candidate's distance to `want` (as Filter ranks them), into `out`: (cost, index).
@@ -186,18 +180,16 @@ class Shield {
                       std::vector<std::pair<double, int>>& out) const;
   /// The least violating command of `order` (closest first; ties: the earlier): the fallback
   /// when none is feasible.
-  sim::Command Fallback(const Neighbourhood& n, std::span<const sim::Command> order,
-                        Turns& turns) const;
+  sim::Command Fallback(const Neighbourhood& n, std::span<const sim::Command> order) const;
   /// Also updates the robot's held objects in `memory` (not its previous target: Filter does).
   void Sense(const sim::BatchState& state, std::span<const int> targets, int env, int robot,
              ShieldMemory& memory, Neighbourhood& n) const;
   /// The smallest condition slack (m; the impact condition's speed margin times the control
-  /// period) of the limited command for the robot of `n`: >= 0 iff it is feasible. `turns`:
-  /// the headings of `n`'s robot under yaw rates already tried (read, and extended). It may
+  /// period) of the limited command for the robot of `n`: >= 0 iff it is feasible. It may
   /// stop as soon as the smallest slack so far is below `floor`, returning that partial one
   /// (below `floor` too, and no smaller than the true one): the search that only asks "is it
   /// feasible?" passes 0 and spares the remaining conditions of an infeasible command.
-  ShieldSlack SlackOf(const Neighbourhood& n, sim::Command limited, Turns& turns,
+  ShieldSlack SlackOf(const Neighbourhood& n, sim::Command limited,
                       double floor = -std::numeric_limits<double>::infinity()) const;
 
   const model::Model* model_;

@@ -140,6 +140,47 @@ TEST(ShieldTest, ARobotTouchesItsTargetButSlowly) {
   EXPECT_LE(shielded, ShieldConfig{}.max_impact_speed_mps + 0.02);
 }
 
+// The shield predicts the path with the simulator's motor model: each wheel's force is
+// limited, so a command that changes both speed and yaw rate brakes more slowly than either
+// alone would (the shipped policy, re-allocated next to an object, backed 3 mm further into
+// it than an independent speed and yaw ramp predicted), and it integrates as the simulator
+// does (per sub-step: wheels, position, heading). From speeds and yaw rates the robot reaches,
+// to each discrete command: the end of the step as predicted and as simulated. Seeded faults
+// it catches: the wheels' coupling dropped, the wheel force unlimited, the position moved
+// along the turned heading.
+TEST(ShieldTest, ThePredictedPathEndsWhereTheSimulatorsRobotDoes) {
+  const model::Model m = MakeModel(1, 0, 0, 1, 100);
+  const Shield shield(m, {});
+  double worst = 0, worst_both = 0;
+  int both = 0;
+  for (const sim::Command start : std::vector<sim::Command>{
+           {0.26f, 0.0f}, {-0.13f, 0.908f}, {0.13f, -0.908f}, {0.0f, 1.8f}, {0.0f, 0.0f}}) {
+    for (int a = 0; a < sim::kNumDiscreteActions; ++a) {
+      sim::BatchState s(m, {.num_envs = 1, .seed = 1});
+      sim::SetConfiguration(m, s, 0, MakeConfig(m, {{0.0, 0.0, 0.3}}, {kFar}, {WeightClass::kHeavy}));
+      sim::Actions actions(s);
+      for (int t = 0; t < 5; ++t) {  // reach the start's speed and yaw rate
+        actions.SetContinuous(0, 0, start.v_mps, start.omega_radps);
+        sim::Step(m, s, actions, nullptr, {.auto_reset = false});
+      }
+      const sim::Command c = sim::ApplyLimits(m, sim::DiscreteCommand(m, a));
+      const auto [px, py] = shield.PredictEnd(s, 0, 0, c);
+      actions.SetDiscrete(0, 0, a);
+      sim::Step(m, s, actions, nullptr, {.auto_reset = false});
+      const double err = std::hypot(px - s.robot_x(0, 0), py - s.robot_y(0, 0));
+      worst = std::max(worst, err);
+      if (std::abs(c.v_mps - start.v_mps) > 0.1 && std::abs(c.omega_radps - start.omega_radps) > 1) {
+        worst_both = std::max(worst_both, err);
+        ++both;
+      }
+    }
+  }
+  EXPECT_GT(both, 5);
+  // The same integration in double precision against the simulator's float: within 0.01 mm.
+  EXPECT_LT(worst_both, 1e-5) << "of " << both << " commands changing both";
+  EXPECT_LT(worst, 1e-5);
+}
+
 // Two robots touch one object: one pushes it, the other backs away along it. Each robot's
 // shield judged the other side as it is now (at rest), so each took the whole impact budget
 // and they slid past each other at twice it (the shipped policy on eval_3L2M1H_4R: 0.246 m/s);
