@@ -377,8 +377,9 @@ ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c, double floor
   // (x0, y0) now, against body B.
   const double S = k.max_impact_speed_mps;
   auto ImpactSlack = [S](double ex, double ey, double x0, double y0, const Body& B) {
-    if (!B.shared) return S - Norm(ex - B.vx, ey - B.vy);
-    return 0.5 * S - Norm(ex - 0.5 * (x0 + B.vx), ey - 0.5 * (y0 + B.vy));
+    const double alone = S - Norm(ex - B.vx, ey - B.vy);
+    if (!B.shared) return alone;
+    return std::min(alone, 0.5 * S - Norm(ex - 0.5 * (x0 + B.vx), ey - 0.5 * (y0 + B.vy)));
   };
 
   // Walls (the map): x = +-H, y = +-H.
@@ -439,10 +440,12 @@ ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c, double floor
       bound(PairSlack(0.5 * k.gamma * (gap - c_ab), approach, end_approach),
             B.robot ? ShieldCondition::kRobot : ShieldCondition::kObject);
     }
-    // Impact: slow wherever the step may end in contact. With a body that another may move
-    // too, each side takes half: its end velocity within S / 2 of the pair's mean velocity
-    // now; the other side's condition is the same with the roles swapped, so the two end
-    // velocities differ by at most S (triangle inequality).
+    // Impact: slow wherever the step may end in contact: the end velocity within S of B's
+    // velocity now. With a body that another may move too, each side also takes half: its
+    // end velocity within S / 2 of the pair's mean velocity now; the other side's condition
+    // is the same with the roles swapped, so the two end velocities differ by at most S
+    // (triangle inequality), and by at most S plus B's change if B's side cannot keep its
+    // half (a pushed object whose pusher falls back).
     if (gap - end_approach <= k.impact_band_m) {
       bound(ImpactSlack(p.vx_end, p.vy_end, n.vx, n.vy, B) * dt, ShieldCondition::kImpact);
     }

@@ -18,8 +18,9 @@
 // distance it can slide on its current speed, |v|^2 / (2 mu g)).
 //
 // Condition. Each control step robot i predicts, for a candidate command, its own path over the
-// step (its speed and yaw rate ramp from their current values to the command at the motor's
-// limits: F / m and F (track / 2) / I) and takes its share of every pair it is part of: the
+// step as the simulator integrates it (per physics sub-step: the two wheels' speeds track the
+// command's with an impulse of at most F_w h each, coupled through the robot's mass and yaw
+// inertia; then the position along the heading; then the heading) and takes its share of every pair it is part of: the
 // largest approach of its body (or its pushed object) towards B at any of the step's
 // sub-samples, a_A, must satisfy
 //   a_A <= (gamma / 2) h     if B can move (a robot or an object: B's robot takes the other half)
@@ -30,8 +31,13 @@
 // is proved with Z3 (analysis/proofs) and the invariant is checked by runtime monitor S1.
 // Impact: for every body within impact_band_m after the step (its own target included), the
 // robot's end-of-step velocity relative to B's current velocity must be at most
-// max_impact_speed_mps; so must the pushed object's (its velocity along the line of centres
-// becoming the robot's) relative to every body it may touch, a co-pusher included.
+// S = max_impact_speed_mps; so must the pushed object's (its velocity along the line of
+// centres becoming the robot's) relative to every body it may touch, a co-pusher included.
+// When another robot may change B's velocity too (B is a robot, or an object another sensed
+// robot touches), the budget is also split: the end velocity within S / 2 of the pair's mean
+// velocity now. B's side asks the same with the roles swapped, so by the triangle inequality
+// the two end velocities differ by at most S; if B's side cannot keep its half (a pusher in a
+// fallback), the first condition still bounds them by S plus B's change.
 //
 // Decentralized: robot i uses only its own state and command, its own target (from its team),
 // the bodies whose gap to it is within sensing_radius_m (their positions and velocities: what

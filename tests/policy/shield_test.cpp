@@ -198,6 +198,26 @@ TEST(ShieldTest, TwoRobotsMovingOneObjectSplitTheImpactBudget) {
   EXPECT_GT(shielded.max_impact, 0.05);  // they did move
 }
 
+// A robot drives fast at an object that its partner pushes slowly across its path. The
+// split budget alone would let it keep half its own speed (the pair's mean velocity includes
+// it) while the pusher, unable to change the object's velocity that much, falls back: the
+// shipped policy met the object at 0.21 m/s on eval_3L1M1H_3R. The full budget against the
+// object's velocity now holds as well (seeded fault: the split alone, caught).
+TEST(ShieldTest, ARobotMeetsAnObjectItsPartnerPushesSlowly) {
+  const model::Model m = MakeModel(2, 1, 0, 0, 100);
+  const double touch = m.robot_radius_m + m.object_radius_m + 0.0005;
+  double bare = 0, shielded = 0;
+  for (int k = 0; k < 10; ++k) {
+    const auto c = MakeConfig(m, {{0.03, touch + 0.03 + 0.006 * k, -M_PI / 2}, {-touch, 0.0, 0}},
+                              {{0.0, 0.0}}, {WeightClass::kLight});
+    const std::vector<sim::Command> commands = {kForward, {0.13f, 0.0f}};
+    bare = std::max(bare, Drive(m, c, commands, {0, 0}, 12, false, 0, 2).max_impact);
+    shielded = std::max(shielded, Drive(m, c, commands, {0, 0}, 12, true, 0, 2).max_impact);
+  }
+  ASSERT_GT(bare, 0.25);
+  EXPECT_LE(shielded, ShieldConfig{}.max_impact_speed_mps + 0.02);
+}
+
 TEST(ShieldTest, ARobotKeepsClearOfTheWalls) {
   const model::Model m = MakeModel(1, 0, 0, 1, 100);
   const double H = m.arena_half_extent_m;
