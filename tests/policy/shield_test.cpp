@@ -176,6 +176,10 @@ TEST(ShieldTest, ThePredictedPathEndsWhereTheSimulatorsRobotDoes) {
     }
   }
   EXPECT_GT(both, 5);
+  sim::BatchState one(m, {.num_envs = 1, .seed = 1});
+  EXPECT_THAT([&] { shield.PredictEnd(one, 1, 0, kStop); },
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("env 1")));
+  EXPECT_THROW(shield.PredictEnd(one, 0, 1, kStop), std::invalid_argument);
   // The same integration in double precision against the simulator's float: within 0.01 mm.
   EXPECT_LT(worst_both, 1e-5) << "of " << both << " commands changing both";
   EXPECT_LT(worst, 1e-5);
