@@ -105,7 +105,7 @@ std::optional<int> CheckMemory(const policy::TrainConfig& c, const model::Model&
 std::optional<int> MakeNewConfig(const TrainArgs& a, policy::TrainConfig* c) {
   if (!a.config_file.empty()) {
     try {
-      *c = policy::TrainConfigFromJson(policy::ReadTextFile(a.config_file), a.config_file);
+      *c = policy::ReadTrainConfigJson(policy::ReadTextFile(a.config_file), a.config_file);
     } catch (const std::exception& e) {
       return BadInput(std::string("--config: ") + e.what());
     }

@@ -432,7 +432,7 @@ std::string TrainConfigToJson(const TrainConfig& c) {
   return WriteFields(Fields(copy)).dump(2) + "\n";
 }
 
-TrainConfig TrainConfigFromJson(std::string_view text, std::string_view source) {
+TrainConfig ReadTrainConfigJson(std::string_view text, std::string_view source) {
   const std::string src(source);
   json j;
   try {
@@ -447,10 +447,15 @@ TrainConfig TrainConfigFromJson(std::string_view text, std::string_view source) 
   Reader r(j, src, "");
   ReadFields(r, Fields(c), src);
   r.Finish();
+  return c;
+}
+
+TrainConfig TrainConfigFromJson(std::string_view text, std::string_view source) {
+  TrainConfig c = ReadTrainConfigJson(text, source);
   try {
     ValidateTrainConfig(c);
   } catch (const std::invalid_argument& e) {
-    Fail(src + ": " + e.what());
+    Fail(std::string(source) + ": " + e.what());
   }
   return c;
 }

@@ -142,5 +142,9 @@ void ValidateTrainConfig(const TrainConfig& config);
 ///   "cfg.json: epochs = 0: must be >= 1".
 std::string TrainConfigToJson(const TrainConfig& config);
 TrainConfig TrainConfigFromJson(std::string_view text, std::string_view source);
+/// FromJson without ValidateTrainConfig: the file's keys, names and types are checked, its
+/// values are not (a config file that command-line flags complete, e.g. `train --config`
+/// with shield_penalty and `--shield`; the caller validates the whole).
+TrainConfig ReadTrainConfigJson(std::string_view text, std::string_view source);
 
 }  // namespace policy

@@ -304,6 +304,31 @@ TEST(TrainCliTest, ShieldFlagReachesTheSavedConfig) {
   EXPECT_FALSE(policy::TrainConfigFromJson(Read(plain + "/train_config.json"), "train_config.json").shield);
 }
 
+// A config file may set shield_penalty and leave shield to the --shield flag: the flags
+// complete the file before the whole is validated (it was once refused as "shield_penalty
+// without shield"). Without the flag the same file is still refused, naming the field.
+TEST(TrainCliTest, ShieldPenaltyInTheConfigFileWithTheShieldFlag) {
+  const TinySetup t = MakeTiny("penalty");
+  policy::TrainConfig c = policy::TrainConfigFromJson(Read(t.config), t.config);
+  c.shield_penalty = 0.1;
+  const std::string config = t.dir + "/penalty.json";
+  std::ofstream(config) << policy::TrainConfigToJson(c);
+  const std::string run = "train -q --scenario " + t.scenario + " --config " + config +
+                          " --envs 4 --env-steps 80 --out ";
+  const Result r = RunTihdp(run + t.dir + "/run --shield");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const policy::TrainConfig saved =
+      policy::TrainConfigFromJson(Read(t.dir + "/run/train_config.json"), "train_config.json");
+  EXPECT_TRUE(saved.shield);
+  EXPECT_DOUBLE_EQ(saved.shield_penalty, 0.1);
+
+  const Result plain = RunTihdp(run + t.dir + "/plain");
+  EXPECT_EQ(plain.exit_code, 2) << plain.output;
+  EXPECT_THAT(plain.output, HasSubstr(config));
+  EXPECT_THAT(plain.output, HasSubstr("shield_penalty = 0.1"));
+  EXPECT_FALSE(fs::exists(t.dir + "/plain"));
+}
+
 // best_policy.pt is the policy that ran the best iteration's episodes: policy.pt before that
 // iteration's update (it once was the policy after it).
 TEST(TrainCliTest, BestPolicyIsThePolicyThatRanTheBestIteration) {

@@ -165,6 +165,17 @@ TEST(TrainConfigJsonTest, MissingKeysKeepDefaults) {
   ExpectSameConfig(c, want);
 }
 
+// ReadTrainConfigJson checks keys and types but leaves the values to the caller (flags may
+// complete them); FromJson validates the result.
+TEST(TrainConfigJsonTest, ReadLeavesValidationToTheCaller) {
+  const std::string text = R"({"shield_penalty": 0.1})";
+  EXPECT_DOUBLE_EQ(ReadTrainConfigJson(text, "cfg.json").shield_penalty, 0.1);
+  EXPECT_THAT(ParseMessage(text), HasSubstr("cfg.json: shield_penalty = 0.1"));
+  EXPECT_THROW(ReadTrainConfigJson(R"({"shield_penalty": "high"})", "cfg.json"),
+               std::invalid_argument);
+  EXPECT_THROW(ReadTrainConfigJson(R"({"lrr": 1})", "cfg.json"), std::invalid_argument);
+}
+
 TEST(TrainConfigJsonTest, UnknownKeysNameSourceAndPath) {
   EXPECT_EQ(ParseMessage(R"({"obs": {"k_objectz": 3}})"),
             "cfg.json: unknown key \"obs.k_objectz\"");
