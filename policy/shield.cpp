@@ -25,15 +25,7 @@ struct Path {
   double vx_end = 0, vy_end = 0;
 };
 
-/// The drive as the simulator's motor model has it (sim/detail/solver.cpp, SolveRobot): each
-/// wheel's speed (v -+ b w) tracks the command's with an impulse of at most F_w h per
-/// sub-step; the two wheels share the robot's mass and yaw inertia (wheel impulses change the
-/// wheel speeds by K = [[a, c], [c, a]], a = 1/m + b^2/I, c = 1/m - b^2/I), so a turn that
-/// needs one wheel's whole force leaves less of it to brake with.
-struct Drive {
-  double a = 0, c = 0, limit = 0, half_track = 0, h = 0;  // limit: F_w h
-  int substeps = 1;
-};
+using Drive = detail::ShieldDrive;
 
 Drive DriveOf(const model::Model& m) {
   const double kd = m.half_track_m * m.half_track_m / m.robot_yaw_inertia_kgm2;
@@ -178,8 +170,14 @@ std::string DescribeShield(const ShieldConfig& c) {
   return s.str();
 }
 
+double ShieldDistance(const model::Model& model, sim::Command a, sim::Command b) {
+  const double dv = (b.v_mps - a.v_mps) / model.max_speed_mps;
+  const double dw = (b.omega_radps - a.omega_radps) / model.max_yaw_rate_radps;
+  return dv * dv + dw * dw;
+}
+
 Shield::Shield(const model::Model& model, ShieldConfig config)
-    : model_(&model), config_(config) {
+    : model_(&model), config_(config), drive_(DriveOf(model)) {
   ValidateShieldConfig(config_);
   const double vmax = model.max_speed_mps, wmax = model.max_yaw_rate_radps;
   for (int iv = -8; iv <= 8; ++iv) {
@@ -365,9 +363,8 @@ ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c, double floor
   const model::Model& m = *model_;
   const ShieldConfig& k = config_;
   const double dt = m.control_dt_s;
-  const Drive drive = DriveOf(m);
   const double xi = n.x, yi = n.y;
-  const Path p = Predict(xi, yi, n.cos_t, n.sin_t, n.v, n.omega, c, drive);
+  const Path p = Predict(xi, yi, n.cos_t, n.sin_t, n.v, n.omega, c, drive_);
   const double ri = m.robot_radius_m;
   ShieldSlack worst;
   auto bound = [&worst](double slack, ShieldCondition c) {
@@ -486,13 +483,9 @@ void Shield::FillCandidates(sim::Command want, std::vector<sim::Command>& out) c
 
 void Shield::RankCandidates(sim::Command want, std::span<const sim::Command> candidates,
                             std::vector<std::pair<double, int>>& out) const {
-  const double vmax = model_->max_speed_mps, wmax = model_->max_yaw_rate_radps;
   out.resize(candidates.size());
   for (std::size_t q = 0; q < candidates.size(); ++q) {
-    const sim::Command& c = candidates[q];
-    const double dv = (c.v_mps - want.v_mps) / vmax;
-    const double dw = (c.omega_radps - want.omega_radps) / wmax;
-    out[q] = {dv * dv + dw * dw, static_cast<int>(q)};
+    out[q] = {ShieldDistance(*model_, want, candidates[q]), static_cast<int>(q)};
   }
 }
 
@@ -528,7 +521,7 @@ std::array<double, 2> Shield::PredictEnd(const sim::BatchState& s, int env, int 
   const double norm = Norm(ci, si) > 0 ? Norm(ci, si) : 1.0;
   const double v = s.robot_vx(env, i) * ci + s.robot_vy(env, i) * si;
   const Path p = Predict(s.robot_x(env, i), s.robot_y(env, i), ci / norm, si / norm, v,
-                         s.robot_omega(env, i), command, DriveOf(m));
+                         s.robot_omega(env, i), command, drive_);
   return {p.x[kSamples], p.y[kSamples]};
 }
 

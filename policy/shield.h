@@ -92,8 +92,23 @@ struct ShieldSlack {
   ShieldCondition condition = ShieldCondition::kNone;
 };
 
+/// The distance between two commands by which the shield picks its replacement (the
+/// closest feasible candidate) and training prices an intervention (TrainConfig::
+/// shield_penalty): (dv / v_max)^2 + (dw / w_max)^2, the model's speed and yaw-rate limits.
+double ShieldDistance(const model::Model& model, sim::Command a, sim::Command b);
+
 namespace detail {
 inline constexpr int kShieldSamples = 8;  ///< sub-samples of the predicted path per control step
+
+/// The drive as the simulator's motor model has it (sim/detail/solver.cpp, SolveRobot): each
+/// wheel's speed (v -+ b w) tracks the command's with an impulse of at most F_w h per
+/// sub-step; the two wheels share the robot's mass and yaw inertia (wheel impulses change the
+/// wheel speeds by K = [[a, c], [c, a]], a = 1/m + b^2/I, c = 1/m - b^2/I), so a turn that
+/// needs one wheel's whole force leaves less of it to brake with.
+struct ShieldDrive {
+  double a = 0, c = 0, limit = 0, half_track = 0, h = 0;  // limit: F_w h
+  int substeps = 1;
+};
 }  // namespace detail
 
 /// What each robot remembers between control steps, for the shield: its previous target and
@@ -200,6 +215,7 @@ class Shield {
 
   const model::Model* model_;
   ShieldConfig config_;
+  detail::ShieldDrive drive_;  // the model's, built once
   std::vector<sim::Command> grid_;  // the 17 x 5 candidates, limited as the simulator limits them
   /// For each discrete action's command (limited): its candidates, closest first (ties: the
   /// list's order), so that a discrete team's replacements need no ranking.

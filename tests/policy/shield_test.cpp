@@ -471,6 +471,19 @@ TEST(ShieldTest, FiltersDecisionIsTheBestCandidateJudgedAfresh) {
   EXPECT_GT(wide.fallback, 100) << wide.replaced << " replaced, of " << wide.checked;
 }
 
+// The one distance the shield ranks its candidates by and training prices an intervention by:
+// normalized by the model's limits, symmetric, 0 for equal commands.
+TEST(ShieldTest, DistanceIsNormalizedByTheModelsLimits) {
+  const model::Model m = MakeModel(1, 0, 0, 1, 100);
+  const float vmax = static_cast<float>(m.max_speed_mps);
+  const float wmax = static_cast<float>(m.max_yaw_rate_radps);
+  EXPECT_DOUBLE_EQ(ShieldDistance(m, kForward, kForward), 0.0);
+  EXPECT_NEAR(ShieldDistance(m, {vmax, 0}, {-vmax, 0}), 4.0, 1e-6);
+  EXPECT_NEAR(ShieldDistance(m, {0, 0}, {0.5f * vmax, wmax}), 0.25 + 1.0, 1e-6);
+  EXPECT_DOUBLE_EQ(ShieldDistance(m, {0.1f, 0.3f}, {0.2f, -0.4f}),
+                   ShieldDistance(m, {0.2f, -0.4f}, {0.1f, 0.3f}));
+}
+
 TEST(ShieldTest, RejectsABadConfigurationNamingTheField) {
   ShieldConfig c;
   c.gamma = 0;

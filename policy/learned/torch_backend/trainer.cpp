@@ -330,9 +330,8 @@ struct TrainerState {
           r_lo[e * N + i] = LowerStepReward(state, cfg.obs, e, i, target, delivered);
           if (shield && cfg.shield_penalty > 0) {
             const ShieldDecision& d = shield_decisions[static_cast<std::size_t>(e) * N + i];
-            const double dv = (d.sent.v_mps - d.chosen.v_mps) / model.max_speed_mps;
-            const double dw = (d.sent.omega_radps - d.chosen.omega_radps) / model.max_yaw_rate_radps;
-            r_lo[e * N + i] -= static_cast<float>(cfg.shield_penalty * (dv * dv + dw * dw));
+            r_lo[e * N + i] -= static_cast<float>(cfg.shield_penalty *
+                                                  ShieldDistance(model, d.chosen, d.sent));
           }
         }
       }
