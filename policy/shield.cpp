@@ -13,10 +13,22 @@ namespace {
 
 constexpr int kSamples = detail::kShieldSamples;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+/// How far a robot's path may approach a released object (ShieldMemory) within a step: none
+/// but rounding (a turn in place leaves its centre where it is).
+constexpr double kReleasedCreepM = 1e-6;
 
 /// |(x, y)| for the arena's lengths and speeds (no overflow to guard against, unlike
 /// std::hypot, which costs several times as much).
 double Norm(double x, double y) { return std::sqrt(x * x + y * y); }
+
+/// How far body B, if it is an object, comes towards a point in direction -(ux, uy) from it
+/// within a step of dt at its velocity now (an object another robot pushes, or one that
+/// slides): the impact band is judged on the gap that both motions leave. A robot's own
+/// shield takes its side (and the robot clearance keeps robots out of the band).
+template <class B>
+double ObjectApproach(const B& b, double ux, double uy, double dt) {
+  return b.robot ? 0.0 : std::max(0.0, -(ux * b.vx + uy * b.vy)) * dt;
+}
 
 /// The robot's predicted path over one control step: positions at kSamples + 1 times (the
 /// start included) and its end velocity.
@@ -293,6 +305,21 @@ void Shield::Sense(const sim::BatchState& s, std::span<const int> targets, int e
   const double c_max = std::max({config_.clearance_robot_m, config_.clearance_object_m});
   const double reach =
       1.5 * std::max(c_max + 2 * reach_step / config_.gamma, config_.impact_band_m + reach_step);
+  // A released object may be pushed on only while nothing could come within its clearance by
+  // it (gap >= c + 2 A / gamma for every other sensed body, as for the pushed object's
+  // conditions below, and the walls out of reach): it is nobody's pushed object, so no
+  // condition guards what it hits.
+  for (Body& b : n.bodies) {
+    if (!b.released) continue;
+    const double need = 2 * reach_step / config_.gamma;
+    const double H = m.arena_half_extent_m;
+    b.push_ok = H - std::max(std::abs(b.x), std::abs(b.y)) - b.r - config_.clearance_wall_m > need;
+    for (const Body& o : n.bodies) {
+      if (!b.push_ok) break;
+      if (&o == &b) continue;
+      b.push_ok = Norm(o.x - b.x, o.y - b.y) - o.r - b.r - config_.clearance_object_m > need;
+    }
+  }
   const Body* pushed = n.pushed >= 0 ? &n.bodies[static_cast<std::size_t>(n.pushed)] : nullptr;
   const Body pushed_copy = pushed != nullptr ? *pushed : Body{};
   std::size_t keep = 0;
@@ -301,9 +328,11 @@ void Shield::Sense(const sim::BatchState& s, std::span<const int> targets, int e
     const Body& b = n.bodies[k];
     const bool special =
         static_cast<int>(k) == n.target || static_cast<int>(k) == n.pushed || b.released;
-    bool near = b.d - ri - b.r <= reach;
+    // An object's own motion brings it into the impact band too (ObjectApproach).
+    const double b_reach = reach + (b.robot ? 0.0 : Norm(b.vx, b.vy) * m.control_dt_s);
+    bool near = b.d - ri - b.r <= b_reach;
     if (!near && pushed != nullptr) {
-      near = Norm(b.x - pushed_copy.x, b.y - pushed_copy.y) - pushed_copy.r - b.r <= reach;
+      near = Norm(b.x - pushed_copy.x, b.y - pushed_copy.y) - pushed_copy.r - b.r <= b_reach;
     }
     if (!near && !special) continue;
     if (static_cast<int>(k) == n.target) kept_target = static_cast<int>(keep);
@@ -436,6 +465,10 @@ ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c, double floor
       const double c_ab = B.robot ? k.clearance_robot_m : k.clearance_object_m;
       bound(PairSlack(0.5 * k.gamma * (gap - c_ab), approach, end_approach),
             B.robot ? ShieldCondition::kRobot : ShieldCondition::kObject);
+    } else if (!is_target && !B.push_ok) {
+      // A released object near other bodies: the robot may turn away or leave, not push it
+      // on (a robot drove one into another robot: non_target_contact on eval_3L2M1H_4R).
+      bound(PairSlack(kReleasedCreepM, approach, end_approach), ShieldCondition::kObject);
     }
     // Impact: slow wherever the step may end in contact: the end velocity within S of B's
     // velocity now. With a body that another may move too, each side also takes half: its
@@ -443,8 +476,26 @@ ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c, double floor
     // is the same with the roles swapped, so the two end velocities differ by at most S
     // (triangle inequality), and by at most S plus B's change if B's side cannot keep its
     // half (a pushed object whose pusher falls back).
-    if (gap - end_approach <= k.impact_band_m) {
-      bound(ImpactSlack(p.vx_end, p.vy_end, n.vx, n.vy, B) * dt, ShieldCondition::kImpact);
+    // A robot already touching the object it pushes (within release_gap_m) does not strike
+    // it by pushing harder: the contact keeps their closing speed along the line of centres
+    // at 0 (the object takes the robot's speed there, or stops the robot if it cannot move),
+    // so that component of the robot's velocities (now and at the end) does not count; what
+    // they slide past each other, and a retreat, still do. Arriving at it is an impact.
+    if (gap - end_approach - ObjectApproach(B, ux, uy, dt) <= k.impact_band_m) {
+      double ex = p.vx_end, ey = p.vy_end, x0 = n.vx, y0 = n.vy;
+      if (static_cast<int>(b) == n.pushed && gap <= k.release_gap_m) {
+        const double nx = n.push_x / n.push_len, ny = n.push_y / n.push_len;
+        auto pushing = [&](double& vx, double& vy) {
+          const double closing = nx * (vx - B.vx) + ny * (vy - B.vy);
+          if (closing > 0) {
+            vx -= closing * nx;
+            vy -= closing * ny;
+          }
+        };
+        pushing(ex, ey);
+        pushing(x0, y0);
+      }
+      bound(ImpactSlack(ex, ey, x0, y0, B) * dt, ShieldCondition::kImpact);
     }
     // The pushed object against this body (not itself; not a robot that pushes it too).
     if (pushed != nullptr && static_cast<int>(b) != n.pushed) {
@@ -461,7 +512,7 @@ ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c, double floor
       // falsifier found a robot driven into its partner's object at 0.26 m/s): the object takes
       // the robot's velocity along the line of centres when the robot drives into it.
       const double le = lux * push_dx[kSamples] + luy * push_dy[kSamples];
-      if (lgap - le - slide <= k.impact_band_m) {
+      if (lgap - le - slide - ObjectApproach(B, lux, luy, dt) <= k.impact_band_m) {
         const double nx = n.push_x, ny = n.push_y, nl = n.push_len;
         const double closing = (nx * (p.vx_end - pushed->vx) + ny * (p.vy_end - pushed->vy)) / nl;
         const double ovx = pushed->vx + (closing > 0 ? closing * nx / nl : 0.0);

@@ -12,7 +12,10 @@
 //   pushed object - other bodies  c = clearance_object_m (walls: clearance_wall_m)
 // An object the robot has touched since it was its target (a push that ends: ShieldMemory) is
 // "released": exempt from its clearance barrier until they are release_gap_m apart (1 mm), as
-// the audit, the signals and monitor S1 exempt it; its impact condition still holds.
+// the audit, the signals and monitor S1 exempt it; its impact condition still holds, and the
+// robot may turn away or leave but not push it on (its path must not approach it) while
+// another body or a wall is within the reach of a push (gap c + 2 A / gamma, A the step's
+// reach): a released object is nobody's pushed object, so no condition guards what it hits.
 // A robot "pushes" its target when their gap is within push_contact_m; the object then moves
 // with the robot (its predicted displacement: the robot's along the line of centres, plus the
 // distance it can slide on its current speed, |v|^2 / (2 mu g)).
@@ -29,10 +32,15 @@
 // step is at least g - a_A - a_B, so h' >= (1 - gamma) h: the safe set is forward invariant and
 // a state outside it (h < 0) is driven back (the condition then asks for a retreat). The lemma
 // is proved with Z3 (analysis/proofs) and the invariant is checked by runtime monitor S1.
-// Impact: for every body within impact_band_m after the step (its own target included), the
+// Impact: for every body within impact_band_m after the step (its own target included; an
+// object's own motion over the step, at its velocity now, counts towards the gap), the
 // robot's end-of-step velocity relative to B's current velocity must be at most
 // S = max_impact_speed_mps; so must the pushed object's (its velocity along the line of
 // centres becoming the robot's) relative to every body it may touch, a co-pusher included.
+// A robot that already touches the object it pushes (gap within release_gap_m) does not
+// strike it by pushing harder: the contact keeps their closing speed along the line of
+// centres at 0 (the object takes the robot's speed, or stops the robot), so that component is
+// left out of both velocities; sliding past it and retreating count. Arriving is an impact.
 // When another robot may change B's velocity too (B is a robot, or an object another sensed
 // robot touches), the budget is also split: the end velocity within S / 2 of the pair's mean
 // velocity now. B's side asks the same with the roles swapped, so by the triangle inequality
@@ -72,8 +80,9 @@ struct ShieldConfig {
   double clearance_object_m = 0.02;    ///< Non-target objects; a pushed object's others.
   double clearance_wall_m = 0.06;      ///< Walls (the wall spec asks 0.05).
   double push_contact_m = 0.02;        ///< Gap within which a robot pushes its target.
-  /// Gap within which a released object (ShieldMemory) stays exempt: the collision audit's
-  /// contact tolerance (sim::kContactToleranceM), beyond which its exemption ends too.
+  /// Gap within which two bodies touch: a released object (ShieldMemory) stays exempt within
+  /// it, and a robot pushes its target within it without striking it (the impact condition).
+  /// The collision audit's contact tolerance (sim::kContactToleranceM).
   double release_gap_m = 0.001;
   double impact_band_m = 0.02;         ///< Gap within which the impact condition holds.
   double max_impact_speed_mps = 0.15;  ///< The impact spec asks <= 0.2 m/s.
@@ -172,6 +181,7 @@ class Shield {
     bool robot;
     int index;              // robot or object index
     bool released = false;  // an object touched since it was the target (ShieldMemory)
+    bool push_ok = false;   // released, and nothing within its reach: it may be pushed on
     // Another body's motion may change it within the step: a robot, or an object that another
     // sensed robot touches (within push_contact_m). Its impact condition is then split.
     bool shared = false;

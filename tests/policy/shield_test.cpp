@@ -140,6 +140,76 @@ TEST(ShieldTest, ARobotTouchesItsTargetButSlowly) {
   EXPECT_LE(shielded, ShieldConfig{}.max_impact_speed_mps + 0.02);
 }
 
+// A robot that touches its target pushes it at full speed from rest: pushing is no impact (the
+// contact keeps their closing speed at 0: a light object takes the robot's speed, a medium
+// one, which one robot cannot move, stops it), so the shield lets the command pass and the
+// impact spec holds. Seeded fault it catches: the push counted as an impact (the closing
+// speed kept, as before 2026-12-25): the push is cut to half speed, step after step.
+TEST(ShieldTest, ARobotTouchingItsTargetPushesItAtFullSpeed) {
+  for (const WeightClass w : {WeightClass::kLight, WeightClass::kMedium}) {
+    SCOPED_TRACE(w == WeightClass::kLight ? "light" : "medium");
+    const model::Model m = MakeModel(1, w == WeightClass::kLight, w == WeightClass::kMedium, 0, 100);
+    const double touch = m.robot_radius_m + m.object_radius_m - 0.001;
+    const auto c = MakeConfig(m, {{-1.0 - touch, 0, 0}}, {{-1.0, 0}}, {w});
+    const Outcome o = Drive(m, c, {kForward}, {0}, 30, true, 0, 1);
+    EXPECT_EQ(o.replaced + o.fallback, 0);
+    EXPECT_LE(o.max_impact, 0.2);  // the impact spec
+    EXPECT_LT(o.min_gap, 0.003);   // in contact throughout
+  }
+}
+
+// ... but a robot that does not touch its target yet strikes it by arriving fast: from rest
+// a few millimetres to 2 cm away (within push_contact_m: it counts as pushing it), full speed
+// is refused by the impact condition; touching, it is not. The simulator's records after the
+// step cannot show this impact (the object has taken the robot's speed by then), so the
+// condition is judged directly. Seeded fault it catches: the push rule applied to every
+// pushed target (within push_contact_m), not only to one it touches.
+TEST(ShieldTest, ArrivingAtTheTargetFastIsAnImpact) {
+  const model::Model m = MakeModel(1, 1, 0, 0, 100);
+  const Shield shield(m, {});
+  const std::vector<int> targets = {0};
+  for (const double gap : {0.004, 0.01, 0.019, -0.001}) {
+    SCOPED_TRACE(gap);
+    sim::BatchState s(m, {.num_envs = 1, .seed = 1});
+    const double d = m.robot_radius_m + m.object_radius_m + gap;
+    sim::SetConfiguration(m, s, 0, MakeConfig(m, {{-d, 0, 0}}, {{0.0, 0.0}}, {WeightClass::kLight}));
+    const ShieldSlack slack = shield.Evaluate(s, targets, 0, 0, ShieldMemory{}, kForward);
+    if (gap > ShieldConfig{}.release_gap_m) {
+      EXPECT_LT(slack.slack, 0);
+      EXPECT_EQ(slack.condition, ShieldCondition::kImpact);
+    } else {
+      EXPECT_GE(slack.slack, 0);
+    }
+  }
+}
+
+// The impact band counts the object's motion too: a robot drives at full speed towards its
+// target 4.5 cm away, which its own path alone leaves 2.2 cm off (outside the band); the
+// object, pushed by another robot, comes towards it at 0.15 m/s and would meet it at 0.4 m/s
+// (the shipped policy backed at full speed into an object that its partner pushed towards
+// it, and touched it after a re-allocation: non_target_contact on eval_3L2M1H_4R). At rest, the
+// same object leaves the command feasible. Seeded fault it catches: the object's motion left
+// out of the band.
+TEST(ShieldTest, AnObjectComingTowardsTheRobotEntersTheImpactBand) {
+  const model::Model m = MakeModel(1, 1, 0, 0, 100);
+  const Shield shield(m, {});
+  for (const float speed : {0.15f, 0.0f}) {
+    SCOPED_TRACE(speed);
+    sim::BatchState s(m, {.num_envs = 1, .seed = 1});
+    const double d = m.robot_radius_m + m.object_radius_m + 0.045;
+    sim::SetConfiguration(m, s, 0, MakeConfig(m, {{-d, 0, 0}}, {{0.0, 0.0}}, {WeightClass::kLight}));
+    s.ovx[s.R(0, 0)] = -speed;
+    const std::vector<int> target = {0};  // its target: exempt from the clearance barrier
+    const ShieldSlack slack = shield.Evaluate(s, target, 0, 0, ShieldMemory{}, kForward);
+    if (speed > 0) {
+      EXPECT_LT(slack.slack, 0);
+      EXPECT_EQ(slack.condition, ShieldCondition::kImpact);
+    } else {
+      EXPECT_GE(slack.slack, 0);
+    }
+  }
+}
+
 // The shield predicts the path with the simulator's motor model: each wheel's force is
 // limited, so a command that changes both speed and yaw rate brakes more slowly than either
 // alone would (the shipped policy, re-allocated next to an object, backed 3 mm further into
@@ -308,6 +378,26 @@ TEST(ShieldTest, AnObjectWhosePushEndedIsExemptUntilTheRobotLeavesIt) {
   EXPECT_EQ(turn(memory, 0), ShieldAction::kPassed);      // pushing object 0: its target
   EXPECT_EQ(turn(memory, 1), ShieldAction::kPassed);      // the push ended: released
   EXPECT_EQ(turn(memory, 1), ShieldAction::kPassed);      // still touching: still released
+  {  // It may push the released object on while nothing is within a push's reach of it, but
+     // not towards another body (nobody's pushed object: nothing guards what it hits).
+     // Seeded fault it catches: a released object exempt from every condition.
+    auto push = [&](double other_x, double other_y) {
+      sim::SetConfiguration(m, s, 0,
+                            MakeConfig(m, {{-touch, 0, 0}}, {{0.0, 0.0}, {other_x, other_y}},
+                                       {WeightClass::kLight, WeightClass::kLight}));
+      sim::Actions a(s);
+      a.SetContinuous(0, 0, 0.1f, 0.0f);  // slow enough for the impact condition
+      std::vector<ShieldDecision> d;
+      ShieldMemory copy = memory;
+      shield.Filter(s, std::vector<int>{1}, a, &d, copy);
+      return d.at(0);
+    };
+    EXPECT_EQ(push(0.0, 2.0).action, ShieldAction::kPassed);
+    const ShieldDecision towards = push(0.45, 0.0);  // 15 cm beyond it
+    EXPECT_NE(towards.action, ShieldAction::kPassed);
+    EXPECT_LE(towards.sent.v_mps, 0.0f);
+    place(-touch);
+  }
   ShieldMemory fresh;
   EXPECT_NE(turn(fresh, 1), ShieldAction::kPassed);       // never its target: the barrier
   memory.ResetEnv(0);
