@@ -69,7 +69,9 @@ TEST(FalsifyCliTest, AShieldedTeamIsAttackedAndReplayedUnderTheShield) {
                                "/worst.yaml -n 1 --seed 1 --json " + dir + "/s.json");
   const nlohmann::json s = ReadJson(dir + "/s.json");
   for (const auto& res : s["inputs"][0]["results"]) {
-    if (res["spec"] == "robot_clearance") EXPECT_EQ(res["robustness"].get<double>(), worst);
+    if (res["spec"] == "robot_clearance") {
+      EXPECT_EQ(res["robustness"].get<double>(), worst);
+    }
   }
 }
 
