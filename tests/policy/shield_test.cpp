@@ -140,6 +140,25 @@ TEST(ShieldTest, ARobotTouchesItsTargetButSlowly) {
   EXPECT_LE(shielded, ShieldConfig{}.max_impact_speed_mps + 0.02);
 }
 
+/// A robot at rest facing its target (a light object, the only one) `gap` away, which moves
+/// towards it at `speed`: full speed ahead is refused by the impact condition if `refused`,
+/// else feasible (Shield::Evaluate; the target is exempt from the clearance barrier).
+void ExpectImpactRefuses(const Shield& shield, const model::Model& m, double gap, float speed,
+                         bool refused) {
+  sim::BatchState s(m, {.num_envs = 1, .seed = 1});
+  const double d = m.robot_radius_m + m.object_radius_m + gap;
+  sim::SetConfiguration(m, s, 0, MakeConfig(m, {{-d, 0, 0}}, {{0.0, 0.0}}, {WeightClass::kLight}));
+  s.ovx[s.R(0, 0)] = -speed;
+  const std::vector<int> target = {0};
+  const ShieldSlack slack = shield.Evaluate(s, target, 0, 0, ShieldMemory{}, kForward);
+  if (refused) {
+    EXPECT_LT(slack.slack, 0);
+    EXPECT_EQ(slack.condition, ShieldCondition::kImpact);
+  } else {
+    EXPECT_GE(slack.slack, 0);
+  }
+}
+
 // A robot that touches its target pushes it at full speed from rest: pushing is no impact (the
 // contact keeps their closing speed at 0: a light object takes the robot's speed, a medium
 // one, which one robot cannot move, stops it), so the shield lets the command pass and the
@@ -167,19 +186,9 @@ TEST(ShieldTest, ARobotTouchingItsTargetPushesItAtFullSpeed) {
 TEST(ShieldTest, ArrivingAtTheTargetFastIsAnImpact) {
   const model::Model m = MakeModel(1, 1, 0, 0, 100);
   const Shield shield(m, {});
-  const std::vector<int> targets = {0};
   for (const double gap : {0.004, 0.01, 0.019, -0.001}) {
     SCOPED_TRACE(gap);
-    sim::BatchState s(m, {.num_envs = 1, .seed = 1});
-    const double d = m.robot_radius_m + m.object_radius_m + gap;
-    sim::SetConfiguration(m, s, 0, MakeConfig(m, {{-d, 0, 0}}, {{0.0, 0.0}}, {WeightClass::kLight}));
-    const ShieldSlack slack = shield.Evaluate(s, targets, 0, 0, ShieldMemory{}, kForward);
-    if (gap > ShieldConfig{}.release_gap_m) {
-      EXPECT_LT(slack.slack, 0);
-      EXPECT_EQ(slack.condition, ShieldCondition::kImpact);
-    } else {
-      EXPECT_GE(slack.slack, 0);
-    }
+    ExpectImpactRefuses(shield, m, gap, 0.0f, gap > ShieldConfig{}.release_gap_m);
   }
 }
 
@@ -195,18 +204,7 @@ TEST(ShieldTest, AnObjectComingTowardsTheRobotEntersTheImpactBand) {
   const Shield shield(m, {});
   for (const float speed : {0.15f, 0.0f}) {
     SCOPED_TRACE(speed);
-    sim::BatchState s(m, {.num_envs = 1, .seed = 1});
-    const double d = m.robot_radius_m + m.object_radius_m + 0.045;
-    sim::SetConfiguration(m, s, 0, MakeConfig(m, {{-d, 0, 0}}, {{0.0, 0.0}}, {WeightClass::kLight}));
-    s.ovx[s.R(0, 0)] = -speed;
-    const std::vector<int> target = {0};  // its target: exempt from the clearance barrier
-    const ShieldSlack slack = shield.Evaluate(s, target, 0, 0, ShieldMemory{}, kForward);
-    if (speed > 0) {
-      EXPECT_LT(slack.slack, 0);
-      EXPECT_EQ(slack.condition, ShieldCondition::kImpact);
-    } else {
-      EXPECT_GE(slack.slack, 0);
-    }
+    ExpectImpactRefuses(shield, m, 0.045, speed, speed > 0);
   }
 }
 
