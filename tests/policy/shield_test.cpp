@@ -6,7 +6,8 @@
 // wall, pushed object, impact), gamma's sign flipped, the pushed object's motion dropped, a
 // released object's exemption dropped or granted without the memory, the heading cache keyed
 // wrongly, the impact budget not split between two movers (or an object another robot touches
-// not counted as one).
+// not counted as one), the push component kept in the velocity now, the walls left out of
+// the released object's push check.
 
 #include "policy/shield.h"
 
@@ -208,6 +209,36 @@ TEST(ShieldTest, AnObjectComingTowardsTheRobotEntersTheImpactBand) {
   }
 }
 
+// A robot touching its target, which a second robot touches too (so each takes half the
+// impact budget against the pair's mean velocity now), comes into it at full speed while the
+// object is still at rest (the partner has not pushed yet) and slows to a gentle push: pushing
+// on is no impact, for the velocity now as for the end velocity (the contact holds their
+// closing speed at 0). Seeded fault it catches: the push component kept in the velocity now
+// (the pair's mean then lies 0.13 m/s from the robot's end velocity, beyond half the budget,
+// and the push is refused). Sliding along the object at full speed is still refused.
+TEST(ShieldTest, APushOfAnObjectAPartnerTouchesIsNoImpactEitherSide) {
+  const model::Model m = MakeModel(2, 1, 0, 0, 100);
+  const Shield shield(m, {});
+  const double touch = m.robot_radius_m + m.object_radius_m - 0.001;
+  sim::BatchState s(m, {.num_envs = 1, .seed = 1});
+  sim::SetConfiguration(m, s, 0,
+                        MakeConfig(m, {{-touch, 0.0, 0}, {0.0, touch, -M_PI / 2}}, {{0.0, 0.0}},
+                                   {WeightClass::kLight}));
+  s.rvx[s.R(0, 0)] = kForward.v_mps;
+  const std::vector<int> targets = {0, 0};
+  // Slow enough that the object it moves slides past the partner within half the budget.
+  const sim::Command gentle{0.05f, 0.0f};
+  const ShieldSlack push = shield.Evaluate(s, targets, 0, 0, ShieldMemory{}, gentle);
+  EXPECT_GE(push.slack, 0) << ToString(push.condition);
+  s.rvx[s.R(0, 0)] = 0;  // sliding down along it instead, heading down
+  s.rvy[s.R(0, 0)] = -kForward.v_mps;
+  s.rc[s.R(0, 0)] = 0;
+  s.rs[s.R(0, 0)] = -1;
+  const ShieldSlack slide = shield.Evaluate(s, targets, 0, 0, ShieldMemory{}, kForward);
+  EXPECT_LT(slide.slack, 0);
+  EXPECT_EQ(slide.condition, ShieldCondition::kImpact);
+}
+
 // The shield predicts the path with the simulator's motor model: each wheel's force is
 // limited, so a command that changes both speed and yaw rate brakes more slowly than either
 // alone would (the shipped policy, re-allocated next to an object, backed 3 mm further into
@@ -394,6 +425,21 @@ TEST(ShieldTest, AnObjectWhosePushEndedIsExemptUntilTheRobotLeavesIt) {
     const ShieldDecision towards = push(0.45, 0.0);  // 15 cm beyond it
     EXPECT_NE(towards.action, ShieldAction::kPassed);
     EXPECT_LE(towards.sent.v_mps, 0.0f);
+    // Nor towards a wall: the same push with the released object 15 cm from the wall ahead
+    // and the other object far away. Seeded fault it catches: the walls left out of push_ok.
+    const double H = m.arena_half_extent_m, near_wall = H - m.object_radius_m - 0.15;
+    sim::SetConfiguration(m, s, 0,
+                          MakeConfig(m, {{near_wall - touch, 0, 0}}, {{near_wall, 0.0}, {0.0, 2.0}},
+                                     {WeightClass::kLight, WeightClass::kLight}));
+    {
+      sim::Actions a(s);
+      a.SetContinuous(0, 0, 0.1f, 0.0f);
+      std::vector<ShieldDecision> d;
+      ShieldMemory copy = memory;
+      shield.Filter(s, std::vector<int>{1}, a, &d, copy);
+      EXPECT_NE(d.at(0).action, ShieldAction::kPassed);
+      EXPECT_LE(d.at(0).sent.v_mps, 0.0f);
+    }
     place(-touch);
   }
   ShieldMemory fresh;
