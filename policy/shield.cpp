@@ -11,7 +11,7 @@
 namespace policy {
 namespace {
 
-constexpr int kSamples = detail::kShieldSamples;
+constexpr int kMaxSubsteps = detail::kShieldMaxSubsteps;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 /// How far a robot's path may approach a released object (ShieldMemory) within a step: none
 /// but rounding (a turn in place leaves its centre where it is).
@@ -30,10 +30,13 @@ double ObjectApproach(const B& b, double ux, double uy, double dt) {
   return b.robot ? 0.0 : std::max(0.0, -(ux * b.vx + uy * b.vy)) * dt;
 }
 
-/// The robot's predicted path over one control step: positions at kSamples + 1 times (the
-/// start included) and its end velocity.
+/// The robot's predicted path over one control step: its positions after each of the n
+/// sub-steps (x[0], y[0]: the start) and its end velocity. The path is straight between them,
+/// so a condition linear in the position along it (an approach), or monotone along each
+/// straight piece (a pushed object's approach, max(0, linear)), is largest at one of them.
 struct Path {
-  std::array<double, kSamples + 1> x, y;
+  int n = 0;
+  std::array<double, kMaxSubsteps + 1> x, y;
   double vx_end = 0, vy_end = 0;
 };
 
@@ -87,18 +90,16 @@ void SmallTurn(double x, double& c, double& s) {
 
 /// The path from (x, y), heading (cos_t, sin_t), speed v and yaw rate w under command `cmd`,
 /// integrated as the simulator integrates it: per sub-step the wheels, then the position
-/// along the heading, then the heading. The path is straight within a sub-step; the samples
-/// (kSamples of them, evenly spaced in time) lie on it.
+/// along the heading, then the heading.
 Path Predict(double x, double y, double cos_t, double sin_t, double v, double w,
              sim::Command cmd, const Drive& d) {
   const double b = d.half_track, h = d.h;
   double ul = v - b * w, ur = v + b * w;
   const double tl = cmd.v_mps - b * cmd.omega_radps, tr = cmd.v_mps + b * cmd.omega_radps;
   Path p;
+  p.n = d.substeps;
   p.x[0] = x;
   p.y[0] = y;
-  int k = 1;  // the next sample
-  const double sample_dt = d.h * d.substeps / kSamples;
   for (int j = 0; j < d.substeps; ++j) {
     if (ul != tl || ur != tr) {  // still ramping
       double jl = 0, jr = 0;
@@ -113,23 +114,15 @@ Path Predict(double x, double y, double cos_t, double sin_t, double v, double w,
       v = 0.5 * (ul + ur);
       w = (ur - ul) / (2 * b);
     }
-    const double vx = v * cos_t, vy = v * sin_t, t0 = j * h;
-    for (; k <= kSamples && k * sample_dt <= (j + 1) * h + 1e-12; ++k) {
-      const double tau = k * sample_dt - t0;
-      p.x[k] = x + vx * tau;
-      p.y[k] = y + vy * tau;
-    }
-    x += vx * h;
-    y += vy * h;
+    x += v * cos_t * h;
+    y += v * sin_t * h;
+    p.x[j + 1] = x;
+    p.y[j + 1] = y;
     double ch = 1, sh = 0;
     SmallTurn(w * h, ch, sh);
     const double cn = cos_t * ch - sin_t * sh;
     sin_t = sin_t * ch + cos_t * sh;
     cos_t = cn;
-  }
-  for (; k <= kSamples; ++k) {  // rounding left the last ones
-    p.x[k] = x;
-    p.y[k] = y;
   }
   p.vx_end = v * cos_t;
   p.vy_end = v * sin_t;
@@ -191,6 +184,11 @@ double ShieldDistance(const model::Model& model, sim::Command a, sim::Command b)
 Shield::Shield(const model::Model& model, ShieldConfig config)
     : model_(&model), config_(config), drive_(DriveOf(model)) {
   ValidateShieldConfig(config_);
+  if (model.substeps < 1 || model.substeps > detail::kShieldMaxSubsteps) {
+    throw std::invalid_argument("shield: physics.substeps = " + std::to_string(model.substeps) +
+                                ": the shield predicts 1 to " +
+                                std::to_string(detail::kShieldMaxSubsteps) + " sub-steps");
+  }
   const double vmax = model.max_speed_mps, wmax = model.max_yaw_rate_radps;
   for (int iv = -8; iv <= 8; ++iv) {
     for (int iw = -2; iw <= 2; ++iw) {
@@ -414,13 +412,13 @@ ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c, double floor
   auto walls = [&](double r, auto&& dx, auto&& dy, double x0, double y0, double extra,
                    ShieldCondition kind) {
     double ax = -kInf, bx = -kInf, ay = -kInf, by = -kInf;  // approach to +x, -x, +y, -y
-    for (int q = 0; q <= kSamples; ++q) {
+    for (int q = 0; q <= p.n; ++q) {
       ax = std::max(ax, dx(q));
       bx = std::max(bx, -dx(q));
       ay = std::max(ay, dy(q));
       by = std::max(by, -dy(q));
     }
-    const double ex = dx(kSamples), ey = dy(kSamples);
+    const double ex = dx(p.n), ey = dy(p.n);
     const double cw = k.clearance_wall_m;
     bound(PairSlack(k.gamma * (H - x0 - r - cw), ax + extra, ex + extra), kind);
     bound(PairSlack(k.gamma * (H + x0 - r - cw), bx + extra, -ex + extra), kind);
@@ -436,11 +434,11 @@ ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c, double floor
 
   // The pushed object moves with the robot along the line of centres, plus its slide.
   const Body* pushed = n.pushed >= 0 ? &n.bodies[static_cast<std::size_t>(n.pushed)] : nullptr;
-  std::array<double, kSamples + 1> push_dx{}, push_dy{};
+  std::array<double, kMaxSubsteps + 1> push_dx, push_dy;  // filled up to p.n if pushed
   const double slide = n.slide;
   if (pushed != nullptr) {
     const double nx = n.push_x / n.push_len, ny = n.push_y / n.push_len;
-    for (int q = 0; q <= kSamples; ++q) {
+    for (int q = 0; q <= p.n; ++q) {
       const double along = std::max(0.0, nx * (p.x[q] - xi) + ny * (p.y[q] - yi));
       push_dx[q] = nx * along;
       push_dy[q] = ny * along;
@@ -456,10 +454,10 @@ ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c, double floor
     const Body& B = n.bodies[b];
     const double ux = B.ux, uy = B.uy, gap = B.gap;
     double approach = -kInf;
-    for (int q = 0; q <= kSamples; ++q) {
+    for (int q = 0; q <= p.n; ++q) {
       approach = std::max(approach, ux * (p.x[q] - xi) + uy * (p.y[q] - yi));
     }
-    const double end_approach = ux * (p.x[kSamples] - xi) + uy * (p.y[kSamples] - yi);
+    const double end_approach = ux * (p.x[p.n] - xi) + uy * (p.y[p.n] - yi);
     const bool is_target = static_cast<int>(b) == n.target;
     if (!is_target && !B.released) {
       const double c_ab = B.robot ? k.clearance_robot_m : k.clearance_object_m;
@@ -503,15 +501,15 @@ ShieldSlack Shield::SlackOf(const Neighbourhood& n, sim::Command c, double floor
       const bool co_pusher = B.robot && lgap <= k.push_contact_m;
       if (!co_pusher) {
         double la = -kInf;
-        for (int q = 0; q <= kSamples; ++q) la = std::max(la, lux * push_dx[q] + luy * push_dy[q]);
-        const double le = lux * push_dx[kSamples] + luy * push_dy[kSamples];
+        for (int q = 0; q <= p.n; ++q) la = std::max(la, lux * push_dx[q] + luy * push_dy[q]);
+        const double le = lux * push_dx[p.n] + luy * push_dy[p.n];
         bound(PairSlack(0.5 * k.gamma * (lgap - k.clearance_object_m), la + slide, le + slide),
               ShieldCondition::kPushedObject);
       }
       // Its impact on a body it may touch at the step's end, a co-pusher included (the
       // falsifier found a robot driven into its partner's object at 0.26 m/s): the object takes
       // the robot's velocity along the line of centres when the robot drives into it.
-      const double le = lux * push_dx[kSamples] + luy * push_dy[kSamples];
+      const double le = lux * push_dx[p.n] + luy * push_dy[p.n];
       if (lgap - le - slide - ObjectApproach(B, lux, luy, dt) <= k.impact_band_m) {
         const double nx = n.push_x, ny = n.push_y, nl = n.push_len;
         const double closing = (nx * (p.vx_end - pushed->vx) + ny * (p.vy_end - pushed->vy)) / nl;
@@ -573,7 +571,7 @@ std::array<double, 2> Shield::PredictEnd(const sim::BatchState& s, int env, int 
   const double v = s.robot_vx(env, i) * ci + s.robot_vy(env, i) * si;
   const Path p = Predict(s.robot_x(env, i), s.robot_y(env, i), ci / norm, si / norm, v,
                          s.robot_omega(env, i), command, drive_);
-  return {p.x[kSamples], p.y[kSamples]};
+  return {p.x[p.n], p.y[p.n]};
 }
 
 ShieldSlack Shield::Evaluate(const sim::BatchState& state, std::span<const int> targets, int env,

@@ -24,8 +24,9 @@
 // step as the simulator integrates it (per physics sub-step: the two wheels' speeds track the
 // command's with an impulse of at most F_w h each, coupled through the robot's mass and yaw
 // inertia; then the position along the heading; then the heading) and takes its share of every pair it is part of: the
-// largest approach of its body (or its pushed object) towards B at any of the step's
-// sub-samples, a_A, must satisfy
+// largest approach of its body (or its pushed object) towards B after any of the step's
+// sub-steps (the path is straight between them and an approach is linear, or monotone, along
+// each straight piece, so none is larger in between), a_A, must satisfy
 //   a_A <= (gamma / 2) h     if B can move (a robot or an object: B's robot takes the other half)
 //   a_A <= gamma h           if B is a wall.
 // Then, by Cauchy-Schwarz (|p + d| >= u . (p + d) for the unit u along p), the gap after the
@@ -107,7 +108,9 @@ struct ShieldSlack {
 double ShieldDistance(const model::Model& model, sim::Command a, sim::Command b);
 
 namespace detail {
-inline constexpr int kShieldSamples = 8;  ///< sub-samples of the predicted path per control step
+/// The most physics sub-steps per control step that the shield predicts (model validation's
+/// bound): the predicted path holds the robot's position after each.
+inline constexpr int kShieldMaxSubsteps = 100;
 
 /// The drive as the simulator's motor model has it (sim/detail/solver.cpp, SolveRobot): each
 /// wheel's speed (v -+ b w) tracks the command's with an impulse of at most F_w h per
