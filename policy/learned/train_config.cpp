@@ -237,6 +237,7 @@ std::vector<Field> Fields(TrainConfig& c) {
           {"max_grad_norm", &c.max_grad_norm},
           {"chunk_length", &c.chunk_length},
           {"value_norm", &c.value_norm},
+          {"bootstrap_time_limit", &c.bootstrap_time_limit},
           {"total_env_steps", &c.total_env_steps},
           {"torch_threads", &c.torch_threads},
           {"sim_threads", &c.sim_threads},

@@ -63,6 +63,12 @@ struct TrainConfig {
   double max_grad_norm = 10.0;
   int chunk_length = 10;        ///< Recurrent training chunk (steps); divides episode_steps.
   bool value_norm = true;       ///< Running mean/variance normalization of value targets.
+  /// The episode's time limit as what it is, a truncation (Pardo et al. 2018, "Time Limits in
+  /// Reinforcement Learning"): the last step's advantage and value target bootstrap from the
+  /// critics' value of the state the limit cut the episode at, instead of treating it as a
+  /// terminal state of value 0 (which no observation could predict: none carries the time
+  /// left). false (the default, and what every shipped policy was trained with): terminal.
+  bool bootstrap_time_limit = false;
 
   // Budget and machine.
   long long total_env_steps = 20'000'000;  ///< Stop after this many env-steps.

@@ -115,6 +115,9 @@ struct TrainerState {
   // Rollout buffers, [T, B, ...] (rows b = env * N + robot).
   torch::Tensor obs[2], mask[2], act[2], logp[2], reward[2];
   torch::Tensor crit;    // [T, E, d_crit]
+  // TrainConfig::bootstrap_time_limit: the critics' inputs at the state the time limit cut
+  // each episode at (after step T - 1), [E, d_crit] and [B, d] per layer.
+  torch::Tensor crit_end, obs_end[2];
   torch::Tensor h0, c0;  // [T / L, B, H] higher LSTM state at chunk starts
   torch::Tensor starts;  // [T, B]
   torch::Tensor env_of_row;
@@ -178,6 +181,8 @@ struct TrainerState {
       reward[k] = torch::zeros({T, B});
     }
     crit = torch::zeros({T, E, d_crit});
+    crit_end = torch::zeros({E, d_crit});
+    for (int k = 0; k < 2; ++k) obs_end[k] = torch::zeros({B, dims[k]});
     h0 = torch::zeros({T / L, B, cfg.lstm_size});
     c0 = torch::zeros({T / L, B, cfg.lstm_size});
     starts = torch::zeros({T, B});
@@ -337,6 +342,19 @@ struct TrainerState {
       }
     }
     ShapeLastStep(T);
+    if (cfg.bootstrap_time_limit) {
+      // What the critics see at the state the episode was cut at: the higher observation of
+      // the decision that would come next, the lower one for the targets of the last step.
+      std::span<float> cs = Span<float>(crit_end);
+      for (int e = 0; e < E; ++e) {
+        BuildCriticState(model, state, cfg.obs, e, cs.subspan(std::size_t(e) * d_crit, d_crit));
+      }
+      torch::Tensor lo_end = obs_end[1];
+      hier.BuildLower(model, state, Span<float>(lo_end));
+      torch::Tensor m_end = torch::ones({B, shapes.higher_outputs});
+      torch::Tensor hi_end = obs_end[0];
+      hier.BuildHigher(model, state, Span<float>(hi_end), Span<float>(m_end));
+    }
     Outcome out;
     out.return_hi = reward[0].sum(0).mean().item<double>();
     out.return_lo = reward[1].sum(0).mean().item<double>();
@@ -390,7 +408,13 @@ struct TrainerState {
       torch::Tensor values = torch::zeros({T + 1, B});
       values.slice(0, 0, T).copy_(cfg.value_norm ? old_v_norm * sd + mu : old_v_norm);
       torch::Tensor dones = torch::zeros({T, B});
-      dones[T - 1].fill_(1.0f);
+      if (cfg.bootstrap_time_limit) {  // a truncation: V(s_T) continues the returns
+        const torch::Tensor end_in = torch::cat({crit_end.index_select(0, env_of_row), obs_end[k]}, 1);
+        const torch::Tensor v_end = critic[k]->forward(end_in).reshape({B});
+        values[T].copy_(cfg.value_norm ? v_end * sd + mu : v_end);
+      } else {
+        dones[T - 1].fill_(1.0f);
+      }
       torch::Tensor r = reward[k].contiguous();
       const GaeResult g = ComputeGae(Span<float>(r), Span<float>(values), Span<float>(dones), B,
                                      cfg.gamma, cfg.gae_lambda);

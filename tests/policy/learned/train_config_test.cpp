@@ -65,6 +65,7 @@ TrainConfig NonDefault() {
   c.max_grad_norm = 0.7;
   c.chunk_length = 20;
   c.value_norm = false;
+  c.bootstrap_time_limit = true;
   c.total_env_steps = 5'000'000'000LL;  // above int's range
   c.torch_threads = 2;
   c.sim_threads = 3;
@@ -106,6 +107,7 @@ void ExpectSameConfig(const TrainConfig& a, const TrainConfig& b) {
   EXPECT_EQ(a.max_grad_norm, b.max_grad_norm);
   EXPECT_EQ(a.chunk_length, b.chunk_length);
   EXPECT_EQ(a.value_norm, b.value_norm);
+  EXPECT_EQ(a.bootstrap_time_limit, b.bootstrap_time_limit);
   EXPECT_EQ(a.total_env_steps, b.total_env_steps);
   EXPECT_EQ(a.torch_threads, b.torch_threads);
   EXPECT_EQ(a.sim_threads, b.sim_threads);
@@ -138,7 +140,8 @@ TEST(TrainConfigJsonTest, RoundTripsEveryField) {
 TEST(TrainConfigJsonTest, WritesEveryFieldReadably) {
   const std::string text = TrainConfigToJson(NonDefault());
   const nlohmann::json j = nlohmann::json::parse(text);
-  EXPECT_EQ(j.size(), 31u);
+  EXPECT_EQ(j.size(), 32u);
+  EXPECT_EQ(j.at("bootstrap_time_limit"), true);
   EXPECT_EQ(j.at("shield_penalty"), 0.25);
   EXPECT_EQ(j.at("shield"), true);
   EXPECT_EQ(j.at("init_from"), "runs/a/checkpoint.pt");

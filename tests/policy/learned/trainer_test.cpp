@@ -243,6 +243,29 @@ TEST(TrainerTest, TrainsUnderTheShield) {
   fs::remove_all(dir);
 }
 
+// TrainConfig::bootstrap_time_limit: the first iteration's rollout is the same with and
+// without it (same seed, same initial policy); only the value targets change, where the time
+// limit cuts the episode (V(s_T) instead of 0), so the critics' explained variance and value
+// losses differ in both layers. Seeded fault it catches: the bootstrap value left at 0 (the
+// time limit terminal again).
+TEST(TrainerTest, BootstrappingAtTheTimeLimitChangesOnlyTheValueTargets) {
+  const model::Model m = tihdp_testing::MakeModel(2, 1, 1, 0, 40);
+  TrainConfig c = Tiny(Method::kTihdp);
+  c.num_envs = 4;
+  const IterationLog terminal = MakeTrainer(m, c)->RunIteration();
+  c.bootstrap_time_limit = true;
+  const IterationLog truncated = MakeTrainer(m, c)->RunIteration();
+  EXPECT_EQ(truncated.return_hi, terminal.return_hi);
+  EXPECT_EQ(truncated.return_lo, terminal.return_lo);
+  EXPECT_EQ(truncated.cor, terminal.cor);
+  for (int k = 0; k < 2; ++k) {
+    SCOPED_TRACE(k);
+    EXPECT_NE(truncated.explained_variance[k], terminal.explained_variance[k]);
+    EXPECT_NE(truncated.value_loss[k], terminal.value_loss[k]);
+    EXPECT_TRUE(std::isfinite(truncated.value_loss[k]));
+  }
+}
+
 // TrainConfig::shield_penalty: the first iteration's rollout is the same with and without it
 // (same seed, same initial policy), so the higher layer's return is equal and the lower
 // layer's is lower by what the shield's interventions cost. Seeded fault: the penalty's sign
