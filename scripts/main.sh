@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# The main job on its default: set up, build, and audit the shipped policy
-# (policies/tihdp/policy.pt) as it would be deployed, under the safety shield (--shield, every
-# team shielded), beside the scripted teams and the oracle on the paper's four
+# The main job on its default: set up, build, and audit the policy that ships for deployment
+# under the safety shield (policies/tihdp_shield/policy.pt, trained under it; --policy or
+# --team among the arguments audits another) as it would be deployed (--shield, every team
+# shielded), beside the scripted teams and the oracle on the paper's four
 # evaluation scenarios (128 episodes each): Table III, optimality gaps, collisions,
 # specifications, falsification, monitors and proofs, in one report (out/report/report.html,
 # self-contained; report.md, report.json). Prints the verdict per gate and the report's path;
@@ -14,5 +15,9 @@ cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/setup_web.sh
 BUILD_LOG=build.log scripts/build.sh
-echo "report: build/apps/tihdp report --shield $*"
-exec build/apps/tihdp report --shield "$@"
+audited=(--policy policies/tihdp_shield/policy.pt)
+for a in "$@"; do
+  case "$a" in --policy|--policy=*|--team|--team=*|-t) audited=() ;; esac
+done
+echo "report: build/apps/tihdp report --shield ${audited[*]} $*"
+exec build/apps/tihdp report --shield "${audited[@]}" "$@"

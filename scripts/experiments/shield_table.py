@@ -14,7 +14,7 @@ for f in sorted(glob.glob(os.path.join(cells, "*.rollout"))):
     sev = re.search(r"info (\d+), warning (\d+), critical (\d+)", col)
     viol = re.search(r"FAIL: (\d+) \(episode, specification\) violations", spe)
     events = int(sev.group(2)) + int(sev.group(3)) if sev else None
-    team = "tihdp (shipped)" if "learned" in m.group(2) else m.group(2).split(" ")[0]
+    team = "tihdp (" + os.environ.get("POLICY", "policies/tihdp/policy.pt") + ")" if "learned" in m.group(2) else m.group(2).split(" ")[0]
     rows[(m.group(3), team, shield is not None)] = (
         float(m.group(4)), float(m.group(5)), events,
         int(viol.group(1)) if viol else (0 if "PASS" in spe else None),

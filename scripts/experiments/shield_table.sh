@@ -2,19 +2,24 @@
 # Issue 21's table: COR / TOCR, collision-gate events, safety-specification violations and the
 # shield's intervention rate per scenario and team, with and without the shield, 128 episodes
 # each (seed 1), on the four Table III scenarios and three held-out team sizes.
-# Usage: scripts/experiments/shield_table.sh [EPISODES]   (writes runs/shield_table/table.md; resumable:
-# a cell whose three outputs exist is not run again). One core: -j 1.
+# Usage: [POLICY=FILE.pt] [TABLE=DIR] scripts/experiments/shield_table.sh [EPISODES]
+#   POLICY: the learned column (default policies/tihdp/policy.pt); TABLE: the output folder
+#   (default runs/shield_table; writes TABLE/table.md; resumable: a cell whose three outputs
+#   exist is not run again). One core: -j 1.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 N=${1:-128}
 # A copy of the program (T) and its learned backend: a rebuild while this runs changes nothing.
 source scripts/experiments/frozen_tihdp.sh
-OUT=runs/shield_table/cells
+POLICY=${POLICY:-policies/tihdp/policy.pt}
+TABLE=${TABLE:-runs/shield_table}
+[ -f "$POLICY" ] || { echo "shield_table.sh: POLICY=$POLICY: no such file" >&2; exit 2; }
+OUT=$TABLE/cells
 mkdir -p "$OUT"
 scenarios=(eval_2L1M1H_3R eval_3L1M1H_3R eval_3L2M1H_3R eval_3L2M1H_4R
            examples/scenarios/heldout_3L2M1H_2R.yaml examples/scenarios/heldout_3L2M1H_5R.yaml
            examples/scenarios/heldout_3L2M1H_8R.yaml)
-teams=("--policy policies/tihdp/policy.pt" "-t prioritized" "-t oracle")
+teams=("--policy $POLICY" "-t prioritized" "-t oracle")
 for s in "${scenarios[@]}"; do
   for team in "${teams[@]}"; do
     for shield in "" "--shield"; do
@@ -30,5 +35,5 @@ for s in "${scenarios[@]}"; do
     done
   done
 done
-python3 scripts/experiments/shield_table.py "$OUT" > runs/shield_table/table.md
-echo "table: runs/shield_table/table.md"
+POLICY="$POLICY" python3 scripts/experiments/shield_table.py "$OUT" > "$TABLE/table.md"
+echo "table: $TABLE/table.md"
