@@ -409,7 +409,8 @@ struct TrainerState {
       values.slice(0, 0, T).copy_(cfg.value_norm ? old_v_norm * sd + mu : old_v_norm);
       torch::Tensor dones = torch::zeros({T, B});
       if (cfg.bootstrap_time_limit) {  // a truncation: V(s_T) continues the returns
-        const torch::Tensor end_in = torch::cat({crit_end.index_select(0, env_of_row), obs_end[k]}, 1);
+        const torch::Tensor end_in =
+            torch::cat({crit_end.index_select(0, env_of_row), obs_end[k]}, 1);
         const torch::Tensor v_end = critic[k]->forward(end_in).reshape({B});
         values[T].copy_(cfg.value_norm ? v_end * sd + mu : v_end);
       } else {
