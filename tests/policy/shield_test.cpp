@@ -618,6 +618,18 @@ TEST(ShieldTest, DistanceIsNormalizedByTheModelsLimits) {
                    ShieldDistance(m, {0.2f, -0.4f}, {0.1f, 0.3f}));
 }
 
+// The predicted path holds one position per physics sub-step, up to the model's own bound.
+// Seeded fault it catches: the check dropped (the path would be written past its end).
+TEST(ShieldTest, RefusesMoreSubstepsThanItPredictsNamingTheField) {
+  model::Model m = MakeModel(1, 0, 0, 1, 100);
+  m.substeps = detail::kShieldMaxSubsteps + 1;
+  EXPECT_THAT([&] { Shield s(m, {}); },
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  ::testing::HasSubstr("physics.substeps = 101")));
+  m.substeps = detail::kShieldMaxSubsteps;
+  EXPECT_NO_THROW(Shield(m, {}));
+}
+
 TEST(ShieldTest, RejectsABadConfigurationNamingTheField) {
   ShieldConfig c;
   c.gamma = 0;
